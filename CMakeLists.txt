@@ -1,0 +1,43 @@
+cmake_minimum_required(VERSION 3.22)
+project(seatbench VERSION 0.1.0 LANGUAGES CXX)
+
+# release build by default: the benchmark figures and the default matrix assume it
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(SEATBENCH_BUILD_TESTS "Build the Catch2 test suite" ON)
+option(SEATBENCH_BUILD_BENCHMARKS "Build the Google Benchmark suite" ON)
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(nlohmann_json 3.10 REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(FFTW3 REQUIRED IMPORTED_TARGET fftw3)
+find_package(CLI11 2.0 REQUIRED)
+
+# warnings on the project's own code only
+add_library(seatbench_warnings INTERFACE)
+target_compile_options(seatbench_warnings INTERFACE -Wall -Wextra -Wpedantic)
+
+# every folder includes from the repository root
+add_library(seatbench_root INTERFACE)
+target_include_directories(seatbench_root INTERFACE ${PROJECT_SOURCE_DIR})
+
+add_subdirectory(plant)
+add_subdirectory(damper)
+add_subdirectory(controllers)
+add_subdirectory(scenarios)
+add_subdirectory(analysis)
+add_subdirectory(bench)
+
+if(SEATBENCH_BUILD_TESTS)
+  enable_testing()
+  find_package(Catch2 2.13 REQUIRED)
+  include(Catch)
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,74 @@
+#pragma once
+// The controller interface. A controller maps an observation of the plant and the
+// reference model to a command, either a desired damper force (every tracking law)
+// or a voltage (passive). Force commands go through the one actuation path of
+// controllers/actuation.hpp (gate, inverse model, saturation).
+#include <limits>
+#include <memory>
+#include <string_view>
+
+#include "controllers/param_json.hpp"
+#include "plant/quarter_seat_model.hpp"
+
+namespace seatbench::controllers {
+
+// what the controller sees at one control sample
+struct Observation {
+  double time_s = 0.0;
+  double dt_s = 1e-3;                    // controller period
+  plant::State plant = plant::State::Zero();      // Z = [z_s, ż_s, z_v, ż_v, z_t, ż_t]
+  plant::State reference = plant::State::Zero();  // Z_r of the skyhook reference (eq. 8)
+  double c_sh_n_s_per_m = 0.0;           // the reference's skyhook coefficient now (eq. 9)
+  double e1_m_s = 0.0;                   // ∫(z_s − z_rs) dt (eq. 11)
+  double stroke_accel_m_per_s2 = 0.0;    // ẍ at the previous sample (for sgn(ẍ) and m_f ẍ)
+};
+
+struct Command {
+  bool force_based = true;
+  double force_n = 0.0;    // desired damper force F_d (force_based)
+  double voltage_v = 0.0;  // command voltage (!force_based)
+  // the law's sliding surface s for reporting (NaN when the law has none)
+  double sliding_surface = std::numeric_limits<double>::quiet_NaN();
+};
+
+class Controller {
+ public:
+  virtual ~Controller() = default;
+  Controller& operator=(const Controller&) = delete;
+
+  // checks the observation and calls DoStep; a non-finite observation gives the
+  // zero-force command (the runner reports the divergence itself)
+  Command Step(const Observation& obs) noexcept;
+
+  // back to the state right after construction (a rerun is bitwise identical)
+  void Reset() { DoReset(); }
+
+  // an independent copy with the same parameters and state
+  std::unique_ptr<Controller> Clone() const { return DoClone(); }
+
+  // stable snake_case registry name
+  virtual std::string_view name() const = 0;
+
+  // the controller's own parameters (the JSON its registry entry reads back)
+  virtual Json Params() const = 0;
+
+ protected:
+  Controller() = default;
+  Controller(const Controller&) = default;
+
+ private:
+  virtual Command DoStep(const Observation& obs) noexcept = 0;
+  virtual void DoReset() {}
+  virtual std::unique_ptr<Controller> DoClone() const = 0;
+};
+
+// implements Clone() by copy for a law whose whole state is copyable
+template <class Derived>
+class CopyableController : public Controller {
+ private:
+  std::unique_ptr<Controller> DoClone() const final {
+    return std::make_unique<Derived>(static_cast<const Derived&>(*this));
+  }
+};
+
+}  // namespace seatbench::controllers

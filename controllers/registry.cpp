@@ -1,0 +1,65 @@
+#include "controllers/registry.hpp"
+
+#include <array>
+#include <stdexcept>
+
+#include "controllers/backstepping_smc.hpp"
+#include "controllers/fuzzy_smc.hpp"
+#include "controllers/passive.hpp"
+#include "controllers/skyhook_backstepping.hpp"
+#include "controllers/smc.hpp"
+
+namespace seatbench::controllers {
+
+namespace {
+
+template <class C, class P>
+std::unique_ptr<Controller> Make(const plant::PlantParams& model, const Json& params,
+                                 const std::string& path) {
+  return std::make_unique<C>(model, ReadParams<P>(params, path));
+}
+
+template <class P>
+Json Describe() {
+  return WriteParamsWithProvenance(P{});
+}
+
+// alphabetical
+const std::array kRegistry{
+    ControllerEntry{"backstepping_smc", "back-stepping sliding mode control (eq. 14-22)",
+                    Make<BacksteppingSmc, BacksteppingSmcParams>, Describe<BacksteppingSmcParams>},
+    ControllerEntry{"fuzzy_smc", "sliding mode with a fuzzy switching gain (eq. 24)",
+                    Make<FuzzySmc, FuzzySmcParams>, Describe<FuzzySmcParams>},
+    ControllerEntry{"passive", "MR damper at constant voltage, 0 V by default",
+                    Make<Passive, PassiveParams>, Describe<PassiveParams>},
+    ControllerEntry{"skyhook_backstepping", "back-stepping on the skyhook reference (eq. 25)",
+                    Make<SkyhookBackstepping, SkyhookBacksteppingParams>,
+                    Describe<SkyhookBacksteppingParams>},
+    ControllerEntry{"smc", "sliding mode control (eq. 23)", Make<Smc, SmcParams>,
+                    Describe<SmcParams>},
+};
+
+constexpr std::array<std::string_view, 5> kPaperControllers{
+    "passive", "smc", "fuzzy_smc", "skyhook_backstepping", "backstepping_smc"};
+
+}  // namespace
+
+std::span<const ControllerEntry> Registry() { return kRegistry; }
+
+std::span<const std::string_view> PaperControllers() { return kPaperControllers; }
+
+std::string ControllerNames() {
+  std::string out;
+  for (const auto& e : kRegistry) out += (out.empty() ? "" : ", ") + std::string(e.name);
+  return out;
+}
+
+const ControllerEntry& FindController(std::string_view name) {
+  for (const auto& e : kRegistry) {
+    if (e.name == name) return e;
+  }
+  throw std::invalid_argument("unknown controller '" + std::string(name) +
+                              "'; known controllers: " + ControllerNames());
+}
+
+}  // namespace seatbench::controllers

@@ -1,0 +1,92 @@
+#include "damper/inverse_model.hpp"
+
+#include <array>
+#include <cmath>
+
+namespace seatbench::damper {
+
+double InverseModel::Voltage(double f_des_n, double x_m, double xd_m_per_s,
+                             double xdd_m_per_s2) noexcept {
+  ++calls_;
+  return kind_ == InverseKind::kExact ? Exact(f_des_n, x_m, xd_m_per_s, xdd_m_per_s2)
+                                      : PaperQuadratic(f_des_n, x_m, xd_m_per_s, xdd_m_per_s2);
+}
+
+double InverseModel::CloserEnd(double f_des_n, double x, double xd, double xdd) const noexcept {
+  const double phi_max = damper_.phi_max_v();
+  const double e0 = std::abs(damper_.Force(0.0, x, xd, xdd) - f_des_n);
+  const double e1 = std::abs(damper_.Force(phi_max, x, xd, xdd) - f_des_n);
+  return e1 < e0 ? phi_max : 0.0;
+}
+
+double InverseModel::PaperQuadratic(double f_des_n, double x, double xd, double xdd) noexcept {
+  const MrDamperParams& p = damper_.params();
+  const double v = xd + p.lambda1_m_per_s * MrTanhDamper::Sign(xdd);
+  const double a = p.kd2_n_per_m_v2 * x + p.cpo2_n_s_per_m_v2 * xd + p.mf2_kg_per_v2 * xdd +
+                   p.fy2_n_per_v2 * std::tanh(v * p.lambda2_2_s_per_m_v2);
+  const double b = p.kd1_n_per_m_v * x + p.cpo1_n_s_per_m_v * xd + p.mf1_kg_per_v * xdd +
+                   p.fy1_n_per_v * std::tanh(v * p.lambda2_1_s_per_m_v);
+  const double offset = p.include_offset_force ? p.f0_n : 0.0;
+  const double c = p.kd0_n_per_m * x + p.cpo0_n_s_per_m * xd + p.mf0_kg * xdd +
+                   p.fy0_n * std::tanh(v * p.lambda2_0_s_per_m) + offset - f_des_n;
+  const double disc = b * b - 4.0 * a * c;
+  // a ≈ 0 relative to the other terms makes the quadratic formula ill-conditioned
+  const double scale = std::abs(b) + std::abs(c) + 1e-300;
+  if (std::abs(a) <= 1e-12 * scale || disc < 0.0) {
+    ++fallbacks_;
+    return CloserEnd(f_des_n, x, xd, xdd);
+  }
+  const double phi = (-b + std::sqrt(disc)) / (2.0 * a);
+  if (!(phi >= 0.0 && phi <= damper_.phi_max_v())) {
+    ++fallbacks_;
+    return CloserEnd(f_des_n, x, xd, xdd);
+  }
+  return phi;
+}
+
+double InverseModel::Exact(double f_des_n, double x, double xd, double xdd) noexcept {
+  const double phi_max = damper_.phi_max_v();
+  auto g = [&](double phi) { return damper_.Force(phi, x, xd, xdd) - f_des_n; };
+  // coarse scan for the lowest bracket (the force need not be monotone in φ)
+  constexpr int kScan = 4;
+  std::array<double, kScan + 1> phis{};
+  std::array<double, kScan + 1> gs{};
+  for (int i = 0; i <= kScan; ++i) {
+    phis[i] = phi_max * i / kScan;
+    gs[i] = g(phis[i]);
+    if (gs[i] == 0.0) return phis[i];
+    if (i > 0 && (gs[i - 1] < 0.0) != (gs[i] < 0.0)) {
+      // Illinois regula falsi on [phis[i-1], phis[i]]
+      double lo = phis[i - 1], glo = gs[i - 1];
+      double hi = phis[i], ghi = gs[i];
+      int side = 0;
+      double mid = lo;
+      for (int iter = 0; iter < 100 && hi - lo > kVoltageTolerance; ++iter) {
+        mid = (lo * ghi - hi * glo) / (ghi - glo);
+        const double gm = g(mid);
+        if (gm == 0.0) return mid;
+        if ((gm < 0.0) == (glo < 0.0)) {
+          lo = mid;
+          glo = gm;
+          if (side == -1) ghi *= 0.5;
+          side = -1;
+        } else {
+          hi = mid;
+          ghi = gm;
+          if (side == 1) glo *= 0.5;
+          side = 1;
+        }
+      }
+      return std::abs(glo) < std::abs(ghi) ? lo : hi;
+    }
+  }
+  // F_des is out of reach: saturate at the scanned voltage whose force is closest
+  ++fallbacks_;
+  int best = 0;
+  for (int i = 1; i <= kScan; ++i) {
+    if (std::abs(gs[i]) < std::abs(gs[best])) best = i;
+  }
+  return phis[best];
+}
+
+}  // namespace seatbench::damper

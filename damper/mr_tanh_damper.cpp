@@ -1,0 +1,32 @@
+#include "damper/mr_tanh_damper.hpp"
+
+#include <sstream>
+#include <stdexcept>
+
+namespace seatbench::damper {
+
+void MrDamperParams::Validate() const {
+  auto copy = *this;
+  plant::ValidateFields(copy, "damper.");
+  // coefficient curves must stay physical over the whole voltage range
+  const int kSamples = 50;
+  for (int i = 0; i <= kSamples; ++i) {
+    const double phi = phi_max_v * i / kSamples;
+    const TanhCoefficients c = CoefficientsAt(*this, phi);
+    auto fail = [&](const char* what, double value) {
+      std::ostringstream out;
+      out << "damper: " << what << "(phi) = " << value << " at phi = " << phi
+          << " V is negative; the Table 1 coefficients must keep it >= 0 over [0, phi_max_v = "
+          << phi_max_v << " V]";
+      throw std::invalid_argument(out.str());
+    };
+    if (c.c_po_n_s_per_m < 0.0) fail("c_po", c.c_po_n_s_per_m);
+    if (c.m_f_kg < 0.0) fail("m_f", c.m_f_kg);
+    if (c.f_y_n < 0.0) fail("f_y", c.f_y_n);
+    if (c.lambda2_s_per_m < 0.0) fail("lambda2", c.lambda2_s_per_m);
+  }
+}
+
+MrTanhDamper::MrTanhDamper(const MrDamperParams& params) : p_(params) { p_.Validate(); }
+
+}  // namespace seatbench::damper

@@ -1,0 +1,41 @@
+#pragma once
+// Forward model of the modified hyperbolic tangent MR damper (eq. 7, SPEC §3.1).
+#include <cmath>
+
+#include "damper/mr_damper_params.hpp"
+
+namespace seatbench::damper {
+
+class MrTanhDamper {
+ public:
+  // validates the parameters (throws std::invalid_argument)
+  explicit MrTanhDamper(const MrDamperParams& params);
+
+  const MrDamperParams& params() const { return p_; }
+  double phi_max_v() const { return p_.phi_max_v; }
+
+  // the coefficients at voltage φ (eq. 27–33)
+  TanhCoefficients At(double phi_v) const noexcept { return CoefficientsAt(p_, phi_v); }
+
+  // the force without its fluid-inertia part m_f·ẍ (the plant puts that term in its
+  // mass matrix); accel_sign is sgn(ẍ) ∈ {−1, 0, 1}
+  double ForceWithoutInertia(const TanhCoefficients& c, double x_m, double xd_m_per_s,
+                             double accel_sign) const noexcept {
+    const double offset = p_.include_offset_force ? p_.f0_n : 0.0;
+    return offset + c.k_d_n_per_m * x_m + c.c_po_n_s_per_m * xd_m_per_s +
+           c.f_y_n * std::tanh((xd_m_per_s + p_.lambda1_m_per_s * accel_sign) * c.lambda2_s_per_m);
+  }
+
+  // the whole eq. 7 force at voltage φ for stroke x, ẋ, ẍ
+  double Force(double phi_v, double x_m, double xd_m_per_s, double xdd_m_per_s2) const noexcept {
+    const TanhCoefficients c = At(phi_v);
+    return ForceWithoutInertia(c, x_m, xd_m_per_s, Sign(xdd_m_per_s2)) + c.m_f_kg * xdd_m_per_s2;
+  }
+
+  static double Sign(double v) noexcept { return v > 0.0 ? 1.0 : (v < 0.0 ? -1.0 : 0.0); }
+
+ private:
+  MrDamperParams p_;
+};
+
+}  // namespace seatbench::damper

@@ -1,0 +1,86 @@
+#pragma once
+// 3-DOF quarter-vehicle-seat model (paper eq. 5, SPEC §2):
+//   m_s z̈_s = −c_s(ż_s − ż_v) − k_s(z_s − z_v) − F_d + F_seat
+//   m_v z̈_v =  c_s(ż_s − ż_v) + k_s(z_s − z_v) + F_d − c_v(ż_v − ż_t) − k_v(z_v − z_t)
+//   m_t z̈_t =  c_v(ż_v − ż_t) + k_v(z_v − z_t) − k_t(z_t − z_0)
+// State Z = [z_s, ż_s, z_v, ż_v, z_t, ż_t]; stroke x = z_s − z_v. F_d is the damper
+// force resisting the stroke; a damper fluid inertia m_f adds m_f·ẍ to F_d and is
+// moved into the mass matrix [[m_s+m_f, −m_f], [−m_f, m_v+m_f]] (exact, no loop).
+// F_seat is an external force on the seat alone (the skyhook of the reference model).
+#include <Eigen/Core>
+
+#include "plant/plant_params.hpp"
+
+namespace seatbench::plant {
+
+using State = Eigen::Matrix<double, 6, 1>;
+
+// indices into State
+inline constexpr int kZs = 0, kVs = 1, kZv = 2, kVv = 3, kZt = 4, kVt = 5;
+
+// forces that act besides the springs and passive dampers of eq. 5
+struct AppliedForces {
+  double stroke_force_n = 0.0;     // F_d without its inertia part; −F_d on seat, +F_d on body
+  double stroke_inertia_kg = 0.0;  // m_f: F_d also contains m_f·ẍ
+  double seat_force_n = 0.0;       // external force on the seat only
+};
+
+// stroke x = z_s − z_v and its rate
+inline double Stroke(const State& z) { return z[kZs] - z[kZv]; }
+inline double StrokeRate(const State& z) { return z[kVs] - z[kVv]; }
+
+class QuarterSeatModel {
+ public:
+  // validates the parameters (throws std::invalid_argument)
+  explicit QuarterSeatModel(const PlantParams& params);
+
+  const PlantParams& params() const { return p_; }
+
+  // time derivative of the state for road height z0_m and the applied forces
+  State Derivative(const State& z, double z0_m, const AppliedForces& f) const noexcept {
+    const double x = z[kZs] - z[kZv];
+    const double xd = z[kVs] - z[kVv];
+    const double susp = p_.c_v_n_s_per_m * (z[kVv] - z[kVt]) + p_.k_v_n_per_m * (z[kZv] - z[kZt]);
+    const double seat_link = p_.c_s_n_s_per_m * xd + p_.k_s_n_per_m * x + f.stroke_force_n;
+    // right-hand sides before the fluid-inertia coupling
+    const double rs = -seat_link + f.seat_force_n;
+    const double rv = seat_link - susp;
+    const double rt = susp - p_.k_t_n_per_m * (z[kZt] - z0_m);
+    double as = 0.0;
+    double av = 0.0;
+    if (f.stroke_inertia_kg == 0.0) {
+      as = rs / p_.m_s_kg;
+      av = rv / p_.m_v_kg;
+    } else {
+      // solve [[m_s+m_f, −m_f], [−m_f, m_v+m_f]] [as, av]ᵀ = [rs, rv]ᵀ
+      const double mf = f.stroke_inertia_kg;
+      const double a11 = p_.m_s_kg + mf;
+      const double a22 = p_.m_v_kg + mf;
+      const double det = a11 * a22 - mf * mf;
+      as = (a22 * rs + mf * rv) / det;
+      av = (mf * rs + a11 * rv) / det;
+    }
+    State d;
+    d << z[kVs], as, z[kVv], av, z[kVt], rt / p_.m_t_kg;
+    return d;
+  }
+
+  // linear state space of eq. 6 with inputs U = [F_d, z_0]: Ż = A Z + B U
+  Eigen::Matrix<double, 6, 6> A() const;
+  Eigen::Matrix<double, 6, 2> B() const;
+  // outputs Y = [ż_s, z̈_s, ż_v, z_v − z_t, z_s] = C Z + D U (paper eq. 6)
+  Eigen::Matrix<double, 5, 6> C() const;
+  Eigen::Matrix<double, 5, 2> D() const;
+
+  // A with a linear damper F_d = k_d x + c_d ẋ folded in (for stability and covariance)
+  Eigen::Matrix<double, 6, 6> ALinearDamper(double k_d_n_per_m, double c_d_n_s_per_m) const;
+
+ private:
+  PlantParams p_;
+};
+
+// largest RK4 step that keeps every eigenvalue of `a` inside RK4's stability region
+// (checked on the exact region |1 + hλ + (hλ)²/2 + (hλ)³/6 + (hλ)⁴/24| ≤ 1)
+double MaxStableRk4Step(const Eigen::Matrix<double, 6, 6>& a);
+
+}  // namespace seatbench::plant

@@ -1,0 +1,41 @@
+#pragma once
+// Approximate skyhook reference model (paper eq. 8–9, SPEC §4): the plant's three
+// masses, springs and dampers without the MR damper, plus a skyhook damper on the seat
+//   m_s z̈_rs = −c_s(ż_rs − ż_rv) − k_s(z_rs − z_rv) − c_sh ż_rs,
+//   c_sh = c_sky if ż_rs(ż_rs − ż_rv) ≥ 0, else 0.
+// Rows 2–3 are the plant's with F_d = 0. Integrated with the plant's RK4 and step.
+#include "plant/quarter_seat_model.hpp"
+#include "plant/rk4.hpp"
+
+namespace seatbench::plant {
+
+class ReferenceModel {
+ public:
+  ReferenceModel(const PlantParams& plant, const ReferenceParams& params);
+
+  // eq. 9: the skyhook coefficient switched on the reference state
+  double SkyhookCoefficient(const State& zr) const noexcept {
+    return zr[kVs] * (zr[kVs] - zr[kVv]) >= 0.0 ? params_.c_sky_n_s_per_m : 0.0;
+  }
+
+  State Derivative(const State& zr, double z0_m) const noexcept {
+    AppliedForces f;
+    f.seat_force_n = -SkyhookCoefficient(zr) * zr[kVs];
+    return model_.Derivative(zr, z0_m, f);
+  }
+
+  // one RK4 step with the road interpolated linearly from z0_start to z0_end
+  State Step(const State& zr, double z0_start_m, double z0_end_m, double dt_s) const noexcept {
+    return Rk4Step<6>(zr, dt_s, [&](const State& s, double tau) {
+      return Derivative(s, z0_start_m + (z0_end_m - z0_start_m) * (tau / dt_s));
+    });
+  }
+
+  const ReferenceParams& params() const { return params_; }
+
+ private:
+  QuarterSeatModel model_;
+  ReferenceParams params_;
+};
+
+}  // namespace seatbench::plant
