@@ -1,0 +1,26 @@
+# build facts, refreshed on every build
+set(BUILD_INFO_CPP ${CMAKE_CURRENT_BINARY_DIR}/build_info.cpp)
+add_custom_target(seatbench_build_info
+  COMMAND ${CMAKE_COMMAND} -DSRC=${PROJECT_SOURCE_DIR} -DOUT=${BUILD_INFO_CPP}
+          "-DCOMPILER=${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION}"
+          -DBUILD_TYPE=${CMAKE_BUILD_TYPE}
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/build_info.cmake
+  BYPRODUCTS ${BUILD_INFO_CPP}
+  COMMENT "build info")
+
+add_library(seatbench_bench STATIC
+  config.cpp
+  matrix.cpp
+  metrics.cpp
+  report.cpp
+  scenario_catalog.cpp
+  simulation.cpp
+  ${BUILD_INFO_CPP})
+add_library(seatbench::bench ALIAS seatbench_bench)
+add_dependencies(seatbench_bench seatbench_build_info)
+target_link_libraries(seatbench_bench
+  PUBLIC seatbench::controllers seatbench::scenarios seatbench::analysis
+  PRIVATE seatbench_warnings)
+
+add_executable(seatbench main.cpp)
+target_link_libraries(seatbench PRIVATE seatbench::bench CLI11::CLI11 seatbench_warnings)

@@ -1,0 +1,139 @@
+#include "bench/config.hpp"
+
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+
+#include "controllers/registry.hpp"
+
+namespace seatbench::bench {
+
+using controllers::ReadParams;
+using controllers::WriteParamsWithProvenance;
+
+const ScenarioDef& Config::Scenario(std::string_view name) const {
+  std::string known;
+  for (const auto& s : scenarios) {
+    if (s.name == name) return s;
+    known += (known.empty() ? "" : ", ") + s.name;
+  }
+  throw std::invalid_argument("unknown scenario '" + std::string(name) +
+                              "'; known scenarios: " + known);
+}
+
+Json Config::ControllerParams(std::string_view name) const {
+  const auto it = controller_params.find(std::string(name));
+  return it == controller_params.end() ? Json::object() : it->second;
+}
+
+std::unique_ptr<controllers::Controller> Config::MakeController(std::string_view name) const {
+  return controllers::FindController(name).make(spec.plant, ControllerParams(name),
+                                                "$.controllers." + std::string(name));
+}
+
+Config ParseConfig(const Json& j, Config base) {
+  controllers::RequireObject(j, "$");
+  controllers::RejectUnknownKeys(
+      j, "$",
+      {"plant", "reference", "damper", "actuation", "simulation", "controllers", "scenarios", "seed"});
+  if (j.contains("plant")) base.spec.plant = ReadParams(j["plant"], "$.plant", base.spec.plant);
+  if (j.contains("reference")) {
+    base.spec.reference = ReadParams(j["reference"], "$.reference", base.spec.reference);
+  }
+  if (j.contains("damper")) base.spec.damper = ReadParams(j["damper"], "$.damper", base.spec.damper);
+  if (j.contains("actuation")) {
+    base.spec.actuation = ReadParams(j["actuation"], "$.actuation", base.spec.actuation);
+  }
+  if (j.contains("simulation")) base.spec.sim = ReadParams(j["simulation"], "$.simulation", base.spec.sim);
+  if (j.contains("seed")) {
+    if (!j["seed"].is_number_unsigned()) {
+      controllers::ThrowAtPath("$.seed", "expected a non-negative integer, got " + j["seed"].dump());
+    }
+    base.seed = j["seed"].get<std::uint64_t>();
+  }
+  if (j.contains("controllers")) {
+    const Json& c = j["controllers"];
+    controllers::RequireObject(c, "$.controllers");
+    for (const auto& item : c.items()) {
+      const std::string path = "$.controllers." + item.key();
+      try {
+        controllers::FindController(item.key());
+      } catch (const std::invalid_argument& e) {
+        controllers::ThrowAtPath(path, e.what());
+      }
+      Json merged = base.ControllerParams(item.key());
+      controllers::RequireObject(item.value(), path);
+      merged.update(item.value());
+      // build once so that a bad value fails now, with its path
+      controllers::FindController(item.key()).make(base.spec.plant, merged, path);
+      base.controller_params[item.key()] = merged;
+    }
+  }
+  if (j.contains("scenarios")) {
+    const Json& s = j["scenarios"];
+    controllers::RequireObject(s, "$.scenarios");
+    for (const auto& item : s.items()) {
+      ScenarioDef* def = nullptr;
+      for (auto& candidate : base.scenarios) {
+        if (candidate.name == item.key()) def = &candidate;
+      }
+      if (def == nullptr) {
+        try {
+          base.Scenario(item.key());
+        } catch (const std::invalid_argument& e) {
+          controllers::ThrowAtPath("$.scenarios." + item.key(), e.what());
+        }
+      }
+      controllers::RequireObject(item.value(), "$.scenarios." + item.key());
+      def->params.update(item.value());
+      DescribeScenario(*def);  // validates the merged parameters
+    }
+  }
+  base.spec.Validate();
+  return base;
+}
+
+Json ParseJsonText(const std::string& text, const std::string& source) {
+  try {
+    return Json::parse(text);
+  } catch (const Json::parse_error& e) {
+    throw std::invalid_argument(source + ": not valid JSON (byte " + std::to_string(e.byte) +
+                                "): " + e.what());
+  }
+}
+
+Config LoadConfigFile(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw std::invalid_argument(path + ": cannot open the parameter file");
+  std::ostringstream text;
+  text << in.rdbuf();
+  try {
+    return ParseConfig(ParseJsonText(text.str(), path));
+  } catch (const std::invalid_argument& e) {
+    const std::string what = e.what();
+    if (what.rfind(path, 0) == 0) throw;
+    throw std::invalid_argument(path + ": " + what);
+  }
+}
+
+Json DescribeConfig(const Config& config, const std::vector<std::string>& controllers,
+                    const std::vector<std::string>& scenarios) {
+  Json out;
+  out["plant"] = WriteParamsWithProvenance(config.spec.plant);
+  out["reference"] = WriteParamsWithProvenance(config.spec.reference);
+  out["damper"] = WriteParamsWithProvenance(config.spec.damper);
+  out["actuation"] = WriteParamsWithProvenance(config.spec.actuation);
+  out["simulation"] = WriteParamsWithProvenance(config.spec.sim);
+  out["seed"] = config.seed;
+  for (const auto& name : controllers) {
+    out["controllers"][name] =
+        controllers::FindController(name).describe(config.ControllerParams(name), "$.controllers." + name);
+  }
+  for (const auto& name : scenarios) {
+    const ScenarioDef& def = config.Scenario(name);
+    out["scenarios"][name] = {{"generator", def.generator}, {"params", DescribeScenario(def)}};
+  }
+  return out;
+}
+
+}  // namespace seatbench::bench

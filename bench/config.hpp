@@ -1,0 +1,46 @@
+#pragma once
+// The resolved configuration of a seatbench job: embedded defaults (SPEC §10),
+// optionally overridden by a JSON parameter file read strictly:
+//   { "plant": {...}, "reference": {...}, "damper": {...}, "actuation": {...},
+//     "simulation": {...}, "controllers": { "<name>": {...} },
+//     "scenarios": { "<name>": {...} }, "seed": 1 }
+#include <cstdint>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "bench/scenario_catalog.hpp"
+#include "bench/simulation.hpp"
+#include "controllers/controller.hpp"
+
+namespace seatbench::bench {
+
+struct Config {
+  RunSpec spec;
+  std::map<std::string, Json> controller_params;  // per controller, validated overrides
+  std::vector<ScenarioDef> scenarios = BuiltinScenarios();
+  std::uint64_t seed = 1;
+
+  // the scenario of that name; throws listing the known ones
+  const ScenarioDef& Scenario(std::string_view name) const;
+  // the JSON overrides of one controller (an empty object when there are none)
+  Json ControllerParams(std::string_view name) const;
+  // the controller of that name built with its overrides; throws listing the known ones
+  std::unique_ptr<controllers::Controller> MakeController(std::string_view name) const;
+};
+
+// strict: unknown keys, wrong types and out-of-range values throw std::invalid_argument
+// naming the JSON path ("$.plant.m_s_kg: ...")
+Config ParseConfig(const Json& j, Config base = {});
+
+// reads and parses a file; messages name the file (and the parse position)
+Config LoadConfigFile(const std::string& path);
+
+// parses JSON text; a syntax error names `source` and the byte position
+Json ParseJsonText(const std::string& text, const std::string& source);
+
+// every resolved parameter with unit and provenance, for results files and `list`
+Json DescribeConfig(const Config& config, const std::vector<std::string>& controllers,
+                    const std::vector<std::string>& scenarios);
+
+}  // namespace seatbench::bench

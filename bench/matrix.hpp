@@ -1,0 +1,46 @@
+#pragma once
+// A matrix of runs: controllers × scenarios × actuation layers × repetitions. Each
+// (scenario, repetition) road is generated once, seeded by DeriveSeed(seed, scenario,
+// repetition), and shared by every controller and layer, so all laws see the same road
+// and adding a controller never shifts another's noise.
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "bench/config.hpp"
+#include "bench/metrics.hpp"
+
+namespace seatbench::bench {
+
+struct MatrixSpec {
+  std::vector<std::string> controllers;
+  std::vector<std::string> scenarios;
+  std::vector<controllers::ActuationLayer> layers;
+  int repetitions = 1;  // seeds per random scenario (deterministic ones run once)
+  bool keep_series = false;
+};
+
+// the embedded default job: the paper's five controllers on paper_road and hil_sine, mr
+MatrixSpec DefaultMatrix();
+
+struct RunRecord {
+  std::string controller;
+  std::string scenario;
+  controllers::ActuationLayer layer = controllers::ActuationLayer::kMr;
+  int repetition = 0;
+  std::uint64_t seed = 0;
+  RunStatus status = RunStatus::kOk;
+  std::string message;
+  Metrics metrics;
+  double wall_s = 0.0;
+  Series series;  // empty unless MatrixSpec::keep_series
+};
+
+using ProgressFn = std::function<void(std::size_t done, std::size_t total, const RunRecord& last)>;
+
+// checks every name first (throws std::invalid_argument before any run); passive is
+// added when missing, as the reference of every reduction
+std::vector<RunRecord> RunMatrix(const Config& config, MatrixSpec spec,
+                                 const ProgressFn& progress = {});
+
+}  // namespace seatbench::bench

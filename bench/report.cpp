@@ -1,0 +1,341 @@
+#include "bench/report.hpp"
+
+#include <unistd.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <sstream>
+#include <stdexcept>
+
+#include "bench/build_info.hpp"
+#include "controllers/registry.hpp"
+
+namespace seatbench::bench {
+
+namespace fs = std::filesystem;
+
+Json BuildInfo() {
+  return {{"git_revision", std::string(kGitRevision)},
+          {"git_dirty", kGitDirty},
+          {"compiler", std::string(kCompiler)},
+          {"build_type", std::string(kBuildType)}};
+}
+
+std::map<GroupKey, Metrics> MeanOverRepetitions(const std::vector<RunRecord>& records) {
+  std::map<GroupKey, Metrics> sums;
+  std::map<GroupKey, std::map<std::string, int>> counts;
+  for (const auto& r : records) {
+    const GroupKey key{r.scenario, r.layer, r.controller};
+    for (const auto& [name, value] : r.metrics) {
+      sums[key][name] += value;
+      counts[key][name] += 1;
+    }
+  }
+  for (auto& [key, metrics] : sums) {
+    for (auto& [name, value] : metrics) value /= counts[key][name];
+  }
+  return sums;
+}
+
+namespace {
+
+std::string Fixed(double v, int digits) {
+  if (!std::isfinite(v)) return "n/a";
+  std::ostringstream out;
+  out << std::fixed << std::setprecision(digits) << v;
+  return out.str();
+}
+
+double Get(const Metrics& m, const std::string& key) {
+  const auto it = m.find(key);
+  return it == m.end() ? std::nan("") : it->second;
+}
+
+struct SignalTable {
+  const char* title;
+  const char* prefix;
+  const char* unit_suffix;
+  const char* unit;
+  int digits;
+};
+
+constexpr SignalTable kTables[] = {
+    {"Table 3: seat acceleration", "seat_accel", "m_per_s2", "m/s^2", 4},
+    {"Table 4: seat velocity", "seat_vel", "m_per_s", "m/s", 4},
+    {"Table 5: seat displacement", "seat_disp", "m", "m", 5},
+};
+
+// controllers of a group in paper order first, then the others alphabetically
+std::vector<std::string> OrderedControllers(const std::map<GroupKey, Metrics>& groups,
+                                            const std::string& scenario,
+                                            controllers::ActuationLayer layer) {
+  std::vector<std::string> present;
+  for (const auto& [key, m] : groups) {
+    if (key.scenario == scenario && key.layer == layer) present.push_back(key.controller);
+  }
+  std::vector<std::string> out;
+  for (std::string_view c : controllers::PaperControllers()) {
+    if (std::find(present.begin(), present.end(), c) != present.end()) out.emplace_back(c);
+  }
+  for (const auto& c : present) {
+    if (std::find(out.begin(), out.end(), c) == out.end()) out.push_back(c);
+  }
+  return out;
+}
+
+std::string LayerName(controllers::ActuationLayer layer) {
+  return std::string(plant::EnumToString(layer));
+}
+
+}  // namespace
+
+std::string PaperTables(const std::vector<RunRecord>& records) {
+  const auto groups = MeanOverRepetitions(records);
+  std::vector<std::pair<std::string, controllers::ActuationLayer>> blocks;
+  for (const auto& [key, m] : groups) {
+    const auto block = std::make_pair(key.scenario, key.layer);
+    if (std::find(blocks.begin(), blocks.end(), block) == blocks.end()) blocks.push_back(block);
+  }
+  std::ostringstream out;
+  for (const auto& [scenario, layer] : blocks) {
+    int reps = 0;
+    for (const auto& r : records) {
+      if (r.scenario == scenario && r.layer == layer && r.controller == "passive") ++reps;
+    }
+    out << "## " << scenario << " — layer " << LayerName(layer);
+    if (reps > 1) out << " (mean of " << reps << " seeds)";
+    out << "\n\n";
+    for (const SignalTable& t : kTables) {
+      out << "### " << t.title << " (" << t.unit << ")\n\n";
+      out << "| controller | Max | Min | Mean | RMS | RMS reduction % |\n";
+      out << "|---|---|---|---|---|---|\n";
+      const std::string p = std::string(t.prefix) + "_";
+      const std::string u = std::string("_") + t.unit_suffix;
+      for (const auto& c : OrderedControllers(groups, scenario, layer)) {
+        const Metrics& m = groups.at(GroupKey{scenario, layer, c});
+        out << "| " << c << " | " << Fixed(Get(m, p + "max" + u), t.digits) << " | "
+            << Fixed(Get(m, p + "min" + u), t.digits) << " | "
+            << Fixed(Get(m, p + "mean_abs" + u), t.digits) << " | "
+            << Fixed(Get(m, p + "rms" + u), t.digits) << " | "
+            << Fixed(Get(m, p + "rms" + u + "_reduction_pct"), 1) << " |\n";
+      }
+      out << "\n";
+    }
+  }
+  return out.str();
+}
+
+namespace {
+
+// SPEC §9 (Paper): Table 4 and the acceleration and displacement RMS reductions
+struct PaperRow {
+  const char* controller;
+  double vel_max, vel_min, vel_mean, vel_rms, vel_red;
+  double acc_red, disp_red;
+};
+constexpr PaperRow kPaperRows[] = {
+    {"passive", 0.4705, -0.3863, 0.1333, 0.1642, 0.0, 0.0, 0.0},
+    {"smc", 0.3253, -0.3208, 0.0857, 0.1126, 31.4, 31.0, 26.3},
+    {"fuzzy_smc", 0.2498, -0.2539, 0.0756, 0.0973, 40.7, 44.7, 28.2},
+    {"skyhook_backstepping", 0.2356, -0.2053, 0.0755, 0.0946, 42.4, 51.0, 30.0},
+    {"backstepping_smc", 0.2176, -0.2064, 0.0727, 0.0913, 44.4, 52.6, 30.3},
+};
+
+std::string GapPct(double ours, double paper) {
+  if (!std::isfinite(ours) || paper == 0.0) return "n/a";
+  return Fixed(100.0 * (ours - paper) / std::abs(paper), 1);
+}
+
+std::string GapPoints(double ours, double paper) {
+  if (!std::isfinite(ours)) return "n/a";
+  return Fixed(ours - paper, 1);
+}
+
+}  // namespace
+
+std::string ReproduceTables(const std::vector<RunRecord>& records, const std::string& scenario) {
+  const auto groups = MeanOverRepetitions(records);
+  std::vector<controllers::ActuationLayer> layers;
+  for (const auto& [key, m] : groups) {
+    if (key.scenario == scenario &&
+        std::find(layers.begin(), layers.end(), key.layer) == layers.end()) {
+      layers.push_back(key.layer);
+    }
+  }
+  std::ostringstream out;
+  for (const auto layer : layers) {
+    out << "## " << scenario << " — layer " << LayerName(layer) << " vs the paper\n\n";
+    out << "### Table 4: seat velocity (m/s), ours / paper / gap %\n\n";
+    out << "| controller | Max | Min | Mean | RMS | RMS reduction % (gap in points) |\n";
+    out << "|---|---|---|---|---|---|\n";
+    for (const PaperRow& row : kPaperRows) {
+      const auto it = groups.find(GroupKey{scenario, layer, row.controller});
+      if (it == groups.end()) continue;
+      const Metrics& m = it->second;
+      auto cell = [&](const std::string& key, double paper) {
+        const double ours = Get(m, key);
+        return Fixed(ours, 4) + " / " + Fixed(paper, 4) + " / " + GapPct(ours, paper);
+      };
+      const double red = Get(m, "seat_vel_rms_m_per_s_reduction_pct");
+      out << "| " << row.controller << " | " << cell("seat_vel_max_m_per_s", row.vel_max) << " | "
+          << cell("seat_vel_min_m_per_s", row.vel_min) << " | "
+          << cell("seat_vel_mean_abs_m_per_s", row.vel_mean) << " | "
+          << cell("seat_vel_rms_m_per_s", row.vel_rms) << " | " << Fixed(red, 1) << " / "
+          << Fixed(row.vel_red, 1) << " / " << GapPoints(red, row.vel_red) << " |\n";
+    }
+    out << "\n### RMS reduction vs passive (%), ours / paper / gap in points\n\n";
+    out << "| controller | acceleration (Table 3) | velocity (Table 4) | displacement (Table 5) |\n";
+    out << "|---|---|---|---|\n";
+    for (const PaperRow& row : kPaperRows) {
+      const auto it = groups.find(GroupKey{scenario, layer, row.controller});
+      if (it == groups.end() || std::string_view(row.controller) == "passive") continue;
+      const Metrics& m = it->second;
+      auto cell = [&](const std::string& key, double paper) {
+        const double ours = Get(m, key);
+        return Fixed(ours, 1) + " / " + Fixed(paper, 1) + " / " + GapPoints(ours, paper);
+      };
+      out << "| " << row.controller << " | "
+          << cell("seat_accel_rms_m_per_s2_reduction_pct", row.acc_red) << " | "
+          << cell("seat_vel_rms_m_per_s_reduction_pct", row.vel_red) << " | "
+          << cell("seat_disp_rms_m_reduction_pct", row.disp_red) << " |\n";
+    }
+    // the paper's ranking: each controller's RMS below the previous one's
+    for (const auto& [signal, key] :
+         {std::pair<std::string, std::string>{"acceleration", "seat_accel_rms_m_per_s2"},
+          {"velocity", "seat_vel_rms_m_per_s"},
+          {"displacement", "seat_disp_rms_m"}}) {
+      bool holds = true;
+      std::string order;
+      double previous = std::numeric_limits<double>::infinity();
+      std::string missing;
+      for (const PaperRow& row : kPaperRows) {
+        const auto it = groups.find(GroupKey{scenario, layer, row.controller});
+        if (it == groups.end()) {
+          missing = row.controller;
+          break;
+        }
+        const double v = Get(it->second, key);
+        if (!(v < previous)) holds = false;
+        previous = v;
+      }
+      out << "\n- Ranking passive > smc > fuzzy_smc > skyhook_backstepping > backstepping_smc by "
+          << signal << " RMS: ";
+      if (!missing.empty()) {
+        out << "not checked (" << missing << " was not run)";
+      } else {
+        out << (holds ? "holds" : "does not hold");
+        // the order we found, best first
+        std::vector<std::pair<double, std::string>> ranked;
+        for (const PaperRow& row : kPaperRows) {
+          ranked.emplace_back(Get(groups.at(GroupKey{scenario, layer, row.controller}), key),
+                              row.controller);
+        }
+        std::sort(ranked.begin(), ranked.end(), std::greater<>());
+        out << " (ours, highest RMS first: ";
+        for (std::size_t i = 0; i < ranked.size(); ++i) out << (i ? " > " : "") << ranked[i].second;
+        out << ")";
+      }
+    }
+    out << "\n\n";
+  }
+  return out.str();
+}
+
+namespace {
+
+Json RunCore(const RunRecord& r) {
+  Json j;
+  j["controller"] = r.controller;
+  j["scenario"] = r.scenario;
+  j["layer"] = LayerName(r.layer);
+  j["repetition"] = r.repetition;
+  j["seed"] = r.seed;
+  j["status"] = r.status == RunStatus::kOk ? "ok" : "diverged";
+  if (!r.message.empty()) j["message"] = r.message;
+  j["metrics"] = r.metrics;
+  j["wall_time_s"] = r.wall_s;
+  return j;
+}
+
+Json Header() {
+  return {{"schema_version", std::to_string(kSchemaVersionMajor) + "." +
+                                 std::to_string(kSchemaVersionMinor)},
+          {"build", BuildInfo()}};
+}
+
+}  // namespace
+
+Json RunJson(const RunRecord& record, const Json& parameters) {
+  Json j = Header();
+  j["kind"] = "run";
+  j["parameters"] = parameters;
+  j["run"] = RunCore(record);
+  return j;
+}
+
+Json SummaryJson(const Json& parameters, const std::vector<RunRecord>& records) {
+  Json j = Header();
+  j["kind"] = "matrix";
+  j["parameters"] = parameters;
+  j["runs"] = Json::array();
+  for (const auto& r : records) j["runs"].push_back(RunCore(r));
+  return j;
+}
+
+std::string SeriesCsv(const Series& s) {
+  std::ostringstream out;
+  out << std::setprecision(10);
+  out << "time_s,road_m,seat_disp_m,seat_vel_m_per_s,seat_accel_m_per_s2,body_disp_m,"
+         "body_vel_m_per_s,body_accel_m_per_s2,tyre_disp_m,tyre_load_n,ref_seat_disp_m,"
+         "ref_seat_vel_m_per_s,ref_seat_accel_m_per_s2,e1_m_s,e2_m,e3_m_per_s,sliding_surface,"
+         "stroke_m,stroke_vel_m_per_s,demanded_force_n,damper_force_n,voltage_v\n";
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    const double row[] = {s.time_s[i], s.road_m[i], s.seat_disp_m[i], s.seat_vel_m_per_s[i],
+                          s.seat_accel_m_per_s2[i], s.body_disp_m[i], s.body_vel_m_per_s[i],
+                          s.body_accel_m_per_s2[i], s.tyre_disp_m[i], s.tyre_load_n[i],
+                          s.ref_seat_disp_m[i], s.ref_seat_vel_m_per_s[i],
+                          s.ref_seat_accel_m_per_s2[i], s.e1_m_s[i], s.e2_m[i], s.e3_m_per_s[i],
+                          s.sliding_surface[i], s.stroke_m[i], s.stroke_vel_m_per_s[i],
+                          s.demanded_force_n[i], s.damper_force_n[i], s.voltage_v[i]};
+    for (std::size_t c = 0; c < std::size(row); ++c) {
+      if (c) out << ',';
+      if (std::isfinite(row[c])) out << row[c];
+    }
+    out << '\n';
+  }
+  return out.str();
+}
+
+void WriteResultsDir(const std::string& dir, const std::map<std::string, std::string>& files) {
+  const fs::path target = fs::absolute(dir);
+  const fs::path parent = target.parent_path();
+  fs::create_directories(parent);
+  const fs::path tmp =
+      parent / ("." + target.filename().string() + ".tmp-" + std::to_string(::getpid()));
+  const fs::path old =
+      parent / ("." + target.filename().string() + ".old-" + std::to_string(::getpid()));
+  try {
+    fs::remove_all(tmp);
+    fs::create_directories(tmp);
+    for (const auto& [name, content] : files) {
+      const fs::path path = tmp / name;
+      fs::create_directories(path.parent_path());
+      std::ofstream f(path, std::ios::binary);
+      f << content;
+      f.close();
+      if (!f) throw std::runtime_error("cannot write " + path.string());
+    }
+    if (fs::exists(target)) fs::rename(target, old);
+    fs::rename(tmp, target);
+    fs::remove_all(old);
+  } catch (...) {
+    std::error_code ec;
+    fs::remove_all(tmp, ec);
+    if (!fs::exists(target, ec) && fs::exists(old, ec)) fs::rename(old, target, ec);
+    throw;
+  }
+}
+
+}  // namespace seatbench::bench

@@ -1,0 +1,50 @@
+#pragma once
+// Human- and machine-readable output of a matrix: the paper's Tables 3–5, the
+// side-by-side comparison with the paper's values (SPEC §9), the summary JSON, and an
+// atomic writer for a results folder.
+#include <map>
+#include <string>
+#include <vector>
+
+#include "bench/config.hpp"
+#include "bench/matrix.hpp"
+
+namespace seatbench::bench {
+
+inline constexpr int kSchemaVersionMajor = 1;
+inline constexpr int kSchemaVersionMinor = 0;
+
+// git revision, dirty flag, compiler and build type of this binary
+Json BuildInfo();
+
+// metrics averaged over repetitions, keyed by (scenario, layer, controller)
+struct GroupKey {
+  std::string scenario;
+  controllers::ActuationLayer layer;
+  std::string controller;
+  auto operator<=>(const GroupKey&) const = default;
+};
+std::map<GroupKey, Metrics> MeanOverRepetitions(const std::vector<RunRecord>& records);
+
+// Tables 3 (acceleration), 4 (velocity), 5 (displacement) per scenario and layer
+std::string PaperTables(const std::vector<RunRecord>& records);
+
+// our Tables 3–5 for the paper road beside the paper's values with a gap column,
+// per layer, and whether the paper's ranking holds
+std::string ReproduceTables(const std::vector<RunRecord>& records, const std::string& scenario);
+
+// one JSON document for a run (schema, build, parameters, seed, metrics with units)
+Json RunJson(const RunRecord& record, const Json& parameters);
+
+// the whole matrix: schema, build, parameters, every run's metrics
+Json SummaryJson(const Json& parameters, const std::vector<RunRecord>& records);
+
+// one CSV of a run's series (time, road, states, reference, errors, forces, voltage)
+std::string SeriesCsv(const Series& series);
+
+// writes `files` (relative path → content) into `dir` atomically: everything goes to a
+// temporary sibling folder that is renamed to `dir` only when complete, replacing an
+// older `dir`; on failure nothing is left behind
+void WriteResultsDir(const std::string& dir, const std::map<std::string, std::string>& files);
+
+}  // namespace seatbench::bench

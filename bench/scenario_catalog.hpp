@@ -1,0 +1,50 @@
+#pragma once
+// Named scenarios: a road generator with its parameters. Generators come from
+// scenarios/; this table gives them names, JSON parameters and seeds.
+#include <cstdint>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "controllers/param_json.hpp"
+#include "scenarios/road.hpp"
+
+namespace seatbench::bench {
+
+using controllers::Json;
+
+struct GeneratorEntry {
+  std::string_view name;
+  std::string_view description;
+  bool random;  // seeded; repeated over seeds in a matrix
+  // builds the road; `params` is read strictly, `path` names it in messages
+  scenarios::RoadProfile (*make)(const Json& params, const std::string& path, double duration_s,
+                                 double dt_s, std::uint64_t seed);
+  Json (*describe)(const Json& params, const std::string& path);
+};
+
+std::span<const GeneratorEntry> Generators();
+// throws listing the known generators
+const GeneratorEntry& FindGenerator(std::string_view name);
+
+// a named excitation: generator + parameter overrides
+struct ScenarioDef {
+  std::string name;
+  std::string generator;
+  Json params = Json::object();
+  std::string description;
+};
+
+// the built-in scenarios: paper_road (SPEC §7.1) and hil_sine (SPEC §7.3)
+std::vector<ScenarioDef> BuiltinScenarios();
+
+// the road of one scenario instance (validates; throws std::invalid_argument)
+scenarios::RoadProfile MakeRoad(const ScenarioDef& def, double duration_s, double dt_s,
+                                std::uint64_t seed);
+
+// resolved generator parameters with unit and provenance
+Json DescribeScenario(const ScenarioDef& def);
+
+bool IsRandom(const ScenarioDef& def);
+
+}  // namespace seatbench::bench

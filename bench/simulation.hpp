@@ -1,0 +1,91 @@
+#pragma once
+// The simulation loop of one run: plant (RK4 at dt_plant), skyhook reference model
+// (same road, same step), controller sampled at dt_ctrl with zero-order hold, and the
+// actuation path. Signals are logged at the controller rate (SPEC §1).
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "controllers/actuation.hpp"
+#include "controllers/controller.hpp"
+#include "damper/mr_damper_params.hpp"
+#include "plant/plant_params.hpp"
+#include "scenarios/road.hpp"
+
+namespace seatbench::bench {
+
+struct SimulationParams {
+  double dt_plant_s = 1e-4;
+  double dt_ctrl_s = 1e-3;
+  double duration_s = 50.0;
+  double settle_s = 1.0;
+
+  template <class V>
+  void VisitFields(V& v) {
+    constexpr auto P = plant::Provenance::kPaper;
+    constexpr auto A = plant::Provenance::kAssumed;
+    v("dt_plant_s", dt_plant_s, plant::FieldMeta{"s", A, 0.0, 1e-2, true, false, "RK4 step of plant and reference"});
+    v("dt_ctrl_s", dt_ctrl_s, plant::FieldMeta{"s", A, 0.0, 1.0, true, false, "controller period (zero-order hold)"});
+    v("duration_s", duration_s, plant::FieldMeta{"s", P, 0.0, 3600.0, true, false, "simulated time"});
+    v("settle_s", settle_s, plant::FieldMeta{"s", A, 0.0, plant::kInf, false, false, "metrics use t >= settle_s"});
+  }
+  // ranges, plus dt_ctrl a whole multiple of dt_plant and settle_s < duration_s
+  void Validate() const;
+  // controller samples per run and plant steps per controller sample
+  std::int64_t ControlSteps() const;
+  int SubSteps() const;
+};
+
+// everything a run needs besides the controller and the road
+struct RunSpec {
+  plant::PlantParams plant;
+  plant::ReferenceParams reference;
+  damper::MrDamperParams damper;
+  controllers::ActuationParams actuation;
+  SimulationParams sim;
+
+  // every part's Validate(), plus the RK4 stability of dt_plant for the stiffest
+  // mode (the damper's pre-yield slope c_po + f_y·λ2 over [0, φ_max])
+  void Validate() const;
+};
+
+// the largest stable RK4 step for the plant with the damper linearised at its
+// stiffest (pre-yield) slope over the voltage range
+double StiffestStableStep(const plant::PlantParams& plant, const damper::MrDamperParams& damper);
+
+// signals at the controller rate, sample k at t = k·dt_ctrl
+struct Series {
+  std::vector<double> time_s, road_m;
+  std::vector<double> seat_disp_m, seat_vel_m_per_s, seat_accel_m_per_s2;
+  std::vector<double> body_disp_m, body_vel_m_per_s, body_accel_m_per_s2;
+  std::vector<double> tyre_disp_m, tyre_load_n;  // dynamic tyre load k_t (z_t − z_0)
+  std::vector<double> ref_seat_disp_m, ref_seat_vel_m_per_s, ref_seat_accel_m_per_s2;
+  std::vector<double> e1_m_s, e2_m, e3_m_per_s, sliding_surface;
+  std::vector<double> stroke_m, stroke_vel_m_per_s;
+  std::vector<double> demanded_force_n;  // after the gate; NaN for voltage commands
+  std::vector<double> damper_force_n;    // force the plant received (incl. m_f ẍ)
+  std::vector<double> voltage_v;         // NaN for the ideal layers
+
+  void Reserve(std::size_t n);
+  std::size_t size() const { return time_s.size(); }
+};
+
+enum class RunStatus { kOk, kDiverged };
+
+struct RunOutput {
+  Series series;
+  RunStatus status = RunStatus::kOk;
+  std::string message;  // what diverged, when, and the state
+  std::int64_t inverse_calls = 0;
+  std::int64_t inverse_fallbacks = 0;
+};
+
+// bound on |state| beyond which a run counts as diverged
+inline constexpr double kDivergenceBound = 1e3;
+
+// runs one simulation; `road` must be sampled at sim.dt_plant_s and cover duration_s
+// (validated: throws std::invalid_argument). The controller is Reset() first.
+RunOutput Simulate(const RunSpec& spec, controllers::Controller& controller,
+                   const scenarios::RoadProfile& road);
+
+}  // namespace seatbench::bench
