@@ -1,0 +1,7 @@
+add_library(seatbench_scenarios STATIC
+  rng.cpp
+  road.cpp)
+add_library(seatbench::scenarios ALIAS seatbench_scenarios)
+target_link_libraries(seatbench_scenarios
+  PUBLIC seatbench::plant seatbench_root
+  PRIVATE seatbench_warnings)

@@ -1,0 +1,7 @@
+seatbench_test_suite(scenarios
+  SOURCES
+    rng_test.cpp
+    road_test.cpp
+    iso_road_test.cpp
+    road_csv_test.cpp
+  LIBS seatbench::scenarios)
