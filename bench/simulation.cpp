@@ -122,6 +122,8 @@ RunOutput Simulate(const RunSpec& spec, controllers::Controller& controller,
   s.Reserve(static_cast<std::size_t>(steps));
 
   State z = State::Zero();
+  z[kZs] = sim.initial_seat_disp_m;
+  z[kVs] = sim.initial_seat_vel_m_per_s;
   State zr = State::Zero();
   double e1 = 0.0;
   double xdd_prev = 0.0;

@@ -19,6 +19,10 @@ struct SimulationParams {
   double dt_ctrl_s = 1e-3;
   double duration_s = 50.0;
   double settle_s = 1.0;
+  // plant seat initial condition (the reference model starts at rest); a non-zero
+  // offset gives the tracking laws an initial error to remove
+  double initial_seat_disp_m = 0.0;
+  double initial_seat_vel_m_per_s = 0.0;
 
   template <class V>
   void VisitFields(V& v) {
@@ -28,6 +32,10 @@ struct SimulationParams {
     v("dt_ctrl_s", dt_ctrl_s, plant::FieldMeta{"s", A, 0.0, 1.0, true, false, "controller period (zero-order hold)"});
     v("duration_s", duration_s, plant::FieldMeta{"s", P, 0.0, 3600.0, true, false, "simulated time"});
     v("settle_s", settle_s, plant::FieldMeta{"s", A, 0.0, plant::kInf, false, false, "metrics use t >= settle_s"});
+    v("initial_seat_disp_m", initial_seat_disp_m,
+      plant::FieldMeta{"m", A, -1.0, 1.0, false, false, "seat displacement at t = 0"});
+    v("initial_seat_vel_m_per_s", initial_seat_vel_m_per_s,
+      plant::FieldMeta{"m/s", A, -10.0, 10.0, false, false, "seat velocity at t = 0"});
   }
   // ranges, plus dt_ctrl a whole multiple of dt_plant and settle_s < duration_s
   void Validate() const;

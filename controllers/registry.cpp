@@ -20,8 +20,8 @@ std::unique_ptr<Controller> Make(const plant::PlantParams& model, const Json& pa
 }
 
 template <class P>
-Json Describe() {
-  return WriteParamsWithProvenance(P{});
+Json Describe(const Json& params, const std::string& path) {
+  return WriteParamsWithProvenance(ReadParams<P>(params, path));
 }
 
 // alphabetical

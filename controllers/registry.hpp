@@ -18,8 +18,8 @@ struct ControllerEntry {
   // object in error messages); `model` is the control model the law uses
   std::unique_ptr<Controller> (*make)(const plant::PlantParams& model, const Json& params,
                                       const std::string& path);
-  // every parameter with its default, unit and provenance
-  Json (*describe)();
+  // every parameter (defaults overridden by `params`) with unit and provenance
+  Json (*describe)(const Json& params, const std::string& path);
 };
 
 std::span<const ControllerEntry> Registry();
