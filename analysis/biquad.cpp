@@ -1,0 +1,61 @@
+#include "analysis/biquad.hpp"
+
+#include <cmath>
+#include <numbers>
+#include <sstream>
+#include <stdexcept>
+
+namespace seatbench::analysis {
+
+std::complex<double> AnalogBiquadResponse(const AnalogBiquad& h, double f_hz) {
+  const std::complex<double> s(0.0, 2.0 * std::numbers::pi * f_hz);
+  return (h.n2 * s * s + h.n1 * s + h.n0) / (h.d2 * s * s + h.d1 * s + h.d0);
+}
+
+std::complex<double> BiquadResponse(const Biquad& h, double f_hz, double sample_rate_hz) {
+  const std::complex<double> z_inv = std::polar(1.0, -2.0 * std::numbers::pi * f_hz / sample_rate_hz);
+  return (h.b0 + h.b1 * z_inv + h.b2 * z_inv * z_inv) / (1.0 + h.a1 * z_inv + h.a2 * z_inv * z_inv);
+}
+
+Biquad BilinearTransform(const AnalogBiquad& h, double sample_rate_hz, double warp_hz) {
+  if (!(sample_rate_hz > 0.0) || !(warp_hz > 0.0) || !(warp_hz < 0.5 * sample_rate_hz)) {
+    std::ostringstream msg;
+    msg << "BilinearTransform: warp_hz = " << warp_hz << " must lie in (0, sample_rate_hz / 2) with sample_rate_hz = "
+        << sample_rate_hz << " > 0";
+    throw std::invalid_argument(msg.str());
+  }
+  const double k = 2.0 * std::numbers::pi * warp_hz / std::tan(std::numbers::pi * warp_hz / sample_rate_hz);
+  const double k2 = k * k;
+  // substitute s = k (1 - z^-1) / (1 + z^-1) and multiply through by (1 + z^-1)^2
+  const double c0 = h.n2 * k2 + h.n1 * k + h.n0;
+  const double c1 = 2.0 * (h.n0 - h.n2 * k2);
+  const double c2 = h.n2 * k2 - h.n1 * k + h.n0;
+  const double e0 = h.d2 * k2 + h.d1 * k + h.d0;
+  const double e1 = 2.0 * (h.d0 - h.d2 * k2);
+  const double e2 = h.d2 * k2 - h.d1 * k + h.d0;
+  return Biquad{c0 / e0, c1 / e0, c2 / e0, e1 / e0, e2 / e0};
+}
+
+std::vector<double> FilterCascade(std::span<const Biquad> sections, std::span<const double> x) {
+  std::vector<double> y(x.begin(), x.end());
+  if (y.empty()) return y;
+  double u = y.front();
+  for (const Biquad& h : sections) {
+    // steady state of the transposed direct form II for a constant input u
+    const double gain = (h.b0 + h.b1 + h.b2) / (1.0 + h.a1 + h.a2);
+    const double y_ss = gain * u;
+    double z2 = h.b2 * u - h.a2 * y_ss;
+    double z1 = h.b1 * u - h.a1 * y_ss + z2;
+    for (double& v : y) {
+      const double in = v;
+      const double out = h.b0 * in + z1;
+      z1 = h.b1 * in - h.a1 * out + z2;
+      z2 = h.b2 * in - h.a2 * out;
+      v = out;
+    }
+    u = y_ss;
+  }
+  return y;
+}
+
+}  // namespace seatbench::analysis

@@ -1,0 +1,48 @@
+#pragma once
+// Second-order sections: analogue prototypes, the bilinear transform with
+// pre-warping, and a cascade filter. Shared by the ISO 2631-1 weightings and the
+// chattering index.
+#include <complex>
+#include <span>
+#include <vector>
+
+namespace seatbench::analysis {
+
+/// Continuous-time section H(s) = (n2 s² + n1 s + n0) / (d2 s² + d1 s + d0).
+struct AnalogBiquad {
+  double n2 = 0.0;
+  double n1 = 0.0;
+  double n0 = 1.0;
+  double d2 = 0.0;
+  double d1 = 0.0;
+  double d0 = 1.0;
+};
+
+/// Discrete-time section H(z) = (b0 + b1 z⁻¹ + b2 z⁻²) / (1 + a1 z⁻¹ + a2 z⁻²).
+struct Biquad {
+  double b0 = 1.0;
+  double b1 = 0.0;
+  double b2 = 0.0;
+  double a1 = 0.0;
+  double a2 = 0.0;
+};
+
+/// Response of an analogue section at s = j·2π·f.
+std::complex<double> AnalogBiquadResponse(const AnalogBiquad& h, double f_hz);
+
+/// Response of a digital section at z = exp(j·2π·f/fs).
+std::complex<double> BiquadResponse(const Biquad& h, double f_hz, double sample_rate_hz);
+
+/// Bilinear transform s = K·(1 − z⁻¹)/(1 + z⁻¹) with K = 2π·f_w / tan(π·f_w/fs): the
+/// digital response equals the analogue one exactly at the warping frequency f_w
+/// (pre-warping), and the analogue frequency axis 0…∞ maps onto 0…fs/2.
+/// Throws std::invalid_argument unless fs > 0 and 0 < f_w < fs/2.
+Biquad BilinearTransform(const AnalogBiquad& h, double sample_rate_hz, double warp_hz);
+
+/// Runs x through the sections in order (transposed direct form II, one forward
+/// pass). Every section starts from the steady state it would have reached had the
+/// input been constant at x[0] forever, so a constant offset produces no start-up
+/// transient (for a signal that starts at 0 this is the zero state). Empty in, empty out.
+std::vector<double> FilterCascade(std::span<const Biquad> sections, std::span<const double> x);
+
+}  // namespace seatbench::analysis

@@ -1,0 +1,8 @@
+seatbench_test_suite(analysis
+  SOURCES
+    biquad_test.cpp
+    iso2631_test.cpp
+    statistics_test.cpp
+    welch_psd_test.cpp
+  LIBS seatbench::analysis
+)
