@@ -111,6 +111,20 @@ int WriteJob(const JobOptions& o, const sb::Config& config, const sb::MatrixSpec
   return diverged;
 }
 
+// one line per parameter: name = value unit [provenance] description
+std::string FieldLines(const sb::Json& fields) {
+  std::ostringstream out;
+  for (const auto& item : fields.items()) {
+    const sb::Json& v = item.value();
+    out << "      " << item.key() << " = " << v["value"].dump();
+    if (!v["unit"].get<std::string>().empty()) out << " " << v["unit"].get<std::string>();
+    if (v.contains("range")) out << " in " << v["range"].get<std::string>();
+    if (v.contains("choices")) out << " (one of " << v["choices"].get<std::string>() << ")";
+    out << " [" << v["provenance"].get<std::string>() << "] " << v["doc"].get<std::string>() << "\n";
+  }
+  return out.str();
+}
+
 std::string ListText(const std::string& what) {
   std::ostringstream out;
   const sb::Config config;
@@ -118,20 +132,14 @@ std::string ListText(const std::string& what) {
     out << "controllers (registry):\n";
     for (const auto& e : sc::Registry()) {
       out << "  " << e.name << " — " << e.description << "\n";
-      for (const auto& [k, v] : e.describe(sb::Json::object(), "$").items()) {
-        out << "      " << k << " = " << v["value"].dump() << " " << v["unit"].get<std::string>()
-            << " [" << v["provenance"].get<std::string>() << "] " << v["doc"].get<std::string>() << "\n";
-      }
+      out << FieldLines(e.describe(sb::Json::object(), "$"));
     }
   }
   if (what == "scenarios" || what == "all") {
     out << "scenarios:\n";
     for (const auto& s : config.scenarios) {
       out << "  " << s.name << " (generator " << s.generator << ") — " << s.description << "\n";
-      for (const auto& [k, v] : sb::DescribeScenario(s).items()) {
-        out << "      " << k << " = " << v["value"].dump() << " " << v["unit"].get<std::string>()
-            << " [" << v["provenance"].get<std::string>() << "] " << v["doc"].get<std::string>() << "\n";
-      }
+      out << FieldLines(sb::DescribeScenario(s));
     }
   }
   if (what == "layers" || what == "all") {
@@ -141,8 +149,14 @@ std::string ListText(const std::string& what) {
         << "  mr                inverse model -> voltage -> forward MR damper (the paper's simulation)\n";
   }
   if (what == "parameters" || what == "all") {
-    out << "parameters (JSON file layout; every key optional):\n";
-    out << sb::DescribeConfig(config, {}, {}).dump(2) << "\n";
+    out << "parameter file sections (JSON; every key optional, unknown keys are errors;\n"
+           "controllers and scenarios take the keys listed above under their name):\n";
+    const sb::Json sections = sb::DescribeConfig(config, {}, {});
+    for (const auto& item : sections.items()) {
+      if (!item.value().is_object()) continue;
+      out << "  " << item.key() << "\n" << FieldLines(item.value());
+    }
+    out << "  seed = " << config.seed << " (base seed of the random roads)\n";
   }
   return out.str();
 }

@@ -82,12 +82,14 @@ class JsonProvenanceWriter {
     if constexpr (std::is_enum_v<T>) {
       entry["value"] = std::string(plant::EnumToString(value));
       entry["choices"] = plant::EnumChoices<T>();
+    } else if constexpr (std::is_same_v<T, bool>) {
+      entry["value"] = value;
     } else {
       entry["value"] = value;
+      entry["range"] = plant::RangeText(meta);
     }
     entry["unit"] = std::string(meta.unit);
     entry["provenance"] = std::string(plant::ToString(meta.provenance));
-    entry["range"] = plant::RangeText(meta);
     entry["doc"] = std::string(meta.doc);
     out_[std::string(name)] = entry;
   }

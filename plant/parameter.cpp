@@ -18,7 +18,7 @@ std::string_view ToString(Provenance p) {
 
 std::string RangeText(const FieldMeta& meta) {
   std::ostringstream out;
-  out << (meta.min_open ? "(" : "[");
+  out << (meta.min_open || std::isinf(meta.min) ? "(" : "[");
   if (std::isinf(meta.min)) {
     out << "-inf";
   } else {
@@ -30,7 +30,7 @@ std::string RangeText(const FieldMeta& meta) {
   } else {
     out << meta.max;
   }
-  out << (meta.max_open ? ")" : "]");
+  out << (meta.max_open || std::isinf(meta.max) ? ")" : "]");
   return out.str();
 }
 

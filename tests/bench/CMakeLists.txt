@@ -1,0 +1,6 @@
+seatbench_test_suite(bench
+  SOURCES config_test.cpp matrix_test.cpp cli_test.cpp
+  LIBS seatbench::bench)
+# the CLI tests run the real binary
+add_dependencies(seatbench_tests_bench seatbench)
+target_compile_definitions(seatbench_tests_bench PRIVATE SEATBENCH_CLI="$<TARGET_FILE:seatbench>")
