@@ -1,0 +1,51 @@
+#pragma once
+// Pieces shared by the seatbench subcommands. Each command lives in its own
+// cmd_<name>.cpp with one Add<Name>Command() that declares its options on the app and
+// returns the action to run when it is selected; main.cpp lists them.
+#include <CLI/CLI.hpp>
+#include <functional>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "bench/config.hpp"
+#include "bench/matrix.hpp"
+
+namespace seatbench::bench {
+
+struct CliCommand {
+  CLI::App* app;
+  std::function<int()> action;  // exit status; may throw std::invalid_argument (exit 2)
+};
+
+// options shared by the jobs that run a matrix (run, reproduce)
+struct JobOptions {
+  std::string params_file;
+  std::string out_dir;
+  std::uint64_t seed = 1;
+  double duration_s = 0.0;  // 0: the configured duration
+  bool save_series = false;
+  int repetitions = 1;
+};
+
+void AddJobOptions(CLI::App& cmd, JobOptions& o, const std::string& default_out);
+
+// the parameter file (if any) with the command-line overrides applied
+Config LoadJobConfig(const JobOptions& o);
+
+// "ideal_active,mr" → layers; throws naming an unknown layer
+std::vector<controllers::ActuationLayer> ParseLayers(const std::vector<std::string>& names);
+
+// one line per finished run on stderr, with elapsed time and an estimate of the rest
+ProgressFn StderrProgress();
+
+// writes the results folder (summary, one JSON per run, optional series, `extra` files)
+// and returns the number of diverged runs
+int WriteJob(const JobOptions& o, const Config& config, const MatrixSpec& matrix,
+             const std::vector<RunRecord>& records, const std::map<std::string, std::string>& extra);
+
+CliCommand AddRunCommand(CLI::App& app);
+CliCommand AddReproduceCommand(CLI::App& app);
+CliCommand AddListCommand(CLI::App& app);
+
+}  // namespace seatbench::bench

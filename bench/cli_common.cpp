@@ -1,0 +1,93 @@
+// Shared pieces of the matrix-running commands.
+#include <chrono>
+#include <cstdio>
+#include <iostream>
+
+#include "bench/cli.hpp"
+#include "bench/report.hpp"
+
+namespace seatbench::bench {
+
+namespace sc = controllers;
+
+void AddJobOptions(CLI::App& cmd, JobOptions& o, const std::string& default_out) {
+  o.out_dir = default_out;
+  cmd.add_option("--params", o.params_file,
+                 "JSON parameter file overriding the embedded defaults (see `seatbench list parameters`)")
+      ->check(CLI::ExistingFile);
+  cmd.add_option("--out", o.out_dir, "results folder (replaced atomically when the job completes)")
+      ->capture_default_str();
+  cmd.add_option("--seed", o.seed, "base seed of the random roads")->capture_default_str();
+  cmd.add_option("--duration", o.duration_s, "simulated seconds per run (default: 50)")
+      ->check(CLI::PositiveNumber);
+  cmd.add_option("--repetitions", o.repetitions, "seeds per random scenario")
+      ->check(CLI::Range(1, 1000))
+      ->capture_default_str();
+  cmd.add_flag("--save-series", o.save_series, "also write one CSV time series per run");
+}
+
+Config LoadJobConfig(const JobOptions& o) {
+  Config config = o.params_file.empty() ? Config{} : LoadConfigFile(o.params_file);
+  config.seed = o.seed;
+  if (o.duration_s > 0.0) {
+    config.spec.sim.duration_s = o.duration_s;
+    config.spec.Validate();
+  }
+  return config;
+}
+
+std::vector<sc::ActuationLayer> ParseLayers(const std::vector<std::string>& names) {
+  std::vector<sc::ActuationLayer> layers;
+  for (const auto& n : names) {
+    sc::ActuationLayer layer{};
+    if (!plant::EnumFromString(n, layer)) {
+      throw std::invalid_argument("unknown actuation layer '" + n +
+                                  "'; known layers: " + plant::EnumChoices<sc::ActuationLayer>());
+    }
+    layers.push_back(layer);
+  }
+  return layers;
+}
+
+ProgressFn StderrProgress() {
+  const auto start = std::chrono::steady_clock::now();
+  return [start](std::size_t done, std::size_t total, const RunRecord& r) {
+    const double elapsed =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    const double eta = elapsed / static_cast<double>(done) * static_cast<double>(total - done);
+    std::fprintf(stderr, "[%zu/%zu] %s on %s (%s, seed %llu): %.2f s%s | elapsed %.1f s, ~%.1f s left\n",
+                 done, total, r.controller.c_str(), r.scenario.c_str(),
+                 std::string(plant::EnumToString(r.layer)).c_str(),
+                 static_cast<unsigned long long>(r.seed), r.wall_s,
+                 r.status == RunStatus::kOk ? "" : (" DIVERGED: " + r.message).c_str(), elapsed,
+                 eta);
+  };
+}
+
+int WriteJob(const JobOptions& o, const Config& config, const MatrixSpec& matrix,
+             const std::vector<RunRecord>& records, const std::map<std::string, std::string>& extra) {
+  std::vector<std::string> controllers;
+  for (const auto& r : records) {
+    if (std::find(controllers.begin(), controllers.end(), r.controller) == controllers.end()) {
+      controllers.push_back(r.controller);
+    }
+  }
+  const Json parameters = DescribeConfig(config, controllers, matrix.scenarios);
+  std::map<std::string, std::string> files = extra;
+  files["summary.json"] = SummaryJson(parameters, records).dump(2) + "\n";
+  int diverged = 0;
+  for (const auto& r : records) {
+    const std::string stem = r.scenario + "__" + r.controller + "__" +
+                             std::string(plant::EnumToString(r.layer)) + "__rep" +
+                             std::to_string(r.repetition);
+    files["runs/" + stem + ".json"] = RunJson(r, parameters).dump(2) + "\n";
+    if (o.save_series) files["series/" + stem + ".csv"] = SeriesCsv(r.series);
+    diverged += r.status == RunStatus::kOk ? 0 : 1;
+  }
+  WriteResultsDir(o.out_dir, files);
+  std::cerr << "wrote " << o.out_dir << " (" << records.size() << " runs)\n";
+  if (diverged > 0) std::cerr << diverged << " run(s) diverged; see their message in summary.json\n";
+  return diverged;
+}
+
+}  // namespace seatbench::bench
