@@ -1,5 +1,6 @@
 #include "damper/inverse_model.hpp"
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 
@@ -47,8 +48,29 @@ double InverseModel::PaperQuadratic(double f_des_n, double x, double xd, double 
 double InverseModel::Exact(double f_des_n, double x, double xd, double xdd) noexcept {
   const double phi_max = damper_.phi_max_v();
   auto g = [&](double phi) { return damper_.Force(phi, x, xd, xdd) - f_des_n; };
-  // coarse scan for the lowest bracket (the force need not be monotone in φ)
-  constexpr int kScan = 4;
+  // Illinois regula falsi on [lo, hi], where g(lo) and g(hi) have opposite signs
+  auto root = [&](double lo, double glo, double hi, double ghi) {
+    int side = 0;
+    for (int iter = 0; iter < 100 && hi - lo > kVoltageTolerance; ++iter) {
+      const double mid = (lo * ghi - hi * glo) / (ghi - glo);
+      const double gm = g(mid);
+      if (gm == 0.0) return mid;
+      if ((gm < 0.0) == (glo < 0.0)) {
+        lo = mid;
+        glo = gm;
+        if (side == -1) ghi *= 0.5;
+        side = -1;
+      } else {
+        hi = mid;
+        ghi = gm;
+        if (side == 1) glo *= 0.5;
+        side = 1;
+      }
+    }
+    return std::abs(glo) < std::abs(ghi) ? lo : hi;
+  };
+  // scan for the lowest bracket (the force need not be monotone in φ)
+  constexpr int kScan = 8;
   std::array<double, kScan + 1> phis{};
   std::array<double, kScan + 1> gs{};
   for (int i = 0; i <= kScan; ++i) {
@@ -56,37 +78,67 @@ double InverseModel::Exact(double f_des_n, double x, double xd, double xdd) noex
     gs[i] = g(phis[i]);
     if (gs[i] == 0.0) return phis[i];
     if (i > 0 && (gs[i - 1] < 0.0) != (gs[i] < 0.0)) {
-      // Illinois regula falsi on [phis[i-1], phis[i]]
-      double lo = phis[i - 1], glo = gs[i - 1];
-      double hi = phis[i], ghi = gs[i];
-      int side = 0;
-      double mid = lo;
-      for (int iter = 0; iter < 100 && hi - lo > kVoltageTolerance; ++iter) {
-        mid = (lo * ghi - hi * glo) / (ghi - glo);
-        const double gm = g(mid);
-        if (gm == 0.0) return mid;
-        if ((gm < 0.0) == (glo < 0.0)) {
-          lo = mid;
-          glo = gm;
-          if (side == -1) ghi *= 0.5;
-          side = -1;
-        } else {
-          hi = mid;
-          ghi = gm;
-          if (side == 1) glo *= 0.5;
-          side = 1;
-        }
-      }
-      return std::abs(glo) < std::abs(ghi) ? lo : hi;
+      return root(phis[i - 1], gs[i - 1], phis[i], gs[i]);
     }
   }
-  // F_des is out of reach: saturate at the scanned voltage whose force is closest
-  ++fallbacks_;
-  int best = 0;
-  for (int i = 1; i <= kScan; ++i) {
-    if (std::abs(gs[i]) < std::abs(gs[best])) best = i;
+  // g has one sign at every scan point, but near an extremum of the force it may still cross
+  // zero between them: golden-section search |g| around each discrete minimum; a crossing
+  // gives a bracket, else the minimum is the closest reachable force
+  const double sign = gs[0] < 0.0 ? -1.0 : 1.0;
+  constexpr double kInvGolden = 0.6180339887498949;
+  double best_phi = 0.0;
+  double best = plant::kInf;
+  for (int i = 0; i <= kScan; ++i) {
+    const double here = sign * gs[i];
+    if (here < best) {
+      best = here;
+      best_phi = phis[i];
+    }
+    const bool local_min = (i == 0 || here <= sign * gs[i - 1]) &&
+                           (i == kScan || here <= sign * gs[i + 1]);
+    if (!local_min) continue;
+    // an end that the force leaves upwards bounds its (unimodal) interval: nothing to refine
+    if (i == 0 || i == kScan) {
+      const double inside = phis[i] + (i == 0 ? kVoltageTolerance : -kVoltageTolerance);
+      if (sign * g(inside) >= here) continue;
+    }
+    const int left = std::max(i - 1, 0);
+    double a = phis[left];
+    double b = phis[std::min(i + 1, kScan)];
+    double c = b - kInvGolden * (b - a);
+    double d = a + kInvGolden * (b - a);
+    double fc = sign * g(c);
+    double fd = sign * g(d);
+    for (;;) {
+      if (fc <= 0.0) return fc == 0.0 ? c : root(phis[left], gs[left], c, sign * fc);
+      if (fd <= 0.0) return fd == 0.0 ? d : root(phis[left], gs[left], d, sign * fd);
+      if (b - a <= kVoltageTolerance) break;
+      if (fc < fd) {
+        b = d;
+        d = c;
+        fd = fc;
+        c = b - kInvGolden * (b - a);
+        fc = sign * g(c);
+      } else {
+        a = c;
+        c = d;
+        fc = fd;
+        d = a + kInvGolden * (b - a);
+        fd = sign * g(d);
+      }
+    }
+    if (fc < best) {
+      best = fc;
+      best_phi = c;
+    }
+    if (fd < best) {
+      best = fd;
+      best_phi = d;
+    }
   }
-  return phis[best];
+  // F_des is out of reach: saturate at the voltage whose force is closest
+  ++fallbacks_;
+  return best_phi;
 }
 
 }  // namespace seatbench::damper

@@ -1,9 +1,11 @@
 #pragma once
 // Half-vehicle mass distribution (paper eq. 1–4): the body of mass m and pitch radius
 // of gyration ρ_y is replaced by front, rear and contact masses on a massless rod
-//   m_q = m ρ_y² / (l2 (l1 + l2)),  m_h = m ρ_y² / (l1 (l1 + l2)),  m_c = m (1 − ρ_y²/(l1 l2)),
+//   m_q = m ρ_y² / (l1 (l1 + l2)),  m_h = m ρ_y² / (l2 (l1 + l2)),  m_c = m (1 − ρ_y²/(l1 l2)),
 // with the sprung mass distribution coefficient ε = ρ_y² / (l1 l2). For ε = 1, m_c = 0
 // and front and rear decouple into the quarter models used by the plant.
+// m_q and m_h are Derived from eq. 1–3 (m_q l1 = m_h l2, m_q l1² + m_h l2² = m ρ_y²); the
+// printed eq. 4 swaps l1 and l2, which breaks both conditions unless l1 = l2.
 #include "plant/parameter.hpp"
 
 namespace seatbench::plant {
