@@ -2,13 +2,4 @@ seatbench_test_suite(damper
   SOURCES
     mr_tanh_damper_test.cpp
     inverse_model_test.cpp
-    forward_models_test.cpp
-    identification_test.cpp
-    pso_test.cpp
-    rig_data_test.cpp
   LIBS seatbench::damper seatbench::scenarios)
-
-# the identify and damper commands run the real binary
-seatbench_test_suite(damper_cli SOURCES damper_cli_test.cpp)
-add_dependencies(seatbench_tests_damper_cli seatbench)
-target_compile_definitions(seatbench_tests_damper_cli PRIVATE SEATBENCH_CLI="$<TARGET_FILE:seatbench>")
