@@ -6,6 +6,7 @@
 #include <numbers>
 #include <sstream>
 #include <stdexcept>
+#include <string>
 
 #include "analysis/biquad.hpp"
 #include "analysis/statistics.hpp"
@@ -138,19 +139,35 @@ WeightedMetrics ComputeWeightedMetrics(std::span<const double> accel_m_per_s2, d
   return m;
 }
 
-std::string_view ComfortClass(double a_w_m_per_s2) {
+namespace {
+
+// lower bound of each class above the first (ISO 2631-1 Annex C, lower-bound reading)
+constexpr double kComfortBounds_m_per_s2[] = {0.315, 0.5, 0.8, 1.25, 2.0};
+constexpr std::string_view kComfortNames[] = {"not uncomfortable",   "a little uncomfortable",
+                                              "fairly uncomfortable", "uncomfortable",
+                                              "very uncomfortable",   "extremely uncomfortable"};
+
+}  // namespace
+
+int ComfortClassIndex(double a_w_m_per_s2) {
   if (!(a_w_m_per_s2 >= 0.0)) {
     std::ostringstream msg;
     msg << "ComfortClass: a_w_m_per_s2 = " << a_w_m_per_s2 << " must be >= 0";
     throw std::invalid_argument(msg.str());
   }
-  if (a_w_m_per_s2 < 0.315) return "not uncomfortable";
-  if (a_w_m_per_s2 < 0.5) return "a little uncomfortable";
-  if (a_w_m_per_s2 < 0.8) return "fairly uncomfortable";
-  if (a_w_m_per_s2 < 1.25) return "uncomfortable";
-  if (a_w_m_per_s2 < 2.0) return "very uncomfortable";
-  return "extremely uncomfortable";
+  int index = 0;
+  for (const double bound : kComfortBounds_m_per_s2) index += a_w_m_per_s2 >= bound ? 1 : 0;
+  return index;
 }
+
+std::string_view ComfortClassName(int index) {
+  if (index < 0 || index >= static_cast<int>(std::size(kComfortNames))) {
+    throw std::invalid_argument("ComfortClassName: index " + std::to_string(index) + " is outside [0, 5]");
+  }
+  return kComfortNames[index];
+}
+
+std::string_view ComfortClass(double a_w_m_per_s2) { return ComfortClassName(ComfortClassIndex(a_w_m_per_s2)); }
 
 double SeatEffectiveAmplitudeTransmissibility(double a_w_seat_m_per_s2, double a_w_body_m_per_s2) {
   if (a_w_body_m_per_s2 == 0.0) return 0.0;

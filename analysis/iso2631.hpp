@@ -96,6 +96,14 @@ WeightedMetrics ComputeWeightedMetrics(std::span<const double> accel_m_per_s2, d
 /// std::invalid_argument for a negative or NaN a_w.
 std::string_view ComfortClass(double a_w_m_per_s2);
 
+/// Position of ComfortClass(a_w) on that scale: the number of class boundaries
+/// (0.315, 0.5, 0.8, 1.25, 2.0 m/s²) that a_w reaches, 0 "not uncomfortable" …
+/// 5 "extremely uncomfortable". Same throws as ComfortClass.
+int ComfortClassIndex(double a_w_m_per_s2);
+
+/// The class name of a ComfortClassIndex value. Throws std::invalid_argument outside 0…5.
+std::string_view ComfortClassName(int index);
+
 /// SEAT (ISO 10326-1) in %: 100·a_w(seat)/a_w(body); below 100 the seat isolates.
 /// Returns 0 when a_w_body_m_per_s2 == 0.
 double SeatEffectiveAmplitudeTransmissibility(double a_w_seat_m_per_s2, double a_w_body_m_per_s2);

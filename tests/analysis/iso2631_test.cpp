@@ -161,6 +161,24 @@ TEST_CASE("comfort class boundaries (ISO 2631-1 Annex C, lower-bound reading)", 
   CHECK_THROWS_AS(ComfortClass(std::nan("")), std::invalid_argument);
 }
 
+TEST_CASE("the comfort class index counts the class boundaries reached", "[analysis][iso2631]") {
+  CHECK(ComfortClassIndex(0.0) == 0);
+  CHECK(ComfortClassIndex(0.3149) == 0);
+  CHECK(ComfortClassIndex(0.315) == 1);
+  CHECK(ComfortClassIndex(0.5) == 2);
+  CHECK(ComfortClassIndex(0.8) == 3);
+  CHECK(ComfortClassIndex(1.25) == 4);
+  CHECK(ComfortClassIndex(2.0) == 5);
+  CHECK(ComfortClassIndex(10.0) == 5);
+  for (const double a_w : {0.1, 0.4, 0.6, 1.0, 1.5, 3.0}) {
+    INFO("a_w " << a_w);
+    CHECK(ComfortClassName(ComfortClassIndex(a_w)) == ComfortClass(a_w));
+  }
+  CHECK_THROWS_AS(ComfortClassIndex(-1.0), std::invalid_argument);
+  CHECK_THROWS_AS(ComfortClassName(-1), std::invalid_argument);
+  CHECK_THROWS_AS(ComfortClassName(6), std::invalid_argument);
+}
+
 TEST_CASE("SEAT is the seat-to-body ratio of a_w in percent", "[analysis][iso2631]") {
   CHECK_THAT(SeatEffectiveAmplitudeTransmissibility(0.45, 0.9), WithinRel(50.0, 1e-15));
   CHECK_THAT(SeatEffectiveAmplitudeTransmissibility(1.2, 1.0), WithinRel(120.0, 1e-15));
