@@ -10,7 +10,7 @@ cd "$(dirname "$0")"
 BUILD_DIR=${SEATBENCH_BUILD_DIR:-build}
 BUILD_TYPE=${SEATBENCH_BUILD_TYPE:-Release}
 PACKAGES=(cmake g++ make pkg-config libeigen3-dev nlohmann-json3-dev libfftw3-dev
-          libbenchmark-dev catch2 libcli11-dev)
+          libbenchmark-dev catch2 libcli11-dev gnuplot-nox)
 
 deps() {
   local missing=()

@@ -10,6 +10,8 @@ add_custom_target(seatbench_build_info
 
 add_library(seatbench_bench STATIC
   config.cpp
+  gnuplot.cpp
+  html_report.cpp
   matrix.cpp
   metrics.cpp
   report.cpp

@@ -4,6 +4,7 @@
 #include <memory>
 
 #include "bench/cli.hpp"
+#include "bench/html_report.hpp"
 #include "bench/report.hpp"
 
 namespace seatbench::bench {
@@ -35,11 +36,16 @@ CliCommand AddRunCommand(CLI::App& app) {
             matrix.layers = ParseLayers(st->layers);
             matrix.repetitions = st->job.repetitions;
             matrix.keep_series = st->job.save_series;
-            const auto records = RunMatrix(config, matrix, StderrProgress());
+            std::vector<RunPlot> plots;
+            const auto records = RunMatrix(config, matrix, CollectRunPlots(config, plots, StderrProgress()));
             const std::string tables = PaperTables(records);
-            std::cout << tables;
+            const std::string comfort = ComfortTables(records, config.analysis);
+            std::cout << tables << comfort;
+            const std::string report =
+                JobHtmlReport(config, records, plots, "seatbench run", {{"tables", "Tables", tables}});
             return WriteJob(st->job, config, matrix, records,
-                            {{"tables.md", "# seatbench run\n\n" + tables}}) > 0
+                            {{"tables.md", "# seatbench run\n\n" + tables + comfort},
+                             {"report.html", report}}) > 0
                        ? 1
                        : 0;
           }};
@@ -61,12 +67,19 @@ CliCommand AddReproduceCommand(CLI::App& app) {
                              controllers::ActuationLayer::kMr};
             matrix.repetitions = job->repetitions;
             matrix.keep_series = job->save_series;
-            const auto records = RunMatrix(config, matrix, StderrProgress());
+            std::vector<RunPlot> plots;
+            const auto records = RunMatrix(config, matrix, CollectRunPlots(config, plots, StderrProgress()));
             const std::string text = ReproduceTables(records, "paper_road");
             std::cout << text;
+            const std::string tables = PaperTables(records);
+            const std::string comfort = ComfortTables(records, config.analysis);
+            const std::string report = JobHtmlReport(
+                config, records, plots, "seatbench reproduce",
+                {{"reproduce", "The paper's Tables 3-5 beside ours", text}, {"tables", "Tables 3-5", tables}});
             return WriteJob(*job, config, matrix, records,
                             {{"reproduce.md", "# seatbench reproduce\n\n" + text},
-                             {"tables.md", "# seatbench reproduce\n\n" + PaperTables(records)}}) > 0
+                             {"tables.md", "# seatbench reproduce\n\n" + tables + comfort},
+                             {"report.html", report}}) > 0
                        ? 1
                        : 0;
           }};

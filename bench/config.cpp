@@ -35,7 +35,8 @@ Config ParseConfig(const Json& j, Config base) {
   controllers::RequireObject(j, "$");
   controllers::RejectUnknownKeys(
       j, "$",
-      {"plant", "reference", "damper", "actuation", "simulation", "controllers", "scenarios", "seed"});
+      {"plant", "reference", "damper", "actuation", "simulation", "controllers", "scenarios",
+       "analysis", "seed"});
   if (j.contains("plant")) base.spec.plant = ReadParams(j["plant"], "$.plant", base.spec.plant);
   if (j.contains("reference")) {
     base.spec.reference = ReadParams(j["reference"], "$.reference", base.spec.reference);
@@ -45,6 +46,7 @@ Config ParseConfig(const Json& j, Config base) {
     base.spec.actuation = ReadParams(j["actuation"], "$.actuation", base.spec.actuation);
   }
   if (j.contains("simulation")) base.spec.sim = ReadParams(j["simulation"], "$.simulation", base.spec.sim);
+  if (j.contains("analysis")) base.analysis = ReadAnalysisParams(j["analysis"], "$.analysis", base.analysis);
   if (j.contains("seed")) {
     if (!j["seed"].is_number_unsigned()) {
       controllers::ThrowAtPath("$.seed", "expected a non-negative integer, got " + j["seed"].dump());
@@ -124,6 +126,7 @@ Json DescribeConfig(const Config& config, const std::vector<std::string>& contro
   out["damper"] = WriteParamsWithProvenance(config.spec.damper);
   out["actuation"] = WriteParamsWithProvenance(config.spec.actuation);
   out["simulation"] = WriteParamsWithProvenance(config.spec.sim);
+  out["analysis"] = DescribeAnalysisParams(config.analysis);
   out["seed"] = config.seed;
   for (const auto& name : controllers) {
     out["controllers"][name] =

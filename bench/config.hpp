@@ -3,12 +3,13 @@
 // optionally overridden by a JSON parameter file read strictly:
 //   { "plant": {...}, "reference": {...}, "damper": {...}, "actuation": {...},
 //     "simulation": {...}, "controllers": { "<name>": {...} },
-//     "scenarios": { "<name>": {...} }, "seed": 1 }
+//     "scenarios": { "<name>": {...} }, "analysis": {...}, "seed": 1 }
 #include <cstdint>
 #include <map>
 #include <string>
 #include <vector>
 
+#include "bench/metrics.hpp"
 #include "bench/scenario_catalog.hpp"
 #include "bench/simulation.hpp"
 #include "controllers/controller.hpp"
@@ -19,6 +20,7 @@ struct Config {
   RunSpec spec;
   std::map<std::string, Json> controller_params;  // per controller, validated overrides
   std::vector<ScenarioDef> scenarios = BuiltinScenarios();
+  AnalysisParams analysis;  // PSD segment, reported bands, chattering cut-off
   std::uint64_t seed = 1;
 
   // the scenario of that name; throws listing the known ones

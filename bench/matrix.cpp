@@ -64,11 +64,12 @@ std::vector<RunRecord> RunMatrix(const Config& config, MatrixSpec spec,
           r.seed = seed;
           r.status = out.status;
           r.message = out.message;
-          r.metrics = ComputeRunMetrics(out, sim, run_spec.damper.phi_max_v);
+          r.metrics = ComputeRunMetrics(out, sim, run_spec.damper.phi_max_v, config.analysis);
           r.wall_s = std::chrono::duration<double>(stop - start).count();
-          if (spec.keep_series) r.series = std::move(out.series);
+          r.series = std::move(out.series);
           records.push_back(std::move(r));
           if (progress) progress(records.size(), total, records.back());
+          if (!spec.keep_series) records.back().series = Series{};
         }
         // reductions against this group's passive run
         const Metrics* passive = nullptr;

@@ -36,6 +36,8 @@ struct RunRecord {
   Series series;  // empty unless MatrixSpec::keep_series
 };
 
+// called after each run, in run order; `last` carries the run's series even when the
+// matrix does not keep them (they are dropped after the call)
 using ProgressFn = std::function<void(std::size_t done, std::size_t total, const RunRecord& last)>;
 
 // checks every name first (throws std::invalid_argument before any run); passive is
