@@ -1,5 +1,12 @@
 add_library(seatbench_damper STATIC
   mr_tanh_damper.cpp
-  inverse_model.cpp)
+  inverse_model.cpp
+  bingham_damper.cpp
+  bouc_wen_damper.cpp
+  identification.cpp
+  pso.cpp
+  rig_data.cpp
+  rig_synth.cpp
+  savitzky_golay.cpp)
 add_library(seatbench::damper ALIAS seatbench_damper)
 target_link_libraries(seatbench_damper PUBLIC seatbench::plant PRIVATE seatbench_warnings)

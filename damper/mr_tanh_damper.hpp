@@ -2,6 +2,7 @@
 // Forward model of the modified hyperbolic tangent MR damper (eq. 7, SPEC §3.1).
 #include <cmath>
 
+#include "damper/force_range.hpp"
 #include "damper/mr_damper_params.hpp"
 
 namespace seatbench::damper {
@@ -30,6 +31,12 @@ class MrTanhDamper {
   double Force(double phi_v, double x_m, double xd_m_per_s, double xdd_m_per_s2) const noexcept {
     const TanhCoefficients c = At(phi_v);
     return ForceWithoutInertia(c, x_m, xd_m_per_s, Sign(xdd_m_per_s2)) + c.m_f_kg * xdd_m_per_s2;
+  }
+
+  // min and max of Force over φ ∈ [0, φ_max] at this stroke state
+  ForceRange ForceRangeAt(double x_m, double xd_m_per_s, double xdd_m_per_s2) const noexcept {
+    return ForceRangeOver([&](double phi) { return Force(phi, x_m, xd_m_per_s, xdd_m_per_s2); },
+                          p_.phi_max_v);
   }
 
   static double Sign(double v) noexcept { return v > 0.0 ? 1.0 : (v < 0.0 ? -1.0 : 0.0); }

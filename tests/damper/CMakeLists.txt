@@ -2,4 +2,8 @@ seatbench_test_suite(damper
   SOURCES
     mr_tanh_damper_test.cpp
     inverse_model_test.cpp
+    forward_models_test.cpp
+    identification_test.cpp
+    pso_test.cpp
+    rig_data_test.cpp
   LIBS seatbench::damper seatbench::scenarios)

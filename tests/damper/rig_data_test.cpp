@@ -1,0 +1,242 @@
+// Rig CSV import (columns, units, bad rows) and the Savitzky–Golay differentiator.
+#include "damper/rig_data.hpp"
+
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <numbers>
+
+#include "damper/rig_synth.hpp"
+#include "damper/savitzky_golay.hpp"
+#include "scenarios/rng.hpp"
+
+namespace seatbench::damper {
+namespace {
+
+namespace fs = std::filesystem;
+using Catch::Matchers::Contains;
+using Catch::Matchers::WithinAbs;
+using Catch::Matchers::WithinRel;
+
+std::string WriteTemp(const std::string& name, const std::string& text) {
+  const fs::path dir = fs::temp_directory_path() / "seatbench_rig_data_test";
+  fs::create_directories(dir);
+  const fs::path path = dir / name;
+  std::ofstream(path) << text;
+  return path.string();
+}
+
+const char* kFourRows =
+    "time_s,displacement_m,force_n,voltage_v\n"
+    "0.000,0.001,10,1.0\n"
+    "0.001,0.002,20,1.0\n"
+    "0.002,0.003,30,1.0\n"
+    "0.003,0.004,40,1.0\n";
+
+RigCsvOptions WithColumns() {
+  RigCsvOptions o;
+  o.vel_col = std::string{"v"};
+  o.acc_col = std::string{"a"};
+  return o;
+}
+
+TEST_CASE("a bad row is an error naming its line, or is skipped and counted", "[damper][rig_csv]") {
+  const std::string path = WriteTemp("bad_row.csv",
+                                     "# rig test, 1 V\n"
+                                     "time_s,displacement_m,force_n,voltage_v\n"
+                                     "0.000,0.001,10,1.0\n"
+                                     "0.0005,0.002,abc,1.0\n"
+                                     "0.001,0.003,30,1.0\n"
+                                     "\n"
+                                     "0.0015,0.004,,1.0\n"
+                                     "0.0017,0.005,50\n"
+                                     "0.002,0.006,60,1.0\n"
+                                     "0.002,0.007,70,1.0\n"
+                                     "0.003,0.008,80,1.0\n"
+                                     "0.004,0.009,90,1.0\n"
+                                     "0.005,0.010,100,1.0\n"
+                                     "0.006,0.011,110,1.0\n");
+  RigCsvOptions o;
+  o.savitzky_golay.window = 5;
+  o.savitzky_golay.order = 2;
+  SECTION("strict: the first bad line") {
+    CHECK_THROWS_WITH(ReadRigCsv(path, o),
+                      Contains("line 4") && Contains("column 'force_n'") && Contains("'abc'"));
+  }
+  SECTION("skip: every bad kind counted with its line") {
+    o.skip_bad_rows = true;
+    const RigSeries s = ReadRigCsv(path, o);
+    CHECK(s.report.skipped_rows == 4);
+    CHECK(s.report.skipped_lines == std::vector<std::size_t>{4, 7, 8, 10});
+    CHECK(s.report.rows_read == 8);  // kept by the CSV reader; line 10 fails the time order
+    CHECK(s.size() == 3);            // seven uniform rows less the window's edges
+  }
+  SECTION("missing fields and time order name their lines too") {
+    std::string text = kFourRows;
+    text += "0.004,0.005\n";
+    const std::string short_row = WriteTemp("short_row.csv", text);
+    CHECK_THROWS_WITH(ReadRigCsv(short_row, o), Contains("line 6") && Contains("found 2"));
+    text = kFourRows;
+    text += "0.002,0.005,1,1\n";
+    const std::string back = WriteTemp("time_back.csv", text);
+    CHECK_THROWS_WITH(ReadRigCsv(back, o), Contains("line 6") && Contains("does not increase") &&
+                                               Contains("line 5"));
+  }
+}
+
+TEST_CASE("a wrong unit option is a clear error", "[damper][rig_csv]") {
+  CHECK_THROWS_WITH(ParseLengthUnit("inch"),
+                    Contains("unknown displacement unit 'inch'") && Contains("m, cm, mm"));
+  CHECK_THROWS_WITH(ParseForceUnit("lbf"), Contains("unknown force unit 'lbf'") && Contains("N, kN"));
+  CHECK_THROWS_WITH(ParseTimeUnit("min"), Contains("unknown time unit 'min'") && Contains("s, ms"));
+  CHECK(ParseLengthUnit("mm") == LengthUnit::kMm);
+  CHECK(ParseForceUnit("kN") == ForceUnit::kKn);
+}
+
+TEST_CASE("columns are mapped by name and units converted to SI", "[damper][rig_csv]") {
+  const std::string path = WriteTemp("units.csv",
+                                     "\xEF\xBB\xBF\"t\", \"stroke\" ,F,u,v,a\n"
+                                     "0,1.5,-0.2,2.0,10,100\n"
+                                     "10,2.5,0.3,2.0,20,200\n"
+                                     "20,3.5,0.4,2.0,30,300\n");
+  RigCsvOptions o = WithColumns();
+  o.time_col = std::string{"t"};
+  o.disp_col = std::string{"stroke"};
+  o.force_col = std::string{"F"};
+  o.voltage_col = std::string{"u"};
+  o.time_unit = TimeUnit::kMs;
+  o.length_unit = LengthUnit::kMm;
+  o.force_unit = ForceUnit::kKn;
+  const RigSeries s = ReadRigCsv(path, o);
+  REQUIRE(s.size() == 3);
+  CHECK_THAT(s.t_s[1], WithinRel(0.010, 1e-15));
+  CHECK_THAT(s.x_m[0], WithinRel(1.5e-3, 1e-15));
+  CHECK_THAT(s.force_n[0], WithinRel(-200.0, 1e-15));
+  CHECK_THAT(s.xd_m_per_s[2], WithinRel(0.030, 1e-15));
+  CHECK_THAT(s.xdd_m_per_s2[1], WithinRel(0.200, 1e-15));
+  CHECK(s.phi_v[2] == 2.0);
+  CHECK(s.report.velocity_source == "column 'v'");
+  CHECK(s.report.sg_window == 0);
+  CHECK_THAT(s.report.sample_rate_hz, WithinRel(100.0, 1e-12));
+  CHECK(s.report.constant_voltage);
+
+  SECTION("a missing column lists the header") {
+    o.force_col = std::string{"force"};
+    CHECK_THROWS_WITH(ReadRigCsv(path, o), Contains("no column 'force'") && Contains("'stroke'"));
+  }
+  SECTION("without a voltage column a constant voltage is required") {
+    o.voltage_col = std::string{"voltage_v"};
+    CHECK_THROWS_WITH(ReadRigCsv(path, o), Contains("no column 'voltage_v'"));
+    o.constant_voltage_v = 1.25;
+    CHECK(ReadRigCsv(path, o).phi_v.front() == 1.25);
+  }
+  SECTION("a named velocity column must exist") {
+    o.vel_col = std::string{"velocity"};
+    CHECK_THROWS_WITH(ReadRigCsv(path, o), Contains("no column 'velocity'"));
+  }
+}
+
+TEST_CASE("Savitzky-Golay weights differentiate polynomials of the order exactly",
+          "[damper][savitzky_golay]") {
+  const double dt = 0.002;
+  const int window = 11, order = 4;
+  // x(t) = 1 + 2t − 3t² + 4t³ − 5t⁴ around t0 = 0.3
+  const auto x = [](double t) { return 1 + 2 * t - 3 * t * t + 4 * t * t * t - 5 * t * t * t * t; };
+  const double t0 = 0.3;
+  const double xd = 2 - 6 * t0 + 12 * t0 * t0 - 20 * t0 * t0 * t0;
+  const double xdd = -6 + 24 * t0 - 60 * t0 * t0;
+  Eigen::VectorXd samples(window);
+  for (int k = 0; k < window; ++k) samples[k] = x(t0 + (k - 5) * dt);
+  CHECK_THAT(SavitzkyGolayWeights(window, order, 0, dt).dot(samples), WithinAbs(x(t0), 1e-12));
+  CHECK_THAT(SavitzkyGolayWeights(window, order, 1, dt).dot(samples), WithinAbs(xd, 1e-9));
+  CHECK_THAT(SavitzkyGolayWeights(window, order, 2, dt).dot(samples), WithinAbs(xdd, 1e-6));
+}
+
+TEST_CASE("the Savitzky-Golay accurate band is where a sine's derivatives are within 1 %",
+          "[damper][savitzky_golay]") {
+  const double dt = 1e-3;
+  const int window = 21, order = 4;
+  const Eigen::VectorXd w2 = SavitzkyGolayWeights(window, order, 2, dt);
+  const double band = SavitzkyGolayAccurateBandHz(w2, 2, dt);
+  REQUIRE(band > 5.0);
+  REQUIRE(band < 500.0);
+  auto gain = [&](double f) {
+    const double omega = 2 * std::numbers::pi * f;
+    std::vector<double> x(401);
+    for (std::size_t i = 0; i < x.size(); ++i) x[i] = std::sin(omega * static_cast<double>(i) * dt);
+    const SmoothedKinematics k = SavitzkyGolayKinematics(x, dt, window, order);
+    double peak = 0.0;
+    for (const double a : k.xdd) peak = std::max(peak, std::abs(a));
+    return peak / (omega * omega);
+  };
+  CHECK_THAT(gain(0.9 * band), WithinAbs(1.0, 0.0101));
+  CHECK(std::abs(gain(1.5 * band) - 1.0) > 0.01);
+  SavitzkyGolayOptions o;
+  CHECK(o.ResolveWindow(1e-3) == 21);
+  CHECK(o.ResolveWindow(2e-4) == 101);
+  CHECK(o.ResolveWindow(0.01) == 7);  // the least for order 4
+  o.window = 8;
+  CHECK_THROWS_WITH(o.ResolveWindow(1e-3), Contains("odd"));
+}
+
+TEST_CASE("derived derivatives: edges dropped, a gap starts a new segment", "[damper][rig_csv]") {
+  std::string text = "time_s,displacement_m,force_n,voltage_v\n";
+  const double dt = 1e-3;
+  for (int i = 0; i < 200; ++i) {
+    if (i >= 100 && i < 103) continue;  // a gap of three samples
+    const double t = i * dt;
+    char row[96];
+    std::snprintf(row, sizeof row, "%.17g,%.17g,0,0.5\n", t,
+                  0.01 * std::sin(2 * std::numbers::pi * 2 * t));
+    text += row;
+  }
+  RigCsvOptions o;
+  o.savitzky_golay.window = 11;
+  const RigSeries s = ReadRigCsv(WriteTemp("gap.csv", text), o);
+  CHECK(s.report.segments == 2);
+  CHECK(s.report.dropped_samples == 20);
+  CHECK(s.size() == 197 - 20);
+  CHECK(s.report.velocity_source == "savitzky_golay");
+  CHECK(s.report.sg_window == 11);
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    const double omega = 2 * std::numbers::pi * 2;
+    CHECK_THAT(s.xd_m_per_s[i], WithinAbs(0.01 * omega * std::cos(omega * s.t_s[i]), 2e-5));
+  }
+  SECTION("a non-uniform step is refused") {
+    text += "0.2003,0,0,0.5\n";  // a step of 1.3 ms: neither uniform nor a gap
+    CHECK_THROWS_WITH(ReadRigCsv(WriteTemp("jitter.csv", text), o),
+                      Contains("uniform sampling") && Contains("line"));
+  }
+}
+
+TEST_CASE("synthetic rig data round-trip through the CSV text", "[damper][rig_csv]") {
+  scenarios::Rng rng(4);
+  SynthExcitation e;
+  e.duration_s = 0.5;
+  SynthVoltage v;
+  v.kind = VoltageKind::kSteps;
+  v.levels_v = {0.0, 2.0};
+  v.step_s = 0.1;
+  SynthNoise n;
+  n.force_fraction = 0.01;
+  n.displacement_m = 1e-5;
+  const RigSeries s = SynthesizeRig(MrDamperParams{}, e, v, n, RandomSourceOf(rng));
+  const RigSeries back = ReadRigCsv(WriteTemp("synth.csv", RigCsvText(s, true)), RigCsvOptions{});
+  REQUIRE(back.size() == s.size());
+  CHECK(back.t_s == s.t_s);
+  CHECK(back.x_m == s.x_m);
+  CHECK(back.force_n == s.force_n);
+  CHECK(back.phi_v == s.phi_v);
+  CHECK(back.xd_m_per_s == s.xd_m_per_s);
+  CHECK(back.xdd_m_per_s2 == s.xdd_m_per_s2);
+  CHECK_FALSE(back.report.constant_voltage);
+  const auto [head, tail] = SplitTail(back, 0.2);
+  CHECK(head.size() + tail.size() == back.size());
+  CHECK(tail.t_s.front() >= 0.4 - 1e-12);
+  CHECK(head.t_s.back() < 0.4);
+}
+
+}  // namespace
+}  // namespace seatbench::damper
