@@ -24,5 +24,6 @@ target_link_libraries(seatbench_bench
   PUBLIC seatbench::controllers seatbench::scenarios seatbench::analysis
   PRIVATE seatbench_warnings)
 
-add_executable(seatbench main.cpp cli_common.cpp cmd_list.cpp cmd_run.cpp)
+add_executable(seatbench main.cpp cli_common.cpp cmd_damper.cpp cmd_identify.cpp cmd_list.cpp
+  cmd_run.cpp)
 target_link_libraries(seatbench PRIVATE seatbench::bench CLI11::CLI11 seatbench_warnings)

@@ -47,5 +47,7 @@ int WriteJob(const JobOptions& o, const Config& config, const MatrixSpec& matrix
 CliCommand AddRunCommand(CLI::App& app);
 CliCommand AddReproduceCommand(CLI::App& app);
 CliCommand AddListCommand(CLI::App& app);
+CliCommand AddIdentifyCommand(CLI::App& app);
+CliCommand AddDamperCommand(CLI::App& app);
 
 }  // namespace seatbench::bench

@@ -18,6 +18,8 @@ int main(int argc, char** argv) {
       sb::AddRunCommand(app),
       sb::AddReproduceCommand(app),
       sb::AddListCommand(app),
+      sb::AddIdentifyCommand(app),
+      sb::AddDamperCommand(app),
   };
 
   try {
