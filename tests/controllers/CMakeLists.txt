@@ -1,0 +1,8 @@
+seatbench_test_suite(controllers
+  SOURCES
+    actuation_test.cpp
+    force_law_test.cpp
+    lyapunov_test.cpp
+    registry_contract_test.cpp
+    switching_fuzzy_test.cpp
+  LIBS seatbench::controllers seatbench::bench seatbench::scenarios)
