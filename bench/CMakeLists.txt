@@ -9,14 +9,19 @@ add_custom_target(seatbench_build_info
   COMMENT "build info")
 
 add_library(seatbench_bench STATIC
+  baseline.cpp
+  compare.cpp
   config.cpp
   gnuplot.cpp
+  history.cpp
   html_report.cpp
   matrix.cpp
   metrics.cpp
   report.cpp
+  results_io.cpp
   scenario_catalog.cpp
   simulation.cpp
+  text_table.cpp
   ${BUILD_INFO_CPP})
 add_library(seatbench::bench ALIAS seatbench_bench)
 add_dependencies(seatbench_bench seatbench_build_info)
@@ -24,6 +29,6 @@ target_link_libraries(seatbench_bench
   PUBLIC seatbench::controllers seatbench::scenarios seatbench::analysis
   PRIVATE seatbench_warnings)
 
-add_executable(seatbench main.cpp cli_common.cpp cmd_damper.cpp cmd_identify.cpp cmd_list.cpp
-  cmd_run.cpp)
+add_executable(seatbench main.cpp cli_common.cpp cmd_baseline.cpp cmd_compare.cpp cmd_history.cpp
+  cmd_damper.cpp cmd_identify.cpp cmd_list.cpp cmd_run.cpp)
 target_link_libraries(seatbench PRIVATE seatbench::bench CLI11::CLI11 seatbench_warnings)

@@ -49,5 +49,22 @@ CliCommand AddReproduceCommand(CLI::App& app);
 CliCommand AddListCommand(CLI::App& app);
 CliCommand AddIdentifyCommand(CLI::App& app);
 CliCommand AddDamperCommand(CLI::App& app);
+CliCommand AddCompareCommand(CLI::App& app);
+CliCommand AddBaselineCommand(CLI::App& app);
+CliCommand AddHistoryCommand(CLI::App& app);
+
+// output options shared by the commands that compare results (compare, baseline)
+struct ComparisonOptions {
+  std::string tolerances_file = "results/tolerances.json";
+  bool exact = false;
+  bool json = false;
+  std::string markdown_file;
+};
+struct Comparison;
+struct Tolerances;
+void AddComparisonOptions(CLI::App& cmd, ComparisonOptions& o);
+Tolerances LoadComparisonTolerances(const ComparisonOptions& o);
+// prints the comparison (table or JSON), writes the Markdown file; returns 1 on a regression
+int ReportComparison(const Comparison& c, const ComparisonOptions& o);
 
 }  // namespace seatbench::bench

@@ -60,11 +60,7 @@ CliCommand AddReproduceCommand(CLI::App& app) {
   AddJobOptions(*reproduce, *job, "results/out/reproduce");
   return {reproduce, [job] {
             const Config config = LoadJobConfig(*job);
-            MatrixSpec matrix = DefaultMatrix();
-            matrix.scenarios = {"paper_road"};
-            matrix.layers = {controllers::ActuationLayer::kIdealActive,
-                             controllers::ActuationLayer::kIdealSemiactive,
-                             controllers::ActuationLayer::kMr};
+            MatrixSpec matrix = ReproduceMatrix();
             matrix.repetitions = job->repetitions;
             matrix.keep_series = job->save_series;
             std::vector<RunPlot> plots;

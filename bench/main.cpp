@@ -20,6 +20,9 @@ int main(int argc, char** argv) {
       sb::AddListCommand(app),
       sb::AddIdentifyCommand(app),
       sb::AddDamperCommand(app),
+      sb::AddCompareCommand(app),
+      sb::AddBaselineCommand(app),
+      sb::AddHistoryCommand(app),
   };
 
   try {

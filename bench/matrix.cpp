@@ -17,6 +17,14 @@ MatrixSpec DefaultMatrix() {
   return m;
 }
 
+MatrixSpec ReproduceMatrix() {
+  MatrixSpec m = DefaultMatrix();
+  m.scenarios = {"paper_road"};
+  m.layers = {controllers::ActuationLayer::kIdealActive, controllers::ActuationLayer::kIdealSemiactive,
+              controllers::ActuationLayer::kMr};
+  return m;
+}
+
 std::vector<RunRecord> RunMatrix(const Config& config, MatrixSpec spec,
                                  const ProgressFn& progress) {
   if (spec.controllers.empty()) throw std::invalid_argument("no controller selected");

@@ -23,6 +23,10 @@ struct MatrixSpec {
 // the embedded default job: the paper's five controllers on paper_road and hil_sine, mr
 MatrixSpec DefaultMatrix();
 
+// the `reproduce` job: the paper's five controllers on paper_road under ideal_active,
+// ideal_semiactive and mr
+MatrixSpec ReproduceMatrix();
+
 struct RunRecord {
   std::string controller;
   std::string scenario;

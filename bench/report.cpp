@@ -17,10 +17,13 @@ namespace seatbench::bench {
 namespace fs = std::filesystem;
 
 Json BuildInfo() {
+  char host[256] = {};
+  if (::gethostname(host, sizeof host - 1) != 0) host[0] = '\0';
   return {{"git_revision", std::string(kGitRevision)},
           {"git_dirty", kGitDirty},
           {"compiler", std::string(kCompiler)},
-          {"build_type", std::string(kBuildType)}};
+          {"build_type", std::string(kBuildType)},
+          {"host", host[0] ? std::string(host) : std::string("unknown")}};
 }
 
 std::map<GroupKey, Metrics> MeanOverRepetitions(const std::vector<RunRecord>& records) {

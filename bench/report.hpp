@@ -11,10 +11,12 @@
 
 namespace seatbench::bench {
 
+// results schema (README "Results schema"); a new key is a minor bump with a migration
+// in bench/results_io.cpp, a changed meaning a major bump
 inline constexpr int kSchemaVersionMajor = 1;
-inline constexpr int kSchemaVersionMinor = 0;
+inline constexpr int kSchemaVersionMinor = 1;
 
-// git revision, dirty flag, compiler and build type of this binary
+// git revision, dirty flag, compiler, build type and host name of this binary
 Json BuildInfo();
 
 // metrics averaged over repetitions, keyed by (scenario, layer, controller)

@@ -1,48 +1,17 @@
 // The seatbench command: bad input exits non-zero with a message naming what is wrong
 // and leaves no results folder; a good run writes a complete one.
-#include <sys/wait.h>
-
 #include <catch2/catch.hpp>
-#include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <string>
+
+#include "tests/bench/cli_runner.hpp"
 
 namespace fs = std::filesystem;
 using Catch::Matchers::Contains;
-
-namespace {
-
-struct CliResult {
-  int exit_code;
-  std::string output;  // stdout and stderr
-};
-
-CliResult RunCli(const std::string& args) {
-  const std::string cmd = std::string(SEATBENCH_CLI) + " " + args + " 2>&1";
-  FILE* pipe = ::popen(cmd.c_str(), "r");
-  REQUIRE(pipe != nullptr);
-  std::string out;
-  char buf[4096];
-  while (std::fgets(buf, sizeof buf, pipe) != nullptr) out += buf;
-  const int status = ::pclose(pipe);
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
-}
-
-// a fresh scratch folder per test
-fs::path Scratch(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("seatbench_cli_" + name);
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
-
-std::string WriteFile(const fs::path& path, const std::string& text) {
-  std::ofstream(path) << text;
-  return path.string();
-}
-
-}  // namespace
+using seatbench::testing::CliResult;
+using seatbench::testing::RunCli;
+using seatbench::testing::Scratch;
+using seatbench::testing::WriteFile;
 
 TEST_CASE("bad input: clear message, non-zero exit, no results folder", "[cli][bad-input]") {
   const fs::path dir = Scratch("bad");

@@ -1,0 +1,242 @@
+#include "bench/results_io.hpp"
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <regex>
+#include <sstream>
+#include <stdexcept>
+
+#include "bench/config.hpp"
+#include "bench/report.hpp"
+
+namespace seatbench::bench {
+
+namespace fs = std::filesystem;
+using controllers::RejectUnknownKeys;
+using controllers::RequireObject;
+using controllers::ThrowAtPath;
+
+std::string RunKey::Label() const {
+  return scenario + "/" + controller + "/" + layer + "/rep" + std::to_string(repetition);
+}
+
+namespace {
+
+// 1.0 → 1.1: the build block gained the host name (a 1.0 file cannot know it) and runs
+// gained an optional "timing" block (absent from 1.0 files)
+void AddBuildHost(Json& doc) {
+  if (doc.contains("build") && doc["build"].is_object() && !doc["build"].contains("host")) {
+    doc["build"]["host"] = "unknown";
+  }
+}
+
+const Json& Required(const Json& j, const std::string& key, const std::string& path) {
+  const auto it = j.find(key);
+  if (it == j.end()) ThrowAtPath(path, "missing key \"" + key + "\"");
+  return *it;
+}
+
+std::string RequiredString(const Json& j, const std::string& key, const std::string& path) {
+  const Json& v = Required(j, key, path);
+  if (!v.is_string()) ThrowAtPath(path + "." + key, "expected a string, got " + v.dump());
+  return v.get<std::string>();
+}
+
+double RequiredNumber(const Json& j, const std::string& key, const std::string& path) {
+  const Json& v = Required(j, key, path);
+  if (!v.is_number()) ThrowAtPath(path + "." + key, "expected a number, got " + v.dump());
+  return v.get<double>();
+}
+
+void CheckBuild(const Json& build) {
+  RequireObject(build, "$.build");
+  RejectUnknownKeys(build, "$.build", {"git_revision", "git_dirty", "compiler", "build_type", "host"});
+  for (const char* key : {"git_revision", "compiler", "build_type", "host"}) {
+    RequiredString(build, key, "$.build");
+  }
+  if (!Required(build, "git_dirty", "$.build").is_boolean()) {
+    ThrowAtPath("$.build.git_dirty", "expected true or false, got " + build["git_dirty"].dump());
+  }
+}
+
+RunResult ParseRun(const Json& j, const std::string& path) {
+  RequireObject(j, path);
+  RejectUnknownKeys(j, path,
+                    {"controller", "scenario", "layer", "repetition", "seed", "status", "message",
+                     "metrics", "wall_time_s", "timing"});
+  RunResult r;
+  r.key.controller = RequiredString(j, "controller", path);
+  r.key.scenario = RequiredString(j, "scenario", path);
+  r.key.layer = RequiredString(j, "layer", path);
+  const Json& rep = Required(j, "repetition", path);
+  if (!rep.is_number_integer() || rep.get<std::int64_t>() < 0) {
+    ThrowAtPath(path + ".repetition", "expected a non-negative integer, got " + rep.dump());
+  }
+  r.key.repetition = rep.get<int>();
+  const Json& seed = Required(j, "seed", path);
+  if (!seed.is_number_integer() || (!seed.is_number_unsigned() && seed.get<std::int64_t>() < 0)) {
+    ThrowAtPath(path + ".seed", "expected a non-negative integer, got " + seed.dump());
+  }
+  r.key.seed = seed.get<std::uint64_t>();
+  r.status = RequiredString(j, "status", path);
+  if (r.status != "ok" && r.status != "diverged") {
+    ThrowAtPath(path + ".status", "expected \"ok\" or \"diverged\", got " + j["status"].dump());
+  }
+  if (j.contains("message")) r.message = RequiredString(j, "message", path);
+  r.wall_time_s = RequiredNumber(j, "wall_time_s", path);
+  // loop latencies vary from run to run: kept out of the metrics and never compared
+  if (j.contains("timing")) RequireObject(j["timing"], path + ".timing");
+  const Json& metrics = Required(j, "metrics", path);
+  RequireObject(metrics, path + ".metrics");
+  for (const auto& item : metrics.items()) {
+    const Json& v = item.value();
+    if (v.is_null()) {
+      r.metrics[item.key()] = std::numeric_limits<double>::quiet_NaN();
+    } else if (v.is_number()) {
+      r.metrics[item.key()] = v.get<double>();
+    } else {
+      ThrowAtPath(path + ".metrics." + item.key(), "expected a number or null, got " + v.dump());
+    }
+  }
+  return r;
+}
+
+std::string WithSource(const std::string& source, const std::string& what) {
+  return what.rfind(source, 0) == 0 ? what : source + ": " + what;
+}
+
+}  // namespace
+
+const std::vector<Migration>& SchemaMigrations() {
+  static const std::vector<Migration> kMigrations{
+      {0, AddBuildHost, "1.0 -> 1.1: build.host (\"unknown\" for 1.0 files); runs[].timing optional"},
+  };
+  return kMigrations;
+}
+
+std::pair<int, int> ParseSchemaVersion(const Json& version, const std::string& source) {
+  static const std::regex kPattern(R"(([0-9]{1,4})\.([0-9]{1,4}))");
+  std::smatch m;
+  const std::string text = version.is_string() ? version.get<std::string>() : std::string();
+  if (!version.is_string() || !std::regex_match(text, m, kPattern)) {
+    throw std::invalid_argument(source + ": $.schema_version: expected \"major.minor\", got " +
+                                version.dump());
+  }
+  return {std::stoi(m[1].str()), std::stoi(m[2].str())};
+}
+
+Json MigrateResults(Json doc, const std::string& source, int current_major, int current_minor,
+                    const std::vector<Migration>& migrations) {
+  if (!doc.is_object() || !doc.contains("schema_version")) {
+    throw std::invalid_argument(source +
+                                ": not a seatbench results file (no \"schema_version\" at the top)");
+  }
+  const auto [major, minor] = ParseSchemaVersion(doc["schema_version"], source);
+  const std::string current = std::to_string(current_major) + "." + std::to_string(current_minor);
+  if (major != current_major) {
+    throw std::invalid_argument(
+        source + ": results schema version " + doc["schema_version"].get<std::string>() +
+        " is not readable by this seatbench, which reads major version " +
+        std::to_string(current_major) + " (current " + current + "); regenerate the file with " +
+        "this binary or use a seatbench of major version " + std::to_string(major));
+  }
+  if (minor > current_minor) {
+    throw std::invalid_argument(
+        source + ": results schema version " + doc["schema_version"].get<std::string>() +
+        " is newer than this seatbench's " + current + "; rebuild seatbench from a newer revision");
+  }
+  for (int m = minor; m < current_minor; ++m) {
+    const Migration* step = nullptr;
+    for (const auto& candidate : migrations) {
+      if (candidate.from_minor == m) step = &candidate;
+    }
+    if (step == nullptr) {
+      throw std::logic_error("no results migration from schema " + std::to_string(major) + "." +
+                             std::to_string(m));
+    }
+    step->apply(doc);
+  }
+  doc["schema_version"] = current;
+  return doc;
+}
+
+ResultsDoc ParseResults(const Json& raw, const std::string& source) {
+  ResultsDoc out;
+  out.source = source;
+  try {
+    if (raw.is_object() && raw.contains("schema_version") && raw["schema_version"].is_string()) {
+      out.schema_version_read = raw["schema_version"].get<std::string>();
+    }
+    const Json doc =
+        MigrateResults(raw, source, kSchemaVersionMajor, kSchemaVersionMinor, SchemaMigrations());
+    out.kind = RequiredString(doc, "kind", "$");
+    if (out.kind == "matrix") {
+      RejectUnknownKeys(doc, "$", {"schema_version", "build", "kind", "parameters", "runs"});
+      const Json& runs = Required(doc, "runs", "$");
+      if (!runs.is_array()) ThrowAtPath("$.runs", "expected an array, got " + std::string(runs.type_name()));
+      for (std::size_t i = 0; i < runs.size(); ++i) {
+        out.runs.push_back(ParseRun(runs[i], "$.runs[" + std::to_string(i) + "]"));
+      }
+    } else if (out.kind == "run") {
+      RejectUnknownKeys(doc, "$", {"schema_version", "build", "kind", "parameters", "run"});
+      out.runs.push_back(ParseRun(Required(doc, "run", "$"), "$.run"));
+    } else {
+      ThrowAtPath("$.kind", "expected \"matrix\" or \"run\", got " + doc["kind"].dump());
+    }
+    out.build = Required(doc, "build", "$");
+    CheckBuild(out.build);
+    out.parameters = Required(doc, "parameters", "$");
+    RequireObject(out.parameters, "$.parameters");
+    // the same run twice would make matching ambiguous
+    std::map<RunKey, std::size_t> seen;
+    for (std::size_t i = 0; i < out.runs.size(); ++i) {
+      const auto [it, fresh] = seen.emplace(out.runs[i].key, i);
+      if (!fresh) {
+        ThrowAtPath("$.runs[" + std::to_string(i) + "]",
+                    "run " + out.runs[i].key.Label() + " appears twice (also $.runs[" +
+                        std::to_string(it->second) + "])");
+      }
+    }
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(WithSource(source, e.what()));
+  }
+  return out;
+}
+
+std::string ReadTextFile(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw std::invalid_argument(path + ": cannot open the file");
+  std::ostringstream text;
+  text << in.rdbuf();
+  if (in.bad()) throw std::invalid_argument(path + ": cannot read the file");
+  return text.str();
+}
+
+ResultsDoc LoadResultsFile(const std::string& path) {
+  return ParseResults(ParseJsonText(ReadTextFile(path), path), path);
+}
+
+ResultSet LoadResultSet(const std::string& path) {
+  std::error_code ec;
+  if (!fs::is_directory(path, ec)) {
+    if (!fs::exists(path, ec)) throw std::invalid_argument(path + ": no such file or folder");
+    return {{"", LoadResultsFile(path)}};
+  }
+  const fs::path dir(path);
+  if (fs::exists(dir / "summary.json")) return {{"", LoadResultsFile((dir / "summary.json").string())}};
+  ResultSet jobs;
+  for (const auto& entry : fs::directory_iterator(dir)) {
+    const fs::path summary = entry.path() / "summary.json";
+    if (entry.is_directory() && fs::exists(summary)) {
+      jobs.emplace(entry.path().filename().string(), LoadResultsFile(summary.string()));
+    }
+  }
+  if (jobs.empty()) {
+    throw std::invalid_argument(path + ": no summary.json in the folder nor in any subfolder");
+  }
+  return jobs;
+}
+
+}  // namespace seatbench::bench
