@@ -16,6 +16,7 @@ add_library(seatbench_bench STATIC
   history.cpp
   html_report.cpp
   matrix.cpp
+  matrix_file.cpp
   metrics.cpp
   report.cpp
   results_io.cpp

@@ -5,6 +5,7 @@
 #include <CLI/CLI.hpp>
 #include <functional>
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -22,16 +23,17 @@ struct CliCommand {
 struct JobOptions {
   std::string params_file;
   std::string out_dir;
-  std::uint64_t seed = 1;
-  double duration_s = 0.0;  // 0: the configured duration
+  std::optional<std::uint64_t> seed;  // else the configured seed
+  double duration_s = 0.0;            // 0: the configured duration
   bool save_series = false;
-  int repetitions = 1;
+  std::optional<int> repetitions;     // else the matrix's
+  int jobs = 1;                       // runs in parallel (set to the core count by AddJobOptions)
 };
 
 void AddJobOptions(CLI::App& cmd, JobOptions& o, const std::string& default_out);
 
-// the parameter file (if any) with the command-line overrides applied
-Config LoadJobConfig(const JobOptions& o);
+// `base` with the parameter file (if any) and the command-line overrides applied
+Config LoadJobConfig(const JobOptions& o, Config base = {});
 
 // "ideal_active,mr" → layers; throws naming an unknown layer
 std::vector<controllers::ActuationLayer> ParseLayers(const std::vector<std::string>& names);

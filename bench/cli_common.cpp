@@ -2,6 +2,7 @@
 #include <chrono>
 #include <cstdio>
 #include <iostream>
+#include <thread>
 
 #include "bench/cli.hpp"
 #include "bench/report.hpp"
@@ -17,18 +18,21 @@ void AddJobOptions(CLI::App& cmd, JobOptions& o, const std::string& default_out)
       ->check(CLI::ExistingFile);
   cmd.add_option("--out", o.out_dir, "results folder (replaced atomically when the job completes)")
       ->capture_default_str();
-  cmd.add_option("--seed", o.seed, "base seed of the random roads")->capture_default_str();
+  cmd.add_option("--seed", o.seed, "base seed of the random roads (default: 1, or the file's)");
   cmd.add_option("--duration", o.duration_s, "simulated seconds per run (default: 50)")
       ->check(CLI::PositiveNumber);
-  cmd.add_option("--repetitions", o.repetitions, "seeds per random scenario")
-      ->check(CLI::Range(1, 1000))
-      ->capture_default_str();
+  cmd.add_option("--repetitions", o.repetitions, "seeds per random scenario (default: the matrix's)")
+      ->check(CLI::Range(1, 1000));
   cmd.add_flag("--save-series", o.save_series, "also write one CSV time series per run");
+  o.jobs = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  cmd.add_option("--jobs", o.jobs, "road instances simulated in parallel (results do not depend on it)")
+      ->check(CLI::Range(1, 256))
+      ->capture_default_str();
 }
 
-Config LoadJobConfig(const JobOptions& o) {
-  Config config = o.params_file.empty() ? Config{} : LoadConfigFile(o.params_file);
-  config.seed = o.seed;
+Config LoadJobConfig(const JobOptions& o, Config base) {
+  Config config = o.params_file.empty() ? std::move(base) : LoadConfigFile(o.params_file, std::move(base));
+  if (o.seed) config.seed = *o.seed;
   if (o.duration_s > 0.0) {
     config.spec.sim.duration_s = o.duration_s;
     config.spec.Validate();

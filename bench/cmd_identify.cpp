@@ -296,6 +296,22 @@ int RunIdentify(IdentifyCli& c) {
        << "derivative up to " << Num(rep.sg_velocity_band_hz, "%.1f") << " Hz (velocity) and "
        << Num(rep.sg_acceleration_band_hz, "%.1f") << " Hz (acceleration).\n\n";
   }
+  md << "| input | samples used | bad rows skipped | voltage V | velocity | acceleration |\n"
+        "|---|---|---|---|---|---|\n";
+  for (const auto& s : fitted) {
+    const auto& rep = s.report;
+    std::string lines;
+    for (const auto l : rep.skipped_lines) {
+      lines += lines.empty() ? " (lines " : ", ";
+      lines += std::to_string(l);
+    }
+    if (!lines.empty()) lines += rep.skipped_rows > rep.skipped_lines.size() ? ", ...)" : ")";
+    md << "| " << s.source << " | " << s.size() << " | " << rep.skipped_rows << lines << " | "
+       << Num(rep.voltage_min_v, "%.3g")
+       << (rep.constant_voltage ? "" : " to " + Num(rep.voltage_max_v, "%.3g")) << " | "
+       << rep.velocity_source << " | " << rep.acceleration_source << " |\n";
+  }
+  md << "\n";
   if (r.mode == dm::IdentifyMode::kPerVoltage) {
     md << "## Per-voltage parameters (eq. 26), value ± standard error\n\n| voltage V |";
     for (std::size_t i = 0; i < dm::TanhVoltageParams::kCount; ++i) {

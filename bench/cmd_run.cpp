@@ -4,6 +4,7 @@
 #include <memory>
 
 #include "bench/cli.hpp"
+#include "bench/matrix_file.hpp"
 #include "bench/html_report.hpp"
 #include "bench/report.hpp"
 
@@ -12,39 +13,43 @@ namespace seatbench::bench {
 CliCommand AddRunCommand(CLI::App& app) {
   struct State {
     JobOptions job;
-    MatrixSpec matrix = DefaultMatrix();
-    std::vector<std::string> layers{"mr"};
+    std::string matrix_file;
+    std::vector<std::string> controllers, scenarios, layers;
   };
   auto st = std::make_shared<State>();
   CLI::App* run = app.add_subcommand(
-      "run", "Run a matrix of controllers x scenarios x layers (default: the paper's five "
-             "controllers on paper_road and hil_sine, layer mr, 50 s each), print Tables 3-5 "
+      "run", "Run a scenario matrix (default: the embedded matrix — the paper's five controllers "
+             "on the paper road, ISO 8608 B/C/D at 10/20/30 m/s, the HIL sine, a chirp and a bump, "
+             "layer mr, 3 seeds, 50 s; plus paper_hil on the emulated bench), print the tables "
              "and write summary.json, tables.md and one JSON per run.");
   AddJobOptions(*run, st->job, "results/out/run");
-  run->add_option("--controllers", st->matrix.controllers, "controllers to run (comma separated)")
-      ->delimiter(',')
-      ->capture_default_str();
-  run->add_option("--scenarios", st->matrix.scenarios, "scenarios to run (comma separated)")
-      ->delimiter(',')
-      ->capture_default_str();
-  run->add_option("--layers", st->layers, "actuation layers: ideal_active, ideal_semiactive, mr")
-      ->delimiter(',')
-      ->capture_default_str();
+  run->add_option("--matrix", st->matrix_file, "scenario matrix file (JSON; see README)")
+      ->check(CLI::ExistingFile);
+  run->add_option("--controllers", st->controllers, "only these controllers of the matrix (comma separated)")
+      ->delimiter(',');
+  run->add_option("--scenarios", st->scenarios, "only these scenarios of the matrix (comma separated)")
+      ->delimiter(',');
+  run->add_option("--layers", st->layers,
+                  "replace every block's layers: ideal_active, ideal_semiactive, mr, hil")
+      ->delimiter(',');
   return {run, [st] {
-            const Config config = LoadJobConfig(st->job);
-            MatrixSpec matrix = st->matrix;
-            matrix.layers = ParseLayers(st->layers);
-            matrix.repetitions = st->job.repetitions;
-            matrix.keep_series = st->job.save_series;
+            Config config;
+            MatrixDefinition matrix = st->matrix_file.empty() ? DefaultMatrixDefinition(config)
+                                                              : LoadMatrixFile(st->matrix_file, config);
+            config = LoadJobConfig(st->job, std::move(config));
+            std::optional<std::vector<controllers::ActuationLayer>> layers;
+            if (!st->layers.empty()) layers = ParseLayers(st->layers);
+            FilterMatrix(matrix, st->controllers, st->scenarios, layers, st->job.repetitions);
             std::vector<RunPlot> plots;
-            const auto records = RunMatrix(config, matrix, CollectRunPlots(config, plots, StderrProgress()));
-            const std::string tables = PaperTables(records);
+            const auto records = RunMatrixDefinition(config, matrix, st->job.save_series, st->job.jobs,
+                                                     CollectRunPlots(config, plots, StderrProgress()));
+            const std::string tables = MatrixSummaryTable(records) + PaperTables(records) + HilTables(records);
             const std::string comfort = ComfortTables(records, config.analysis);
             std::cout << tables << comfort;
             const std::string report =
-                JobHtmlReport(config, records, plots, "seatbench run", {{"tables", "Tables", tables}});
-            return WriteJob(st->job, config, matrix, records,
-                            {{"tables.md", "# seatbench run\n\n" + tables + comfort},
+                JobHtmlReport(config, records, plots, "seatbench run: " + matrix.name, {{"tables", "Tables", tables}});
+            return WriteJob(st->job, config, Flatten(matrix), records,
+                            {{"tables.md", "# seatbench run: " + matrix.name + "\n\n" + tables + comfort},
                              {"report.html", report}}) > 0
                        ? 1
                        : 0;
@@ -61,8 +66,9 @@ CliCommand AddReproduceCommand(CLI::App& app) {
   return {reproduce, [job] {
             const Config config = LoadJobConfig(*job);
             MatrixSpec matrix = ReproduceMatrix();
-            matrix.repetitions = job->repetitions;
+            if (job->repetitions) matrix.repetitions = *job->repetitions;
             matrix.keep_series = job->save_series;
+            matrix.jobs = job->jobs;
             std::vector<RunPlot> plots;
             const auto records = RunMatrix(config, matrix, CollectRunPlots(config, plots, StderrProgress()));
             const std::string text = ReproduceTables(records, "paper_road");

@@ -35,7 +35,7 @@ Config ParseConfig(const Json& j, Config base) {
   controllers::RequireObject(j, "$");
   controllers::RejectUnknownKeys(
       j, "$",
-      {"plant", "reference", "damper", "actuation", "simulation", "controllers", "scenarios",
+      {"plant", "reference", "damper", "actuation", "hil", "simulation", "controllers", "scenarios",
        "analysis", "seed"});
   if (j.contains("plant")) base.spec.plant = ReadParams(j["plant"], "$.plant", base.spec.plant);
   if (j.contains("reference")) {
@@ -45,6 +45,7 @@ Config ParseConfig(const Json& j, Config base) {
   if (j.contains("actuation")) {
     base.spec.actuation = ReadParams(j["actuation"], "$.actuation", base.spec.actuation);
   }
+  if (j.contains("hil")) base.spec.hil = ReadParams(j["hil"], "$.hil", base.spec.hil);
   if (j.contains("simulation")) base.spec.sim = ReadParams(j["simulation"], "$.simulation", base.spec.sim);
   if (j.contains("analysis")) base.analysis = ReadAnalysisParams(j["analysis"], "$.analysis", base.analysis);
   if (j.contains("seed")) {
@@ -104,17 +105,20 @@ Json ParseJsonText(const std::string& text, const std::string& source) {
   }
 }
 
-Config LoadConfigFile(const std::string& path) {
+Json ReadJsonFile(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
-  if (!in) throw std::invalid_argument(path + ": cannot open the parameter file");
+  if (!in) throw std::invalid_argument(path + ": cannot open the file");
   std::ostringstream text;
   text << in.rdbuf();
+  return ParseJsonText(text.str(), path);
+}
+
+Config LoadConfigFile(const std::string& path, Config base) {
+  const Json j = ReadJsonFile(path);
   try {
-    return ParseConfig(ParseJsonText(text.str(), path));
+    return ParseConfig(j, std::move(base));
   } catch (const std::invalid_argument& e) {
-    const std::string what = e.what();
-    if (what.rfind(path, 0) == 0) throw;
-    throw std::invalid_argument(path + ": " + what);
+    throw std::invalid_argument(path + ": " + e.what());
   }
 }
 
@@ -125,6 +129,7 @@ Json DescribeConfig(const Config& config, const std::vector<std::string>& contro
   out["reference"] = WriteParamsWithProvenance(config.spec.reference);
   out["damper"] = WriteParamsWithProvenance(config.spec.damper);
   out["actuation"] = WriteParamsWithProvenance(config.spec.actuation);
+  out["hil"] = WriteParamsWithProvenance(config.spec.hil);
   out["simulation"] = WriteParamsWithProvenance(config.spec.sim);
   out["analysis"] = DescribeAnalysisParams(config.analysis);
   out["seed"] = config.seed;

@@ -1,7 +1,7 @@
 #pragma once
 // The resolved configuration of a seatbench job: embedded defaults (SPEC §10),
 // optionally overridden by a JSON parameter file read strictly:
-//   { "plant": {...}, "reference": {...}, "damper": {...}, "actuation": {...},
+//   { "plant": {...}, "reference": {...}, "damper": {...}, "actuation": {...}, "hil": {...},
 //     "simulation": {...}, "controllers": { "<name>": {...} },
 //     "scenarios": { "<name>": {...} }, "analysis": {...}, "seed": 1 }
 #include <cstdint>
@@ -35,8 +35,11 @@ struct Config {
 // naming the JSON path ("$.plant.m_s_kg: ...")
 Config ParseConfig(const Json& j, Config base = {});
 
-// reads and parses a file; messages name the file (and the parse position)
-Config LoadConfigFile(const std::string& path);
+// reads and parses a file over `base`; messages name the file (and the parse position)
+Config LoadConfigFile(const std::string& path, Config base = {});
+
+// the JSON document of a file; messages name the file (and the parse position)
+Json ReadJsonFile(const std::string& path);
 
 // parses JSON text; a syntax error names `source` and the byte position
 Json ParseJsonText(const std::string& text, const std::string& source);

@@ -3,14 +3,13 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <map>
 #include <iostream>
+#include <map>
 #include <ostream>
 #include <sstream>
 #include <stdexcept>
 
 #include "analysis/iso2631.hpp"
-#include "analysis/statistics.hpp"
 #include "bench/gnuplot.hpp"
 #include "bench/report.hpp"
 #include "bench/text_table.hpp"
@@ -488,6 +487,25 @@ PlotJob MakePlotJob(const std::vector<RunPlot>& plots) {
   return job;
 }
 
+// the plots sorted as their runs stand in `records` (parallel runs finish in any order)
+std::vector<RunPlot> InRecordOrder(const std::vector<RunPlot>& plots, const std::vector<RunRecord>& records) {
+  const auto position = [&](const RunPlot& p) {
+    const auto it = std::find_if(records.begin(), records.end(), [&](const RunRecord& r) {
+      return r.scenario == p.scenario && r.layer == p.layer && r.controller == p.controller;
+    });
+    return static_cast<std::size_t>(it - records.begin());
+  };
+  std::vector<std::pair<std::size_t, const RunPlot*>> keyed;
+  keyed.reserve(plots.size());
+  for (const RunPlot& p : plots) keyed.emplace_back(position(p), &p);
+  std::stable_sort(keyed.begin(), keyed.end(),
+                   [](const auto& a, const auto& b) { return a.first < b.first; });
+  std::vector<RunPlot> out;
+  out.reserve(plots.size());
+  for (const auto& [pos, p] : keyed) out.push_back(*p);
+  return out;
+}
+
 // the job's parameters as label/value rows
 std::vector<std::pair<std::string, std::string>> JobFacts(const Config& config,
                                                           const std::vector<RunRecord>& records) {
@@ -537,7 +555,7 @@ nav a{margin-right:1em})";
 HtmlReport RenderHtmlReport(const Config& config, const std::vector<RunRecord>& records,
                             const std::vector<RunPlot>& plots, const ReportOptions& options) {
   HtmlReport report;
-  PlotJob job = MakePlotJob(plots);
+  PlotJob job = MakePlotJob(InRecordOrder(plots, records));
   if (job.outputs.empty()) {
     report.note = "No figures: the job kept no time series to plot.";
   } else {

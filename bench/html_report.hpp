@@ -43,8 +43,9 @@ inline constexpr double kPlotWindow_s = 5.0;
 RunPlot MakeRunPlot(const RunRecord& record, const Config& config, double window_s = kPlotWindow_s);
 
 // a progress callback for RunMatrix / RunMatrixDefinition that appends the plot data
-// of every first-repetition run to `plots` (in run order) and then calls `next`, so the
-// report needs no run's full series kept. `config` and `plots` must outlive the job.
+// of every first-repetition run to `plots` (in completion order; RunMatrix makes one call
+// at a time) and then calls `next`, so the report needs no run's full series kept.
+// `config` and `plots` must outlive the job.
 ProgressFn CollectRunPlots(const Config& config, std::vector<RunPlot>& plots, ProgressFn next = {});
 
 // Markdown, per (scenario, layer): ISO 2631-1 comfort (a_w, VDV, MTVV, the
@@ -78,7 +79,7 @@ struct HtmlReport {
   std::string note;  // why the figures are missing (empty when they are there)
 };
 
-// the page from the records' metrics and the plot data
+// the page from the records' metrics and the plot data (drawn in record order)
 HtmlReport RenderHtmlReport(const Config& config, const std::vector<RunRecord>& records,
                             const std::vector<RunPlot>& plots, const ReportOptions& options);
 

@@ -1,6 +1,10 @@
 #include "bench/matrix.hpp"
 
 #include <algorithm>
+#include <atomic>
+#include <exception>
+#include <mutex>
+#include <thread>
 #include <chrono>
 #include <stdexcept>
 
@@ -25,8 +29,10 @@ MatrixSpec ReproduceMatrix() {
   return m;
 }
 
-std::vector<RunRecord> RunMatrix(const Config& config, MatrixSpec spec,
-                                 const ProgressFn& progress) {
+namespace {
+
+// checks every name (throws before anything runs) and adds passive when missing
+MatrixSpec Checked(const Config& config, MatrixSpec spec) {
   if (spec.controllers.empty()) throw std::invalid_argument("no controller selected");
   if (spec.scenarios.empty()) throw std::invalid_argument("no scenario selected");
   if (spec.layers.empty()) throw std::invalid_argument("no actuation layer selected");
@@ -35,62 +41,118 @@ std::vector<RunRecord> RunMatrix(const Config& config, MatrixSpec spec,
       spec.controllers.end()) {
     spec.controllers.insert(spec.controllers.begin(), "passive");
   }
-  // fail on a bad name before running anything
   for (const auto& c : spec.controllers) config.MakeController(c);
   for (const auto& s : spec.scenarios) FindGenerator(config.Scenario(s).generator);
+  return spec;
+}
 
-  const SimulationParams& sim = config.spec.sim;
+std::size_t Count(const Config& config, const MatrixSpec& spec) {
   std::size_t total = 0;
   for (const auto& s : spec.scenarios) {
     const int reps = IsRandom(config.Scenario(s)) ? spec.repetitions : 1;
     total += static_cast<std::size_t>(reps) * spec.controllers.size() * spec.layers.size();
   }
+  return total;
+}
 
-  std::vector<RunRecord> records;
-  records.reserve(total);
+}  // namespace
+
+std::size_t CountRuns(const Config& config, const MatrixSpec& spec) {
+  return Count(config, Checked(config, spec));
+}
+
+std::vector<RunRecord> RunMatrix(const Config& config, MatrixSpec spec,
+                                 const ProgressFn& progress) {
+  spec = Checked(config, std::move(spec));
+  const SimulationParams& sim = config.spec.sim;
+  const std::size_t total = Count(config, spec);
+
+  // one work item per road instance (scenario, repetition); its runs fill a fixed range
+  // of slots, so the result does not depend on the number of threads
+  struct Group {
+    std::string scenario;
+    int repetition;
+    std::size_t first;
+  };
+  std::vector<Group> groups;
+  const std::size_t per_group = spec.layers.size() * spec.controllers.size();
   for (const auto& scenario_name : spec.scenarios) {
-    const ScenarioDef& def = config.Scenario(scenario_name);
-    const int reps = IsRandom(def) ? spec.repetitions : 1;
-    for (int rep = 0; rep < reps; ++rep) {
-      const std::uint64_t seed =
-          scenarios::DeriveSeed(config.seed, scenario_name, static_cast<std::uint64_t>(rep));
-      const scenarios::RoadProfile road = MakeRoad(def, sim.duration_s, sim.dt_plant_s, seed);
-      for (const auto layer : spec.layers) {
-        RunSpec run_spec = config.spec;
-        run_spec.actuation.layer = layer;
-        const std::size_t first = records.size();
-        for (const auto& controller_name : spec.controllers) {
-          auto controller = config.MakeController(controller_name);
-          const auto start = std::chrono::steady_clock::now();
-          RunOutput out = Simulate(run_spec, *controller, road);
-          const auto stop = std::chrono::steady_clock::now();
-          RunRecord r;
-          r.controller = controller_name;
-          r.scenario = scenario_name;
-          r.layer = layer;
-          r.repetition = rep;
-          r.seed = seed;
-          r.status = out.status;
-          r.message = out.message;
-          r.metrics = ComputeRunMetrics(out, sim, run_spec.damper.phi_max_v, config.analysis);
-          r.wall_s = std::chrono::duration<double>(stop - start).count();
-          r.series = std::move(out.series);
-          records.push_back(std::move(r));
-          if (progress) progress(records.size(), total, records.back());
-          if (!spec.keep_series) records.back().series = Series{};
+    const int reps = IsRandom(config.Scenario(scenario_name)) ? spec.repetitions : 1;
+    for (int rep = 0; rep < reps; ++rep) groups.push_back({scenario_name, rep, groups.size() * per_group});
+  }
+
+  std::vector<RunRecord> records(total);
+  std::mutex progress_mutex;
+  std::size_t done = 0;
+  auto run_group = [&](const Group& g) {
+    const ScenarioDef& def = config.Scenario(g.scenario);
+    const std::uint64_t seed =
+        scenarios::DeriveSeed(config.seed, g.scenario, static_cast<std::uint64_t>(g.repetition));
+    const scenarios::RoadProfile road = MakeRoad(def, sim.duration_s, sim.dt_plant_s, seed);
+    std::size_t slot = g.first;
+    for (const auto layer : spec.layers) {
+      RunSpec run_spec = config.spec;
+      run_spec.actuation.layer = layer;
+      // one physical bench damper for every run; sensor noise per road instance
+      run_spec.hil_damper_seed = scenarios::DeriveSeed(config.seed, "hil_damper", 0);
+      run_spec.sensor_seed = scenarios::DeriveSeed(seed, "force_sensor", 0);
+      const std::size_t first = slot;
+      for (const auto& controller_name : spec.controllers) {
+        auto controller = config.MakeController(controller_name);
+        const auto start = std::chrono::steady_clock::now();
+        RunOutput out = Simulate(run_spec, *controller, road);
+        const auto stop = std::chrono::steady_clock::now();
+        RunRecord& r = records[slot++];
+        r.controller = controller_name;
+        r.scenario = g.scenario;
+        r.layer = layer;
+        r.repetition = g.repetition;
+        r.seed = seed;
+        r.status = out.status;
+        r.message = out.message;
+        r.metrics = ComputeRunMetrics(out, sim, run_spec.damper.phi_max_v, config.analysis);
+        r.timing = out.timing;
+        r.wall_s = std::chrono::duration<double>(stop - start).count();
+        r.series = std::move(out.series);
+        {
+          const std::lock_guard<std::mutex> lock(progress_mutex);
+          ++done;
+          if (progress) progress(done, total, r);
         }
-        // reductions against this group's passive run
-        const Metrics* passive = nullptr;
-        for (std::size_t i = first; i < records.size(); ++i) {
-          if (records[i].controller == "passive") passive = &records[i].metrics;
-        }
-        const Metrics passive_copy = *passive;
-        for (std::size_t i = first; i < records.size(); ++i) {
-          AddReductions(records[i].metrics, passive_copy);
-        }
+        if (!spec.keep_series) r.series = Series{};
+      }
+      // reductions against this layer's passive run on the same road
+      Metrics passive;
+      for (std::size_t i = first; i < slot; ++i) {
+        if (records[i].controller == "passive") passive = records[i].metrics;
+      }
+      for (std::size_t i = first; i < slot; ++i) AddReductions(records[i].metrics, passive);
+    }
+  };
+
+  const std::size_t threads = std::min<std::size_t>(std::max(1, spec.jobs), groups.size());
+  std::atomic<std::size_t> next{0};
+  std::exception_ptr failure;
+  std::mutex failure_mutex;
+  auto worker = [&] {
+    for (std::size_t i = next++; i < groups.size(); i = next++) {
+      try {
+        run_group(groups[i]);
+      } catch (...) {
+        const std::lock_guard<std::mutex> lock(failure_mutex);
+        if (!failure) failure = std::current_exception();
+        next = groups.size();
       }
     }
+  };
+  if (threads <= 1) {
+    worker();
+  } else {
+    std::vector<std::thread> pool;
+    for (std::size_t t = 0; t < threads; ++t) pool.emplace_back(worker);
+    for (auto& t : pool) t.join();
   }
+  if (failure) std::rethrow_exception(failure);
   return records;
 }
 

@@ -18,6 +18,7 @@ struct MatrixSpec {
   std::vector<controllers::ActuationLayer> layers;
   int repetitions = 1;  // seeds per random scenario (deterministic ones run once)
   bool keep_series = false;
+  int jobs = 1;  // road instances run in parallel; results do not depend on it
 };
 
 // the embedded default job: the paper's five controllers on paper_road and hil_sine, mr
@@ -37,12 +38,17 @@ struct RunRecord {
   std::string message;
   Metrics metrics;
   double wall_s = 0.0;
+  RunTiming timing;  // loop latency (not a metric: it varies from run to run)
   Series series;  // empty unless MatrixSpec::keep_series
 };
 
-// called after each run, in run order; `last` carries the run's series even when the
-// matrix does not keep them (they are dropped after the call)
+// called after each run, one call at a time (in completion order when runs are
+// parallel); `last` carries the run's series even when the matrix does not keep them
+// (they are dropped after the call)
 using ProgressFn = std::function<void(std::size_t done, std::size_t total, const RunRecord& last)>;
+
+// the number of runs RunMatrix would do (checks every name; throws like RunMatrix)
+std::size_t CountRuns(const Config& config, const MatrixSpec& spec);
 
 // checks every name first (throws std::invalid_argument before any run); passive is
 // added when missing, as the reference of every reduction

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <cstdio>
 #include <span>
 #include <stdexcept>
@@ -44,6 +45,25 @@ std::vector<double> Finite(std::span<const double> x) {
     if (std::isfinite(v)) out.push_back(v);
   }
   return out;
+}
+
+// the delay (0–100 ms) at which `produced` best matches `demanded` (cross-correlation
+// peak over the samples where a force was demanded; a gated 0 N demand counts as one)
+double ForceLag(std::span<const double> demanded, std::span<const double> produced, double fs) {
+  const auto max_lag = static_cast<std::size_t>(0.1 * fs);
+  double best = -std::numeric_limits<double>::infinity();
+  std::size_t best_lag = 0;
+  for (std::size_t lag = 0; lag <= max_lag; ++lag) {
+    double sum = 0.0;
+    for (std::size_t i = 0; i + lag < demanded.size(); ++i) {
+      if (std::isfinite(demanded[i])) sum += demanded[i] * produced[i + lag];
+    }
+    if (sum > best) {
+      best = sum;
+      best_lag = lag;
+    }
+  }
+  return static_cast<double>(best_lag) / fs;
 }
 
 }  // namespace
@@ -165,16 +185,27 @@ Metrics ComputeRunMetrics(const RunOutput& run, const SimulationParams& sim, dou
   for (std::size_t i = 0; i < force.size(); ++i) power += force[i] * xd[i];
   m["damper_power_mean_w"] = power / static_cast<double>(force.size());
 
-  // force-tracking error of the actuation path, where a force was demanded
+  // force-tracking error of the actuation path (produced − demanded, Fig. 18), where a
+  // force was demanded; on the hil layer "produced" is the bench damper's force
   const auto demanded = Tail(s.demanded_force_n, fs, settle);
+  const auto produced = Tail(s.produced_force_n, fs, settle);
   std::vector<double> error;
   error.reserve(demanded.size());
   for (std::size_t i = 0; i < demanded.size(); ++i) {
-    if (std::isfinite(demanded[i])) error.push_back(force[i] - demanded[i]);
+    if (std::isfinite(demanded[i])) error.push_back(produced[i] - demanded[i]);
   }
   if (!error.empty()) {
     AddRmsMax(m, "demanded_force", "n", Finite(demanded));
     AddRmsMax(m, "force_error", "n", error);
+    m["force_lag_s"] = ForceLag(demanded, produced, fs);
+  }
+  // hil: cylinder displacement against the model's stroke (Fig. 19)
+  const auto cylinder = Tail(s.cylinder_disp_m, fs, settle);
+  if (!cylinder.empty() && std::isfinite(cylinder[0])) {
+    const auto stroke = Tail(s.stroke_m, fs, settle);
+    std::vector<double> diff(cylinder.size());
+    for (std::size_t i = 0; i < diff.size(); ++i) diff[i] = cylinder[i] - stroke[i];
+    AddRmsMax(m, "cylinder_stroke_diff", "m", diff);
   }
 
   const std::vector<double> voltage = Finite(Tail(s.voltage_v, fs, settle));

@@ -246,6 +246,88 @@ std::string ReproduceTables(const std::vector<RunRecord>& records, const std::st
   return out.str();
 }
 
+std::string MatrixSummaryTable(const std::vector<RunRecord>& records) {
+  // collect per (scenario, layer) block and controller the values over seeds
+  struct Cell {
+    std::vector<double> rms, reduction;
+  };
+  std::vector<std::pair<std::string, controllers::ActuationLayer>> blocks;
+  std::vector<std::string> controller_order;
+  std::map<GroupKey, Cell> cells;
+  for (const auto& r : records) {
+    const auto block = std::make_pair(r.scenario, r.layer);
+    if (std::find(blocks.begin(), blocks.end(), block) == blocks.end()) blocks.push_back(block);
+    if (std::find(controller_order.begin(), controller_order.end(), r.controller) == controller_order.end()) {
+      controller_order.push_back(r.controller);
+    }
+    Cell& c = cells[GroupKey{r.scenario, r.layer, r.controller}];
+    c.rms.push_back(Get(r.metrics, "seat_accel_rms_m_per_s2"));
+    c.reduction.push_back(Get(r.metrics, "seat_accel_rms_m_per_s2_reduction_pct"));
+  }
+  auto mean_sd = [](const std::vector<double>& v) {
+    double mean = 0.0;
+    for (double x : v) mean += x;
+    mean /= static_cast<double>(v.size());
+    double var = 0.0;
+    for (double x : v) var += (x - mean) * (x - mean);
+    const double sd = v.size() > 1 ? std::sqrt(var / static_cast<double>(v.size() - 1)) : 0.0;
+    return std::make_pair(mean, sd);
+  };
+  std::ostringstream out;
+  out << "## Matrix summary: seat acceleration RMS (m/s^2), mean ± sd over seeds, and reduction vs "
+         "passive (%)\n\n| scenario | layer | seeds |";
+  for (const auto& c : controller_order) out << " " << c << " |";
+  out << "\n|---|---|---|";
+  for (std::size_t i = 0; i < controller_order.size(); ++i) out << "---|";
+  out << "\n";
+  for (const auto& [scenario, layer] : blocks) {
+    std::size_t seeds = 0;
+    std::ostringstream row;
+    for (const auto& c : controller_order) {
+      const auto it = cells.find(GroupKey{scenario, layer, c});
+      if (it == cells.end()) {
+        row << " — |";
+        continue;
+      }
+      seeds = std::max(seeds, it->second.rms.size());
+      const auto [m, sd] = mean_sd(it->second.rms);
+      const auto [red, red_sd] = mean_sd(it->second.reduction);
+      row << " " << Fixed(m, 4);
+      if (it->second.rms.size() > 1) row << " ± " << Fixed(sd, 4);
+      row << " (" << Fixed(red, 1);
+      if (it->second.rms.size() > 1) row << " ± " << Fixed(red_sd, 1);
+      row << ") |";
+    }
+    out << "| " << scenario << " | " << LayerName(layer) << " | " << seeds << " |" << row.str() << "\n";
+  }
+  return out.str() + "\n";
+}
+
+std::string HilTables(const std::vector<RunRecord>& records) {
+  const auto groups = MeanOverRepetitions(records);
+  std::ostringstream out;
+  for (const auto& [key, m] : groups) {
+    if (key.layer != controllers::ActuationLayer::kHil || key.controller != "backstepping_smc") continue;
+    const auto passive = groups.find(GroupKey{key.scenario, key.layer, "passive"});
+    out << "## " << key.scenario << " on the emulated HIL bench (paper Fig. 18–23)\n\n";
+    out << "| quantity | ours | paper |\n|---|---|---|\n";
+    out << "| BSMC force produced − demanded, RMS (N) | " << Fixed(Get(m, "force_error_rms_n"), 1) << " | (Fig. 18, not tabulated) |\n";
+    out << "| BSMC force lag, produced behind demanded (s) | " << Fixed(Get(m, "force_lag_s"), 3) << " | — |\n";
+    out << "| BSMC cylinder − model stroke, RMS (m) | " << Fixed(Get(m, "cylinder_stroke_diff_rms_m"), 5) << " | 0.0021 |\n";
+    if (passive != groups.end()) {
+      const Metrics& p = passive->second;
+      out << "| seat acceleration RMS, passive − BSMC (m/s^2) | "
+          << Fixed(Get(p, "seat_accel_rms_m_per_s2") - Get(m, "seat_accel_rms_m_per_s2"), 4) << " | 0.3643 |\n";
+      out << "| seat velocity RMS, passive − BSMC (m/s) | "
+          << Fixed(Get(p, "seat_vel_rms_m_per_s") - Get(m, "seat_vel_rms_m_per_s"), 4) << " | 0.0318 |\n";
+    }
+    out << "| BSMC e1 / e2 / e3 / s RMS | " << Fixed(Get(m, "e1_rms_m_s"), 6) << " m·s / "
+        << Fixed(Get(m, "e2_rms_m"), 6) << " m / " << Fixed(Get(m, "e3_rms_m_per_s"), 5) << " m/s / "
+        << Fixed(Get(m, "s_rms_si"), 5) << " | (Fig. 22–23) |\n\n";
+  }
+  return out.str();
+}
+
 namespace {
 
 Json RunCore(const RunRecord& r) {
@@ -259,6 +341,13 @@ Json RunCore(const RunRecord& r) {
   if (!r.message.empty()) j["message"] = r.message;
   j["metrics"] = r.metrics;
   j["wall_time_s"] = r.wall_s;
+  auto latency = [](const LatencyStats& l) {
+    return Json{{"mean_s", l.mean_s}, {"p50_s", l.p50_s}, {"p99_s", l.p99_s}, {"max_s", l.max_s}};
+  };
+  j["timing"] = {{"controller_step", latency(r.timing.controller_step)},
+                 {"control_cycle", latency(r.timing.control_cycle)},
+                 {"loop_wall_s", r.timing.wall_s},
+                 {"realtime_factor", r.timing.realtime_factor}};
   return j;
 }
 
@@ -293,7 +382,8 @@ std::string SeriesCsv(const Series& s) {
   out << "time_s,road_m,seat_disp_m,seat_vel_m_per_s,seat_accel_m_per_s2,body_disp_m,"
          "body_vel_m_per_s,body_accel_m_per_s2,tyre_disp_m,tyre_load_n,ref_seat_disp_m,"
          "ref_seat_vel_m_per_s,ref_seat_accel_m_per_s2,e1_m_s,e2_m,e3_m_per_s,sliding_surface,"
-         "stroke_m,stroke_vel_m_per_s,demanded_force_n,damper_force_n,voltage_v\n";
+         "stroke_m,stroke_vel_m_per_s,demanded_force_n,damper_force_n,produced_force_n,"
+         "cylinder_disp_m,voltage_v\n";
   for (std::size_t i = 0; i < s.size(); ++i) {
     const double row[] = {s.time_s[i], s.road_m[i], s.seat_disp_m[i], s.seat_vel_m_per_s[i],
                           s.seat_accel_m_per_s2[i], s.body_disp_m[i], s.body_vel_m_per_s[i],
@@ -301,7 +391,8 @@ std::string SeriesCsv(const Series& s) {
                           s.ref_seat_disp_m[i], s.ref_seat_vel_m_per_s[i],
                           s.ref_seat_accel_m_per_s2[i], s.e1_m_s[i], s.e2_m[i], s.e3_m_per_s[i],
                           s.sliding_surface[i], s.stroke_m[i], s.stroke_vel_m_per_s[i],
-                          s.demanded_force_n[i], s.damper_force_n[i], s.voltage_v[i]};
+                          s.demanded_force_n[i], s.damper_force_n[i], s.produced_force_n[i],
+                          s.cylinder_disp_m[i], s.voltage_v[i]};
     for (std::size_t c = 0; c < std::size(row); ++c) {
       if (c) out << ',';
       if (std::isfinite(row[c])) out << row[c];

@@ -35,6 +35,14 @@ std::string PaperTables(const std::vector<RunRecord>& records);
 // per layer, and whether the paper's ranking holds
 std::string ReproduceTables(const std::vector<RunRecord>& records, const std::string& scenario);
 
+// per scenario and layer: each controller's seat-acceleration RMS (mean ± sample
+// standard deviation over seeds) and its reduction vs passive
+std::string MatrixSummaryTable(const std::vector<RunRecord>& records);
+
+// the paper's HIL quantities for every scenario run on the hil layer: demanded vs
+// produced force, cylinder vs model stroke, passive − backstepping_smc seat RMS
+std::string HilTables(const std::vector<RunRecord>& records);
+
 // one JSON document for a run (schema, build, parameters, seed, metrics with units)
 Json RunJson(const RunRecord& record, const Json& parameters);
 

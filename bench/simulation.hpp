@@ -10,6 +10,7 @@
 #include "controllers/controller.hpp"
 #include "damper/mr_damper_params.hpp"
 #include "plant/plant_params.hpp"
+#include "scenarios/hil_bench.hpp"
 #include "scenarios/road.hpp"
 
 namespace seatbench::bench {
@@ -50,7 +51,10 @@ struct RunSpec {
   plant::ReferenceParams reference;
   damper::MrDamperParams damper;
   controllers::ActuationParams actuation;
+  scenarios::HilParams hil;  // used by the hil layer
   SimulationParams sim;
+  std::uint64_t hil_damper_seed = 1;  // the bench damper's coefficient mismatch
+  std::uint64_t sensor_seed = 1;      // the bench force sensor's noise
 
   // every part's Validate(), plus the RK4 stability of dt_plant for the stiffest
   // mode (the damper's pre-yield slope c_po + f_y·λ2 over [0, φ_max])
@@ -72,7 +76,9 @@ struct Series {
   std::vector<double> stroke_m, stroke_vel_m_per_s;
   std::vector<double> demanded_force_n;  // after the gate; NaN for voltage commands
   std::vector<double> damper_force_n;    // force the plant received (incl. m_f ẍ)
-  std::vector<double> voltage_v;         // NaN for the ideal layers
+  std::vector<double> produced_force_n;  // force the damper produced (hil: the bench damper)
+  std::vector<double> cylinder_disp_m;   // hil: the cylinder's displacement; NaN otherwise
+  std::vector<double> voltage_v;         // command voltage; NaN for the ideal layers
 
   void Reserve(std::size_t n);
   std::size_t size() const { return time_s.size(); }
@@ -80,10 +86,30 @@ struct Series {
 
 enum class RunStatus { kOk, kDiverged };
 
+// latency of one part of the control loop over a run, in seconds
+struct LatencyStats {
+  double mean_s = 0.0;
+  double p50_s = 0.0;
+  double p99_s = 0.0;
+  double max_s = 0.0;
+};
+
+// the cost of a run, measured with steady_clock into buffers allocated before the loop
+struct RunTiming {
+  LatencyStats controller_step;  // Controller::Step alone
+  LatencyStats control_cycle;    // observation → controller → gate, inverse model → command
+  double wall_s = 0.0;           // the whole loop
+  double realtime_factor = 0.0;  // simulated seconds per wall-clock second
+};
+
+// mean, median, 99th percentile and maximum of durations in nanoseconds
+LatencyStats ComputeLatencyStats(std::vector<std::int64_t> durations_ns);
+
 struct RunOutput {
   Series series;
   RunStatus status = RunStatus::kOk;
   std::string message;  // what diverged, when, and the state
+  RunTiming timing;
   std::int64_t inverse_calls = 0;
   std::int64_t inverse_fallbacks = 0;
 };

@@ -27,6 +27,7 @@ Actuation Actuator::Apply(const Command& command, const Observation& obs) noexce
       a.clip_when_active = true;
       break;
     case ActuationLayer::kMr:
+    case ActuationLayer::kHil:
       a.drives_damper = true;
       a.voltage_v = inverse_.Voltage(force, Stroke(z), StrokeRate(z), obs.stroke_accel_m_per_s2);
       break;

@@ -3,7 +3,8 @@
 //   semi-active gate (eq. 22, switchable) → layer:
 //   ideal_active      the desired force is applied as is;
 //   ideal_semiactive  applied only while dissipative (F_d·ẋ ≥ 0), else 0;
-//   mr                inverse model → voltage in [0, φ_max] → forward MR model.
+//   mr                inverse model → voltage in [0, φ_max] → forward MR model;
+//   hil               the same voltage, sent to the emulated bench (scenarios/hil_bench.hpp).
 // Voltage commands (passive) always drive the MR damper directly.
 #include <limits>
 
@@ -13,7 +14,7 @@
 
 namespace seatbench::controllers {
 
-enum class ActuationLayer { kIdealActive, kIdealSemiactive, kMr };
+enum class ActuationLayer { kIdealActive, kIdealSemiactive, kMr, kHil };
 
 struct ActuationParams {
   ActuationLayer layer = ActuationLayer::kMr;
@@ -86,6 +87,7 @@ struct EnumNames<controllers::ActuationLayer> {
   static constexpr std::pair<controllers::ActuationLayer, std::string_view> kTable[] = {
       {controllers::ActuationLayer::kIdealActive, "ideal_active"},
       {controllers::ActuationLayer::kIdealSemiactive, "ideal_semiactive"},
-      {controllers::ActuationLayer::kMr, "mr"}};
+      {controllers::ActuationLayer::kMr, "mr"},
+      {controllers::ActuationLayer::kHil, "hil"}};
 };
 }  // namespace seatbench::plant

@@ -75,6 +75,14 @@ void JsonFieldReader::operator()(std::string_view name, bool& value, const plant
   value = j->get<bool>();
 }
 
+void JsonFieldReader::operator()(std::string_view name, std::string& value, const plant::FieldMeta&) {
+  known_.emplace(name);
+  const Json* j = Find(name);
+  if (j == nullptr) return;
+  if (!j->is_string()) ThrowAtPath(JsonPath(path_, name), "expected a string, got " + j->dump());
+  value = j->get<std::string>();
+}
+
 void JsonFieldReader::Finish() const { RejectUnknownKeys(object_, path_, known_); }
 
 }  // namespace seatbench::controllers

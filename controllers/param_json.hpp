@@ -32,6 +32,7 @@ class JsonFieldReader {
   void operator()(std::string_view name, double& value, const plant::FieldMeta& meta);
   void operator()(std::string_view name, int& value, const plant::FieldMeta& meta);
   void operator()(std::string_view name, bool& value, const plant::FieldMeta& meta);
+  void operator()(std::string_view name, std::string& value, const plant::FieldMeta& meta);
   template <class E>
     requires std::is_enum_v<E>
   void operator()(std::string_view name, E& value, const plant::FieldMeta&) {
@@ -82,7 +83,7 @@ class JsonProvenanceWriter {
     if constexpr (std::is_enum_v<T>) {
       entry["value"] = std::string(plant::EnumToString(value));
       entry["choices"] = plant::EnumChoices<T>();
-    } else if constexpr (std::is_same_v<T, bool>) {
+    } else if constexpr (std::is_same_v<T, bool> || std::is_same_v<T, std::string>) {
       entry["value"] = value;
     } else {
       entry["value"] = value;

@@ -88,6 +88,7 @@ class RangeValidator {
     CheckRange(prefix_, name, static_cast<double>(value), meta);
   }
   void operator()(std::string_view, const bool&, const FieldMeta&) const {}
+  void operator()(std::string_view, const std::string&, const FieldMeta&) const {}
   template <class E>
     requires std::is_enum_v<E>
   void operator()(std::string_view, const E&, const FieldMeta&) const {}

@@ -18,16 +18,26 @@ class ReferenceModel {
     return zr[kVs] * (zr[kVs] - zr[kVv]) >= 0.0 ? params_.c_sky_n_s_per_m : 0.0;
   }
 
-  State Derivative(const State& zr, double z0_m) const noexcept {
+  // eq. 8 with a given skyhook coefficient c_sh
+  State Derivative(const State& zr, double z0_m, double c_sh_n_s_per_m) const noexcept {
     AppliedForces f;
-    f.seat_force_n = -SkyhookCoefficient(zr) * zr[kVs];
+    f.seat_force_n = -c_sh_n_s_per_m * zr[kVs];
     return model_.Derivative(zr, z0_m, f);
   }
 
-  // one RK4 step with the road interpolated linearly from z0_start to z0_end
-  State Step(const State& zr, double z0_start_m, double z0_end_m, double dt_s) const noexcept {
+  // eq. 8 with c_sh switched continuously on the state (eq. 9)
+  State Derivative(const State& zr, double z0_m) const noexcept {
+    return Derivative(zr, z0_m, SkyhookCoefficient(zr));
+  }
+
+  // one RK4 step with the road interpolated linearly from z0_start to z0_end and c_sh
+  // held. The simulation loop holds c_sh over each controller period, switched at the
+  // sample like everything else the controller sees, so that the N of the tracking laws
+  // (SPEC §5) carries the reference's actual skyhook force.
+  State Step(const State& zr, double z0_start_m, double z0_end_m, double dt_s,
+             double c_sh_n_s_per_m) const noexcept {
     return Rk4Step<6>(zr, dt_s, [&](const State& s, double tau) {
-      return Derivative(s, z0_start_m + (z0_end_m - z0_start_m) * (tau / dt_s));
+      return Derivative(s, z0_start_m + (z0_end_m - z0_start_m) * (tau / dt_s), c_sh_n_s_per_m);
     });
   }
 

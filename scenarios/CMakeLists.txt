@@ -1,7 +1,8 @@
 add_library(seatbench_scenarios STATIC
+  hil_bench.cpp
   rng.cpp
   road.cpp)
 add_library(seatbench::scenarios ALIAS seatbench_scenarios)
 target_link_libraries(seatbench_scenarios
-  PUBLIC seatbench::plant seatbench_root
+  PUBLIC seatbench::plant seatbench::damper seatbench_root
   PRIVATE seatbench_warnings)

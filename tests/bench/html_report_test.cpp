@@ -47,13 +47,14 @@ const SmallJob& Job() {
   return job;
 }
 
-HtmlReport Render(const std::string& gnuplot, std::ostream* warnings = nullptr) {
+HtmlReport Render(const std::string& gnuplot, std::ostream* warnings = nullptr,
+                  const std::vector<RunPlot>& plots = Job().plots) {
   ReportOptions o;
   o.title = "test report";
   o.gnuplot = gnuplot;
   o.sections = {{"tables", "Tables 3-5", PaperTables(Job().records)}};
   o.warnings = warnings;
-  return RenderHtmlReport(Job().config, Job().records, Job().plots, o);
+  return RenderHtmlReport(Job().config, Job().records, plots, o);
 }
 
 bool GnuplotInstalled() { return RunGnuplot(GnuplotCommand(), "", {}, {}).ok; }
@@ -152,6 +153,9 @@ TEST_CASE("with gnuplot the figures are embedded and deterministic", "[report][g
   CHECK_THAT(r.html, Contains("src=\"data:image/png;base64,iVBORw0KGgo"));  // the PNG signature
   CHECK_THAT(r.html, !Contains("id=\"figures-note\""));
   CHECK(Render("").html == r.html);
+  // parallel runs finish in any order: the page does not depend on it
+  const std::vector<RunPlot> reversed(Job().plots.rbegin(), Job().plots.rend());
+  CHECK(Render("", nullptr, reversed).html == r.html);
 }
 
 TEST_CASE("comfort tables name every controller with its class", "[report]") {

@@ -143,7 +143,9 @@ inline ClosedLoopRun RunIdealActive(const std::string& controller, const Json& p
   const ReferenceModel reference(p, spec.reference);
   const int sub = spec.sim.SubSteps();
   const double dt = spec.sim.dt_plant_s;
-  auto skyhook = [&](const State& x) { return reference.SkyhookCoefficient(x) * x[kVs]; };
+  // the loop holds c_sh over each controller period (switched at the sample)
+  double c_sh = 0.0;
+  auto skyhook = [&](const State& x) { return c_sh * x[kVs]; };
   auto link = [&](const State& x) {  // seat-link force, continuous along the trajectory
     return p.c_s_n_s_per_m * (x[kVs] - x[kVv]) + p.k_s_n_per_m * (x[kZs] - x[kZv]);
   };
@@ -155,11 +157,12 @@ inline ClosedLoopRun RunIdealActive(const std::string& controller, const Json& p
     run.replay_mismatch =
         std::max(run.replay_mismatch, (zr - run.obs[k].reference).cwiseAbs().maxCoeff());
     const State zr_k = zr;
+    c_sh = reference.SkyhookCoefficient(zr_k);
     double link_mean = 0.0;
     for (int j = 0; j < sub; ++j) {
       const std::size_t i = k * static_cast<std::size_t>(sub) + static_cast<std::size_t>(j);
       const State before = zr;
-      zr = reference.Step(zr, road.z0_m[i], road.z0_m[i + 1], dt);
+      zr = reference.Step(zr, road.z0_m[i], road.z0_m[i + 1], dt, c_sh);
       link_mean += 0.5 * (link(before) + link(zr)) / sub;
       run.skyhook_variation[k] =
           std::max(run.skyhook_variation[k], std::abs(skyhook(zr) - skyhook(zr_k)) / p.m_s_kg);

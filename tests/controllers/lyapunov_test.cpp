@@ -32,9 +32,15 @@ constexpr double kKappa = 1.5;
 constexpr double kDuration = 5.0;
 
 // Δ_N,k: bound on sup |N(t) − N_k| / m_s over period k
+// |N(t) − N_k| over period k, from the sampled N: the first difference bounds a monotone
+// drift; where N turns inside the period (Ṅ ≈ 0) the mean drift is h²N̈/6, which the
+// first difference misses and the second difference |N_{k+1} − 2N_k + N_{k−1}| ≈ h²|N̈|
+// covers
 double NDrift(const ClosedLoopRun& r, std::size_t k) {
   const double m = r.plant.m_s_kg;
-  return kKappa * (std::abs(r.err[k + 1].n_smooth - r.err[k].n_smooth) / m +
+  const double curvature =
+      k == 0 ? 0.0 : std::abs(r.err[k + 1].n_smooth - 2.0 * r.err[k].n_smooth + r.err[k - 1].n_smooth);
+  return kKappa * ((std::abs(r.err[k + 1].n_smooth - r.err[k].n_smooth) + curvature) / m +
                    std::max(std::abs(r.skyhook_mean_error[k]), r.skyhook_variation[k]));
 }
 
@@ -336,7 +342,8 @@ TEST_CASE("closed loop: held-force e3 follows each law's target de3*/dt within O
     t_k = t_next;
   }
   // measured: worst_force ≤ 1e-15; max |first| 0.016 m/s² (c_sky 0; 7e-4 for
-  // skyhook_backstepping) and 2.96 m/s² (2000); worst_second ≤ 7e-5 m/s²
+  // skyhook_backstepping); with c_sky 2000 the reference's c_sh is held over the period
+  // (switched at the sample), so no hidden switching error remains; worst_second ≤ 7e-5 m/s²
   CHECK(worst_force <= 1e-12);
   CHECK(worst_first <= 1.0);
   CHECK(worst_second <= 2e-4);

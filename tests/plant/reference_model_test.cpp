@@ -94,11 +94,14 @@ TEST_CASE("Reference Step is one RK4 step with the road interpolated", "[plant][
   const double za = 0.01;
   const double zb = 0.012;
   const double dt = 1e-4;
+  const double c_sh = reference.params().c_sky_n_s_per_m;
   const State expected = Rk4Step<6>(z, dt, [&](const State& s, double tau) {
-    return reference.Derivative(s, za + (zb - za) * tau / dt);
+    return reference.Derivative(s, za + (zb - za) * tau / dt, c_sh);
   });
-  const State got = reference.Step(z, za, zb, dt);
+  const State got = reference.Step(z, za, zb, dt, c_sh);
   CHECK((got - expected).cwiseAbs().maxCoeff() <= 1e-15);
+  // the state-switched derivative uses eq. 9's coefficient
+  CHECK(reference.Derivative(z, za) == reference.Derivative(z, za, reference.SkyhookCoefficient(z)));
 }
 
 TEST_CASE("Skyhook reference dissipates: free response decays", "[plant][reference]") {
@@ -118,7 +121,7 @@ TEST_CASE("Skyhook reference dissipates: free response decays", "[plant][referen
   const double e_start = e;
   double worst_growth = 0.0;
   for (int k = 0; k < 50000; ++k) {
-    z = reference.Step(z, 0.0, 0.0, 1e-4);
+    z = reference.Step(z, 0.0, 0.0, 1e-4, reference.SkyhookCoefficient(z));
     const double e_next = energy(z);
     worst_growth = std::max(worst_growth, e_next / e - 1.0);
     e = e_next;

@@ -1,0 +1,94 @@
+#pragma once
+// Emulated hardware-in-the-loop bench (paper Fig. 15–16, SPEC §7.3). The control model
+// (plant + reference + controller) computes the seat stroke; a servo-hydraulic cylinder
+// with a second-order position loop drives a separate damper instance whose Table 1
+// coefficients differ from the controller's inverse model; the coil current lags the
+// command; the command reaches the bench one controller sample late; a force sensor
+// with noise and ADC quantisation measures the damper force, and the measured force
+// feeds back into the control model. Every element can be switched off.
+#include <cstdint>
+
+#include "damper/mr_tanh_damper.hpp"
+#include "plant/parameter.hpp"
+#include "scenarios/rng.hpp"
+
+namespace seatbench::scenarios {
+
+struct HilParams {
+  bool cylinder_enabled = true;
+  double cylinder_bandwidth_hz = 15.0;
+  double cylinder_damping_ratio = 0.7;
+  double damper_mismatch_fraction = 0.1;
+  double current_lag_s = 0.010;
+  int computation_delay_samples = 1;
+  double force_noise_rms_n = 5.0;
+  int force_adc_bits = 16;
+  double force_range_n = 5000.0;
+  bool sampled_force_feedback = true;
+
+  template <class V>
+  void VisitFields(V& v) {
+    using plant::FieldMeta;
+    constexpr auto A = plant::Provenance::kAssumed;
+    constexpr auto P = plant::Provenance::kPaper;
+    v("cylinder_enabled", cylinder_enabled,
+      FieldMeta{"", A, 0, 1, false, false, "servo cylinder position loop (off: the damper follows the model stroke exactly)"});
+    v("cylinder_bandwidth_hz", cylinder_bandwidth_hz,
+      FieldMeta{"Hz", A, 0.0, 1e3, true, false, "natural frequency of the 2nd-order cylinder position loop"});
+    v("cylinder_damping_ratio", cylinder_damping_ratio,
+      FieldMeta{"", A, 0.0, 10.0, true, false, "damping ratio of the cylinder position loop"});
+    v("damper_mismatch_fraction", damper_mismatch_fraction,
+      FieldMeta{"", A, 0.0, 0.5, false, false, "each Table 1 coefficient of the bench damper scaled by 1 + U(-f, f)"});
+    v("current_lag_s", current_lag_s,
+      FieldMeta{"s", A, 0.0, 1.0, false, false, "first-order coil current/field lag tau (0: none)"});
+    v("computation_delay_samples", computation_delay_samples,
+      FieldMeta{"", P, 0.0, 10.0, false, false, "controller samples between computing and applying a command"});
+    v("force_noise_rms_n", force_noise_rms_n,
+      FieldMeta{"N", A, 0.0, 1e4, false, false, "white noise of the force sensor"});
+    v("force_adc_bits", force_adc_bits,
+      FieldMeta{"", A, 0.0, 32.0, false, false, "ADC resolution over +-force_range_n (0: no quantisation)"});
+    v("force_range_n", force_range_n,
+      FieldMeta{"N", A, 0.0, 1e6, true, false, "force sensor full scale (readings clip at +-range)"});
+    v("sampled_force_feedback", sampled_force_feedback,
+      FieldMeta{"", P, 0, 1, false, false, "feed the measured force back at the controller rate (off: continuously, noise-free)"});
+  }
+  void Validate() const {
+    auto copy = *this;
+    plant::ValidateFields(copy, "hil.");
+  }
+
+  // every element switched off: the bench is then the mr layer
+  static HilParams AllOff();
+};
+
+// the bench damper: the nominal coefficients with a seeded mismatch
+damper::MrDamperParams MismatchedDamper(const damper::MrDamperParams& nominal, double fraction,
+                                        std::uint64_t seed);
+
+// the force sensor: noise, quantisation over ±range, clipping
+class ForceSensor {
+ public:
+  ForceSensor(const HilParams& params, std::uint64_t seed);
+  double Measure(double force_n) noexcept;
+
+ private:
+  double noise_rms_n_;
+  double lsb_n_;  // 0: no quantisation
+  double range_n_;
+  Rng rng_;
+};
+
+// the cylinder position loop ẍ_c = ω²(x_ref − x_c) − 2ζω ẋ_c
+inline double CylinderAcceleration(const HilParams& p, double x_ref_m, double x_c_m,
+                                   double xd_c_m_per_s) noexcept {
+  const double w = 2.0 * 3.14159265358979323846 * p.cylinder_bandwidth_hz;
+  return w * w * (x_ref_m - x_c_m) - 2.0 * p.cylinder_damping_ratio * w * xd_c_m_per_s;
+}
+
+// the effective voltage after the current lag over a time t from phi_start towards phi_cmd
+inline double LaggedVoltage(double lag_s, double phi_start_v, double phi_cmd_v, double t_s) noexcept {
+  if (lag_s <= 0.0) return phi_cmd_v;
+  return phi_cmd_v + (phi_start_v - phi_cmd_v) * std::exp(-t_s / lag_s);
+}
+
+}  // namespace seatbench::scenarios

@@ -1,0 +1,89 @@
+// Scenario matrix files: the embedded default, sweeps, filters, and strict errors.
+#include <catch2/catch.hpp>
+
+#include "bench/matrix_file.hpp"
+
+using namespace seatbench::bench;
+using Catch::Matchers::Contains;
+
+namespace {
+
+std::string ErrorOf(const std::string& text) {
+  Config config;
+  try {
+    ParseMatrix(Json::parse(text), "m.json", config);
+  } catch (const std::invalid_argument& e) {
+    return e.what();
+  }
+  return "";
+}
+
+}  // namespace
+
+TEST_CASE("the default matrix has the issue's grid", "[matrix-file]") {
+  Config config;
+  const MatrixDefinition m = DefaultMatrixDefinition(config);
+  REQUIRE(m.blocks.size() == 2);
+  const MatrixSpec& roads = m.blocks[0];
+  CHECK(roads.controllers.size() == 5);
+  CHECK(roads.repetitions == 3);
+  // paper road, 9 ISO class × speed members, HIL sine, chirp, bump
+  CHECK(roads.scenarios.size() == 13);
+  CHECK(std::find(roads.scenarios.begin(), roads.scenarios.end(), "iso_D_30") != roads.scenarios.end());
+  CHECK(config.Scenario("iso_C_20").params.at("speed_m_per_s") == 20);
+  CHECK(config.Scenario("iso_C_20").params.at("iso_class") == "C");
+  // random roads run over 3 seeds, the deterministic ones once
+  CHECK(CountRuns(config, roads) == 5 * (3 + 9 * 3 + 3));
+  CHECK(m.blocks[1].layers == std::vector{seatbench::controllers::ActuationLayer::kHil});
+  CHECK(config.spec.sim.duration_s == 50.0);
+}
+
+TEST_CASE("filters keep the named controllers and scenarios", "[matrix-file]") {
+  Config config;
+  MatrixDefinition m = DefaultMatrixDefinition(config);
+  FilterMatrix(m, {"backstepping_smc"}, {"paper_road", "paper_hil"}, std::nullopt, 1);
+  REQUIRE(m.blocks.size() == 2);
+  CHECK(m.blocks[0].scenarios == std::vector<std::string>{"paper_road"});
+  CHECK(m.blocks[0].controllers == std::vector<std::string>{"backstepping_smc"});
+  CHECK(m.blocks[0].repetitions == 1);
+  Config c2;
+  MatrixDefinition m2 = DefaultMatrixDefinition(c2);
+  CHECK_THROWS_WITH(FilterMatrix(m2, {}, {"moon"}, std::nullopt, std::nullopt),
+                    Contains("moon") && Contains("iso_B_10"));
+}
+
+TEST_CASE("a single-block matrix file runs and counts", "[matrix-file]") {
+  Config config;
+  const MatrixDefinition m = ParseMatrix(Json::parse(R"({
+      "duration_s": 3, "controllers": ["passive", "smc"], "scenarios": ["hil_sine"], "layers": ["mr", "hil"]})"),
+                                         "m.json", config);
+  const auto runs = RunMatrixDefinition(config, m, false);
+  CHECK(runs.size() == 4);
+  CHECK(config.spec.sim.duration_s == 3.0);
+}
+
+TEST_CASE("bad matrix files name the file and the JSON path", "[matrix-file][bad-input]") {
+  CHECK_THAT(ErrorOf(R"({"controlers": ["smc"]})"), Contains("m.json") && Contains("$.controlers"));
+  CHECK_THAT(ErrorOf(R"({"controllers": "smc", "scenarios": ["paper_road"], "layers": ["mr"]})"),
+             Contains("$.controllers") && Contains("array"));
+  CHECK_THAT(ErrorOf(R"({"controllers": [], "scenarios": ["paper_road"], "layers": ["mr"]})"),
+             Contains("$.controllers") && Contains("non-empty"));
+  CHECK_THAT(ErrorOf(R"({"controllers": ["smc"], "scenarios": ["paper_road"], "layers": ["warp"]})"),
+             Contains("$.layers[0]") && Contains("warp"));
+  CHECK_THAT(ErrorOf(R"({"controllers": ["smcx"], "scenarios": ["paper_road"], "layers": ["mr"]})"),
+             Contains("$.controllers[0]") && Contains("smcx"));
+  CHECK_THAT(ErrorOf(R"({"scenarios": {"r": {"generator": "fractal"}},
+                         "blocks": [{"controllers": ["smc"], "scenarios": ["r"], "layers": ["mr"]}]})"),
+             Contains("$.scenarios.r.generator") && Contains("fractal") && Contains("iso_filtered"));
+  CHECK_THAT(ErrorOf(R"({"scenarios": {"r": {"generator": "iso_filtered", "sweep": {"speed_m_per_s": []}}},
+                         "blocks": [{"controllers": ["smc"], "scenarios": ["r"], "layers": ["mr"]}]})"),
+             Contains("$.scenarios.r.sweep.speed_m_per_s") && Contains("non-empty"));
+  CHECK_THAT(ErrorOf(R"({"scenarios": {"r": {"generator": "iso_filtered", "params": {"iso_class": "Z"}}},
+                         "blocks": [{"controllers": ["smc"], "scenarios": ["r"], "layers": ["mr"]}]})"),
+             Contains("iso_class") && Contains("A, B"));
+  CHECK_THAT(ErrorOf(R"({"duration_s": "long", "controllers": ["smc"], "scenarios": ["paper_road"], "layers": ["mr"]})"),
+             Contains("$.duration_s"));
+  CHECK_THAT(ErrorOf(R"({"blocks": []})"), Contains("$.blocks"));
+  CHECK_THAT(ErrorOf(R"({"controllers": ["smc"], "scenarios": ["paper_road"], "layers": ["mr"], "repetitions": 0})"),
+             Contains("$.repetitions"));
+}
