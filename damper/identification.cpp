@@ -75,9 +75,24 @@ class TanhProblem {
     return curve * k_ + node;
   }
 
+  // eq. 26 (the PSO objective): one allocation-free pass over the samples
   double Sse(const Eigen::VectorXd& th) const {
-    Eigen::ArrayXd u, t;
-    return (Model(th, u, t) - f_).square().sum();
+    const double lambda1 = th[Lambda1Index()];
+    const double f0 = th[F0Index()];
+    std::array<double, kCurves> c{};
+    for (std::size_t j = 0; j < kCurves; ++j) c[j] = th[static_cast<Eigen::Index>(j) * k_];
+    double sse = 0.0;
+    for (Eigen::Index i = 0; i < Samples(); ++i) {
+      if (k_ > 1) {
+        for (std::size_t j = 0; j < kCurves; ++j) {
+          c[j] = basis_.row(i).dot(th.segment(static_cast<Eigen::Index>(j) * k_, k_));
+        }
+      }
+      const double model = f0 + c[0] * x_[i] + c[1] * xd_[i] + c[2] * xdd_[i] +
+                           c[3] * std::tanh((xd_[i] + lambda1 * sgn_[i]) * c[4]);
+      sse += (model - f_[i]) * (model - f_[i]);
+    }
+    return sse;
   }
 
   // residuals model − measured
