@@ -3,6 +3,7 @@
 #   ./dev.sh run [seatbench run options]   the default scenario matrix
 #   ./dev.sh test                          the whole test suite (CTest)
 #   ./dev.sh seatbench ARGS...             any seatbench command
+#   ./dev.sh bench [benchmark options]     the micro benchmarks (JSON: results/out/micro.json)
 #   ./dev.sh build | deps
 set -euo pipefail
 cd "$(dirname "$0")"
@@ -38,6 +39,9 @@ case "$cmd" in
   build) build ;;
   run) build; "$BUILD_DIR/bench/seatbench" run "$@" ;;
   seatbench) build; "$BUILD_DIR/bench/seatbench" "$@" ;;
+  bench) build; mkdir -p results/out
+         "$BUILD_DIR/bench/seatbench_micro" --benchmark_out=results/out/micro.json \
+           --benchmark_out_format=json "$@" ;;
   test) build; ctest --test-dir "$BUILD_DIR" --output-on-failure -j"$(nproc)" "$@" ;;
-  *) echo "usage: ./dev.sh run|test|seatbench ARGS|build|deps" >&2; exit 2 ;;
+  *) echo "usage: ./dev.sh run|test|bench|seatbench ARGS|build|deps" >&2; exit 2 ;;
 esac

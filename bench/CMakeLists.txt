@@ -33,3 +33,9 @@ target_link_libraries(seatbench_bench
 add_executable(seatbench main.cpp cli_common.cpp cmd_baseline.cpp cmd_compare.cpp cmd_history.cpp
   cmd_damper.cpp cmd_identify.cpp cmd_list.cpp cmd_run.cpp)
 target_link_libraries(seatbench PRIVATE seatbench::bench CLI11::CLI11 seatbench_warnings)
+
+if(SEATBENCH_BUILD_BENCHMARKS)
+  find_package(benchmark REQUIRED)
+  add_executable(seatbench_micro micro_benchmarks.cpp)
+  target_link_libraries(seatbench_micro PRIVATE seatbench::bench benchmark::benchmark seatbench_warnings)
+endif()
