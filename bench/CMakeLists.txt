@@ -21,6 +21,7 @@ add_library(seatbench_bench STATIC
   report.cpp
   results_io.cpp
   scenario_catalog.cpp
+  shard.cpp
   simulation.cpp
   text_table.cpp
   ${BUILD_INFO_CPP})
@@ -31,7 +32,7 @@ target_link_libraries(seatbench_bench
   PRIVATE seatbench_warnings)
 
 add_executable(seatbench main.cpp cli_common.cpp cmd_baseline.cpp cmd_compare.cpp cmd_history.cpp
-  cmd_damper.cpp cmd_identify.cpp cmd_list.cpp cmd_run.cpp)
+  cmd_damper.cpp cmd_identify.cpp cmd_list.cpp cmd_merge.cpp cmd_run.cpp)
 target_link_libraries(seatbench PRIVATE seatbench::bench CLI11::CLI11 seatbench_warnings)
 
 if(SEATBENCH_BUILD_BENCHMARKS)

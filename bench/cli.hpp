@@ -28,6 +28,8 @@ struct JobOptions {
   bool save_series = false;
   std::optional<int> repetitions;     // else the matrix's
   int jobs = 1;                       // runs in parallel (set to the core count by AddJobOptions)
+  Json shard;                         // run --shard: written to summary.json as "shard"
+  std::vector<std::string> controller_order;  // else the records' order (shards: the matrix's)
 };
 
 void AddJobOptions(CLI::App& cmd, JobOptions& o, const std::string& default_out);
@@ -54,6 +56,7 @@ CliCommand AddDamperCommand(CLI::App& app);
 CliCommand AddCompareCommand(CLI::App& app);
 CliCommand AddBaselineCommand(CLI::App& app);
 CliCommand AddHistoryCommand(CLI::App& app);
+CliCommand AddMergeCommand(CLI::App& app);
 
 // output options shared by the commands that compare results (compare, baseline)
 struct ComparisonOptions {

@@ -70,7 +70,7 @@ ProgressFn StderrProgress() {
 
 int WriteJob(const JobOptions& o, const Config& config, const MatrixSpec& matrix,
              const std::vector<RunRecord>& records, const std::map<std::string, std::string>& extra) {
-  std::vector<std::string> controllers;
+  std::vector<std::string> controllers = o.controller_order;
   for (const auto& r : records) {
     if (std::find(controllers.begin(), controllers.end(), r.controller) == controllers.end()) {
       controllers.push_back(r.controller);
@@ -78,7 +78,9 @@ int WriteJob(const JobOptions& o, const Config& config, const MatrixSpec& matrix
   }
   const Json parameters = DescribeConfig(config, controllers, matrix.scenarios);
   std::map<std::string, std::string> files = extra;
-  files["summary.json"] = SummaryJson(parameters, records).dump(2) + "\n";
+  Json summary = SummaryJson(parameters, records);
+  if (!o.shard.is_null()) summary["shard"] = o.shard;
+  files["summary.json"] = summary.dump(2) + "\n";
   int diverged = 0;
   for (const auto& r : records) {
     const std::string stem = r.scenario + "__" + r.controller + "__" +

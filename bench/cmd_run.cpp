@@ -7,6 +7,7 @@
 #include "bench/matrix_file.hpp"
 #include "bench/html_report.hpp"
 #include "bench/report.hpp"
+#include "bench/shard.hpp"
 
 namespace seatbench::bench {
 
@@ -15,6 +16,7 @@ CliCommand AddRunCommand(CLI::App& app) {
     JobOptions job;
     std::string matrix_file;
     std::vector<std::string> controllers, scenarios, layers;
+    std::string shard;
   };
   auto st = std::make_shared<State>();
   CLI::App* run = app.add_subcommand(
@@ -32,6 +34,9 @@ CliCommand AddRunCommand(CLI::App& app) {
   run->add_option("--layers", st->layers,
                   "replace every block's layers: ideal_active, ideal_semiactive, mr, hil")
       ->delimiter(',');
+  run->add_option("--shard", st->shard,
+                  "run only shard K of N (0 <= K < N): the road instances of every block with "
+                  "index % N == K; combine the shards with `seatbench merge`");
   return {run, [st] {
             Config config;
             MatrixDefinition matrix = st->matrix_file.empty() ? DefaultMatrixDefinition(config)
@@ -40,9 +45,16 @@ CliCommand AddRunCommand(CLI::App& app) {
             std::optional<std::vector<controllers::ActuationLayer>> layers;
             if (!st->layers.empty()) layers = ParseLayers(st->layers);
             FilterMatrix(matrix, st->controllers, st->scenarios, layers, st->job.repetitions);
+            std::optional<Shard> shard;
+            if (!st->shard.empty()) {
+              shard = ParseShard(st->shard);
+              ApplyShard(matrix, *shard);
+              st->job.controller_order = MatrixControllerOrder(matrix);
+            }
             std::vector<RunPlot> plots;
             const auto records = RunMatrixDefinition(config, matrix, st->job.save_series, st->job.jobs,
                                                      CollectRunPlots(config, plots, StderrProgress()));
+            if (shard) st->job.shard = ShardJson(config, matrix, *shard, records);
             const std::string tables = MatrixSummaryTable(records) + PaperTables(records) + HilTables(records);
             const std::string comfort = ComfortTables(records, config.analysis);
             std::cout << tables << comfort;

@@ -23,6 +23,7 @@ int main(int argc, char** argv) {
       sb::AddCompareCommand(app),
       sb::AddBaselineCommand(app),
       sb::AddHistoryCommand(app),
+      sb::AddMergeCommand(app),
   };
 
   try {

@@ -37,6 +37,10 @@ MatrixSpec Checked(const Config& config, MatrixSpec spec) {
   if (spec.scenarios.empty()) throw std::invalid_argument("no scenario selected");
   if (spec.layers.empty()) throw std::invalid_argument("no actuation layer selected");
   if (spec.repetitions < 1) throw std::invalid_argument("repetitions must be >= 1");
+  if (spec.shard_count < 1 || spec.shard_index < 0 || spec.shard_index >= spec.shard_count) {
+    throw std::invalid_argument("shard " + std::to_string(spec.shard_index) + "/" +
+                                std::to_string(spec.shard_count) + " is not K/N with 0 <= K < N");
+  }
   if (std::find(spec.controllers.begin(), spec.controllers.end(), "passive") ==
       spec.controllers.end()) {
     spec.controllers.insert(spec.controllers.begin(), "passive");
@@ -47,12 +51,15 @@ MatrixSpec Checked(const Config& config, MatrixSpec spec) {
 }
 
 std::size_t Count(const Config& config, const MatrixSpec& spec) {
-  std::size_t total = 0;
+  std::size_t groups = 0;
+  std::size_t index = 0;
   for (const auto& s : spec.scenarios) {
     const int reps = IsRandom(config.Scenario(s)) ? spec.repetitions : 1;
-    total += static_cast<std::size_t>(reps) * spec.controllers.size() * spec.layers.size();
+    for (int rep = 0; rep < reps; ++rep, ++index) {
+      if (index % static_cast<std::size_t>(spec.shard_count) == static_cast<std::size_t>(spec.shard_index)) ++groups;
+    }
   }
-  return total;
+  return groups * spec.controllers.size() * spec.layers.size();
 }
 
 }  // namespace
@@ -73,12 +80,17 @@ std::vector<RunRecord> RunMatrix(const Config& config, MatrixSpec spec,
     std::string scenario;
     int repetition;
     std::size_t first;
+    int index;  // in the whole block, before sharding
   };
   std::vector<Group> groups;
   const std::size_t per_group = spec.layers.size() * spec.controllers.size();
+  int group_index = 0;
   for (const auto& scenario_name : spec.scenarios) {
     const int reps = IsRandom(config.Scenario(scenario_name)) ? spec.repetitions : 1;
-    for (int rep = 0; rep < reps; ++rep) groups.push_back({scenario_name, rep, groups.size() * per_group});
+    for (int rep = 0; rep < reps; ++rep, ++group_index) {
+      if (group_index % spec.shard_count != spec.shard_index) continue;
+      groups.push_back({scenario_name, rep, groups.size() * per_group, group_index});
+    }
   }
 
   std::vector<RunRecord> records(total);
@@ -107,6 +119,7 @@ std::vector<RunRecord> RunMatrix(const Config& config, MatrixSpec spec,
         r.scenario = g.scenario;
         r.layer = layer;
         r.repetition = g.repetition;
+        r.group = g.index;
         r.seed = seed;
         r.status = out.status;
         r.message = out.message;

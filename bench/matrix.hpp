@@ -19,6 +19,10 @@ struct MatrixSpec {
   int repetitions = 1;  // seeds per random scenario (deterministic ones run once)
   bool keep_series = false;
   int jobs = 1;  // road instances run in parallel; results do not depend on it
+  // run only the road instances (scenario, repetition) whose index i in this block has
+  // i % shard_count == shard_index (complete passive-referenced groups)
+  int shard_index = 0;
+  int shard_count = 1;
 };
 
 // the embedded default job: the paper's five controllers on paper_road and hil_sine, mr
@@ -33,6 +37,8 @@ struct RunRecord {
   std::string scenario;
   controllers::ActuationLayer layer = controllers::ActuationLayer::kMr;
   int repetition = 0;
+  int block = 0;  // index of the matrix block (RunMatrixDefinition)
+  int group = 0;  // index of the road instance (scenario, repetition) in its block
   std::uint64_t seed = 0;
   RunStatus status = RunStatus::kOk;
   std::string message;

@@ -309,14 +309,19 @@ std::vector<RunRecord> RunMatrixDefinition(const Config& config, const MatrixDef
   }
   std::vector<RunRecord> records;
   records.reserve(total);
+  int block_index = -1;
   for (MatrixSpec b : m.blocks) {
+    ++block_index;
     b.keep_series = keep_series;
     b.jobs = jobs;
     const std::size_t offset = records.size();
     auto block = RunMatrix(config, b, [&](std::size_t done, std::size_t, const RunRecord& r) {
       if (progress) progress(offset + done, total, r);
     });
-    for (auto& r : block) records.push_back(std::move(r));
+    for (auto& r : block) {
+      r.block = block_index;
+      records.push_back(std::move(r));
+    }
   }
   return records;
 }

@@ -173,7 +173,7 @@ ResultsDoc ParseResults(const Json& raw, const std::string& source) {
         MigrateResults(raw, source, kSchemaVersionMajor, kSchemaVersionMinor, SchemaMigrations());
     out.kind = RequiredString(doc, "kind", "$");
     if (out.kind == "matrix") {
-      RejectUnknownKeys(doc, "$", {"schema_version", "build", "kind", "parameters", "runs"});
+      RejectUnknownKeys(doc, "$", {"schema_version", "build", "kind", "parameters", "runs", "shard"});
       const Json& runs = Required(doc, "runs", "$");
       if (!runs.is_array()) ThrowAtPath("$.runs", "expected an array, got " + std::string(runs.type_name()));
       for (std::size_t i = 0; i < runs.size(); ++i) {
