@@ -12,7 +12,7 @@ const std::vector<BaselineJob>& BaselineJobs() {
     active.scenarios = {"paper_road"};
     active.layers = {controllers::ActuationLayer::kIdealActive};
     return std::vector<BaselineJob>{{"ci", {mr, active}, 10.0, false},
-                                    {"reproduce", {ReproduceMatrix()}, 10.0, true}};
+                                    {"reproduce", {ReproduceMatrix()}, 20.0, true}};
   }();
   return kJobs;
 }
@@ -26,7 +26,7 @@ constexpr const char* kReadme =
     "Do not edit by hand: change the code, run `seatbench baseline update`, review the printed\n"
     "changes and commit this folder with the change that caused them.\n\n"
     "- `ci/` — the CI matrix (bench/baseline.cpp `BaselineJobs()`): summary.json, tables.md\n"
-    "- `reproduce/` — `seatbench reproduce --duration 10`: summary.json, reproduce.md\n";
+    "- `reproduce/` — `seatbench reproduce --duration 20`: summary.json, reproduce.md\n";
 
 }  // namespace
 

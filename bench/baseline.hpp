@@ -21,7 +21,8 @@ struct BaselineJob {
 };
 
 // "ci": the paper's five controllers on paper_road (2 seeds) and hil_sine under mr, and
-// on paper_road under ideal_active; "reproduce": ReproduceMatrix(); 10 s each
+// on paper_road under ideal_active, 10 s; "reproduce": ReproduceMatrix(), 20 s (so that
+// no run repeats one of "ci")
 const std::vector<BaselineJob>& BaselineJobs();
 
 struct BaselineRun {

@@ -40,7 +40,7 @@ CliCommand AddBaselineCommand(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand(
       "baseline",
       "The regression baseline: the CI matrix (paper controllers on paper_road x2 seeds and "
-      "hil_sine under mr, and on paper_road under ideal_active) and `reproduce`, 10 s each, "
+      "hil_sine under mr, and on paper_road under ideal_active, 10 s) and `reproduce` (20 s), "
       "default parameters, seed 1.");
   cmd->require_subcommand(1);
 

@@ -345,8 +345,8 @@ std::vector<Section> Sections(const Comparison& c) {
   runs(c.status, "diverged runs", "status");
   runs(c.removed_runs, "runs removed", "detail");
   runs(c.removed_metrics, "metrics removed", "metric");
-  runs(c.added_runs, "runs added (not a regression)", "detail");
-  runs(c.added_metrics, "metrics added (not a regression)", "metric");
+  runs(c.added_runs, "runs added, not a regression", "detail");
+  runs(c.added_metrics, "metrics added, not a regression", "metric");
   return out;
 }
 

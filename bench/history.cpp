@@ -21,11 +21,14 @@ using controllers::RequireObject;
 using controllers::ThrowAtPath;
 
 bool IsKeyMetric(const std::string& metric) {
-  if (metric == "diverged_count") return true;
-  for (const auto& key : ReductionKeys()) {
-    if (metric == key || metric == key + "_reduction_pct") return true;
-  }
-  return false;
+  static const std::set<std::string> kKeys{
+      "seat_accel_rms_m_per_s2", "seat_accel_rms_m_per_s2_reduction_pct",
+      "seat_vel_rms_m_per_s",    "seat_vel_rms_m_per_s_reduction_pct",
+      "seat_disp_rms_m",         "seat_disp_rms_m_reduction_pct",
+      "seat_a_w_m_per_s2",       "seat_a_w_m_per_s2_reduction_pct",
+      "seat_vdv_m_per_s1_75",    "seat_accel_band_4_12hz_rms_m_per_s2",
+      "diverged_count"};
+  return kKeys.count(metric) > 0;
 }
 
 HistoryEntry MakeHistoryEntry(const ResultSet& results, const std::string& source,

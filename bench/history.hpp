@@ -23,8 +23,9 @@ struct HistoryEntry {
   std::map<std::string, Metrics> runs;
 };
 
-// the headline metrics kept in the history: the RMS values of Tables 3–5 and comfort
-// (ReductionKeys()), their reductions against passive, and diverged_count
+// the headline metrics kept in the history: seat acceleration, velocity and displacement
+// RMS (Tables 3–5) and ISO 2631-1 a_w with their reductions against passive, VDV, the
+// 4–12 Hz band RMS, and diverged_count
 bool IsKeyMetric(const std::string& metric);
 
 // the key metrics of every run of `results`, stamped with their build and `recorded_utc`

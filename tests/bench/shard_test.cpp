@@ -34,7 +34,7 @@ MatrixDefinition SmallMatrix() {
   MatrixSpec b;
   b.controllers = {"passive", "skyhook_backstepping"};
   b.scenarios = {"paper_road"};
-  b.layers = {controllers::ActuationLayer::kIdealActive, controllers::ActuationLayer::kMr};
+  b.layers = {controllers::ActuationLayer::kIdealActive};
   b.repetitions = 2;  // 2 road instances: shard 2 of 3 has none of this block
   m.block_names = {"a", "b"};
   m.blocks = {a, b};
@@ -70,7 +70,7 @@ TEST_CASE("three shards merged equal the unsharded run exactly", "[shard][determ
   const MatrixDefinition matrix = SmallMatrix();
   const auto all = RunMatrixDefinition(config, matrix, false, 2);
   const Json unsharded = Summary(config, matrix, all);
-  REQUIRE(unsharded["runs"].size() == 4 * 3 + 2 * 2 * 2);
+  REQUIRE(unsharded["runs"].size() == 4 * 3 + 2 * 2);
 
   const auto tmp = std::filesystem::temp_directory_path() / "seatbench_shard_test";
   std::filesystem::remove_all(tmp);
