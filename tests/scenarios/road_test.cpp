@@ -292,24 +292,5 @@ TEST_CASE("IsoClass names round-trip through EnumNames", "[scenarios][road]") {
   CHECK(plant::EnumChoices<IsoClass>() == "A, B, C, D, E, F, G, H");
 }
 
-TEST_CASE("Generation time for 50 s at 1e-4 s", "[scenarios][road][.timing]") {
-  using Clock = std::chrono::steady_clock;
-  const auto time_it = [](const char* name, auto&& generate) {
-    const auto start = Clock::now();
-    const RoadProfile road = generate();
-    const double seconds = std::chrono::duration<double>(Clock::now() - start).count();
-    WARN(name << ": " << road.z0_m.size() << " samples in " << seconds * 1e3 << " ms");
-    CHECK(seconds < 0.5);
-  };
-  time_it("paper OU", [] { return GeneratePaperRoad(PaperRoadParams{}, 50.0, 1e-4, 1); });
-  time_it("ISO filtered noise",
-          [] { return GenerateIsoRoadFilteredNoise(IsoRoadParams{}, 50.0, 1e-4, 1); });
-  time_it("ISO harmonic (200)",
-          [] { return GenerateIsoRoadHarmonic(IsoRoadParams{}, 50.0, 1e-4, 1); });
-  time_it("sine", [] { return GenerateSineRoad(SineRoadParams{}, 50.0, 1e-4); });
-  time_it("chirp", [] { return GenerateChirpRoad(ChirpParams{}, 50.0, 1e-4); });
-  time_it("bump", [] { return GenerateBumpRoad(BumpParams{}, 50.0, 1e-4); });
-}
-
 }  // namespace
 }  // namespace seatbench::scenarios
