@@ -351,7 +351,10 @@ std::vector<Section> Sections(const Comparison& c) {
 }
 
 std::string DriftText(const Comparison& c) {
-  if (c.largest_rel_within == 0.0) return "all compared metrics bitwise identical";
+  if (c.largest_rel_within == 0.0) {
+    return c.moved.empty() ? "all compared metrics bitwise identical"
+                           : "the metrics within tolerance are bitwise identical";
+  }
   return "largest drift within tolerance " + FormatNumber(c.largest_rel_within, 3) +
          " relative (" + c.largest_within + ")";
 }

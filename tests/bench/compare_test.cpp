@@ -76,7 +76,7 @@ TEST_CASE("a metric just inside its tolerance passes, just outside is named", "[
   SECTION("relative default rule") {
     const auto inside = sb::Compare(Set(Summary()), Set(Summary(0.5 * (1 + 0.9e-6))), tol);
     CHECK_FALSE(inside.Regressed());
-    CHECK(inside.largest_rel_within == Approx(0.9e-6).epsilon(1e-6));
+    CHECK_THAT(inside.largest_rel_within, Catch::Matchers::WithinRel(0.9e-6, 1e-6));
     const auto outside = sb::Compare(Set(Summary()), Set(Summary(0.5 * (1 - 1.1e-6))), tol);
     REQUIRE(outside.moved.size() == 1);
     CHECK(outside.moved[0].metric == "seat_accel_rms_m_per_s2");
@@ -94,7 +94,9 @@ TEST_CASE("a metric just inside its tolerance passes, just outside is named", "[
   }
   SECTION("exact tolerance sees one ulp") {
     const double one_ulp = std::nextafter(0.5, 1.0);
-    CHECK(sb::Compare(Set(Summary()), Set(Summary(one_ulp)), sb::ExactTolerances()).Regressed());
+    const auto exact = sb::Compare(Set(Summary()), Set(Summary(one_ulp)), sb::ExactTolerances());
+    CHECK(exact.Regressed());
+    CHECK_THAT(sb::ComparisonText(exact), !Contains("all compared metrics bitwise identical"));
   }
   SECTION("NaN equals NaN only") {
     CHECK_FALSE(sb::Compare(Set(Summary(NAN)), Set(Summary(NAN)), tol).Regressed());
