@@ -1,5 +1,7 @@
 #include "scenarios/road.hpp"
 
+#include "damper/csv_fields.hpp"
+
 #include <algorithm>
 #include <charconv>
 #include <cmath>
@@ -351,25 +353,6 @@ RoadProfile GenerateBumpRoad(const BumpParams& params, double duration_s, double
 
 namespace {
 
-std::string_view Trim(std::string_view text) {
-  const auto first = text.find_first_not_of(" \t\r");
-  if (first == std::string_view::npos) return {};
-  const auto last = text.find_last_not_of(" \t\r");
-  return text.substr(first, last - first + 1);
-}
-
-std::vector<std::string_view> SplitCsvLine(std::string_view line) {
-  std::vector<std::string_view> fields;
-  std::size_t start = 0;
-  while (true) {
-    const auto comma = line.find(',', start);
-    fields.push_back(Trim(line.substr(start, comma - start)));
-    if (comma == std::string_view::npos) break;
-    start = comma + 1;
-  }
-  return fields;
-}
-
 std::string CsvWhere(const std::string& path, std::size_t line_number) {
   return "road CSV '" + path + "', line " + std::to_string(line_number);
 }
@@ -388,13 +371,13 @@ RoadProfile ReadRoadCsv(const std::string& path, double dt_s, std::optional<doub
   while (std::getline(file, line)) {
     ++line_number;
     if (line_number == 1 && line.starts_with("\xEF\xBB\xBF")) line.erase(0, 3);
-    const std::string_view trimmed = Trim(line);
+    const std::string_view trimmed = damper::Trim(line);
     if (trimmed.empty() || trimmed.front() == '#') continue;
     has_header = true;
     break;
   }
   if (!has_header) throw std::invalid_argument("road CSV '" + path + "': no header line");
-  const std::vector<std::string_view> header = SplitCsvLine(line);
+  const std::vector<std::string_view> header = damper::SplitFields(line);
   const auto find_column = [&](std::string_view name) -> std::optional<std::size_t> {
     const auto it = std::find(header.begin(), header.end(), name);
     if (it == header.end()) return std::nullopt;
@@ -403,7 +386,7 @@ RoadProfile ReadRoadCsv(const std::string& path, double dt_s, std::optional<doub
   const std::optional<std::size_t> time_column = find_column("time_s");
   const std::optional<std::size_t> distance_column = find_column("distance_m");
   const std::optional<std::size_t> z_column = find_column("z0_m");
-  std::string header_text(Trim(line));
+  std::string header_text(damper::Trim(line));
   if (!z_column) {
     throw std::invalid_argument(CsvWhere(path, line_number) + ": header has no column 'z0_m' (" +
                                 "header: " + header_text + ")");
@@ -431,9 +414,7 @@ RoadProfile ReadRoadCsv(const std::string& path, double dt_s, std::optional<doub
   std::size_t previous_line = 0;
   const auto parse = [&](std::string_view text, std::string_view column) {
     double value = 0.0;
-    const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), value);
-    if (text.empty() || error != std::errc() || end != text.data() + text.size() ||
-        !std::isfinite(value)) {
+    if (!damper::ParseNumber(text, value)) {
       throw std::invalid_argument(CsvWhere(path, line_number) + ": column '" + std::string(column) +
                                   "': '" + std::string(text) + "' is not a finite number");
     }
@@ -441,9 +422,9 @@ RoadProfile ReadRoadCsv(const std::string& path, double dt_s, std::optional<doub
   };
   while (std::getline(file, line)) {
     ++line_number;
-    const std::string_view trimmed = Trim(line);
+    const std::string_view trimmed = damper::Trim(line);
     if (trimmed.empty() || trimmed.front() == '#') continue;
-    const std::vector<std::string_view> fields = SplitCsvLine(trimmed);
+    const std::vector<std::string_view> fields = damper::SplitFields(trimmed);
     if (fields.size() < needed_fields) {
       throw std::invalid_argument(CsvWhere(path, line_number) + ": expected at least " +
                                   std::to_string(needed_fields) + " fields, found " +
