@@ -13,6 +13,21 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 option(SEATBENCH_BUILD_TESTS "Build the Catch2 test suite" ON)
 option(SEATBENCH_BUILD_BENCHMARKS "Build the Google Benchmark suite" ON)
+option(SEATBENCH_BUILD_FUZZERS "Build the libFuzzer targets in fuzz/ (clang only)" OFF)
+option(SEATBENCH_WERROR "Treat warnings on the project's own code as errors (CI builds)" OFF)
+set(SEATBENCH_SANITIZE "" CACHE STRING
+    "Sanitizers for every target, e.g. address,undefined (empty: none)")
+
+if(SEATBENCH_SANITIZE)
+  # a sanitizer finding aborts the test that hit it instead of printing and going on
+  add_compile_options(-fsanitize=${SEATBENCH_SANITIZE} -fno-sanitize-recover=all
+                      -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=${SEATBENCH_SANITIZE})
+endif()
+if(SEATBENCH_BUILD_FUZZERS)
+  # coverage instrumentation for the libraries; only the fuzz targets link libFuzzer's main
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3.10 REQUIRED)
@@ -20,9 +35,12 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(FFTW3 REQUIRED IMPORTED_TARGET fftw3)
 find_package(CLI11 2.0 REQUIRED)
 
-# warnings on the project's own code only
+# warnings on the project's own code only (imported libraries are SYSTEM includes)
 add_library(seatbench_warnings INTERFACE)
 target_compile_options(seatbench_warnings INTERFACE -Wall -Wextra -Wpedantic)
+if(SEATBENCH_WERROR)
+  target_compile_options(seatbench_warnings INTERFACE -Werror)
+endif()
 
 # every folder includes from the repository root
 add_library(seatbench_root INTERFACE)
@@ -40,4 +58,8 @@ if(SEATBENCH_BUILD_TESTS)
   find_package(Catch2 2.13 REQUIRED)
   include(Catch)
   add_subdirectory(tests)
+endif()
+
+if(SEATBENCH_BUILD_FUZZERS)
+  add_subdirectory(fuzz)
 endif()
