@@ -5,17 +5,27 @@
 #   ./dev.sh seatbench ARGS...             any seatbench command
 #   ./dev.sh bench [benchmark options]     the micro benchmarks (JSON: results/out/micro.json)
 #   ./dev.sh build | deps
+# CI stages (.ci/run runs them in this order after `test`; README "CI stages"):
+#   ./dev.sh asan                          the whole suite built with ASan + UBSan (build-asan)
+#   ./dev.sh tidy                          clang-tidy (.clang-tidy) over the sources (build-tidy)
+#   ./dev.sh fuzz [SECONDS]                each libFuzzer target for SECONDS, default 30 (build-fuzz)
+# SEATBENCH_WERROR=ON makes warnings on the project's own code errors (CI sets it).
 set -euo pipefail
 cd "$(dirname "$0")"
 
 BUILD_DIR=${SEATBENCH_BUILD_DIR:-build}
 BUILD_TYPE=${SEATBENCH_BUILD_TYPE:-Release}
+WERROR=${SEATBENCH_WERROR:-OFF}
+JOBS=$(nproc)
 PACKAGES=(cmake g++ make pkg-config libeigen3-dev nlohmann-json3-dev libfftw3-dev
           libbenchmark-dev catch2 libcli11-dev gnuplot-nox)
+# the sanitizer, clang-tidy and libFuzzer stages also need clang 14 and its runtimes
+CI_PACKAGES=(clang-14 clang-tidy-14 libclang-rt-14-dev)
+FUZZ_TARGETS=(params_json matrix_json tolerances_json damper_json rig_csv road_csv)
 
 deps() {
   local missing=()
-  for p in "${PACKAGES[@]}"; do
+  for p in "${PACKAGES[@]}" "$@"; do
     dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
   done
   [ ${#missing[@]} -eq 0 ] && return 0
@@ -28,8 +38,51 @@ deps() {
 
 build() {
   deps
-  cmake -S . -B "$BUILD_DIR" -DCMAKE_BUILD_TYPE="$BUILD_TYPE" >/dev/null
-  cmake --build "$BUILD_DIR" -j"$(nproc)"
+  cmake -S . -B "$BUILD_DIR" -DCMAKE_BUILD_TYPE="$BUILD_TYPE" -DSEATBENCH_WERROR="$WERROR" >/dev/null
+  cmake --build "$BUILD_DIR" -j"$JOBS"
+}
+
+# g++ with AddressSanitizer and UndefinedBehaviorSanitizer (-O1, assertions on); any finding
+# aborts the test that hit it
+asan() {
+  deps "${CI_PACKAGES[@]}"
+  cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG="-g -O1" \
+    -DSEATBENCH_SANITIZE=address,undefined -DSEATBENCH_BUILD_BENCHMARKS=OFF \
+    -DSEATBENCH_WERROR="$WERROR" >/dev/null
+  cmake --build build-asan -j"$JOBS"
+  ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1 \
+    ctest --test-dir build-asan --output-on-failure -j"$JOBS" "$@"
+}
+
+# clang-tidy 14 over every project source in compile_commands.json; a finding fails
+tidy() {
+  deps "${CI_PACKAGES[@]}"
+  CXX=clang++-14 cmake -S . -B build-tidy -DCMAKE_BUILD_TYPE=Release >/dev/null
+  # the generated build_info.cpp is not a project source
+  run-clang-tidy-14 -p build-tidy -j"$JOBS" -quiet "$@" \
+    "^$PWD/(plant|damper|controllers|scenarios|analysis|bench|fuzz|tests)/"
+}
+
+# clang 14 libFuzzer targets (ASan + UBSan) over a copy of the checked-in corpora; a crash,
+# leak, timeout or out-of-memory input is written to build-fuzz/crashes/ and fails
+fuzz() {
+  local seconds=${1:-30}
+  deps "${CI_PACKAGES[@]}"
+  CXX=clang++-14 cmake -S . -B build-fuzz -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+    -DSEATBENCH_BUILD_FUZZERS=ON -DSEATBENCH_SANITIZE=address,undefined \
+    -DSEATBENCH_BUILD_TESTS=OFF -DSEATBENCH_BUILD_BENCHMARKS=OFF -DSEATBENCH_WERROR="$WERROR" >/dev/null
+  cmake --build build-fuzz -j"$JOBS" --target "${FUZZ_TARGETS[@]/#/fuzz_}"
+  mkdir -p build-fuzz/crashes
+  for t in "${FUZZ_TARGETS[@]}"; do
+    # new inputs go to a scratch corpus, never into tests/
+    rm -rf "build-fuzz/corpus/$t" && mkdir -p "build-fuzz/corpus/$t"
+    echo "fuzz_$t: ${seconds} s" >&2
+    "build-fuzz/fuzz/fuzz_$t" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 \
+      -max_len=8192 -print_final_stats=1 -artifact_prefix="build-fuzz/crashes/$t-" \
+      "build-fuzz/corpus/$t" "tests/fuzz/corpus/$t" 2>"build-fuzz/fuzz_$t.log" || {
+        tail -n 60 "build-fuzz/fuzz_$t.log" >&2; return 1; }
+    grep -E "stat::number_of_executed_units|Done [0-9]+ runs" "build-fuzz/fuzz_$t.log" >&2
+  done
 }
 
 cmd=${1:-run}
@@ -42,6 +95,10 @@ case "$cmd" in
   bench) build; mkdir -p results/out
          "$BUILD_DIR/bench/seatbench_micro" --benchmark_out=results/out/micro.json \
            --benchmark_out_format=json "$@" ;;
-  test) build; ctest --test-dir "$BUILD_DIR" --output-on-failure -j"$(nproc)" "$@" ;;
-  *) echo "usage: ./dev.sh run|test|bench|seatbench ARGS|build|deps" >&2; exit 2 ;;
+  test) build; ctest --test-dir "$BUILD_DIR" --output-on-failure -j"$JOBS" "$@" ;;
+  asan) asan "$@" ;;
+  tidy) tidy "$@" ;;
+  fuzz) fuzz "$@" ;;
+  *) echo "usage: ./dev.sh run|test|bench|seatbench ARGS|build|deps|asan|tidy|fuzz [SECONDS]" >&2
+     exit 2 ;;
 esac

@@ -12,6 +12,7 @@ add_library(seatbench_bench STATIC
   baseline.cpp
   compare.cpp
   config.cpp
+  damper_model.cpp
   gnuplot.cpp
   history.cpp
   html_report.cpp

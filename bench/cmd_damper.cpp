@@ -7,6 +7,8 @@
 #include <sstream>
 
 #include "bench/cli.hpp"
+#include "bench/config.hpp"
+#include "bench/damper_model.hpp"
 #include "controllers/param_json.hpp"
 #include "damper/rig_synth.hpp"
 #include "scenarios/rng.hpp"
@@ -33,26 +35,10 @@ struct SynthCli {
   dm::SynthNoise noise;
 };
 
-Json ReadJsonFile(const std::string& path) {
-  std::ifstream file(path);
-  if (!file) throw std::invalid_argument("'" + path + "': cannot open the file");
-  std::stringstream text;
-  text << file.rdbuf();
-  return ParseJsonText(text.str(), path);
-}
-
-// the model's parameters: defaults, or a JSON object of the model's keys; for tanh also a
-// parameter file with a "damper" section (what `seatbench identify` writes)
+// the model's parameters: defaults, or a JSON file (bench/damper_model.hpp)
 dm::DamperModelParams ModelParams(const SynthCli& c) {
-  const Json j = c.model_params.empty() ? Json::object() : ReadJsonFile(c.model_params);
-  const std::string where = c.model_params.empty() ? "$" : c.model_params + ": $";
-  if (c.model == "tanh") {
-    if (j.is_object() && j.contains("damper")) return LoadConfigFile(c.model_params).spec.damper;
-    return controllers::ReadParams<dm::MrDamperParams>(j, where);
-  }
-  if (c.model == "bouc_wen") return controllers::ReadParams<dm::BoucWenParams>(j, where);
-  if (c.model == "bingham") return controllers::ReadParams<dm::BinghamParams>(j, where);
-  throw std::invalid_argument("--model '" + c.model + "': expected tanh, bouc_wen or bingham");
+  if (c.model_params.empty()) return ParseDamperModel(Json::object(), c.model, "defaults");
+  return ParseDamperModel(ReadJsonFile(c.model_params), c.model, c.model_params);
 }
 
 int RunSynth(SynthCli& c) {

@@ -37,11 +37,9 @@ double Median(std::vector<double> v) {
 
 }  // namespace
 
-CsvColumns ReadCsvColumns(const std::string& path, const std::vector<CsvColumnRequest>& columns,
-                          bool skip_bad_rows, std::string_view what) {
-  std::ifstream file(path);
-  if (!file) throw std::invalid_argument(std::string(what) + " '" + path + "': cannot open the file");
-
+CsvColumns ReadCsvColumns(std::istream& file, const std::string& path,
+                          const std::vector<CsvColumnRequest>& columns, bool skip_bad_rows,
+                          std::string_view what) {
   CsvColumns out;
   std::string line;
   std::size_t line_number = 0;
@@ -144,7 +142,13 @@ double RigSeries::MeanVoltage() const {
   return std::accumulate(phi_v.begin(), phi_v.end(), 0.0) / static_cast<double>(phi_v.size());
 }
 
-RigSeries ReadRigCsv(const std::string& path, const RigCsvOptions& o) {
+RigSeries ReadRigCsv(const std::string& path, const RigCsvOptions& options) {
+  std::ifstream file(path);
+  if (!file) throw std::invalid_argument("rig CSV '" + path + "': cannot open the file");
+  return ReadRigCsv(file, path, options);
+}
+
+RigSeries ReadRigCsv(std::istream& file, const std::string& path, const RigCsvOptions& o) {
   constexpr std::string_view kWhat = "rig CSV";
   const bool has_constant = o.constant_voltage_v.has_value();
   if (has_constant && !std::isfinite(*o.constant_voltage_v)) {
@@ -158,7 +162,7 @@ RigSeries ReadRigCsv(const std::string& path, const RigCsvOptions& o) {
       {o.voltage_col, !has_constant},
       {o.vel_col.empty() ? kDefaultVelocityColumn : o.vel_col, !o.vel_col.empty()},
       {o.acc_col.empty() ? kDefaultAccelerationColumn : o.acc_col, !o.acc_col.empty()}};
-  CsvColumns csv = ReadCsvColumns(path, requests, o.skip_bad_rows, kWhat);
+  CsvColumns csv = ReadCsvColumns(file, path, requests, o.skip_bad_rows, kWhat);
 
   RigSeries raw;
   raw.source = path;

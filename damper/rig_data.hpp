@@ -5,6 +5,7 @@
 // taken from columns when there are any, else derived from the displacement by a
 // Savitzky–Golay differentiator whose window, order and accurate band are reported.
 #include <cstddef>
+#include <iosfwd>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -33,13 +34,15 @@ struct CsvColumns {
   static constexpr std::size_t kMaxListedLines = 20;
 };
 
-// Reads the requested numeric columns of a comma-separated file. The header is the first line
+// Reads the requested numeric columns of comma-separated text. The header is the first line
 // that is neither blank nor a '#' comment (a UTF-8 BOM and surrounding double quotes are
 // stripped); blank and comment lines are ignored. A row with too few fields or a value that
-// is not a finite number throws std::invalid_argument "<what> '<path>', line N: …", or is
-// skipped and counted when skip_bad_rows. `what` names the file kind in messages.
-CsvColumns ReadCsvColumns(const std::string& path, const std::vector<CsvColumnRequest>& columns,
-                          bool skip_bad_rows, std::string_view what);
+// is not a finite number throws std::invalid_argument "<what> '<source>', line N: …", or is
+// skipped and counted when skip_bad_rows. `what` names the file kind and `source` the file
+// in messages.
+CsvColumns ReadCsvColumns(std::istream& in, const std::string& source,
+                          const std::vector<CsvColumnRequest>& columns, bool skip_bad_rows,
+                          std::string_view what);
 
 // ---- units ----
 
@@ -116,7 +119,10 @@ struct RigSeries {
   double MeanVoltage() const;
 };
 
+// throws std::invalid_argument naming the file for an unreadable file or bad content
 RigSeries ReadRigCsv(const std::string& path, const RigCsvOptions& options);
+// the same from a stream; `source` names it in messages
+RigSeries ReadRigCsv(std::istream& in, const std::string& source, const RigCsvOptions& options);
 
 // the samples before and from the time t_first + (1 − fraction)·span, for a time-contiguous
 // hold-out (fraction in [0, 1))

@@ -360,9 +360,14 @@ std::string CsvWhere(const std::string& path, std::size_t line_number) {
 }  // namespace
 
 RoadProfile ReadRoadCsv(const std::string& path, double dt_s, std::optional<double> speed_m_per_s) {
-  CheckPositive("dt_s", dt_s, "s");
   std::ifstream file(path);
   if (!file) throw std::runtime_error("road CSV '" + path + "': cannot open the file");
+  return ReadRoadCsv(file, path, dt_s, speed_m_per_s);
+}
+
+RoadProfile ReadRoadCsv(std::istream& file, const std::string& path, double dt_s,
+                        std::optional<double> speed_m_per_s) {
+  CheckPositive("dt_s", dt_s, "s");
 
   // header: first line that is neither blank nor a comment
   std::string line;

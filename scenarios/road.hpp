@@ -7,6 +7,7 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <iosfwd>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -301,6 +302,9 @@ RoadProfile GenerateBumpRoad(const BumpParams& params, double duration_s, double
 /// std::invalid_argument naming the file, line and column for a missing column, a non-numeric
 /// or non-finite value, a short row, a non-increasing time or fewer than two data rows.
 RoadProfile ReadRoadCsv(const std::string& path, double dt_s, std::optional<double> speed_m_per_s);
+/// The same from a stream (only std::invalid_argument); `source` names it in messages.
+RoadProfile ReadRoadCsv(std::istream& in, const std::string& source, double dt_s,
+                        std::optional<double> speed_m_per_s);
 
 }  // namespace seatbench::scenarios
 

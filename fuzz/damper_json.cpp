@@ -1,0 +1,14 @@
+// A damper synth --model-params file, for each forward model (bench/damper_model.hpp).
+#include "bench/config.hpp"
+#include "bench/damper_model.hpp"
+#include "fuzz/fuzz_target.hpp"
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  namespace sb = seatbench::bench;
+  const std::string text = seatbench::fuzz::Text(data, size);
+  for (const char* model : {"tanh", "bouc_wen", "bingham"}) {
+    seatbench::fuzz::AcceptOrReject(
+        [&] { sb::ParseDamperModel(sb::ParseJsonText(text, "fuzz.json"), model, "fuzz.json"); });
+  }
+  return 0;
+}
