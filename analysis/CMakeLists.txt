@@ -1,6 +1,7 @@
 # statistics, Welch PSD (FFTW), ISO 2631-1 weighting and comfort metrics
 add_library(seatbench_analysis STATIC
   biquad.cpp
+  inference.cpp
   iso2631.cpp
   statistics.cpp
   welch_psd.cpp
