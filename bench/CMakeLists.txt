@@ -8,6 +8,19 @@ add_custom_target(seatbench_build_info
   BYPRODUCTS ${BUILD_INFO_CPP}
   COMMENT "build info")
 
+# embedded parameter presets: every bench/presets/<name>.json compiled in as a string
+file(GLOB SEATBENCH_PRESET_FILES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/presets/*.json)
+list(SORT SEATBENCH_PRESET_FILES)
+set(SEATBENCH_PRESET_ENTRIES "")
+foreach(preset_file IN LISTS SEATBENCH_PRESET_FILES)
+  get_filename_component(preset_name ${preset_file} NAME_WE)
+  file(READ ${preset_file} preset_text)
+  string(APPEND SEATBENCH_PRESET_ENTRIES "    {\"${preset_name}\", R\"seatbench_preset(${preset_text})seatbench_preset\"},\n")
+  set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${preset_file})
+endforeach()
+set(PRESET_DATA_CPP ${CMAKE_CURRENT_BINARY_DIR}/preset_data.cpp)
+configure_file(preset_data.cpp.in ${PRESET_DATA_CPP} @ONLY)
+
 add_library(seatbench_bench STATIC
   baseline.cpp
   compare.cpp
@@ -19,13 +32,15 @@ add_library(seatbench_bench STATIC
   matrix.cpp
   matrix_file.cpp
   metrics.cpp
+  preset.cpp
   report.cpp
   results_io.cpp
   scenario_catalog.cpp
   shard.cpp
   simulation.cpp
   text_table.cpp
-  ${BUILD_INFO_CPP})
+  ${BUILD_INFO_CPP}
+  ${PRESET_DATA_CPP})
 add_library(seatbench::bench ALIAS seatbench_bench)
 add_dependencies(seatbench_bench seatbench_build_info)
 target_link_libraries(seatbench_bench

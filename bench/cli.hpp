@@ -21,6 +21,7 @@ struct CliCommand {
 
 // options shared by the jobs that run a matrix (run, reproduce)
 struct JobOptions {
+  std::string preset;  // embedded preset name or preset file, applied before params_file
   std::string params_file;
   std::string out_dir;
   std::optional<std::uint64_t> seed;  // else the configured seed
@@ -34,7 +35,7 @@ struct JobOptions {
 
 void AddJobOptions(CLI::App& cmd, JobOptions& o, const std::string& default_out);
 
-// `base` with the parameter file (if any) and the command-line overrides applied
+// `base` with the preset, the parameter file (if any) and the command-line overrides applied
 Config LoadJobConfig(const JobOptions& o, Config base = {});
 
 // "ideal_active,mr" → layers; throws naming an unknown layer

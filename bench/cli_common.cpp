@@ -5,6 +5,7 @@
 #include <thread>
 
 #include "bench/cli.hpp"
+#include "bench/preset.hpp"
 #include "bench/report.hpp"
 
 namespace seatbench::bench {
@@ -13,6 +14,8 @@ namespace sc = controllers;
 
 void AddJobOptions(CLI::App& cmd, JobOptions& o, const std::string& default_out) {
   o.out_dir = default_out;
+  cmd.add_option("--preset", o.preset,
+                 "parameter preset applied before --params: " + PresetNames() + ", or a preset file (.json)");
   cmd.add_option("--params", o.params_file,
                  "JSON parameter file overriding the embedded defaults (see `seatbench list parameters`)")
       ->check(CLI::ExistingFile);
@@ -31,11 +34,13 @@ void AddJobOptions(CLI::App& cmd, JobOptions& o, const std::string& default_out)
 }
 
 Config LoadJobConfig(const JobOptions& o, Config base) {
-  Config config = o.params_file.empty() ? std::move(base) : LoadConfigFile(o.params_file, std::move(base));
+  Config config = o.preset.empty() ? std::move(base) : ApplyPreset(FindPreset(o.preset), std::move(base));
+  if (!o.params_file.empty()) config = LoadConfigFile(o.params_file, std::move(config));
   if (o.seed) config.seed = *o.seed;
   if (o.duration_s > 0.0) {
     config.spec.sim.duration_s = o.duration_s;
     config.spec.Validate();
+    config.origins["simulation.duration_s"] = {plant::Provenance::kAssumed, "command line --duration"};
   }
   return config;
 }

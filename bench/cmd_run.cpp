@@ -6,6 +6,7 @@
 #include "bench/cli.hpp"
 #include "bench/matrix_file.hpp"
 #include "bench/html_report.hpp"
+#include "bench/preset.hpp"
 #include "bench/report.hpp"
 #include "bench/shard.hpp"
 
@@ -83,7 +84,11 @@ CliCommand AddReproduceCommand(CLI::App& app) {
             matrix.jobs = job->jobs;
             std::vector<RunPlot> plots;
             const auto records = RunMatrix(config, matrix, CollectRunPlots(config, plots, StderrProgress()));
-            const std::string text = ReproduceTables(records, "paper_road");
+            std::string text = ReproduceTables(records, "paper_road");
+            if (!job->preset.empty()) {
+              const Preset preset = FindPreset(job->preset);
+              text = "Parameters: preset " + preset.name + " (" + preset.doc + ")\n\n" + text;
+            }
             std::cout << text;
             const std::string tables = PaperTables(records);
             const std::string comfort = ComfortTables(records, config.analysis);

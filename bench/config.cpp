@@ -1,5 +1,6 @@
 #include "bench/config.hpp"
 
+#include <algorithm>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
@@ -31,7 +32,26 @@ std::unique_ptr<controllers::Controller> Config::MakeController(std::string_view
                                                 "$.controllers." + std::string(name));
 }
 
-Config ParseConfig(const Json& j, Config base) {
+std::vector<std::string> ParameterPaths(const Json& j) {
+  std::vector<std::string> paths;
+  if (!j.is_object()) return paths;
+  for (const auto& section : j.items()) {
+    if (section.key() == "seed" || !section.value().is_object()) continue;
+    // controllers and scenarios hold one object of fields per name
+    const bool named = section.key() == "controllers" || section.key() == "scenarios";
+    for (const auto& item : section.value().items()) {
+      const std::string path = section.key() + "." + item.key();
+      if (!named) {
+        paths.push_back(path);
+      } else if (item.value().is_object()) {
+        for (const auto& field : item.value().items()) paths.push_back(path + "." + field.key());
+      }
+    }
+  }
+  return paths;
+}
+
+Config ParseConfig(const Json& j, Config base, const ParamOrigin& origin) {
   controllers::RequireObject(j, "$");
   controllers::RejectUnknownKeys(
       j, "$",
@@ -93,6 +113,7 @@ Config ParseConfig(const Json& j, Config base) {
     }
   }
   base.spec.Validate();
+  for (const auto& path : ParameterPaths(j)) base.origins[path] = origin;
   return base;
 }
 
@@ -116,7 +137,7 @@ Json ReadJsonFile(const std::string& path) {
 Config LoadConfigFile(const std::string& path, Config base) {
   const Json j = ReadJsonFile(path);
   try {
-    return ParseConfig(j, std::move(base));
+    return ParseConfig(j, std::move(base), {plant::Provenance::kAssumed, "params file " + path});
   } catch (const std::invalid_argument& e) {
     throw std::invalid_argument(path + ": " + e.what());
   }
@@ -140,6 +161,16 @@ Json DescribeConfig(const Config& config, const std::vector<std::string>& contro
   for (const auto& name : scenarios) {
     const ScenarioDef& def = config.Scenario(name);
     out["scenarios"][name] = {{"generator", def.generator}, {"params", DescribeScenario(def)}};
+  }
+  for (const auto& [path, origin] : config.origins) {
+    // "scenarios.<name>.<field>" lives under the scenario's "params"
+    std::string pointer = "/" + path;
+    std::replace(pointer.begin(), pointer.end(), '.', '/');
+    if (path.rfind("scenarios.", 0) == 0) pointer.insert(pointer.rfind('/'), "/params");
+    const Json::json_pointer at(pointer);
+    if (!out.contains(at)) continue;  // a controller or scenario this job does not describe
+    out[at]["provenance"] = std::string(plant::ToString(origin.provenance));
+    out[at]["source"] = origin.source;
   }
   return out;
 }

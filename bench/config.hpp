@@ -22,6 +22,9 @@ struct Config {
   std::vector<ScenarioDef> scenarios = BuiltinScenarios();
   AnalysisParams analysis;  // PSD segment, reported bands, chattering cut-off
   std::uint64_t seed = 1;
+  // the fields set over the defaults, keyed by their path in the parameters block
+  // ("plant.m_s_kg", "controllers.smc.c1_per_s2", "scenarios.paper_road.intensity_q")
+  std::map<std::string, ParamOrigin> origins;
 
   // the scenario of that name; throws listing the known ones
   const ScenarioDef& Scenario(std::string_view name) const;
@@ -32,11 +35,17 @@ struct Config {
 };
 
 // strict: unknown keys, wrong types and out-of-range values throw std::invalid_argument
-// naming the JSON path ("$.plant.m_s_kg: ...")
-Config ParseConfig(const Json& j, Config base = {});
+// naming the JSON path ("$.plant.m_s_kg: ..."); every field `j` sets is recorded in
+// `origins` with `origin` (the base seed is a job setting, not a parameter)
+Config ParseConfig(const Json& j, Config base = {},
+                   const ParamOrigin& origin = {plant::Provenance::kAssumed, "parameter JSON"});
 
-// reads and parses a file over `base`; messages name the file (and the parse position)
+// reads and parses a file over `base` (origin: Assumed, "params file <path>"); messages
+// name the file (and the parse position)
 Config LoadConfigFile(const std::string& path, Config base = {});
+
+// the paths ("plant.m_s_kg") of the fields a parameter JSON sets (sorted)
+std::vector<std::string> ParameterPaths(const Json& j);
 
 // the JSON document of a file; messages name the file (and the parse position)
 Json ReadJsonFile(const std::string& path);
@@ -44,7 +53,8 @@ Json ReadJsonFile(const std::string& path);
 // parses JSON text; a syntax error names `source` and the byte position
 Json ParseJsonText(const std::string& text, const std::string& source);
 
-// every resolved parameter with unit and provenance, for results files and `list`
+// every resolved parameter with unit and provenance, for results files and `list`; a field
+// in `origins` carries that provenance and a "source" key
 Json DescribeConfig(const Config& config, const std::vector<std::string>& controllers,
                     const std::vector<std::string>& scenarios);
 

@@ -159,7 +159,9 @@ MatrixDefinition ParseMatrix(const Json& j, const std::string& source, Config& c
                        "scenarios", "blocks", "controllers", "layers"});
     MatrixDefinition m;
     m.name = j.value("name", std::string("matrix"));
-    if (j.contains("parameters")) config = ParseConfig(j["parameters"], config);
+    if (j.contains("parameters")) {
+      config = ParseConfig(j["parameters"], config, {plant::Provenance::kAssumed, "matrix file " + source});
+    }
     if (j.contains("seed")) {
       if (!j["seed"].is_number_unsigned()) ThrowAtPath("$.seed", "expected a non-negative integer");
       config.seed = j["seed"].get<std::uint64_t>();
