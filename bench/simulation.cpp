@@ -276,6 +276,7 @@ RunOutput Loop(const RunSpec& spec, controllers::Controller& controller,
   State zr = State::Zero();
   double e1 = 0.0;
   double xdd_prev = 0.0;
+  double seat_accel_prev = 0.0;
   controllers::Observation obs;
   obs.dt_s = sim.dt_ctrl_s;
   using Clock = std::chrono::steady_clock;
@@ -293,6 +294,7 @@ RunOutput Loop(const RunSpec& spec, controllers::Controller& controller,
     obs.c_sh_n_s_per_m = reference.SkyhookCoefficient(zr);
     obs.e1_m_s = e1;
     obs.stroke_accel_m_per_s2 = xdd_prev;
+    obs.seat_accel_m_per_s2 = seat_accel_prev;
     const auto t0 = Clock::now();
     const controllers::Command cmd = controller.Step(obs);
     const auto t1 = Clock::now();
@@ -350,6 +352,7 @@ RunOutput Loop(const RunSpec& spec, controllers::Controller& controller,
     }
     path.EndPeriod();
     xdd_prev = xdd;
+    seat_accel_prev = dz[plant::kVs];
 
     if (!x.allFinite() || !zr.allFinite() || x.cwiseAbs().maxCoeff() > kDivergenceBound) {
       std::ostringstream msg;

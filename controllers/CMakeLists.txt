@@ -1,10 +1,18 @@
 add_library(seatbench_controllers STATIC
   actuation.cpp
+  add.cpp
   controller.cpp
   fuzzy_smc.cpp
+  groundhook.cpp
+  hybrid_skyhook_groundhook.cpp
+  lqr_clipped.cpp
+  on_off.cpp
   param_json.cpp
   registry.cpp
-  tracking.cpp)
+  sh_add.cpp
+  skyhook_continuous.cpp
+  skyhook_onoff.cpp
+  tracking.cpp
 add_library(seatbench::controllers ALIAS seatbench_controllers)
 target_link_libraries(seatbench_controllers
   PUBLIC seatbench::plant seatbench::damper nlohmann_json::nlohmann_json

@@ -14,7 +14,7 @@ Actuation Actuator::Apply(const Command& command, const Observation& obs) noexce
   }
   const State& z = obs.plant;
   double force = command.force_n;
-  if (params_.semi_active_gate && z[kVs] * (z[kVs] - z[kVv]) < 0.0) force = 0.0;
+  if (params_.semi_active_gate && command.eq22_gate && z[kVs] * (z[kVs] - z[kVv]) < 0.0) force = 0.0;
   a.demanded_force_n = force;
   switch (params_.layer) {
     case ActuationLayer::kIdealActive:

@@ -21,15 +21,28 @@ struct Observation {
   double c_sh_n_s_per_m = 0.0;           // the reference's skyhook coefficient now (eq. 9)
   double e1_m_s = 0.0;                   // ∫(z_s − z_rs) dt (eq. 11)
   double stroke_accel_m_per_s2 = 0.0;    // ẍ at the previous sample (for sgn(ẍ) and m_f ẍ)
+  double seat_accel_m_per_s2 = 0.0;      // z̈_s at the previous sample (ADD, SH-ADD)
 };
 
 struct Command {
   bool force_based = true;
   double force_n = 0.0;    // desired damper force F_d (force_based)
   double voltage_v = 0.0;  // command voltage (!force_based)
+  // false for a force law that applies its own semi-active condition (the Karnopp-family
+  // baselines): the actuation then skips eq. 22's skyhook gate, which belongs to the
+  // paper's tracking laws (groundhook's dissipative side is not eq. 22's)
+  bool eq22_gate = true;
   // the law's sliding surface s for reporting (NaN when the law has none)
   double sliding_surface = std::numeric_limits<double>::quiet_NaN();
 };
+
+// the force command of a law that clips itself to the dissipative side (eq22_gate off)
+inline Command SelfClippedForce(double force_n) noexcept {
+  Command c;
+  c.force_n = force_n;
+  c.eq22_gate = false;
+  return c;
+}
 
 class Controller {
  public:
