@@ -457,6 +457,15 @@ RoadProfile ReadRoadCsv(std::istream& file, const std::string& path, double dt_s
   const double t_first_s = t_s.front();
   for (double& t : t_s) t -= t_first_s;
   const double span_s = t_s.back();
+  // the resampled profile must fit in memory: 1e8 samples (10 000 s at dt 1e-4 s)
+  constexpr double kMaxSamples = 1e8;
+  if (!(span_s / dt_s < kMaxSamples)) {
+    std::ostringstream out;
+    out << "road CSV '" << path << "': the profile spans " << span_s << " s, "
+        << span_s / dt_s << " samples at dt_s = " << dt_s << " s; at most " << kMaxSamples
+        << " (shorten the file or use a larger time step)";
+    throw std::invalid_argument(out.str());
+  }
   const auto count = static_cast<std::size_t>(std::floor(span_s / dt_s * (1.0 + 1e-9))) + 1;
   RoadProfile road{dt_s, std::vector<double>(count)};
   std::size_t j = 0;

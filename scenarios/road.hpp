@@ -300,7 +300,8 @@ RoadProfile GenerateBumpRoad(const BumpParams& params, double duration_s, double
 /// strictly increasing; the profile is shifted to start at t = 0 and covers
 /// [0, t_last − t_first]. Throws std::runtime_error when the file cannot be opened, and
 /// std::invalid_argument naming the file, line and column for a missing column, a non-numeric
-/// or non-finite value, a short row, a non-increasing time or fewer than two data rows.
+/// or non-finite value, a short row, a non-increasing time, fewer than two data rows or a
+/// profile of more than 1e8 samples at dt_s.
 RoadProfile ReadRoadCsv(const std::string& path, double dt_s, std::optional<double> speed_m_per_s);
 /// The same from a stream (only std::invalid_argument); `source` names it in messages.
 RoadProfile ReadRoadCsv(std::istream& in, const std::string& source, double dt_s,

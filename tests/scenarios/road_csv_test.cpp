@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 #include <stdexcept>
 #include <string>
 
@@ -116,6 +117,19 @@ TEST_CASE("Road CSV errors name the file and line and column", "[scenarios][csv]
     CHECK_THROWS_WITH(ReadRoadCsv(file.path(), 0.0, std::nullopt), Contains("dt_s = 0"));
     const TempCsv empty("empty", "# nothing\n\n");
     CHECK_THROWS_WITH(ReadRoadCsv(empty.path(), 1e-3, std::nullopt), Contains("no header"));
+  }
+}
+
+TEST_CASE("Road CSV from a stream; a profile beyond 1e8 samples is refused", "[scenarios][csv]") {
+  std::istringstream ok("time_s,z0_m\n0,0\n0.002,0.002\n");
+  const RoadProfile road = ReadRoadCsv(ok, "mem.csv", 1e-3, std::nullopt);
+  REQUIRE(road.z0_m.size() == 3);
+  CHECK_THAT(road.z0_m[1], WithinAbs(0.001, 1e-15));
+  // 1e10 samples would exhaust memory; 1e303 does not fit a size_t
+  for (const char* end : {"1e7", "1e300"}) {
+    std::istringstream in(std::string("time_s,z0_m\n0,0\n") + end + ",0\n");
+    CHECK_THROWS_WITH(ReadRoadCsv(in, "long.csv", 1e-3, std::nullopt),
+                      Contains("'long.csv'") && Contains("at most 1e+08"));
   }
 }
 
