@@ -1,6 +1,7 @@
 seatbench_test_suite(controllers
   SOURCES
     actuation_test.cpp
+    baselines_test.cpp
     force_law_test.cpp
     lyapunov_test.cpp
     registry_contract_test.cpp

@@ -19,7 +19,7 @@ namespace {
 using Catch::Matchers::Contains;
 
 // a deterministic spread of observations: displacements to ±5 cm, velocities to ±0.8 m/s,
-// both skyhook states, stroke accelerations to ±30 m/s², then a few extreme ones
+// both skyhook states, stroke and seat accelerations to ±30 m/s², then a few extreme ones
 std::vector<Observation> Observations(std::uint64_t seed, int count) {
   scenarios::Rng rng(seed);
   std::vector<Observation> out;
@@ -35,6 +35,7 @@ std::vector<Observation> Observations(std::uint64_t seed, int count) {
     o.c_sh_n_s_per_m = rng.Uniform01() < 0.5 ? 0.0 : 2000.0;
     o.e1_m_s = rng.Uniform(-1e-3, 1e-3);
     o.stroke_accel_m_per_s2 = rng.Uniform(-30.0, 30.0);
+    o.seat_accel_m_per_s2 = rng.Uniform(-30.0, 30.0);
     out.push_back(o);
   }
   Observation zero;
@@ -45,6 +46,7 @@ std::vector<Observation> Observations(std::uint64_t seed, int count) {
   large.c_sh_n_s_per_m = 2000.0;
   large.e1_m_s = 1.0;
   large.stroke_accel_m_per_s2 = 1e3;
+  large.seat_accel_m_per_s2 = -1e3;
   out.push_back(large);
   Observation tiny = large;
   tiny.plant *= 1e-12;
@@ -58,7 +60,8 @@ std::uint64_t Bits(double x) { return std::bit_cast<std::uint64_t>(x); }
 
 // every field of a command, bit for bit (NaN surfaces compare equal to themselves)
 bool SameBits(const Command& a, const Command& b) {
-  return a.force_based == b.force_based && Bits(a.force_n) == Bits(b.force_n) &&
+  return a.force_based == b.force_based && a.eq22_gate == b.eq22_gate &&
+         Bits(a.force_n) == Bits(b.force_n) &&
          Bits(a.voltage_v) == Bits(b.voltage_v) &&
          Bits(a.sliding_surface) == Bits(b.sliding_surface);
 }
