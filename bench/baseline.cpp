@@ -1,6 +1,10 @@
 #include "bench/baseline.hpp"
 
+#include <algorithm>
+
+#include "bench/matrix_file.hpp"
 #include "bench/report.hpp"
+#include "controllers/registry.hpp"
 
 namespace seatbench::bench {
 
@@ -11,7 +15,15 @@ const std::vector<BaselineJob>& BaselineJobs() {
     MatrixSpec active = DefaultMatrix();
     active.scenarios = {"paper_road"};
     active.layers = {controllers::ActuationLayer::kIdealActive};
-    return std::vector<BaselineJob>{{"ci", {mr, active}, 10.0, false},
+    // every registered law beyond the paper's five × paper_road (2 seeds) × mr
+    MatrixSpec others = mr;
+    others.scenarios = {"paper_road"};
+    others.controllers.clear();
+    const auto paper = controllers::PaperControllers();
+    for (const auto& e : controllers::Registry()) {
+      if (std::find(paper.begin(), paper.end(), e.name) == paper.end()) others.controllers.emplace_back(e.name);
+    }
+    return std::vector<BaselineJob>{{"ci", {mr, active, others}, 10.0, false},
                                     {"reproduce", {ReproduceMatrix()}, 20.0, true}};
   }();
   return kJobs;
@@ -37,11 +49,12 @@ BaselineRun RunBaseline(const ProgressFn& progress) {
     Config config;
     config.spec.sim.duration_s = job.duration_s;
     config.spec.Validate();
-    std::vector<RunRecord> records;
+    // the parts as the blocks of one matrix: a run two parts share is kept once
+    const std::vector<RunRecord> records =
+        RunMatrixDefinition(config, MatrixDefinition{job.name, {}, job.parts}, false, 1, progress);
     std::vector<std::string> controllers;
     std::vector<std::string> scenarios;
     for (const MatrixSpec& part : job.parts) {
-      for (auto& r : RunMatrix(config, part, progress)) records.push_back(std::move(r));
       for (const auto& s : part.scenarios) {
         if (std::find(scenarios.begin(), scenarios.end(), s) == scenarios.end()) scenarios.push_back(s);
       }

@@ -15,14 +15,15 @@ namespace seatbench::bench {
 
 struct BaselineJob {
   std::string name;               // subfolder of the baseline: "ci", "reproduce"
-  std::vector<MatrixSpec> parts;  // run one after the other into one summary
+  std::vector<MatrixSpec> parts;  // run one after the other into one summary (shared runs once)
   double duration_s = 10.0;
   bool paper_comparison = false;  // also write reproduce.md (ours beside the paper's tables)
 };
 
 // "ci": the paper's five controllers on paper_road (2 seeds) and hil_sine under mr, and
-// on paper_road under ideal_active, 10 s; "reproduce": ReproduceMatrix(), 20 s (so that
-// no run repeats one of "ci")
+// on paper_road under ideal_active, every other registered controller on paper_road
+// (2 seeds) under mr, 10 s; "reproduce": ReproduceMatrix(), 20 s (so that no run repeats
+// one of "ci")
 const std::vector<BaselineJob>& BaselineJobs();
 
 struct BaselineRun {

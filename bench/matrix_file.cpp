@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <set>
 #include <stdexcept>
+#include <tuple>
 
 #include "controllers/registry.hpp"
 
@@ -227,6 +228,11 @@ const char* DefaultMatrixJson() {
      "controllers": ["passive", "smc", "fuzzy_smc", "skyhook_backstepping", "backstepping_smc"],
      "scenarios": ["paper_road", "iso", "hil_sine", "chirp", "bump"],
      "layers": ["mr"]},
+    {"name": "baselines",
+     "controllers": ["passive", "skyhook_onoff", "skyhook_continuous", "groundhook",
+                     "hybrid_skyhook_groundhook", "add", "sh_add", "lqr_clipped"],
+     "scenarios": ["paper_road", "iso", "hil_sine", "chirp", "bump"],
+     "layers": ["mr"]},
     {"name": "paper_hil",
      "controllers": ["passive", "backstepping_smc"],
      "scenarios": ["paper_hil"],
@@ -311,19 +317,30 @@ std::vector<RunRecord> RunMatrixDefinition(const Config& config, const MatrixDef
   }
   std::vector<RunRecord> records;
   records.reserve(total);
+  // a run an earlier block already did (the passive reference of blocks that share a
+  // scenario and layer) is identical and kept once: its inputs are the same
+  using RunId = std::tuple<std::string, std::string, controllers::ActuationLayer, int>;
+  auto id = [](const RunRecord& r) { return RunId{r.controller, r.scenario, r.layer, r.repetition}; };
+  std::set<RunId> earlier;
+  std::size_t kept = 0;
   int block_index = -1;
   for (MatrixSpec b : m.blocks) {
     ++block_index;
     b.keep_series = keep_series;
     b.jobs = jobs;
-    const std::size_t offset = records.size();
-    auto block = RunMatrix(config, b, [&](std::size_t done, std::size_t, const RunRecord& r) {
-      if (progress) progress(offset + done, total, r);
+    auto block = RunMatrix(config, b, [&](std::size_t, std::size_t, const RunRecord& r) {
+      if (earlier.count(id(r)) > 0) {
+        --total;
+      } else if (progress) {
+        progress(++kept, total, r);
+      }
     });
     for (auto& r : block) {
+      if (earlier.count(id(r)) > 0) continue;
       r.block = block_index;
       records.push_back(std::move(r));
     }
+    for (const auto& r : records) earlier.insert(id(r));
   }
   return records;
 }
