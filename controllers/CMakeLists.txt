@@ -13,6 +13,7 @@ add_library(seatbench_controllers STATIC
   skyhook_continuous.cpp
   skyhook_onoff.cpp
   tracking.cpp
+  tuning_space.cpp)
 add_library(seatbench::controllers ALIAS seatbench_controllers)
 target_link_libraries(seatbench_controllers
   PUBLIC seatbench::plant seatbench::damper nlohmann_json::nlohmann_json
