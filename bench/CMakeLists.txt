@@ -26,12 +26,14 @@ add_library(seatbench_bench STATIC
   compare.cpp
   config.cpp
   damper_model.cpp
+  evaluation.cpp
   gnuplot.cpp
   history.cpp
   html_report.cpp
   matrix.cpp
   matrix_file.cpp
   metrics.cpp
+  parallel.cpp
   preset.cpp
   report.cpp
   results_io.cpp

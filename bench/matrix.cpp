@@ -1,13 +1,11 @@
 #include "bench/matrix.hpp"
 
 #include <algorithm>
-#include <atomic>
-#include <exception>
-#include <mutex>
-#include <thread>
 #include <chrono>
+#include <mutex>
 #include <stdexcept>
 
+#include "bench/parallel.hpp"
 #include "controllers/registry.hpp"
 #include "scenarios/rng.hpp"
 
@@ -31,7 +29,8 @@ MatrixSpec ReproduceMatrix() {
 
 namespace {
 
-// checks every name (throws before anything runs) and adds passive when missing
+// checks every name (throws before anything runs) and adds passive when missing (unless
+// the spec opts out)
 MatrixSpec Checked(const Config& config, MatrixSpec spec) {
   if (spec.controllers.empty()) throw std::invalid_argument("no controller selected");
   if (spec.scenarios.empty()) throw std::invalid_argument("no scenario selected");
@@ -41,8 +40,8 @@ MatrixSpec Checked(const Config& config, MatrixSpec spec) {
     throw std::invalid_argument("shard " + std::to_string(spec.shard_index) + "/" +
                                 std::to_string(spec.shard_count) + " is not K/N with 0 <= K < N");
   }
-  if (std::find(spec.controllers.begin(), spec.controllers.end(), "passive") ==
-      spec.controllers.end()) {
+  if (spec.passive_reference &&
+      std::find(spec.controllers.begin(), spec.controllers.end(), "passive") == spec.controllers.end()) {
     spec.controllers.insert(spec.controllers.begin(), "passive");
   }
   for (const auto& c : spec.controllers) config.MakeController(c);
@@ -143,29 +142,7 @@ std::vector<RunRecord> RunMatrix(const Config& config, MatrixSpec spec,
     }
   };
 
-  const std::size_t threads = std::min<std::size_t>(std::max(1, spec.jobs), groups.size());
-  std::atomic<std::size_t> next{0};
-  std::exception_ptr failure;
-  std::mutex failure_mutex;
-  auto worker = [&] {
-    for (std::size_t i = next++; i < groups.size(); i = next++) {
-      try {
-        run_group(groups[i]);
-      } catch (...) {
-        const std::lock_guard<std::mutex> lock(failure_mutex);
-        if (!failure) failure = std::current_exception();
-        next = groups.size();
-      }
-    }
-  };
-  if (threads <= 1) {
-    worker();
-  } else {
-    std::vector<std::thread> pool;
-    for (std::size_t t = 0; t < threads; ++t) pool.emplace_back(worker);
-    for (auto& t : pool) t.join();
-  }
-  if (failure) std::rethrow_exception(failure);
+  ParallelFor(groups.size(), spec.jobs, [&](std::size_t i) { run_group(groups[i]); });
   return records;
 }
 

@@ -23,6 +23,9 @@ struct MatrixSpec {
   // i % shard_count == shard_index (complete passive-referenced groups)
   int shard_index = 0;
   int shard_count = 1;
+  // add passive when missing, as the reference of every reduction; false runs only the
+  // listed controllers (no reductions unless passive is among them)
+  bool passive_reference = true;
 };
 
 // the embedded default job: the paper's five controllers on paper_road and hil_sine, mr
@@ -57,7 +60,7 @@ using ProgressFn = std::function<void(std::size_t done, std::size_t total, const
 std::size_t CountRuns(const Config& config, const MatrixSpec& spec);
 
 // checks every name first (throws std::invalid_argument before any run); passive is
-// added when missing, as the reference of every reduction
+// added when missing (MatrixSpec::passive_reference), as the reference of every reduction
 std::vector<RunRecord> RunMatrix(const Config& config, MatrixSpec spec,
                                  const ProgressFn& progress = {});
 
