@@ -20,13 +20,22 @@ int SavitzkyGolayOptions::ResolveWindow(double dt_s) const {
     if (!(auto_window_s > 0.0 && dt_s > 0.0)) {
       throw std::invalid_argument("savitzky_golay: auto window needs auto_window_s > 0 and dt > 0");
     }
-    w = 2 * static_cast<int>(std::lround(auto_window_s / dt_s / 2.0)) + 1;
+    // in double: densely sampled data would overflow an int
+    const double half = std::round(auto_window_s / dt_s / 2.0);
+    if (!(half <= (kMaxWindow - 1) / 2)) {
+      std::ostringstream out;
+      out << "savitzky_golay: the auto window of " << auto_window_s << " s at a sample step of "
+          << dt_s << " s is " << 2.0 * half + 1.0 << " samples, more than " << kMaxWindow
+          << "; give the window in samples";
+      throw std::invalid_argument(out.str());
+    }
     const int minimum = order + 2 + (order % 2 == 0 ? 1 : 0);
-    w = std::max(w, minimum);
+    w = std::max(2 * static_cast<int>(half) + 1, minimum);
   }
-  if (w % 2 == 0 || w < order + 2) {
+  if (w % 2 == 0 || w < order + 2 || w > kMaxWindow) {
     std::ostringstream out;
-    out << "savitzky_golay: window " << w << " must be odd and at least order + 2 = " << order + 2;
+    out << "savitzky_golay: window " << w << " must be odd, at least order + 2 = " << order + 2
+        << " and at most " << kMaxWindow;
     throw std::invalid_argument(out.str());
   }
   return w;

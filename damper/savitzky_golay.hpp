@@ -15,6 +15,10 @@ struct SavitzkyGolayOptions {
   int order = 4;                // polynomial degree
   double auto_window_s = 0.02;  // window length in time when window = 0
 
+  // the longest window, 20 ms at 100 kHz (the weights' least-squares solve grows with the
+  // square of the window: 0.2 s at 2001 samples, 4 s and 800 MB at 10001)
+  static constexpr int kMaxWindow = 2001;
+
   // the window actually used at sample spacing dt_s (throws on an unusable setting)
   int ResolveWindow(double dt_s) const;
 };

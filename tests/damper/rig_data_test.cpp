@@ -177,8 +177,14 @@ TEST_CASE("the Savitzky-Golay accurate band is where a sine's derivatives are wi
   CHECK(o.ResolveWindow(1e-3) == 21);
   CHECK(o.ResolveWindow(2e-4) == 101);
   CHECK(o.ResolveWindow(0.01) == 7);  // the least for order 4
+  // densely sampled data: 2e10 samples overflowed an int, 2e7 ran for minutes
+  CHECK(o.ResolveWindow(1e-5) == SavitzkyGolayOptions::kMaxWindow);
+  CHECK_THROWS_WITH(o.ResolveWindow(1e-12), Contains("2e+10 samples") && Contains("2001"));
+  CHECK_THROWS_WITH(o.ResolveWindow(1e-9), Contains("2e+07 samples"));
   o.window = 8;
   CHECK_THROWS_WITH(o.ResolveWindow(1e-3), Contains("odd"));
+  o.window = SavitzkyGolayOptions::kMaxWindow + 2;
+  CHECK_THROWS_WITH(o.ResolveWindow(1e-3), Contains("at most 2001"));
 }
 
 TEST_CASE("derived derivatives: edges dropped, a gap starts a new segment", "[damper][rig_csv]") {
