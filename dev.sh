@@ -9,6 +9,7 @@
 #   ./dev.sh asan                          the whole suite built with ASan + UBSan (build-asan)
 #   ./dev.sh tidy                          clang-tidy (.clang-tidy) over the sources (build-tidy)
 #   ./dev.sh fuzz [SECONDS]                each libFuzzer target for SECONDS, default 30 (build-fuzz)
+#   ./dev.sh ci                            every stage in order with its time (SEATBENCH_WERROR=ON)
 # SEATBENCH_WERROR=ON makes warnings on the project's own code errors (CI sets it).
 set -euo pipefail
 cd "$(dirname "$0")"
@@ -85,6 +86,25 @@ fuzz() {
   done
 }
 
+# one CI stage, timed; the quick ones first so that a failure shows early
+stage() {
+  local name=$1 start=$SECONDS
+  shift
+  echo "== stage $name" >&2
+  "$@"
+  echo "== stage $name passed in $((SECONDS - start)) s" >&2
+}
+
+ci() {
+  WERROR=ON
+  stage build build
+  stage test ctest --test-dir "$BUILD_DIR" --output-on-failure -j"$JOBS"
+  stage baseline "$BUILD_DIR/bench/seatbench" baseline check --quiet --markdown "$BUILD_DIR/regression.md"
+  stage asan asan
+  stage tidy tidy
+  stage fuzz fuzz "${SEATBENCH_FUZZ_SECONDS:-30}"
+}
+
 cmd=${1:-run}
 [ $# -gt 0 ] && shift
 case "$cmd" in
@@ -99,6 +119,7 @@ case "$cmd" in
   asan) asan "$@" ;;
   tidy) tidy "$@" ;;
   fuzz) fuzz "$@" ;;
-  *) echo "usage: ./dev.sh run|test|bench|seatbench ARGS|build|deps|asan|tidy|fuzz [SECONDS]" >&2
+  ci) ci ;;
+  *) echo "usage: ./dev.sh run|test|bench|seatbench ARGS|build|deps|asan|tidy|fuzz [SECONDS]|ci" >&2
      exit 2 ;;
 esac
