@@ -3,6 +3,10 @@
 // split on commas (a field may be wrapped in double quotes), and strict numbers.
 #include <charconv>
 #include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <stdexcept>
+#include <string>
 #include <string_view>
 #include <system_error>
 #include <vector>
@@ -33,6 +37,29 @@ inline std::vector<std::string_view> SplitFields(std::string_view line) {
     start = comma + 1;
   }
   return fields;
+}
+
+// `text` for a message, cut after `max` characters (a garbage line can be megabytes long)
+inline std::string Shorten(std::string_view text, std::size_t max = 80) {
+  if (text.size() <= max) return std::string(text);
+  return std::string(text.substr(0, max)) + "... (" + std::to_string(text.size()) + " characters)";
+}
+
+// "<path>: line N", where every message about a CSV row points
+inline std::string CsvWhere(const std::string& path, std::size_t line) {
+  return path + ": line " + std::to_string(line);
+}
+
+// the file opened for reading; throws std::invalid_argument "<path>: …" for a folder or a
+// file that cannot be opened
+inline std::ifstream OpenCsv(const std::string& path) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) {
+    throw std::invalid_argument(path + ": is a folder, expected a file");
+  }
+  std::ifstream file(path);
+  if (!file) throw std::invalid_argument(path + ": cannot open the file");
+  return file;
 }
 
 inline bool ParseNumber(std::string_view text, double& value) {

@@ -15,9 +15,6 @@ namespace seatbench::damper {
 namespace {
 
 
-std::string Where(std::string_view what, const std::string& path, std::size_t line) {
-  return std::string(what) + " '" + path + "', line " + std::to_string(line);
-}
 
 template <class E>
 E ParseUnit(std::string_view text, std::string_view quantity) {
@@ -38,8 +35,7 @@ double Median(std::vector<double> v) {
 }  // namespace
 
 CsvColumns ReadCsvColumns(std::istream& file, const std::string& path,
-                          const std::vector<CsvColumnRequest>& columns, bool skip_bad_rows,
-                          std::string_view what) {
+                          const std::vector<CsvColumnRequest>& columns, bool skip_bad_rows) {
   CsvColumns out;
   std::string line;
   std::size_t line_number = 0;
@@ -52,7 +48,7 @@ CsvColumns ReadCsvColumns(std::istream& file, const std::string& path,
     has_header = true;
     break;
   }
-  if (!has_header) throw std::invalid_argument(std::string(what) + " '" + path + "': no header line");
+  if (!has_header) throw std::invalid_argument(path + ": no header line");
   for (const auto field : SplitFields(Trim(line))) out.header.emplace_back(field);
 
   // requested column → field index
@@ -66,8 +62,8 @@ CsvColumns ReadCsvColumns(std::istream& file, const std::string& path,
       if (!columns[c].required) continue;
       std::string list;
       for (const auto& h : out.header) list += (list.empty() ? "'" : ", '") + h + "'";
-      throw std::invalid_argument(Where(what, path, line_number) + ": no column '" +
-                                  columns[c].name + "'; the header has " + list);
+      throw std::invalid_argument(CsvWhere(path, line_number) + ": no column '" +
+                                  columns[c].name + "'; the header has " + Shorten(list, 400));
     }
     index[c] = static_cast<std::size_t>(it - out.header.begin());
     out.present[c] = true;
@@ -88,14 +84,14 @@ CsvColumns ReadCsvColumns(std::istream& file, const std::string& path,
       for (std::size_t c = 0; c < columns.size() && problem.empty(); ++c) {
         if (!out.present[c]) continue;
         if (!ParseNumber(fields[index[c]], row[c])) {
-          problem = "column '" + columns[c].name + "': '" + std::string(fields[index[c]]) +
+          problem = "column '" + columns[c].name + "': '" + Shorten(fields[index[c]]) +
                     "' is not a finite number";
         }
       }
     }
     if (!problem.empty()) {
       if (!skip_bad_rows) {
-        throw std::invalid_argument(Where(what, path, line_number) + ": " + problem +
+        throw std::invalid_argument(CsvWhere(path, line_number) + ": " + problem +
                                     " (or skip such rows with --skip-bad-rows)");
       }
       ++out.skipped_rows;
@@ -143,13 +139,11 @@ double RigSeries::MeanVoltage() const {
 }
 
 RigSeries ReadRigCsv(const std::string& path, const RigCsvOptions& options) {
-  std::ifstream file(path);
-  if (!file) throw std::invalid_argument("rig CSV '" + path + "': cannot open the file");
+  std::ifstream file = OpenCsv(path);
   return ReadRigCsv(file, path, options);
 }
 
 RigSeries ReadRigCsv(std::istream& file, const std::string& path, const RigCsvOptions& o) {
-  constexpr std::string_view kWhat = "rig CSV";
   const bool has_constant = o.constant_voltage_v.has_value();
   if (has_constant && !std::isfinite(*o.constant_voltage_v)) {
     throw std::invalid_argument("rig CSV: the constant voltage must be finite");
@@ -162,7 +156,7 @@ RigSeries ReadRigCsv(std::istream& file, const std::string& path, const RigCsvOp
       {o.voltage_col, !has_constant},
       {o.vel_col.empty() ? kDefaultVelocityColumn : o.vel_col, !o.vel_col.empty()},
       {o.acc_col.empty() ? kDefaultAccelerationColumn : o.acc_col, !o.acc_col.empty()}};
-  CsvColumns csv = ReadCsvColumns(file, path, requests, o.skip_bad_rows, kWhat);
+  CsvColumns csv = ReadCsvColumns(file, path, requests, o.skip_bad_rows);
 
   RigSeries raw;
   raw.source = path;
@@ -183,7 +177,7 @@ RigSeries ReadRigCsv(std::istream& file, const std::string& path, const RigCsvOp
     if (!raw.t_s.empty() && !(t > raw.t_s.back())) {
       if (!o.skip_bad_rows) {
         std::ostringstream out;
-        out << Where(kWhat, path, csv.lines[r]) << ": column '" << o.time_col << "': "
+        out << CsvWhere(path, csv.lines[r]) << ": column '" << o.time_col << "': "
             << csv.values[kTime][r] << " does not increase (previous row at line " << previous_line
             << ") (or skip such rows with --skip-bad-rows)";
         throw std::invalid_argument(out.str());
@@ -205,7 +199,7 @@ RigSeries ReadRigCsv(std::istream& file, const std::string& path, const RigCsvOp
   }
   std::sort(report.skipped_lines.begin(), report.skipped_lines.end());
   if (raw.size() < 3) {
-    throw std::invalid_argument("rig CSV '" + path + "': needs at least three usable data rows, found " +
+    throw std::invalid_argument(path + ": needs at least three usable data rows, found " +
                                 std::to_string(raw.size()));
   }
   std::vector<double> steps(raw.size() - 1);
@@ -237,7 +231,7 @@ RigSeries ReadRigCsv(std::istream& file, const std::string& path, const RigCsvOp
       starts.push_back(i);
     } else if (std::abs(dt - median_dt) > 0.1 * median_dt) {
       std::ostringstream out;
-      out << Where(kWhat, path, raw.line[i]) << ": time step " << dt
+      out << CsvWhere(path, raw.line[i]) << ": time step " << dt
           << " s differs from the median step " << median_dt
           << " s by more than 10 %; the Savitzky-Golay differentiator needs uniform sampling "
              "(give velocity and acceleration columns, or resample the file)";
@@ -269,7 +263,7 @@ RigSeries ReadRigCsv(std::istream& file, const std::string& path, const RigCsvOp
   }
   series.report.dropped_samples = raw.size() - series.size();
   if (series.size() < 3) {
-    throw std::invalid_argument("rig CSV '" + path + "': no segment is longer than the " +
+    throw std::invalid_argument(path + ": no segment is longer than the " +
                                 std::to_string(window) + "-sample Savitzky-Golay window");
   }
   return series;

@@ -37,12 +37,10 @@ struct CsvColumns {
 // Reads the requested numeric columns of comma-separated text. The header is the first line
 // that is neither blank nor a '#' comment (a UTF-8 BOM and surrounding double quotes are
 // stripped); blank and comment lines are ignored. A row with too few fields or a value that
-// is not a finite number throws std::invalid_argument "<what> '<source>', line N: …", or is
-// skipped and counted when skip_bad_rows. `what` names the file kind and `source` the file
-// in messages.
+// is not a finite number throws std::invalid_argument "<source>: line N: …", or is skipped
+// and counted when skip_bad_rows.
 CsvColumns ReadCsvColumns(std::istream& in, const std::string& source,
-                          const std::vector<CsvColumnRequest>& columns, bool skip_bad_rows,
-                          std::string_view what);
+                          const std::vector<CsvColumnRequest>& columns, bool skip_bad_rows);
 
 // ---- units ----
 

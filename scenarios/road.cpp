@@ -351,17 +351,8 @@ RoadProfile GenerateBumpRoad(const BumpParams& params, double duration_s, double
 // ---------------------------------------------------------------------------------------------
 // CSV
 
-namespace {
-
-std::string CsvWhere(const std::string& path, std::size_t line_number) {
-  return "road CSV '" + path + "', line " + std::to_string(line_number);
-}
-
-}  // namespace
-
 RoadProfile ReadRoadCsv(const std::string& path, double dt_s, std::optional<double> speed_m_per_s) {
-  std::ifstream file(path);
-  if (!file) throw std::runtime_error("road CSV '" + path + "': cannot open the file");
+  std::ifstream file = damper::OpenCsv(path);
   return ReadRoadCsv(file, path, dt_s, speed_m_per_s);
 }
 
@@ -381,7 +372,7 @@ RoadProfile ReadRoadCsv(std::istream& file, const std::string& path, double dt_s
     has_header = true;
     break;
   }
-  if (!has_header) throw std::invalid_argument("road CSV '" + path + "': no header line");
+  if (!has_header) throw std::invalid_argument(path + ": no header line");
   const std::vector<std::string_view> header = damper::SplitFields(line);
   const auto find_column = [&](std::string_view name) -> std::optional<std::size_t> {
     const auto it = std::find(header.begin(), header.end(), name);
@@ -391,13 +382,13 @@ RoadProfile ReadRoadCsv(std::istream& file, const std::string& path, double dt_s
   const std::optional<std::size_t> time_column = find_column("time_s");
   const std::optional<std::size_t> distance_column = find_column("distance_m");
   const std::optional<std::size_t> z_column = find_column("z0_m");
-  std::string header_text(damper::Trim(line));
+  const std::string header_text = damper::Shorten(damper::Trim(line), 400);
   if (!z_column) {
-    throw std::invalid_argument(CsvWhere(path, line_number) + ": header has no column 'z0_m' (" +
+    throw std::invalid_argument(damper::CsvWhere(path, line_number) + ": header has no column 'z0_m' (" +
                                 "header: " + header_text + ")");
   }
   if (!time_column && !distance_column) {
-    throw std::invalid_argument(CsvWhere(path, line_number) +
+    throw std::invalid_argument(damper::CsvWhere(path, line_number) +
                                 ": header has neither column 'time_s' nor 'distance_m' (" +
                                 "header: " + header_text + ")");
   }
@@ -406,8 +397,7 @@ RoadProfile ReadRoadCsv(std::istream& file, const std::string& path, double dt_s
   const std::string_view abscissa_name = by_time ? "time_s" : "distance_m";
   if (!by_time) {
     if (!speed_m_per_s) {
-      throw std::invalid_argument("road CSV '" + path +
-                                  "': column 'distance_m' needs speed_m_per_s");
+      throw std::invalid_argument(path + ": column 'distance_m' needs speed_m_per_s");
     }
     CheckPositive("speed_m_per_s", *speed_m_per_s, "m/s");
   }
@@ -420,8 +410,8 @@ RoadProfile ReadRoadCsv(std::istream& file, const std::string& path, double dt_s
   const auto parse = [&](std::string_view text, std::string_view column) {
     double value = 0.0;
     if (!damper::ParseNumber(text, value)) {
-      throw std::invalid_argument(CsvWhere(path, line_number) + ": column '" + std::string(column) +
-                                  "': '" + std::string(text) + "' is not a finite number");
+      throw std::invalid_argument(damper::CsvWhere(path, line_number) + ": column '" + std::string(column) +
+                                  "': '" + damper::Shorten(text) + "' is not a finite number");
     }
     return value;
   };
@@ -431,7 +421,7 @@ RoadProfile ReadRoadCsv(std::istream& file, const std::string& path, double dt_s
     if (trimmed.empty() || trimmed.front() == '#') continue;
     const std::vector<std::string_view> fields = damper::SplitFields(trimmed);
     if (fields.size() < needed_fields) {
-      throw std::invalid_argument(CsvWhere(path, line_number) + ": expected at least " +
+      throw std::invalid_argument(damper::CsvWhere(path, line_number) + ": expected at least " +
                                   std::to_string(needed_fields) + " fields, found " +
                                   std::to_string(fields.size()));
     }
@@ -440,7 +430,7 @@ RoadProfile ReadRoadCsv(std::istream& file, const std::string& path, double dt_s
     if (!by_time) abscissa /= *speed_m_per_s;
     if (!t_s.empty() && !(abscissa > t_s.back())) {
       std::ostringstream out;
-      out << CsvWhere(path, line_number) << ": " << abscissa_name << " " << fields[abscissa_column]
+      out << damper::CsvWhere(path, line_number) << ": " << abscissa_name << " " << fields[abscissa_column]
           << " does not increase (previous row at line " << previous_line << ")";
       throw std::invalid_argument(out.str());
     }
@@ -449,7 +439,7 @@ RoadProfile ReadRoadCsv(std::istream& file, const std::string& path, double dt_s
     previous_line = line_number;
   }
   if (t_s.size() < 2) {
-    throw std::invalid_argument("road CSV '" + path + "': needs at least two data rows, found " +
+    throw std::invalid_argument(path + ": needs at least two data rows, found " +
                                 std::to_string(t_s.size()));
   }
 
