@@ -37,10 +37,12 @@ add_library(seatbench_bench STATIC
   preset.cpp
   report.cpp
   results_io.cpp
+  robust.cpp
   scenario_catalog.cpp
   shard.cpp
   simulation.cpp
   text_table.cpp
+  tune.cpp
   ${BUILD_INFO_CPP}
   ${PRESET_DATA_CPP})
 add_library(seatbench::bench ALIAS seatbench_bench)
@@ -49,8 +51,8 @@ target_link_libraries(seatbench_bench
   PUBLIC seatbench::controllers seatbench::scenarios seatbench::analysis
   PRIVATE seatbench_warnings)
 
-add_executable(seatbench main.cpp cli_common.cpp cmd_baseline.cpp cmd_compare.cpp cmd_history.cpp
-  cmd_damper.cpp cmd_identify.cpp cmd_list.cpp cmd_merge.cpp cmd_run.cpp)
+add_executable(seatbench main.cpp cli_common.cpp cli_study.cpp cmd_baseline.cpp cmd_compare.cpp cmd_history.cpp
+  cmd_damper.cpp cmd_identify.cpp cmd_list.cpp cmd_merge.cpp cmd_robust.cpp cmd_run.cpp cmd_tune.cpp)
 target_link_libraries(seatbench PRIVATE seatbench::bench CLI11::CLI11 seatbench_warnings)
 
 if(SEATBENCH_BUILD_BENCHMARKS)

@@ -58,6 +58,21 @@ CliCommand AddCompareCommand(CLI::App& app);
 CliCommand AddBaselineCommand(CLI::App& app);
 CliCommand AddHistoryCommand(CLI::App& app);
 CliCommand AddMergeCommand(CLI::App& app);
+CliCommand AddTuneCommand(CLI::App& app);
+CliCommand AddRobustCommand(CLI::App& app);
+
+// options shared by the studies over one configuration (tune, robust): --params, --matrix
+// (scenario definitions), --layer, --duration (default 20 s), --seed, --jobs, --out
+struct StudyOptions {
+  JobOptions job;
+  std::string matrix_file;
+  std::string layer = "mr";
+};
+void AddStudyOptions(CLI::App& cmd, StudyOptions& o, const std::string& default_out,
+                     const std::string& jobs_doc);
+// the default matrix's (or the --matrix file's) scenario definitions, then the parameter
+// file and the command-line overrides
+Config LoadStudyConfig(const StudyOptions& o);
 
 // output options shared by the commands that compare results (compare, baseline)
 struct ComparisonOptions {

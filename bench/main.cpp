@@ -24,6 +24,8 @@ int main(int argc, char** argv) {
       sb::AddBaselineCommand(app),
       sb::AddHistoryCommand(app),
       sb::AddMergeCommand(app),
+      sb::AddTuneCommand(app),
+      sb::AddRobustCommand(app),
   };
 
   try {
