@@ -23,6 +23,7 @@ configure_file(preset_data.cpp.in ${PRESET_DATA_CPP} @ONLY)
 
 add_library(seatbench_bench STATIC
   baseline.cpp
+  calibration.cpp
   compare.cpp
   config.cpp
   damper_model.cpp
@@ -51,7 +52,7 @@ target_link_libraries(seatbench_bench
   PUBLIC seatbench::controllers seatbench::scenarios seatbench::analysis
   PRIVATE seatbench_warnings)
 
-add_executable(seatbench main.cpp cli_common.cpp cli_study.cpp cmd_baseline.cpp cmd_compare.cpp cmd_history.cpp
+add_executable(seatbench main.cpp cli_common.cpp cli_study.cpp cmd_baseline.cpp cmd_calibrate.cpp cmd_compare.cpp cmd_history.cpp
   cmd_damper.cpp cmd_identify.cpp cmd_list.cpp cmd_merge.cpp cmd_robust.cpp cmd_run.cpp cmd_tune.cpp)
 target_link_libraries(seatbench PRIVATE seatbench::bench CLI11::CLI11 seatbench_warnings)
 

@@ -58,6 +58,7 @@ CliCommand AddCompareCommand(CLI::App& app);
 CliCommand AddBaselineCommand(CLI::App& app);
 CliCommand AddHistoryCommand(CLI::App& app);
 CliCommand AddMergeCommand(CLI::App& app);
+CliCommand AddCalibrateCommand(CLI::App& app);
 CliCommand AddTuneCommand(CLI::App& app);
 CliCommand AddRobustCommand(CLI::App& app);
 

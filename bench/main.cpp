@@ -24,6 +24,7 @@ int main(int argc, char** argv) {
       sb::AddBaselineCommand(app),
       sb::AddHistoryCommand(app),
       sb::AddMergeCommand(app),
+      sb::AddCalibrateCommand(app),
       sb::AddTuneCommand(app),
       sb::AddRobustCommand(app),
   };

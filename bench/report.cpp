@@ -132,12 +132,6 @@ std::string PaperTables(const std::vector<RunRecord>& records) {
 
 namespace {
 
-// SPEC §9 (Paper): Table 4 and the acceleration and displacement RMS reductions
-struct PaperRow {
-  const char* controller;
-  double vel_max, vel_min, vel_mean, vel_rms, vel_red;
-  double acc_red, disp_red;
-};
 constexpr PaperRow kPaperRows[] = {
     {"passive", 0.4705, -0.3863, 0.1333, 0.1642, 0.0, 0.0, 0.0},
     {"smc", 0.3253, -0.3208, 0.0857, 0.1126, 31.4, 31.0, 26.3},
@@ -145,6 +139,12 @@ constexpr PaperRow kPaperRows[] = {
     {"skyhook_backstepping", 0.2356, -0.2053, 0.0755, 0.0946, 42.4, 51.0, 30.0},
     {"backstepping_smc", 0.2176, -0.2064, 0.0727, 0.0913, 44.4, 52.6, 30.3},
 };
+
+}  // namespace
+
+std::span<const PaperRow> PaperRows() { return kPaperRows; }
+
+namespace {
 
 std::string GapPct(double ours, double paper) {
   if (!std::isfinite(ours) || paper == 0.0) return "n/a";

@@ -3,6 +3,7 @@
 // side-by-side comparison with the paper's values (SPEC §9), the summary JSON, and an
 // atomic writer for a results folder.
 #include <map>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -30,6 +31,15 @@ std::map<GroupKey, Metrics> MeanOverRepetitions(const std::vector<RunRecord>& re
 
 // Tables 3 (acceleration), 4 (velocity), 5 (displacement) per scenario and layer
 std::string PaperTables(const std::vector<RunRecord>& records);
+
+// SPEC §9 (Paper): Table 4 (seat velocity) and the acceleration and displacement RMS
+// reductions (%), in the paper's controller order
+struct PaperRow {
+  const char* controller;
+  double vel_max, vel_min, vel_mean, vel_rms, vel_red;
+  double acc_red, disp_red;
+};
+std::span<const PaperRow> PaperRows();
 
 // our Tables 3–5 for the paper road beside the paper's values with a gap column,
 // per layer, and whether the paper's ranking holds
