@@ -3,7 +3,10 @@
 // masses, springs and dampers without the MR damper, plus a skyhook damper on the seat
 //   m_s z̈_rs = −c_s(ż_rs − ż_rv) − k_s(z_rs − z_rv) − c_sh ż_rs,
 //   c_sh = c_sky if ż_rs(ż_rs − ż_rv) ≥ 0, else 0.
-// Rows 2–3 are the plant's with F_d = 0. Integrated with the plant's RK4 and step.
+// Rows 2–3 are the plant's with F_d = 0. Step() is one RK4 step; ReferenceStepper steps
+// the same equations exactly.
+#include <array>
+
 #include "plant/quarter_seat_model.hpp"
 #include "plant/rk4.hpp"
 
@@ -43,9 +46,46 @@ class ReferenceModel {
 
   const ReferenceParams& params() const { return params_; }
 
+  // eq. 8 as Ż = A Z + b z0 for a held c_sh
+  Eigen::Matrix<double, 6, 6> A(double c_sh_n_s_per_m) const;
+  Eigen::Matrix<double, 6, 1> RoadInput() const;
+
  private:
   QuarterSeatModel model_;
   ReferenceParams params_;
+};
+
+// The exact step of eq. 8 for one step size h. For a held c_sh the model is linear, and
+// with the road linear over the step (what the plant's RK4 sees: z0 interpolated from
+// z0_start to z0_end)
+//   Z(h) = Φ Z + Γ0 z0_start + Γ1 (z0_end − z0_start),
+// where [[Φ, Γ0, Γ1], [0, 1, 1], [0, 0, 1]] = exp([[A h, b h, 0], [0, 0, 1], [0, 0, 0]]).
+// One (Φ, Γ0, Γ1) per value eq. 9 switches between (0 and c_sky), computed once.
+class ReferenceStepper {
+ public:
+  ReferenceStepper(const ReferenceModel& model, double h_s);
+
+  // c_sh is a value of SkyhookCoefficient(); any other value takes one RK4 step (Step)
+  State Step(const State& zr, double z0_start_m, double z0_end_m, double c_sh_n_s_per_m) const noexcept {
+    for (const Discrete& d : discrete_) {
+      if (c_sh_n_s_per_m == d.c_sh_n_s_per_m) {
+        return d.phi * zr + d.gamma0 * z0_start_m + d.gamma1 * (z0_end_m - z0_start_m);
+      }
+    }
+    return model_.Step(zr, z0_start_m, z0_end_m, h_s_, c_sh_n_s_per_m);
+  }
+
+  double h_s() const { return h_s_; }
+
+ private:
+  struct Discrete {
+    double c_sh_n_s_per_m;
+    Eigen::Matrix<double, 6, 6> phi;
+    State gamma0, gamma1;
+  };
+  ReferenceModel model_;
+  double h_s_;
+  std::array<Discrete, 2> discrete_;
 };
 
 }  // namespace seatbench::plant

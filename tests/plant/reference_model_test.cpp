@@ -104,6 +104,45 @@ TEST_CASE("Reference Step is one RK4 step with the road interpolated", "[plant][
   CHECK(reference.Derivative(z, za) == reference.Derivative(z, za, reference.SkyhookCoefficient(z)));
 }
 
+TEST_CASE("ReferenceStepper is the exact step: RK4 refined 64 times agrees", "[plant][reference]") {
+  const PlantParams p;
+  const ReferenceModel reference(p, ReferenceParams{});
+  constexpr double kH = 1e-4;
+  const ReferenceStepper stepper(reference, kH);
+  scenarios::Rng rng(24);
+  for (const double c_sh : {0.0, reference.params().c_sky_n_s_per_m}) {
+    for (int trial = 0; trial < 50; ++trial) {
+      const State z = RandomState(rng);
+      const double za = rng.Uniform(-0.05, 0.05);
+      const double zb = za + rng.Uniform(-1e-3, 1e-3);
+      // the road linear over the step, as Step() interpolates it
+      constexpr int kFine = 64;
+      State fine = z;
+      for (int i = 0; i < kFine; ++i) {
+        const double a = za + (zb - za) * i / kFine;
+        const double b = za + (zb - za) * (i + 1) / kFine;
+        fine = reference.Step(fine, a, b, kH / kFine, c_sh);
+      }
+      const State exact = stepper.Step(z, za, zb, c_sh);
+      INFO("c_sh = " << c_sh << ", trial " << trial);
+      for (int i = 0; i < 6; ++i) CHECK_THAT(exact[i], WithinAbs(fine[i], 1e-12 * (1.0 + std::abs(fine[i]))));
+      // one plain RK4 step is close too (its error is O(h^5)), but not the same
+      CHECK((exact - reference.Step(z, za, zb, kH, c_sh)).cwiseAbs().maxCoeff() <= 1e-9);
+    }
+  }
+}
+
+TEST_CASE("ReferenceStepper takes an RK4 step for a c_sh it has no exponential for",
+          "[plant][reference]") {
+  const PlantParams p;
+  const ReferenceModel reference(p, ReferenceParams{});
+  const ReferenceStepper stepper(reference, 1e-4);
+  scenarios::Rng rng(25);
+  const State z = RandomState(rng);
+  CHECK(stepper.Step(z, 0.01, 0.011, 500.0) == reference.Step(z, 0.01, 0.011, 1e-4, 500.0));
+  CHECK(stepper.Step(z, 0.01, 0.011, 0.0) != reference.Step(z, 0.01, 0.011, 1e-4, 0.0));
+}
+
 TEST_CASE("Skyhook reference dissipates: free response decays", "[plant][reference]") {
   // from an initial seat offset on a level road the total energy never increases
   const PlantParams p;
