@@ -37,9 +37,13 @@ Config LoadJobConfig(const JobOptions& o, Config base) {
   Config config = o.preset.empty() ? std::move(base) : ApplyPreset(FindPreset(o.preset), std::move(base));
   if (!o.params_file.empty()) config = LoadConfigFile(o.params_file, std::move(config));
   if (o.seed) config.seed = *o.seed;
-  if (o.duration_s > 0.0) {
+  if (o.duration_s != 0.0) {  // also nan, which CLI11's PositiveNumber lets through
     config.spec.sim.duration_s = o.duration_s;
-    config.spec.Validate();
+    try {
+      config.spec.Validate();
+    } catch (const std::invalid_argument& e) {
+      throw std::invalid_argument(std::string("--duration: ") + e.what());
+    }
     config.origins["simulation.duration_s"] = {plant::Provenance::kAssumed, "command line --duration"};
   }
   return config;

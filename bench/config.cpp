@@ -5,6 +5,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "bench/results_io.hpp"
 #include "controllers/registry.hpp"
 
 namespace seatbench::bench {
@@ -51,34 +52,35 @@ std::vector<std::string> ParameterPaths(const Json& j) {
   return paths;
 }
 
-Config ParseConfig(const Json& j, Config base, const ParamOrigin& origin) {
-  controllers::RequireObject(j, "$");
+Config ParseConfig(const Json& j, Config base, const ParamOrigin& origin, const std::string& root) {
+  using controllers::JsonPath;
+  controllers::RequireObject(j, root);
   controllers::RejectUnknownKeys(
-      j, "$",
+      j, root,
       {"plant", "reference", "damper", "actuation", "hil", "simulation", "controllers", "scenarios",
        "analysis", "seed"});
-  if (j.contains("plant")) base.spec.plant = ReadParams(j["plant"], "$.plant", base.spec.plant);
+  if (j.contains("plant")) base.spec.plant = ReadParams(j["plant"], JsonPath(root, "plant"), base.spec.plant);
   if (j.contains("reference")) {
-    base.spec.reference = ReadParams(j["reference"], "$.reference", base.spec.reference);
+    base.spec.reference = ReadParams(j["reference"], JsonPath(root, "reference"), base.spec.reference);
   }
-  if (j.contains("damper")) base.spec.damper = ReadParams(j["damper"], "$.damper", base.spec.damper);
+  if (j.contains("damper")) base.spec.damper = ReadParams(j["damper"], JsonPath(root, "damper"), base.spec.damper);
   if (j.contains("actuation")) {
-    base.spec.actuation = ReadParams(j["actuation"], "$.actuation", base.spec.actuation);
+    base.spec.actuation = ReadParams(j["actuation"], JsonPath(root, "actuation"), base.spec.actuation);
   }
-  if (j.contains("hil")) base.spec.hil = ReadParams(j["hil"], "$.hil", base.spec.hil);
-  if (j.contains("simulation")) base.spec.sim = ReadParams(j["simulation"], "$.simulation", base.spec.sim);
-  if (j.contains("analysis")) base.analysis = ReadAnalysisParams(j["analysis"], "$.analysis", base.analysis);
+  if (j.contains("hil")) base.spec.hil = ReadParams(j["hil"], JsonPath(root, "hil"), base.spec.hil);
+  if (j.contains("simulation")) base.spec.sim = ReadParams(j["simulation"], JsonPath(root, "simulation"), base.spec.sim);
+  if (j.contains("analysis")) base.analysis = ReadAnalysisParams(j["analysis"], JsonPath(root, "analysis"), base.analysis);
   if (j.contains("seed")) {
     if (!j["seed"].is_number_unsigned()) {
-      controllers::ThrowAtPath("$.seed", "expected a non-negative integer, got " + j["seed"].dump());
+      controllers::ThrowAtPath(JsonPath(root, "seed"), "expected a non-negative integer, got " + j["seed"].dump());
     }
     base.seed = j["seed"].get<std::uint64_t>();
   }
   if (j.contains("controllers")) {
     const Json& c = j["controllers"];
-    controllers::RequireObject(c, "$.controllers");
+    controllers::RequireObject(c, JsonPath(root, "controllers"));
     for (const auto& item : c.items()) {
-      const std::string path = "$.controllers." + item.key();
+      const std::string path = JsonPath(JsonPath(root, "controllers"), item.key());
       try {
         controllers::FindController(item.key());
       } catch (const std::invalid_argument& e) {
@@ -94,7 +96,7 @@ Config ParseConfig(const Json& j, Config base, const ParamOrigin& origin) {
   }
   if (j.contains("scenarios")) {
     const Json& s = j["scenarios"];
-    controllers::RequireObject(s, "$.scenarios");
+    controllers::RequireObject(s, JsonPath(root, "scenarios"));
     for (const auto& item : s.items()) {
       ScenarioDef* def = nullptr;
       for (auto& candidate : base.scenarios) {
@@ -104,35 +106,46 @@ Config ParseConfig(const Json& j, Config base, const ParamOrigin& origin) {
         try {
           base.Scenario(item.key());
         } catch (const std::invalid_argument& e) {
-          controllers::ThrowAtPath("$.scenarios." + item.key(), e.what());
+          controllers::ThrowAtPath(JsonPath(JsonPath(root, "scenarios"), item.key()), e.what());
         }
       }
-      controllers::RequireObject(item.value(), "$.scenarios." + item.key());
+      controllers::RequireObject(item.value(), JsonPath(JsonPath(root, "scenarios"), item.key()));
       def->params.update(item.value());
       DescribeScenario(*def);  // validates the merged parameters
     }
   }
-  base.spec.Validate();
+  try {
+    base.spec.Validate();
+  } catch (const std::invalid_argument& e) {
+    controllers::ThrowAtPath(root, e.what());
+  }
   for (const auto& path : ParameterPaths(j)) base.origins[path] = origin;
   return base;
 }
 
 Json ParseJsonText(const std::string& text, const std::string& source) {
+  // no input of seatbench nests deeply; a bound keeps recursive walks (dump, copy) off
+  // the end of the stack
+  constexpr int kMaxDepth = 64;
+  const auto bounded = [&](int depth, Json::parse_event_t event, Json&) {
+    if (depth >= kMaxDepth && (event == Json::parse_event_t::object_start ||
+                               event == Json::parse_event_t::array_start)) {
+      throw std::invalid_argument(source + ": not valid JSON: nested deeper than " +
+                                  std::to_string(kMaxDepth) + " levels");
+    }
+    return true;
+  };
   try {
-    return Json::parse(text);
+    return Json::parse(text, bounded);
   } catch (const Json::parse_error& e) {
     throw std::invalid_argument(source + ": not valid JSON (byte " + std::to_string(e.byte) +
                                 "): " + e.what());
+  } catch (const Json::exception& e) {  // a number beyond the double range (1e999)
+    throw std::invalid_argument(source + ": not valid JSON: " + e.what());
   }
 }
 
-Json ReadJsonFile(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw std::invalid_argument(path + ": cannot open the file");
-  std::ostringstream text;
-  text << in.rdbuf();
-  return ParseJsonText(text.str(), path);
-}
+Json ReadJsonFile(const std::string& path) { return ParseJsonText(ReadTextFile(path), path); }
 
 Config LoadConfigFile(const std::string& path, Config base) {
   const Json j = ReadJsonFile(path);

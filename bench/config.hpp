@@ -35,10 +35,11 @@ struct Config {
 };
 
 // strict: unknown keys, wrong types and out-of-range values throw std::invalid_argument
-// naming the JSON path ("$.plant.m_s_kg: ..."); every field `j` sets is recorded in
-// `origins` with `origin` (the base seed is a job setting, not a parameter)
+// naming the JSON path ("$.plant.m_s_kg: ..."; `root` is the path of `j`); every field `j`
+// sets is recorded in `origins` with `origin` (the base seed is a job setting, not a parameter)
 Config ParseConfig(const Json& j, Config base = {},
-                   const ParamOrigin& origin = {plant::Provenance::kAssumed, "parameter JSON"});
+                   const ParamOrigin& origin = {plant::Provenance::kAssumed, "parameter JSON"},
+                   const std::string& root = "$");
 
 // reads and parses a file over `base` (origin: Assumed, "params file <path>"); messages
 // name the file (and the parse position)

@@ -32,7 +32,8 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e);
+    // --help and --version exit 0; every usage error is unusable input (2), like a bad file
+    return app.exit(e) == 0 ? 0 : 2;
   }
   try {
     for (const auto& c : commands) {

@@ -161,7 +161,8 @@ MatrixDefinition ParseMatrix(const Json& j, const std::string& source, Config& c
     MatrixDefinition m;
     m.name = j.value("name", std::string("matrix"));
     if (j.contains("parameters")) {
-      config = ParseConfig(j["parameters"], config, {plant::Provenance::kAssumed, "matrix file " + source});
+      config = ParseConfig(j["parameters"], config, {plant::Provenance::kAssumed, "matrix file " + source},
+                           "$.parameters");
     }
     if (j.contains("seed")) {
       if (!j["seed"].is_number_unsigned()) ThrowAtPath("$.seed", "expected a non-negative integer");

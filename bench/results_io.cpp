@@ -206,6 +206,8 @@ ResultsDoc ParseResults(const Json& raw, const std::string& source) {
 }
 
 std::string ReadTextFile(const std::string& path) {
+  std::error_code ec;
+  if (fs::is_directory(path, ec)) throw std::invalid_argument(path + ": is a folder, expected a file");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw std::invalid_argument(path + ": cannot open the file");
   std::ostringstream text;
