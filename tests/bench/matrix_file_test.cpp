@@ -23,7 +23,7 @@ std::string ErrorOf(const std::string& text) {
 TEST_CASE("the default matrix has the issue's grid", "[matrix-file]") {
   Config config;
   const MatrixDefinition m = DefaultMatrixDefinition(config);
-  REQUIRE(m.blocks.size() == 2);
+  REQUIRE(m.blocks.size() == 3);
   const MatrixSpec& roads = m.blocks[0];
   CHECK(roads.controllers.size() == 5);
   CHECK(roads.repetitions == 3);
@@ -34,8 +34,43 @@ TEST_CASE("the default matrix has the issue's grid", "[matrix-file]") {
   CHECK(config.Scenario("iso_C_20").params.at("iso_class") == "C");
   // random roads run over 3 seeds, the deterministic ones once
   CHECK(CountRuns(config, roads) == 5 * (3 + 9 * 3 + 3));
-  CHECK(m.blocks[1].layers == std::vector{seatbench::controllers::ActuationLayer::kHil});
+  // the extra baselines and passive on the same roads, seeds and layer
+  const MatrixSpec& baselines = m.blocks[1];
+  CHECK(m.block_names[1] == "baselines");
+  CHECK(baselines.controllers.size() == 8);
+  CHECK(baselines.controllers.front() == "passive");
+  CHECK(baselines.scenarios == roads.scenarios);
+  CHECK(baselines.layers == roads.layers);
+  CHECK(baselines.repetitions == roads.repetitions);
+  CHECK(m.blocks[2].layers == std::vector{seatbench::controllers::ActuationLayer::kHil});
   CHECK(config.spec.sim.duration_s == 50.0);
+}
+
+TEST_CASE("a run two blocks share is kept once, and progress counts it once", "[matrix-file]") {
+  Config config;
+  const MatrixDefinition m = ParseMatrix(Json::parse(R"({
+      "duration_s": 2, "repetitions": 1,
+      "blocks": [{"controllers": ["smc"], "scenarios": ["hil_sine", "paper_road"], "layers": ["mr"]},
+                 {"controllers": ["skyhook_onoff"], "scenarios": ["hil_sine"], "layers": ["mr"]}]})"),
+                                         "m.json", config);
+  std::size_t calls = 0, last_done = 0, last_total = 0;
+  const auto runs = RunMatrixDefinition(config, m, false, 1, [&](std::size_t done, std::size_t total, const RunRecord&) {
+    ++calls;
+    last_done = done;
+    last_total = total;
+  });
+  // block 0: passive and smc on two roads; block 1 adds skyhook_onoff, its passive is block 0's
+  REQUIRE(runs.size() == 5);
+  CHECK(calls == 5);
+  CHECK(last_done == 5);
+  CHECK(last_total == 5);
+  int passive_hil = 0;
+  for (const auto& r : runs) passive_hil += r.controller == "passive" && r.scenario == "hil_sine";
+  CHECK(passive_hil == 1);
+  // the block-1 run still has its reductions against the shared passive run
+  for (const auto& r : runs) {
+    if (r.controller == "skyhook_onoff") CHECK(r.metrics.count("seat_accel_rms_m_per_s2_reduction_pct") == 1);
+  }
 }
 
 TEST_CASE("filters keep the named controllers and scenarios", "[matrix-file]") {
