@@ -44,12 +44,14 @@ build() {
 }
 
 # g++ with AddressSanitizer and UndefinedBehaviorSanitizer (-O1, assertions on); any finding
-# aborts the test that hit it
+# aborts the test that hit it. No -Werror here: under the sanitizers g++ 12 reports
+# -Wmaybe-uninitialized inside libstdc++'s <regex> (bench/results_io.cpp); the normal build
+# holds the warnings
 asan() {
   deps "${CI_PACKAGES[@]}"
   cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG="-g -O1" \
     -DSEATBENCH_SANITIZE=address,undefined -DSEATBENCH_BUILD_BENCHMARKS=OFF \
-    -DSEATBENCH_WERROR="$WERROR" >/dev/null
+    -DSEATBENCH_WERROR=OFF >/dev/null
   cmake --build build-asan -j"$JOBS"
   ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1 \
     ctest --test-dir build-asan --output-on-failure -j"$JOBS" "$@"
