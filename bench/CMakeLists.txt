@@ -22,6 +22,7 @@ set(PRESET_DATA_CPP ${CMAKE_CURRENT_BINARY_DIR}/preset_data.cpp)
 configure_file(preset_data.cpp.in ${PRESET_DATA_CPP} @ONLY)
 
 add_library(seatbench_bench STATIC
+  atomic_output.cpp
   baseline.cpp
   calibration.cpp
   compare.cpp
@@ -31,6 +32,7 @@ add_library(seatbench_bench STATIC
   gnuplot.cpp
   history.cpp
   html_report.cpp
+  interrupt.cpp
   matrix.cpp
   matrix_file.cpp
   metrics.cpp
@@ -38,6 +40,7 @@ add_library(seatbench_bench STATIC
   preset.cpp
   report.cpp
   results_io.cpp
+  resume.cpp
   robust.cpp
   scenario_catalog.cpp
   shard.cpp

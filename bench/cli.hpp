@@ -44,8 +44,13 @@ std::vector<controllers::ActuationLayer> ParseLayers(const std::vector<std::stri
 // one line per finished run on stderr, with elapsed time and an estimate of the rest
 ProgressFn StderrProgress();
 
+// the results' parameters block: DescribeConfig over the job's controllers and scenarios
+Json JobParameters(const JobOptions& o, const Config& config, const MatrixSpec& matrix,
+                   const std::vector<RunRecord>& records);
+
 // writes the results folder (summary, one JSON per run, optional series, `extra` files)
-// and returns the number of diverged runs
+// and returns the number of diverged runs; missing runs (an interrupted job) are listed
+// in the summary only
 int WriteJob(const JobOptions& o, const Config& config, const MatrixSpec& matrix,
              const std::vector<RunRecord>& records, const std::map<std::string, std::string>& extra);
 

@@ -4,6 +4,7 @@
 #include <iostream>
 #include <thread>
 
+#include "bench/atomic_output.hpp"
 #include "bench/cli.hpp"
 #include "bench/preset.hpp"
 #include "bench/report.hpp"
@@ -77,30 +78,39 @@ ProgressFn StderrProgress() {
   };
 }
 
-int WriteJob(const JobOptions& o, const Config& config, const MatrixSpec& matrix,
-             const std::vector<RunRecord>& records, const std::map<std::string, std::string>& extra) {
+Json JobParameters(const JobOptions& o, const Config& config, const MatrixSpec& matrix,
+                   const std::vector<RunRecord>& records) {
   std::vector<std::string> controllers = o.controller_order;
   for (const auto& r : records) {
     if (std::find(controllers.begin(), controllers.end(), r.controller) == controllers.end()) {
       controllers.push_back(r.controller);
     }
   }
-  const Json parameters = DescribeConfig(config, controllers, matrix.scenarios);
+  return DescribeConfig(config, controllers, matrix.scenarios);
+}
+
+int WriteJob(const JobOptions& o, const Config& config, const MatrixSpec& matrix,
+             const std::vector<RunRecord>& records, const std::map<std::string, std::string>& extra) {
+  const Json parameters = JobParameters(o, config, matrix, records);
   std::map<std::string, std::string> files = extra;
   Json summary = SummaryJson(parameters, records);
   if (!o.shard.is_null()) summary["shard"] = o.shard;
   files["summary.json"] = summary.dump(2) + "\n";
   int diverged = 0;
+  std::size_t done = 0;
   for (const auto& r : records) {
-    const std::string stem = r.scenario + "__" + r.controller + "__" +
-                             std::string(plant::EnumToString(r.layer)) + "__rep" +
-                             std::to_string(r.repetition);
+    if (r.missing) continue;
+    ++done;
+    const std::string stem = RunFileStem(r);
     files["runs/" + stem + ".json"] = RunJson(r, parameters).dump(2) + "\n";
-    if (o.save_series) files["series/" + stem + ".csv"] = SeriesCsv(r.series);
+    // a run kept from an interrupted job has its series in `extra`
+    if (o.save_series && r.series.size() > 0) files["series/" + stem + ".csv"] = SeriesCsv(r.series);
     diverged += r.status == RunStatus::kOk ? 0 : 1;
   }
   WriteResultsDir(o.out_dir, files);
-  std::cerr << "wrote " << o.out_dir << " (" << records.size() << " runs)\n";
+  std::cerr << "wrote " << o.out_dir << " (" << done << " runs";
+  if (done < records.size()) std::cerr << "; " << records.size() - done << " not run, listed in summary.json";
+  std::cerr << ")\n";
   if (diverged > 0) std::cerr << diverged << " run(s) diverged; see their message in summary.json\n";
   return diverged;
 }

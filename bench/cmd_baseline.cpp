@@ -4,6 +4,7 @@
 #include <iostream>
 #include <memory>
 
+#include "bench/atomic_output.hpp"
 #include "bench/baseline.hpp"
 #include "bench/cli.hpp"
 #include "bench/compare.hpp"

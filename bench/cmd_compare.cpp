@@ -1,9 +1,9 @@
 // seatbench compare: regression comparison of two result sets against per-metric
 // tolerances. Exit 0 within tolerance, 1 on a regression, 2 on unusable input.
-#include <fstream>
 #include <iostream>
 #include <memory>
 
+#include "bench/atomic_output.hpp"
 #include "bench/cli.hpp"
 #include "bench/compare.hpp"
 
@@ -29,10 +29,7 @@ int ReportComparison(const Comparison& c, const ComparisonOptions& o) {
     std::cout << ComparisonText(c);
   }
   if (!o.markdown_file.empty()) {
-    std::ofstream md(o.markdown_file, std::ios::binary);
-    md << ComparisonMarkdown(c);
-    md.close();
-    if (!md) throw std::invalid_argument(o.markdown_file + ": cannot write the Markdown summary");
+    WriteFileAtomic(o.markdown_file, ComparisonMarkdown(c));
   }
   return c.Regressed() ? 1 : 0;
 }

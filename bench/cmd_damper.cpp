@@ -6,6 +6,7 @@
 #include <memory>
 #include <sstream>
 
+#include "bench/atomic_output.hpp"
 #include "bench/cli.hpp"
 #include "bench/config.hpp"
 #include "bench/damper_model.hpp"
@@ -71,8 +72,7 @@ int RunSynth(SynthCli& c) {
   if (c.out.empty() || c.out == "-") {
     std::cout << text;
   } else {
-    std::ofstream file(c.out);
-    if (!(file << text)) throw std::invalid_argument("'" + c.out + "': cannot write the file");
+    WriteFileAtomic(c.out, text);
     std::cerr << "wrote " << c.out << " (" << s.size() << " samples, model " << dm::ModelName(model)
               << ")\n";
   }

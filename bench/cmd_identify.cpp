@@ -6,6 +6,7 @@
 #include <iostream>
 #include <memory>
 
+#include "bench/atomic_output.hpp"
 #include "bench/cli.hpp"
 #include "bench/report.hpp"
 #include "controllers/param_json.hpp"

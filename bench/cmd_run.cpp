@@ -1,13 +1,16 @@
 // seatbench run and seatbench reproduce: a matrix of runs, Tables 3–5, and the
 // comparison with the paper.
+#include <algorithm>
 #include <iostream>
 #include <memory>
 
 #include "bench/cli.hpp"
 #include "bench/matrix_file.hpp"
 #include "bench/html_report.hpp"
+#include "bench/interrupt.hpp"
 #include "bench/preset.hpp"
 #include "bench/report.hpp"
+#include "bench/resume.hpp"
 #include "bench/shard.hpp"
 
 namespace seatbench::bench {
@@ -18,6 +21,7 @@ CliCommand AddRunCommand(CLI::App& app) {
     std::string matrix_file;
     std::vector<std::string> controllers, scenarios, layers;
     std::string shard;
+    std::string resume_dir;
   };
   auto st = std::make_shared<State>();
   CLI::App* run = app.add_subcommand(
@@ -38,6 +42,10 @@ CliCommand AddRunCommand(CLI::App& app) {
   run->add_option("--shard", st->shard,
                   "run only shard K of N (0 <= K < N): the road instances of every block with "
                   "index % N == K; combine the shards with `seatbench merge`");
+  run->add_option("--resume", st->resume_dir,
+                  "finish the job that SIGINT/SIGTERM interrupted in this results folder: run only its "
+                  "missing runs (same matrix, options and parameter files as the interrupted job)")
+      ->excludes("--out");
   return {run, [st] {
             Config config;
             MatrixDefinition matrix = st->matrix_file.empty() ? DefaultMatrixDefinition(config)
@@ -52,18 +60,45 @@ CliCommand AddRunCommand(CLI::App& app) {
               ApplyShard(matrix, *shard);
               st->job.controller_order = MatrixControllerOrder(matrix);
             }
+            InterruptedJob resumed;
+            if (!st->resume_dir.empty()) {
+              st->job.out_dir = st->resume_dir;
+              // the job's runs without running any: every run missing
+              const std::atomic<int> stopped{1};
+              RunControl none;
+              none.stop = &stopped;
+              JobIdentity job;
+              job.plan = RunMatrixDefinition(config, matrix, false, 1, {}, none);
+              job.save_series = st->job.save_series;
+              job.parameters = JobParameters(st->job, config, Flatten(matrix), job.plan);
+              if (shard) job.shard = ShardJson(config, matrix, *shard, job.plan);
+              resumed = LoadInterruptedJob(st->resume_dir, job);
+            }
+            const std::atomic<int>& signal = InstallInterruptHandler();
             std::vector<RunPlot> plots;
+            RunControl control;
+            control.stop = &signal;
+            control.done = &resumed.done;
             const auto records = RunMatrixDefinition(config, matrix, st->job.save_series, st->job.jobs,
-                                                     CollectRunPlots(config, plots, StderrProgress()));
+                                                     CollectRunPlots(config, plots, StderrProgress()), control);
             if (shard) st->job.shard = ShardJson(config, matrix, *shard, records);
-            const std::string tables = MatrixSummaryTable(records) + PaperTables(records) + HilTables(records);
+            const auto missing = std::count_if(records.begin(), records.end(), [](const RunRecord& r) { return r.missing; });
+            if (missing > 0) {
+              WriteJob(st->job, config, Flatten(matrix), records, resumed.series_files);
+              std::cerr << "interrupted (signal " << signal.load() << "): " << missing << " of " << records.size()
+                        << " runs not run; finish them with the same command and --resume " << st->job.out_dir << "\n";
+              return 128 + signal.load();
+            }
+            const std::string tables = MatrixSummaryTable(records) + PaperTables(records) + HilTables(records) +
+                                       FailedRunsTable(records);
             const std::string comfort = ComfortTables(records, config.analysis);
             std::cout << tables << comfort;
             const std::string report =
                 JobHtmlReport(config, records, plots, "seatbench run: " + matrix.name, {{"tables", "Tables", tables}});
-            return WriteJob(st->job, config, Flatten(matrix), records,
-                            {{"tables.md", "# seatbench run: " + matrix.name + "\n\n" + tables + comfort},
-                             {"report.html", report}}) > 0
+            std::map<std::string, std::string> files = resumed.series_files;
+            files["tables.md"] = "# seatbench run: " + matrix.name + "\n\n" + tables + comfort;
+            files["report.html"] = report;
+            return WriteJob(st->job, config, Flatten(matrix), records, files) > 0
                        ? 1
                        : 0;
           }};
@@ -90,7 +125,7 @@ CliCommand AddReproduceCommand(CLI::App& app) {
               text = "Parameters: preset " + preset.name + " (" + preset.doc + ")\n\n" + text;
             }
             std::cout << text;
-            const std::string tables = PaperTables(records);
+            const std::string tables = PaperTables(records) + FailedRunsTable(records);
             const std::string comfort = ComfortTables(records, config.analysis);
             const std::string report = JobHtmlReport(
                 config, records, plots, "seatbench reproduce",

@@ -1,7 +1,5 @@
 #include "bench/history.hpp"
 
-#include <unistd.h>
-
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
@@ -9,6 +7,7 @@
 #include <set>
 #include <stdexcept>
 
+#include "bench/atomic_output.hpp"
 #include "bench/compare.hpp"
 #include "bench/config.hpp"
 #include "bench/text_table.hpp"
@@ -129,20 +128,9 @@ std::vector<HistoryEntry> UpsertHistory(std::vector<HistoryEntry> entries, Histo
 }
 
 void SaveHistory(const std::string& path, const std::vector<HistoryEntry>& entries) {
-  const fs::path target = fs::absolute(path);
-  fs::create_directories(target.parent_path());
-  const fs::path tmp = target.parent_path() / ("." + target.filename().string() + ".tmp-" + std::to_string(::getpid()));
-  {
-    std::ofstream out(tmp, std::ios::binary);
-    for (const auto& e : entries) out << HistoryEntryJson(e).dump() << "\n";
-    out.close();
-    if (!out) {
-      std::error_code ec;
-      fs::remove(tmp, ec);
-      throw std::invalid_argument(path + ": cannot write the history file");
-    }
-  }
-  fs::rename(tmp, target);
+  std::string text;
+  for (const auto& e : entries) text += HistoryEntryJson(e).dump() + "\n";
+  WriteFileAtomic(path, text);
 }
 
 std::string HistoryTable(const std::vector<HistoryEntry>& entries, const std::string& metric_glob,

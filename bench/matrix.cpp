@@ -2,8 +2,11 @@
 
 #include <algorithm>
 #include <chrono>
+#include <map>
 #include <mutex>
+#include <optional>
 #include <stdexcept>
+#include <tuple>
 
 #include "bench/parallel.hpp"
 #include "controllers/registry.hpp"
@@ -68,7 +71,7 @@ std::size_t CountRuns(const Config& config, const MatrixSpec& spec) {
 }
 
 std::vector<RunRecord> RunMatrix(const Config& config, MatrixSpec spec,
-                                 const ProgressFn& progress) {
+                                 const ProgressFn& progress, const RunControl& control) {
   spec = Checked(config, std::move(spec));
   const SimulationParams& sim = config.spec.sim;
   const std::size_t total = Count(config, spec);
@@ -92,6 +95,13 @@ std::vector<RunRecord> RunMatrix(const Config& config, MatrixSpec spec,
     }
   }
 
+  // the runs an interrupted job completed
+  using RunId = std::tuple<std::string, std::string, controllers::ActuationLayer, int, std::uint64_t>;
+  std::map<RunId, const RunRecord*> earlier;
+  if (control.done != nullptr) {
+    for (const RunRecord& r : *control.done) earlier[{r.scenario, r.controller, r.layer, r.repetition, r.seed}] = &r;
+  }
+
   std::vector<RunRecord> records(total);
   std::mutex progress_mutex;
   std::size_t done = 0;
@@ -99,7 +109,8 @@ std::vector<RunRecord> RunMatrix(const Config& config, MatrixSpec spec,
     const ScenarioDef& def = config.Scenario(g.scenario);
     const std::uint64_t seed =
         scenarios::DeriveSeed(config.seed, g.scenario, static_cast<std::uint64_t>(g.repetition));
-    const scenarios::RoadProfile road = MakeRoad(def, sim.duration_s, sim.dt_plant_s, seed);
+    // generated for the first run that needs it
+    std::optional<scenarios::RoadProfile> road;
     std::size_t slot = g.first;
     for (const auto layer : spec.layers) {
       RunSpec run_spec = config.spec;
@@ -109,19 +120,28 @@ std::vector<RunRecord> RunMatrix(const Config& config, MatrixSpec spec,
       run_spec.sensor_seed = scenarios::DeriveSeed(seed, "force_sensor", 0);
       const std::size_t first = slot;
       for (const auto& controller_name : spec.controllers) {
-        auto controller = config.MakeController(controller_name);
-        const auto start = std::chrono::steady_clock::now();
-        RunOutput out = Simulate(run_spec, *controller, road);
-        const auto stop = std::chrono::steady_clock::now();
         RunRecord& r = records[slot++];
+        const auto kept = earlier.find({g.scenario, controller_name, layer, g.repetition, seed});
+        if (kept != earlier.end()) r = *kept->second;
         r.controller = controller_name;
         r.scenario = g.scenario;
         r.layer = layer;
         r.repetition = g.repetition;
         r.group = g.index;
         r.seed = seed;
+        if (kept != earlier.end()) continue;
+        if (control.stop != nullptr && control.stop->load() != 0) {
+          r.missing = true;
+          continue;
+        }
+        if (!road) road = MakeRoad(def, sim.duration_s, sim.dt_plant_s, seed);
+        auto controller = config.MakeController(controller_name);
+        const auto start = std::chrono::steady_clock::now();
+        RunOutput out = Simulate(run_spec, *controller, *road);
+        const auto stop = std::chrono::steady_clock::now();
         r.status = out.status;
         r.message = out.message;
+        r.failure = out.failure;
         r.metrics = ComputeRunMetrics(out, sim, run_spec.damper.phi_max_v, config.analysis);
         r.timing = out.timing;
         r.wall_s = std::chrono::duration<double>(stop - start).count();
@@ -133,10 +153,11 @@ std::vector<RunRecord> RunMatrix(const Config& config, MatrixSpec spec,
         }
         if (!spec.keep_series) r.series = Series{};
       }
-      // reductions against this layer's passive run on the same road
+      // reductions against this layer's passive run on the same road (recomputed for
+      // kept runs: the passive run may have been missing when they ran)
       Metrics passive;
       for (std::size_t i = first; i < slot; ++i) {
-        if (records[i].controller == "passive") passive = records[i].metrics;
+        if (records[i].controller == "passive" && !records[i].missing) passive = records[i].metrics;
       }
       for (std::size_t i = first; i < slot; ++i) AddReductions(records[i].metrics, passive);
     }

@@ -3,6 +3,7 @@
 // (scenario, repetition) road is generated once, seeded by DeriveSeed(seed, scenario,
 // repetition), and shared by every controller and layer, so all laws see the same road
 // and adding a controller never shifts another's noise.
+#include <atomic>
 #include <functional>
 #include <string>
 #include <vector>
@@ -45,10 +46,22 @@ struct RunRecord {
   std::uint64_t seed = 0;
   RunStatus status = RunStatus::kOk;
   std::string message;
+  RunFailure failure;  // when status is kDiverged
   Metrics metrics;
   double wall_s = 0.0;
   RunTiming timing;  // loop latency (not a metric: it varies from run to run)
   Series series;  // empty unless MatrixSpec::keep_series
+  bool missing = false;  // not run: the job was interrupted before it (RunControl::stop)
+};
+
+// interruption and resumption of a matrix (seatbench run, README "Interruption")
+struct RunControl {
+  // non-zero: start no new run (runs in progress finish); the others come back with
+  // RunRecord::missing set. InstallInterruptHandler's flag.
+  const std::atomic<int>* stop = nullptr;
+  // runs of an interrupted job, kept instead of rerun: matched by (scenario, controller,
+  // layer, repetition, seed), with their metrics, status and timing
+  const std::vector<RunRecord>* done = nullptr;
 };
 
 // called after each run, one call at a time (in completion order when runs are
@@ -62,6 +75,6 @@ std::size_t CountRuns(const Config& config, const MatrixSpec& spec);
 // checks every name first (throws std::invalid_argument before any run); passive is
 // added when missing (MatrixSpec::passive_reference), as the reference of every reduction
 std::vector<RunRecord> RunMatrix(const Config& config, MatrixSpec spec,
-                                 const ProgressFn& progress = {});
+                                 const ProgressFn& progress = {}, const RunControl& control = {});
 
 }  // namespace seatbench::bench

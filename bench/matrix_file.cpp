@@ -307,7 +307,8 @@ MatrixSpec Flatten(const MatrixDefinition& m) {
 }
 
 std::vector<RunRecord> RunMatrixDefinition(const Config& config, const MatrixDefinition& m,
-                                           bool keep_series, int jobs, const ProgressFn& progress) {
+                                           bool keep_series, int jobs, const ProgressFn& progress,
+                                           const RunControl& control) {
   // check every block and count the runs before running any
   std::vector<std::size_t> counts;
   std::size_t total = 0;
@@ -335,7 +336,7 @@ std::vector<RunRecord> RunMatrixDefinition(const Config& config, const MatrixDef
       } else if (progress) {
         progress(++kept, total, r);
       }
-    });
+    }, control);
     for (auto& r : block) {
       if (earlier.count(id(r)) > 0) continue;
       r.block = block_index;

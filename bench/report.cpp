@@ -3,18 +3,15 @@
 #include <unistd.h>
 
 #include <cmath>
-#include <filesystem>
-#include <fstream>
 #include <iomanip>
 #include <sstream>
 #include <stdexcept>
 
 #include "bench/build_info.hpp"
+#include "bench/results_io.hpp"
 #include "controllers/registry.hpp"
 
 namespace seatbench::bench {
-
-namespace fs = std::filesystem;
 
 Json BuildInfo() {
   char host[256] = {};
@@ -303,6 +300,17 @@ std::string MatrixSummaryTable(const std::vector<RunRecord>& records) {
   return out.str() + "\n";
 }
 
+std::string FailedRunsTable(const std::vector<RunRecord>& records) {
+  std::ostringstream out;
+  for (const auto& r : records) {
+    if (r.missing || r.status == RunStatus::kOk) continue;
+    if (out.tellp() == 0) out << "## Failed runs\n\n| run | seed | failure |\n|---|---|---|\n";
+    out << "| " << RunLabel(r) << " | " << r.seed << " | " << r.message << " |\n";
+  }
+  if (out.tellp() > 0) out << "\n";
+  return out.str();
+}
+
 std::string HilTables(const std::vector<RunRecord>& records) {
   const auto groups = MeanOverRepetitions(records);
   std::ostringstream out;
@@ -339,6 +347,11 @@ Json RunCore(const RunRecord& r) {
   j["seed"] = r.seed;
   j["status"] = r.status == RunStatus::kOk ? "ok" : "diverged";
   if (!r.message.empty()) j["message"] = r.message;
+  if (r.status == RunStatus::kDiverged) {
+    Json state;
+    for (std::size_t i = 0; i < kFailureStateNames.size(); ++i) state[kFailureStateNames[i]] = r.failure.state[i];
+    j["failure"] = {{"time_s", r.failure.time_s}, {"state", state}};
+  }
   j["metrics"] = r.metrics;
   j["wall_time_s"] = r.wall_s;
   auto latency = [](const LatencyStats& l) {
@@ -359,6 +372,14 @@ Json Header() {
 
 }  // namespace
 
+std::string RunFileStem(const RunRecord& r) {
+  return r.scenario + "__" + r.controller + "__" + LayerName(r.layer) + "__rep" + std::to_string(r.repetition);
+}
+
+std::string RunLabel(const RunRecord& r) {
+  return RunKey{r.scenario, r.controller, LayerName(r.layer), r.repetition, r.seed}.Label();
+}
+
 Json RunJson(const RunRecord& record, const Json& parameters) {
   Json j = Header();
   j["kind"] = "run";
@@ -372,7 +393,19 @@ Json SummaryJson(const Json& parameters, const std::vector<RunRecord>& records) 
   j["kind"] = "matrix";
   j["parameters"] = parameters;
   j["runs"] = Json::array();
-  for (const auto& r : records) j["runs"].push_back(RunCore(r));
+  Json missing = Json::array();
+  Json failed = Json::array();
+  for (const auto& r : records) {
+    if (r.missing) {
+      missing.push_back(RunLabel(r));
+      continue;
+    }
+    j["runs"].push_back(RunCore(r));
+    if (r.status != RunStatus::kOk) failed.push_back(RunLabel(r));
+  }
+  j["complete"] = missing.empty();
+  if (!missing.empty()) j["missing_runs"] = missing;
+  j["failed_runs"] = failed;
   return j;
 }
 
@@ -400,36 +433,6 @@ std::string SeriesCsv(const Series& s) {
     out << '\n';
   }
   return out.str();
-}
-
-void WriteResultsDir(const std::string& dir, const std::map<std::string, std::string>& files) {
-  const fs::path target = fs::absolute(dir);
-  const fs::path parent = target.parent_path();
-  fs::create_directories(parent);
-  const fs::path tmp =
-      parent / ("." + target.filename().string() + ".tmp-" + std::to_string(::getpid()));
-  const fs::path old =
-      parent / ("." + target.filename().string() + ".old-" + std::to_string(::getpid()));
-  try {
-    fs::remove_all(tmp);
-    fs::create_directories(tmp);
-    for (const auto& [name, content] : files) {
-      const fs::path path = tmp / name;
-      fs::create_directories(path.parent_path());
-      std::ofstream f(path, std::ios::binary);
-      f << content;
-      f.close();
-      if (!f) throw std::runtime_error("cannot write " + path.string());
-    }
-    if (fs::exists(target)) fs::rename(target, old);
-    fs::rename(tmp, target);
-    fs::remove_all(old);
-  } catch (...) {
-    std::error_code ec;
-    fs::remove_all(tmp, ec);
-    if (!fs::exists(target, ec) && fs::exists(old, ec)) fs::rename(old, target, ec);
-    throw;
-  }
 }
 
 }  // namespace seatbench::bench

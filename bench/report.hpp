@@ -1,7 +1,6 @@
 #pragma once
 // Human- and machine-readable output of a matrix: the paper's Tables 3–5, the
-// side-by-side comparison with the paper's values (SPEC §9), the summary JSON, and an
-// atomic writer for a results folder.
+// side-by-side comparison with the paper's values (SPEC §9), the summary JSON.
 #include <map>
 #include <span>
 #include <string>
@@ -15,7 +14,7 @@ namespace seatbench::bench {
 // results schema (README "Results schema"); a new key is a minor bump with a migration
 // in bench/results_io.cpp, a changed meaning a major bump
 inline constexpr int kSchemaVersionMajor = 1;
-inline constexpr int kSchemaVersionMinor = 1;
+inline constexpr int kSchemaVersionMinor = 2;
 
 // git revision, dirty flag, compiler, build type and host name of this binary
 Json BuildInfo();
@@ -53,18 +52,24 @@ std::string MatrixSummaryTable(const std::vector<RunRecord>& records);
 // produced force, cylinder vs model stroke, passive − backstepping_smc seat RMS
 std::string HilTables(const std::vector<RunRecord>& records);
 
+// "paper_road__smc__mr__rep0": the name of its files in runs/ and series/
+std::string RunFileStem(const RunRecord& record);
+
+// "paper_road/smc/mr/rep0", as RunKey::Label
+std::string RunLabel(const RunRecord& record);
+
+// "## Failed runs": every diverged run with its message (time and state at failure);
+// empty when none failed
+std::string FailedRunsTable(const std::vector<RunRecord>& records);
+
 // one JSON document for a run (schema, build, parameters, seed, metrics with units)
 Json RunJson(const RunRecord& record, const Json& parameters);
 
-// the whole matrix: schema, build, parameters, every run's metrics
+// the whole matrix: schema, build, parameters, every run's metrics; "complete" (false
+// when runs are missing, listed in "missing_runs") and "failed_runs" (the diverged ones)
 Json SummaryJson(const Json& parameters, const std::vector<RunRecord>& records);
 
 // one CSV of a run's series (time, road, states, reference, errors, forces, voltage)
 std::string SeriesCsv(const Series& series);
-
-// writes `files` (relative path → content) into `dir` atomically: everything goes to a
-// temporary sibling folder that is renamed to `dir` only when complete, replacing an
-// older `dir`; on failure nothing is left behind
-void WriteResultsDir(const std::string& dir, const std::map<std::string, std::string>& files);
 
 }  // namespace seatbench::bench

@@ -32,6 +32,12 @@ void AddBuildHost(Json& doc) {
   }
 }
 
+// 1.1 → 1.2: a matrix says whether it is complete (interrupted jobs, "missing_runs") and
+// lists its failed runs; a diverged run records where it stopped ("failure")
+void MarkComplete(Json& doc) {
+  if (doc.value("kind", "") == "matrix" && !doc.contains("complete")) doc["complete"] = true;
+}
+
 const Json& Required(const Json& j, const std::string& key, const std::string& path) {
   const auto it = j.find(key);
   if (it == j.end()) ThrowAtPath(path, "missing key \"" + key + "\"");
@@ -61,11 +67,63 @@ void CheckBuild(const Json& build) {
   }
 }
 
+// a number, or null for a non-finite value
+double NumberOrNull(const Json& j, const std::string& key, const std::string& path) {
+  const Json& v = Required(j, key, path);
+  if (v.is_null()) return std::numeric_limits<double>::quiet_NaN();
+  if (!v.is_number()) ThrowAtPath(path + "." + key, "expected a number or null, got " + v.dump());
+  return v.get<double>();
+}
+
+RunFailure ParseFailure(const Json& j, const std::string& path) {
+  RequireObject(j, path);
+  RejectUnknownKeys(j, path, {"time_s", "state"});
+  RunFailure f;
+  f.time_s = RequiredNumber(j, "time_s", path);
+  const Json& state = Required(j, "state", path);
+  RequireObject(state, path + ".state");
+  RejectUnknownKeys(state, path + ".state", {kFailureStateNames.begin(), kFailureStateNames.end()});
+  for (std::size_t i = 0; i < kFailureStateNames.size(); ++i) {
+    f.state[i] = NumberOrNull(state, kFailureStateNames[i], path + ".state");
+  }
+  return f;
+}
+
+RunTiming ParseTiming(const Json& j, const std::string& path) {
+  RequireObject(j, path);
+  RejectUnknownKeys(j, path, {"controller_step", "control_cycle", "loop_wall_s", "realtime_factor"});
+  auto latency = [&](const char* key) {
+    const std::string at = path + "." + key;
+    const Json& l = Required(j, key, path);
+    RequireObject(l, at);
+    RejectUnknownKeys(l, at, {"mean_s", "p50_s", "p99_s", "max_s"});
+    return LatencyStats{RequiredNumber(l, "mean_s", at), RequiredNumber(l, "p50_s", at),
+                        RequiredNumber(l, "p99_s", at), RequiredNumber(l, "max_s", at)};
+  };
+  RunTiming t;
+  t.controller_step = latency("controller_step");
+  t.control_cycle = latency("control_cycle");
+  t.wall_s = RequiredNumber(j, "loop_wall_s", path);
+  t.realtime_factor = RequiredNumber(j, "realtime_factor", path);
+  return t;
+}
+
+std::vector<std::string> StringList(const Json& j, const std::string& key, const std::string& path) {
+  const Json& v = Required(j, key, path);
+  if (!v.is_array()) ThrowAtPath(path + "." + key, "expected an array of run names, got " + v.dump());
+  std::vector<std::string> out;
+  for (std::size_t i = 0; i < v.size(); ++i) {
+    if (!v[i].is_string()) ThrowAtPath(path + "." + key + "[" + std::to_string(i) + "]", "expected a string");
+    out.push_back(v[i].get<std::string>());
+  }
+  return out;
+}
+
 RunResult ParseRun(const Json& j, const std::string& path) {
   RequireObject(j, path);
   RejectUnknownKeys(j, path,
                     {"controller", "scenario", "layer", "repetition", "seed", "status", "message",
-                     "metrics", "wall_time_s", "timing"});
+                     "failure", "metrics", "wall_time_s", "timing"});
   RunResult r;
   r.key.controller = RequiredString(j, "controller", path);
   r.key.scenario = RequiredString(j, "scenario", path);
@@ -85,9 +143,10 @@ RunResult ParseRun(const Json& j, const std::string& path) {
     ThrowAtPath(path + ".status", "expected \"ok\" or \"diverged\", got " + j["status"].dump());
   }
   if (j.contains("message")) r.message = RequiredString(j, "message", path);
+  if (j.contains("failure")) r.failure = ParseFailure(j["failure"], path + ".failure");
   r.wall_time_s = RequiredNumber(j, "wall_time_s", path);
   // loop latencies vary from run to run: kept out of the metrics and never compared
-  if (j.contains("timing")) RequireObject(j["timing"], path + ".timing");
+  if (j.contains("timing")) r.timing = ParseTiming(j["timing"], path + ".timing");
   const Json& metrics = Required(j, "metrics", path);
   RequireObject(metrics, path + ".metrics");
   for (const auto& item : metrics.items()) {
@@ -112,6 +171,7 @@ std::string WithSource(const std::string& source, const std::string& what) {
 const std::vector<Migration>& SchemaMigrations() {
   static const std::vector<Migration> kMigrations{
       {0, AddBuildHost, "1.0 -> 1.1: build.host (\"unknown\" for 1.0 files); runs[].timing optional"},
+      {1, MarkComplete, "1.1 -> 1.2: complete (true for 1.1 files), missing_runs, failed_runs; runs[].failure"},
   };
   return kMigrations;
 }
@@ -173,7 +233,14 @@ ResultsDoc ParseResults(const Json& raw, const std::string& source) {
         MigrateResults(raw, source, kSchemaVersionMajor, kSchemaVersionMinor, SchemaMigrations());
     out.kind = RequiredString(doc, "kind", "$");
     if (out.kind == "matrix") {
-      RejectUnknownKeys(doc, "$", {"schema_version", "build", "kind", "parameters", "runs", "shard"});
+      RejectUnknownKeys(doc, "$", {"schema_version", "build", "kind", "parameters", "runs", "shard",
+                                   "complete", "missing_runs", "failed_runs"});
+      const Json& complete = Required(doc, "complete", "$");
+      if (!complete.is_boolean()) ThrowAtPath("$.complete", "expected true or false, got " + complete.dump());
+      out.complete = complete.get<bool>();
+      if (doc.contains("missing_runs")) out.missing_runs = StringList(doc, "missing_runs", "$");
+      if (doc.contains("failed_runs")) StringList(doc, "failed_runs", "$");
+      if (doc.contains("shard")) out.shard = doc["shard"];
       const Json& runs = Required(doc, "runs", "$");
       if (!runs.is_array()) ThrowAtPath("$.runs", "expected an array, got " + std::string(runs.type_name()));
       for (std::size_t i = 0; i < runs.size(); ++i) {

@@ -32,8 +32,10 @@ struct RunResult {
   RunKey key;
   std::string status;   // "ok" or "diverged"
   std::string message;  // why it diverged
+  RunFailure failure;   // where a diverged run stopped (1.2; zero in older files)
   Metrics metrics;      // null in the file (a non-finite value) reads as NaN
   double wall_time_s = 0.0;
+  RunTiming timing;     // zero when the file has none
 };
 
 // one results document (a matrix summary.json or a single run's JSON), migrated to the
@@ -45,6 +47,9 @@ struct ResultsDoc {
   Json build;                       // git_revision, git_dirty, compiler, build_type, host
   Json parameters;                  // resolved parameters with unit and provenance
   std::vector<RunResult> runs;
+  Json shard;                             // a shard's "shard" object; null otherwise
+  bool complete = true;                   // false: an interrupted matrix (1.2)
+  std::vector<std::string> missing_runs;  // its runs not done, as RunKey::Label
 };
 
 // a set of jobs: one summary.json (job ""), a results folder holding summary.json (job

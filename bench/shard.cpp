@@ -6,6 +6,7 @@
 #include <stdexcept>
 #include <tuple>
 
+#include "bench/atomic_output.hpp"
 #include "bench/report.hpp"
 #include "bench/results_io.hpp"
 #include "bench/scenario_catalog.hpp"
@@ -85,6 +86,7 @@ Json MergeShardSummaries(const std::vector<Json>& summaries, const std::vector<s
   for (std::size_t i = 0; i < summaries.size(); ++i) {
     const Json& s = summaries[i];
     if (!s.contains("shard")) fail(i, "not a shard summary (no \"shard\"; run with --shard K/N)");
+    if (!s.value("complete", true)) fail(i, "an interrupted shard (\"complete\": false); finish it with `seatbench run --resume`");
     const Json& sh = s.at("shard");
     if (i == 0) {
       count = sh.at("count").get<int>();
@@ -128,9 +130,16 @@ Json MergeShardSummaries(const std::vector<Json>& summaries, const std::vector<s
   Json out = summaries[0];
   out.erase("shard");
   out["runs"] = Json::array();
+  Json failed = Json::array();
   for (auto& [key, runs] : groups) {
-    for (auto& r : runs) out["runs"].push_back(std::move(r));
+    for (auto& r : runs) {
+      if (r.at("status") != "ok") {
+        failed.push_back(RunKey{r.at("scenario"), r.at("controller"), r.at("layer"), r.at("repetition"), r.at("seed")}.Label());
+      }
+      out["runs"].push_back(std::move(r));
+    }
   }
+  if (out.contains("failed_runs")) out["failed_runs"] = failed;
   return out;
 }
 

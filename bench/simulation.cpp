@@ -354,12 +354,14 @@ RunOutput Loop(const RunSpec& spec, controllers::Controller& controller,
     xdd_prev = xdd;
     seat_accel_prev = dz[plant::kVs];
 
-    if (!x.allFinite() || !zr.allFinite() || x.cwiseAbs().maxCoeff() > kDivergenceBound) {
-      std::ostringstream msg;
-      msg << "diverged at t = " << static_cast<double>(k + 1) * sim.dt_ctrl_s
-          << " s: state [z_s, zs_dot, z_v, zv_dot, z_t, zt_dot] = [" << x.template head<6>().transpose()
-          << "]";
+    if (!x.allFinite() || !zr.allFinite() || x.cwiseAbs().maxCoeff() > sim.divergence_bound_si) {
       out.status = RunStatus::kDiverged;
+      out.failure.time_s = static_cast<double>(k + 1) * sim.dt_ctrl_s;
+      for (std::size_t i = 0; i < out.failure.state.size(); ++i) out.failure.state[i] = x[static_cast<int>(i)];
+      std::ostringstream msg;
+      msg << "diverged at t = " << out.failure.time_s << " s (a state non-finite or beyond simulation."
+          << "divergence_bound_si = " << sim.divergence_bound_si << "): state [z_s, zs_dot, z_v, zv_dot, z_t, zt_dot] = ["
+          << x.template head<6>().transpose() << "]";
       out.message = msg.str();
       break;
     }

@@ -2,6 +2,7 @@
 // The simulation loop of one run: plant (RK4 at dt_plant), skyhook reference model
 // (same road, same step), controller sampled at dt_ctrl with zero-order hold, and the
 // actuation path. Signals are logged at the controller rate (SPEC §1).
+#include <array>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -24,6 +25,8 @@ struct SimulationParams {
   // offset gives the tracking laws an initial error to remove
   double initial_seat_disp_m = 0.0;
   double initial_seat_vel_m_per_s = 0.0;
+  // a run whose state leaves [-bound, bound] (or turns non-finite) stops as diverged
+  double divergence_bound_si = 1e3;
 
   template <class V>
   void VisitFields(V& v) {
@@ -37,6 +40,9 @@ struct SimulationParams {
       plant::FieldMeta{"m", A, -1.0, 1.0, false, false, "seat displacement at t = 0"});
     v("initial_seat_vel_m_per_s", initial_seat_vel_m_per_s,
       plant::FieldMeta{"m/s", A, -10.0, 10.0, false, false, "seat velocity at t = 0"});
+    v("divergence_bound_si", divergence_bound_si,
+      plant::FieldMeta{"m, m/s", A, 0.0, plant::kInf, true, true,
+                       "a run stops as diverged when a state (m, m/s) exceeds it in magnitude"});
   }
   // ranges, plus dt_ctrl a whole multiple of dt_plant and settle_s < duration_s
   void Validate() const;
@@ -86,6 +92,17 @@ struct Series {
 
 enum class RunStatus { kOk, kDiverged };
 
+// where a diverged run stopped: the time and the plant state after the last period
+struct RunFailure {
+  double time_s = 0.0;
+  // z_s, zs_dot, z_v, zv_dot, z_t, zt_dot (m, m/s); non-finite values as they were
+  std::array<double, 6> state{};
+};
+
+// JSON names of RunFailure::state, in order
+inline constexpr std::array<const char*, 6> kFailureStateNames{
+    "seat_disp_m", "seat_vel_m_per_s", "body_disp_m", "body_vel_m_per_s", "tyre_disp_m", "tyre_vel_m_per_s"};
+
 // latency of one part of the control loop over a run, in seconds
 struct LatencyStats {
   double mean_s = 0.0;
@@ -109,13 +126,11 @@ struct RunOutput {
   Series series;
   RunStatus status = RunStatus::kOk;
   std::string message;  // what diverged, when, and the state
+  RunFailure failure;   // when status is kDiverged
   RunTiming timing;
   std::int64_t inverse_calls = 0;
   std::int64_t inverse_fallbacks = 0;
 };
-
-// bound on |state| beyond which a run counts as diverged
-inline constexpr double kDivergenceBound = 1e3;
 
 // runs one simulation; `road` must be sampled at sim.dt_plant_s and cover duration_s
 // (validated: throws std::invalid_argument). The controller is Reset() first.
