@@ -148,7 +148,8 @@ TEST_CASE("a diverged run records where it stopped, the matrix goes on, compare 
     "controllers": ["passive", "smc"], "scenarios": ["paper_road", "hil_sine"], "layers": ["mr"]})");
   const std::string ok = (dir / "ok").string();
   REQUIRE(RunCli("run --matrix " + matrix + " --out " + ok).exit_code == 0);
-  // the hil_sine stroke (3 cm) passes a 2 cm bound; the paper road's small motion does not
+  // a 2 cm bound: the tyre velocity passes it within milliseconds on both roads; every
+  // run still runs and is reported
   const std::string params = WriteFile(dir / "tight.json", R"({"simulation": {"divergence_bound_si": 0.02}})");
   const std::string bad = (dir / "bad").string();
   const CliResult r = RunCli("run --matrix " + matrix + " --params " + params + " --out " + bad);
@@ -172,9 +173,8 @@ TEST_CASE("a diverged run records where it stopped, the matrix goes on, compare 
     double largest = 0.0;
     for (const auto& v : f["state"]) largest = std::max(largest, std::abs(v.get<double>()));
     CHECK(largest > 0.02);
-    CHECK(run["scenario"] == "hil_sine");
   }
-  CHECK(failed.size() == 2);
+  CHECK(failed.size() == 4);
   CHECK(summary["failed_runs"] == sb::Json(failed));
   CHECK_THAT(sb::ReadTextFile(bad + "/tables.md"), Contains("## Failed runs") && Contains(failed[0]));
   // the run file carries the failure too
