@@ -45,64 +45,6 @@ double InverseModel::PaperQuadratic(double f_des_n, double x, double xd, double 
   return phi;
 }
 
-namespace {
-
-// closed interval arithmetic for the monotonicity bound
-struct Interval {
-  double lo, hi;
-};
-Interval operator+(Interval a, Interval b) { return {a.lo + b.lo, a.hi + b.hi}; }
-Interval operator*(Interval a, Interval b) {
-  const double p[] = {a.lo * b.lo, a.lo * b.hi, a.hi * b.lo, a.hi * b.hi};
-  return {*std::min_element(p, p + 4), *std::max_element(p, p + 4)};
-}
-Interval operator*(double s, Interval a) { return s >= 0.0 ? Interval{s * a.lo, s * a.hi} : Interval{s * a.hi, s * a.lo}; }
-// the range of the linear function p1 + 2 p2 φ (a quadratic's derivative) over [0, φ_max]
-Interval SlopeRange(double p2, double p1, double phi_max) {
-  const double end = p1 + 2.0 * p2 * phi_max;
-  return {std::min(p1, end), std::max(p1, end)};
-}
-// the range of p2 φ² + p1 φ + p0 over [0, φ_max]: its ends and its vertex
-Interval QuadraticRange(double p2, double p1, double p0, double phi_max) {
-  const double end = (p2 * phi_max + p1) * phi_max + p0;
-  Interval r{std::min(p0, end), std::max(p0, end)};
-  if (p2 != 0.0) {
-    const double vertex = -p1 / (2.0 * p2);
-    if (vertex > 0.0 && vertex < phi_max) {
-      const double v = p0 - p1 * p1 / (4.0 * p2);
-      r = {std::min(r.lo, v), std::max(r.hi, v)};
-    }
-  }
-  return r;
-}
-
-}  // namespace
-
-bool InverseModel::MonotoneInVoltage(double x, double xd, double xdd) const noexcept {
-  // F(φ) = L(φ) + f_y(φ) tanh(v λ2(φ)) with L the quadratic of the k_d, c_po, m_f terms and
-  // v = ẋ + λ1 sgn(ẍ). With u = |v|, t = tanh(u λ2) and 1 − t² = sech²(u λ2):
-  //   F'(φ) = L'(φ) + sgn(v) [f_y'(φ) t + f_y(φ) u λ2'(φ) (1 − t²)],
-  // bounded over [0, φ_max] by intervals; t ∈ [tanh(u min λ2), 1] (λ2 ≥ 0, f_y ≥ 0)
-  const MrDamperParams& p = damper_.params();
-  const double phi_max = p.phi_max_v;
-  Interval slope = SlopeRange(p.kd2_n_per_m_v2 * x + p.cpo2_n_s_per_m_v2 * xd + p.mf2_kg_per_v2 * xdd,
-                              p.kd1_n_per_m_v * x + p.cpo1_n_s_per_m_v * xd + p.mf1_kg_per_v * xdd, phi_max);
-  const double v = xd + p.lambda1_m_per_s * MrTanhDamper::Sign(xdd);
-  if (v != 0.0) {
-    const double u = std::abs(v);
-    const Interval lambda2 = QuadraticRange(p.lambda2_2_s_per_m_v2, p.lambda2_1_s_per_m_v, p.lambda2_0_s_per_m, phi_max);
-    const double t_lo = std::tanh(u * std::max(0.0, lambda2.lo));
-    const Interval t{t_lo, 1.0};
-    const Interval sech2{0.0, 1.0 - t_lo * t_lo};
-    const Interval fy = QuadraticRange(p.fy2_n_per_v2, p.fy1_n_per_v, p.fy0_n, phi_max);
-    const Interval tanh_slope =
-        SlopeRange(p.fy2_n_per_v2, p.fy1_n_per_v, phi_max) * t +
-        u * (fy * SlopeRange(p.lambda2_2_s_per_m_v2, p.lambda2_1_s_per_m_v, phi_max) * sech2);
-    slope = slope + (v > 0.0 ? 1.0 : -1.0) * tanh_slope;
-  }
-  return slope.lo > 0.0 || slope.hi < 0.0;
-}
-
 double InverseModel::Exact(double f_des_n, double x, double xd, double xdd) noexcept {
   const double phi_max = damper_.phi_max_v();
   auto g = [&](double phi) { return damper_.Force(phi, x, xd, xdd) - f_des_n; };
@@ -127,41 +69,12 @@ double InverseModel::Exact(double f_des_n, double x, double xd, double xdd) noex
     }
     return std::abs(glo) < std::abs(ghi) ? lo : hi;
   };
-  // the force need not be monotone in φ: the lowest of kScan intervals that brackets F_des
+  // scan for the lowest bracket (the force need not be monotone in φ)
   constexpr int kScan = 8;
   std::array<double, kScan + 1> phis{};
   std::array<double, kScan + 1> gs{};
-  for (int i = 0; i <= kScan; ++i) phis[i] = phi_max * i / kScan;
-  if (MonotoneInVoltage(x, xd, xdd)) {
-    // the one bracketing interval, found by bisection over the same grid (the same bracket
-    // and root as the scan below), or F_des is out of reach and the closer end is closest
-    const double g0 = g(0.0);
-    if (g0 == 0.0) return 0.0;
-    const double gn = g(phi_max);
-    if (gn == 0.0) return phi_max;
-    if ((g0 < 0.0) == (gn < 0.0)) {
-      ++fallbacks_;
-      return std::abs(gn) < std::abs(g0) ? phi_max : 0.0;
-    }
-    int lo = 0;
-    int hi = kScan;
-    double glo = g0;
-    double ghi = gn;
-    while (hi - lo > 1) {
-      const int mid = (lo + hi) / 2;
-      const double gm = g(phis[mid]);
-      if (gm == 0.0) return phis[mid];
-      if ((gm < 0.0) == (glo < 0.0)) {
-        lo = mid;
-        glo = gm;
-      } else {
-        hi = mid;
-        ghi = gm;
-      }
-    }
-    return root(phis[lo], glo, phis[hi], ghi);
-  }
   for (int i = 0; i <= kScan; ++i) {
+    phis[i] = phi_max * i / kScan;
     gs[i] = g(phis[i]);
     if (gs[i] == 0.0) return phis[i];
     if (i > 0 && (gs[i - 1] < 0.0) != (gs[i] < 0.0)) {

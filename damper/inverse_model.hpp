@@ -5,10 +5,7 @@
 //     c likewise with index 0 minus F_des (plus f0 when the offset force is included),
 //     φ = (−b + √(b² − 4ac)) / (2a), saturated to [0, φ_max] (eq. 36).
 //   exact — the voltage in [0, φ_max] whose forward force is closest to F_des,
-//     by a bracketed root find on the forward model itself in the lowest of 8 intervals
-//     of [0, φ_max] that brackets F_des: found by bisection when a bound on dF/dφ shows F
-//     monotone in φ (the common case), else by a scan (and a golden-section search near
-//     an extremum of F).
+//     by a bracketed root find on the forward model itself.
 // Degenerate cases fall back to the end of [0, φ_max] whose force is closer to F_des
 // and are counted.
 #include <cstdint>
@@ -27,9 +24,6 @@ class InverseModel {
   double Voltage(double f_des_n, double x_m, double xd_m_per_s, double xdd_m_per_s2) noexcept;
 
   InverseKind kind() const { return kind_; }
-  // true when an interval bound of dF/dφ over [0, φ_max] at stroke x, ẋ, ẍ excludes 0, so
-  // the forward force is strictly monotone in φ (sufficient, not necessary)
-  bool MonotoneInVoltage(double x_m, double xd_m_per_s, double xdd_m_per_s2) const noexcept;
   // calls that fell back to an end of the voltage range (paper_quadratic: a ≈ 0, b² < 4ac,
   // root outside [0, φ_max]; exact: no voltage reaches F_des)
   std::int64_t fallback_count() const { return fallbacks_; }

@@ -154,45 +154,6 @@ TEST_CASE("Exact inverse where the force has an interior maximum in voltage",
   }
 }
 
-TEST_CASE("Exact inverse's monotonicity bound holds only where F is monotone in phi",
-          "[damper][inverse]") {
-  const MrTanhDamper damper(MrDamperParams{});
-  const InverseModel inverse(damper, InverseKind::kExact);
-  scenarios::Rng rng(43);
-  int claimed = 0;
-  int claimed_moving = 0;
-  int moving = 0;
-  constexpr int kTrials = 3000;
-  for (int trial = 0; trial < kTrials; ++trial) {
-    const double x = rng.Uniform(-0.03, 0.03);
-    const double xd = trial % 2 == 0 ? rng.Uniform(-0.5, 0.5) : rng.Uniform(-0.01, 0.01);
-    const double xdd = rng.Uniform(-20.0, 20.0);
-    const bool monotone = inverse.MonotoneInVoltage(x, xd, xdd);
-    if (std::abs(xd) > 0.05) {
-      ++moving;
-      claimed_moving += monotone ? 1 : 0;
-    }
-    if (!monotone) continue;
-    ++claimed;
-    const Scan s = ScanForce(damper, x, xd, xdd, 400);
-    const bool rising = s.force.back() > s.force.front();
-    bool strictly = true;
-    for (std::size_t i = 1; i < s.force.size(); ++i) {
-      strictly = strictly && (rising ? s.force[i] > s.force[i - 1] : s.force[i] < s.force[i - 1]);
-    }
-    INFO("x = " << x << ", xd = " << xd << ", xdd = " << xdd);
-    CHECK(strictly);
-  }
-  // the bound is sufficient only, but proves the common case: a stroke moving faster than
-  // 5 cm/s, where the tanh is saturated and f_y(phi) rises
-  INFO(claimed << " of " << kTrials << " draws proved monotone; " << claimed_moving << " of "
-               << moving << " with |xd| > 0.05 m/s");
-  CHECK(claimed_moving == moving);
-  CHECK(claimed > kTrials / 4);
-  // the interior-maximum state of the next test is not claimed
-  CHECK_FALSE(inverse.MonotoneInVoltage(0.03, 0.001, 0.0));
-}
-
 // eq. 34–36 taken literally, with the Table 1 numbers written out; the index reading of λ2
 // puts λ2's own row coefficient inside each tanh
 struct Quadratic {
