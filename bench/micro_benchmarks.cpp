@@ -51,6 +51,7 @@ const std::vector<controllers::Observation>& Observations() {
     const scenarios::RoadProfile road = PaperRoad(kObsDurationS);
     const plant::QuarterSeatModel model(config.spec.plant);
     const plant::ReferenceModel reference(config.spec.plant, config.spec.reference);
+    const plant::ReferenceStepper reference_step(reference, sim.dt_plant_s);
     const int sub = sim.SubSteps();
     const double dt = sim.dt_plant_s;
     const auto steps = static_cast<std::size_t>(std::llround(kObsDurationS / sim.dt_ctrl_s));
@@ -78,7 +79,7 @@ const std::vector<controllers::Observation>& Observations() {
         z = plant::Rk4Step<6>(z, dt, [&](const plant::State& s, double tau) {
           return model.Derivative(s, za + (zb - za) * (tau / dt), passive);
         });
-        zr = reference.Step(zr, za, zb, dt, o.c_sh_n_s_per_m);
+        zr = reference_step.Step(zr, za, zb, o.c_sh_n_s_per_m);
       }
       e1 += (z[plant::kZs] - zr[plant::kZs]) * sim.dt_ctrl_s;
       const plant::State d = model.Derivative(z, road.z0_m[i0 + sub], passive);
@@ -215,15 +216,18 @@ void BM_PlantRk4Step(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations());
 }
 
-void BM_ReferenceStep(benchmark::State& state) {
+// one reference step: the exact step the simulation takes (exact = true) or one RK4 step
+void BM_ReferenceStep(benchmark::State& state, bool exact) {
   const bench::Config& config = DefaultConfig();
   const plant::ReferenceModel reference(config.spec.plant, config.spec.reference);
-  const auto& obs = Observations();
   const double dt = config.spec.sim.dt_plant_s;
+  const plant::ReferenceStepper stepper(reference, dt);
+  const auto& obs = Observations();
   std::size_t i = 0;
   for (auto _ : state) {
     const controllers::Observation& o = obs[i];
-    plant::State next = reference.Step(o.reference, 1e-3, 1.1e-3, dt, o.c_sh_n_s_per_m);
+    plant::State next = exact ? stepper.Step(o.reference, 1e-3, 1.1e-3, o.c_sh_n_s_per_m)
+                              : reference.Step(o.reference, 1e-3, 1.1e-3, dt, o.c_sh_n_s_per_m);
     benchmark::DoNotOptimize(next);
     if (++i == obs.size()) i = 0;
   }
@@ -281,7 +285,8 @@ void RegisterAll() {
   benchmark::RegisterBenchmark("damper/inverse_paper_quadratic", BM_DamperInverse,
                                damper::InverseKind::kPaperQuadratic);
   benchmark::RegisterBenchmark("plant/rk4_step", BM_PlantRk4Step);
-  benchmark::RegisterBenchmark("plant/reference_step", BM_ReferenceStep);
+  benchmark::RegisterBenchmark("plant/reference_step_exact", BM_ReferenceStep, true);
+  benchmark::RegisterBenchmark("plant/reference_step_rk4", BM_ReferenceStep, false);
   benchmark::RegisterBenchmark("analysis/welch_psd_50k", BM_WelchPsd)->Unit(benchmark::kMicrosecond);
   benchmark::RegisterBenchmark("analysis/iso_wk_50k", BM_IsoWkWeighting)->Unit(benchmark::kMicrosecond);
   for (const auto& entry : controllers::Registry()) {

@@ -265,6 +265,7 @@ RunOutput Loop(const RunSpec& spec, controllers::Controller& controller,
   const double dt = sim.dt_plant_s;
   const plant::QuarterSeatModel model(spec.plant);
   const plant::ReferenceModel reference(spec.plant, spec.reference);
+  const plant::ReferenceStepper reference_step(reference, dt);
 
   RunOutput out;
   Series& s = out.series;
@@ -344,7 +345,7 @@ RunOutput Loop(const RunSpec& spec, controllers::Controller& controller,
       const X x_next = plant::Rk4Step<6 + Path::kExtra>(x, dt, [&](const X& st, double tau) {
         return path.Derivative(model, st, za + (zb - za) * (tau / dt), t0 + tau);
       });
-      const State zr_next = reference.Step(zr, za, zb, dt, obs.c_sh_n_s_per_m);
+      const State zr_next = reference_step.Step(zr, za, zb, obs.c_sh_n_s_per_m);
       // e1 by the trapezoidal rule at the plant step
       e1 += 0.5 * dt * ((x[plant::kZs] - zr[plant::kZs]) + (x_next[plant::kZs] - zr_next[plant::kZs]));
       x = x_next;
