@@ -22,9 +22,16 @@ void AddJobOptions(CLI::App& cmd, JobOptions& o, const std::string& default_out)
       ->check(CLI::ExistingFile);
   cmd.add_option("--out", o.out_dir, "results folder (replaced atomically when the job completes)")
       ->capture_default_str();
-  cmd.add_option("--seed", o.seed, "base seed of the random roads (default: 1, or the file's)");
+  cmd.add_option("--seed", o.seed, "base seed of the random roads (default: 1, or the file's)")
+      ->check(CLI::NonNegativeNumber);  // CLI11 wraps -1 to 2^64 - 1 otherwise
   cmd.add_option("--duration", o.duration_s, "simulated seconds per run (default: 50)")
-      ->check(CLI::PositiveNumber);
+      ->check(CLI::Validator(
+          [](std::string& text) {
+            double v = 0.0;  // nan fails the comparison; inf fails Validate()
+            return CLI::detail::lexical_cast(text, v) && v > 0.0 ? std::string()
+                                                                 : "expected seconds > 0, got " + text;
+          },
+          "SECONDS > 0"));
   cmd.add_option("--repetitions", o.repetitions, "seeds per random scenario (default: the matrix's)")
       ->check(CLI::Range(1, 1000));
   cmd.add_flag("--save-series", o.save_series, "also write one CSV time series per run");

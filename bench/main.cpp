@@ -13,6 +13,10 @@ int main(int argc, char** argv) {
       "MR damper (back-stepping sliding mode control study)."};
   app.require_subcommand(1);
   app.set_version_flag("--version", std::string(sb::kGitRevision));
+  // usage errors read like every other bad input: "error: --jobs: ..."
+  app.failure_message([](const CLI::App* a, const CLI::Error& e) {
+    return "error: " + CLI::FailureMessage::simple(a, e);
+  });
 
   const std::vector<sb::CliCommand> commands{
       sb::AddRunCommand(app),
