@@ -234,4 +234,5 @@ TEST_CASE("bad input: exit 2, a message naming where and what, nothing written",
   } else {
     WARN("running as root: the unreadable-file case is not checked");
   }
+  fs::remove_all(dir);  // the two 50 MB inputs
 }
