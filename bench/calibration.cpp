@@ -181,7 +181,8 @@ CalibrationResult Calibrate(const CalibrationSetup& setup, int budget, int swarm
   for (std::size_t i = 0; i < setup.dims.size(); ++i) {
     const CalibrationDim& d = setup.dims[i];
     const double v = out.best[i];
-    out.at_bound.push_back(std::min(v - d.lower, d.upper - v) <= 0.01 * (d.upper - d.lower));
+    const double u = ToSearch(d, v), lo = ToSearch(d, d.lower), hi = ToSearch(d, d.upper);
+    out.at_bound.push_back(std::min(u - lo, hi - u) <= 0.01 * (hi - lo));
     auto objective_at = [&](double value) {
       std::vector<double> x = out.best;
       x[i] = std::clamp(value, d.lower, d.upper);
