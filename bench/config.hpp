@@ -16,6 +16,14 @@
 
 namespace seatbench::bench {
 
+// where a parameter's value comes from when it is not the embedded default: the label
+// replaces the field's default provenance in results and `list`, and `source` says who set it
+// ("params file foo.json", "preset paper_calibrated", "command line --duration")
+struct ParamOrigin {
+  plant::Provenance provenance = plant::Provenance::kAssumed;
+  std::string source;
+};
+
 struct Config {
   RunSpec spec;
   std::map<std::string, Json> controller_params;  // per controller, validated overrides
