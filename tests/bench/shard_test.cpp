@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <string>
 
+#include "bench/atomic_output.hpp"
 #include "bench/matrix_file.hpp"
 #include "bench/report.hpp"
 #include "bench/results_io.hpp"
