@@ -182,7 +182,7 @@ TEST_CASE("a diverged run records where it stopped, the matrix goes on, compare 
   CHECK(run.runs[0].status == "diverged");
   CHECK(run.runs[0].failure.time_s > 0.0);
 
-  const CliResult c = RunCli("compare " + ok + " " + bad);
+  const CliResult c = RunCli("compare --exact " + ok + " " + bad);
   CHECK(c.exit_code == 1);
   CHECK_THAT(c.output, Contains("diverged"));
   // a bound outside its range is bad input

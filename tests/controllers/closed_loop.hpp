@@ -143,6 +143,7 @@ inline ClosedLoopRun RunIdealActive(const std::string& controller, const Json& p
   const ReferenceModel reference(p, spec.reference);
   const int sub = spec.sim.SubSteps();
   const double dt = spec.sim.dt_plant_s;
+  const plant::ReferenceStepper stepper(reference, dt);
   // the loop holds c_sh over each controller period (switched at the sample)
   double c_sh = 0.0;
   auto skyhook = [&](const State& x) { return c_sh * x[kVs]; };
@@ -162,7 +163,7 @@ inline ClosedLoopRun RunIdealActive(const std::string& controller, const Json& p
     for (int j = 0; j < sub; ++j) {
       const std::size_t i = k * static_cast<std::size_t>(sub) + static_cast<std::size_t>(j);
       const State before = zr;
-      zr = reference.Step(zr, road.z0_m[i], road.z0_m[i + 1], dt, c_sh);
+      zr = stepper.Step(zr, road.z0_m[i], road.z0_m[i + 1], c_sh);
       link_mean += 0.5 * (link(before) + link(zr)) / sub;
       run.skyhook_variation[k] =
           std::max(run.skyhook_variation[k], std::abs(skyhook(zr) - skyhook(zr_k)) / p.m_s_kg);

@@ -75,7 +75,7 @@ TEST_CASE("Road CSV with distance_m uses the speed and ignores extra columns", "
 
 TEST_CASE("Road CSV errors name the file and line and column", "[scenarios][csv]") {
   SECTION("missing file") {
-    CHECK_THROWS_AS(ReadRoadCsv("/nonexistent/road.csv", 1e-3, std::nullopt), std::runtime_error);
+    CHECK_THROWS_AS(ReadRoadCsv("/nonexistent/road.csv", 1e-3, std::nullopt), std::invalid_argument);
     CHECK_THROWS_WITH(ReadRoadCsv("/nonexistent/road.csv", 1e-3, std::nullopt),
                       Contains("/nonexistent/road.csv"));
   }
