@@ -27,6 +27,15 @@ std::string ValueName(const Json& v) {
   return v.dump();
 }
 
+// an optional string member of `obj`: `fallback` when absent, an error at its path when not a string
+std::string OptionalString(const Json& obj, const char* key, const std::string& path,
+                           std::string fallback) {
+  if (!obj.contains(key)) return fallback;
+  const Json& v = obj[key];
+  if (!v.is_string()) ThrowAtPath(JsonPath(path, key), "expected a string, got " + v.dump());
+  return v.get<std::string>();
+}
+
 std::vector<std::string> StringList(const Json& j, const std::string& path) {
   if (!j.is_array() || j.empty()) ThrowAtPath(path, "expected a non-empty array of names");
   std::vector<std::string> out;
@@ -68,7 +77,7 @@ std::map<std::string, std::vector<std::string>> AddScenarios(const Json& j, cons
     }
     const Json params = def.value("params", Json::object());
     RequireObject(params, JsonPath(p, "params"));
-    const std::string description = def.value("description", std::string());
+    const std::string description = OptionalString(def, "description", p, "");
     // cartesian product of the sweep values
     std::vector<std::pair<std::string, Json>> members{{item.key(), params}};
     if (def.contains("sweep")) {
@@ -159,7 +168,7 @@ MatrixDefinition ParseMatrix(const Json& j, const std::string& source, Config& c
                       {"name", "duration_s", "settle_s", "seed", "repetitions", "parameters",
                        "scenarios", "blocks", "controllers", "layers"});
     MatrixDefinition m;
-    m.name = j.value("name", std::string("matrix"));
+    m.name = OptionalString(j, "name", "$", "matrix");
     if (j.contains("parameters")) {
       config = ParseConfig(j["parameters"], config, {plant::Provenance::kAssumed, "matrix file " + source},
                            "$.parameters");
@@ -189,7 +198,7 @@ MatrixDefinition ParseMatrix(const Json& j, const std::string& source, Config& c
       for (std::size_t i = 0; i < blocks.size(); ++i) {
         const std::string path = "$.blocks[" + std::to_string(i) + "]";
         m.blocks.push_back(ParseBlock(blocks[i], path, config, groups, repetitions));
-        m.block_names.push_back(blocks[i].value("name", "block" + std::to_string(i)));
+        m.block_names.push_back(OptionalString(blocks[i], "name", path, "block" + std::to_string(i)));
       }
     } else {
       Json block = Json::object();
