@@ -10,6 +10,8 @@
 #include <stdexcept>
 #include <unsupported/Eigen/NonLinearOptimization>
 
+#include "damper/tanh.hpp"
+
 namespace seatbench::damper {
 
 namespace {
@@ -89,7 +91,7 @@ class TanhProblem {
         }
       }
       const double model = f0 + c[0] * x_[i] + c[1] * xd_[i] + c[2] * xdd_[i] +
-                           c[3] * std::tanh((xd_[i] + lambda1 * sgn_[i]) * c[4]);
+                           c[3] * Tanh((xd_[i] + lambda1 * sgn_[i]) * c[4]);
       sse += (model - f_[i]) * (model - f_[i]);
     }
     return sse;
@@ -646,7 +648,7 @@ TanhVoltageParams ParamsAtVoltage(const MrDamperParams& p, double phi_v) {
 
 double RigForce(const TanhVoltageParams& p, double x, double xd, double xdd) noexcept {
   return p.f0_n + p.k_d_n_per_m * x + p.c_po_n_s_per_m * xd + p.m_f_kg * xdd +
-         p.f_y_n * std::tanh((xd + p.lambda1_m_per_s * Sign(xdd)) * p.lambda2_s_per_m);
+         p.f_y_n * Tanh((xd + p.lambda1_m_per_s * Sign(xdd)) * p.lambda2_s_per_m);
 }
 
 std::vector<double> ModelForce(const MrDamperParams& p, const RigSeries& s) {

@@ -4,7 +4,16 @@
 #include <array>
 #include <cmath>
 
+#include "damper/tanh.hpp"
+
 namespace seatbench::damper {
+
+InverseModel::InverseModel(const MrTanhDamper& damper, InverseKind kind) : damper_(damper), kind_(kind) {
+  for (int i = 0; i <= kScan; ++i) {
+    scan_phi_[i] = damper_.phi_max_v() * i / kScan;
+    scan_coeffs_[i] = damper_.At(scan_phi_[i]);
+  }
+}
 
 double InverseModel::Voltage(double f_des_n, double x_m, double xd_m_per_s,
                              double xdd_m_per_s2) noexcept {
@@ -24,12 +33,12 @@ double InverseModel::PaperQuadratic(double f_des_n, double x, double xd, double 
   const MrDamperParams& p = damper_.params();
   const double v = xd + p.lambda1_m_per_s * MrTanhDamper::Sign(xdd);
   const double a = p.kd2_n_per_m_v2 * x + p.cpo2_n_s_per_m_v2 * xd + p.mf2_kg_per_v2 * xdd +
-                   p.fy2_n_per_v2 * std::tanh(v * p.lambda2_2_s_per_m_v2);
+                   p.fy2_n_per_v2 * Tanh(v * p.lambda2_2_s_per_m_v2);
   const double b = p.kd1_n_per_m_v * x + p.cpo1_n_s_per_m_v * xd + p.mf1_kg_per_v * xdd +
-                   p.fy1_n_per_v * std::tanh(v * p.lambda2_1_s_per_m_v);
+                   p.fy1_n_per_v * Tanh(v * p.lambda2_1_s_per_m_v);
   const double offset = p.include_offset_force ? p.f0_n : 0.0;
   const double c = p.kd0_n_per_m * x + p.cpo0_n_s_per_m * xd + p.mf0_kg * xdd +
-                   p.fy0_n * std::tanh(v * p.lambda2_0_s_per_m) + offset - f_des_n;
+                   p.fy0_n * Tanh(v * p.lambda2_0_s_per_m) + offset - f_des_n;
   const double disc = b * b - 4.0 * a * c;
   // a ≈ 0 relative to the other terms makes the quadratic formula ill-conditioned
   const double scale = std::abs(b) + std::abs(c) + 1e-300;
@@ -46,7 +55,6 @@ double InverseModel::PaperQuadratic(double f_des_n, double x, double xd, double 
 }
 
 double InverseModel::Exact(double f_des_n, double x, double xd, double xdd) noexcept {
-  const double phi_max = damper_.phi_max_v();
   auto g = [&](double phi) { return damper_.Force(phi, x, xd, xdd) - f_des_n; };
   // Illinois regula falsi on [lo, hi], where g(lo) and g(hi) have opposite signs
   auto root = [&](double lo, double glo, double hi, double ghi) {
@@ -70,12 +78,10 @@ double InverseModel::Exact(double f_des_n, double x, double xd, double xdd) noex
     return std::abs(glo) < std::abs(ghi) ? lo : hi;
   };
   // scan for the lowest bracket (the force need not be monotone in φ)
-  constexpr int kScan = 8;
-  std::array<double, kScan + 1> phis{};
+  const auto& phis = scan_phi_;
   std::array<double, kScan + 1> gs{};
   for (int i = 0; i <= kScan; ++i) {
-    phis[i] = phi_max * i / kScan;
-    gs[i] = g(phis[i]);
+    gs[i] = damper_.Force(scan_coeffs_[i], x, xd, xdd) - f_des_n;
     if (gs[i] == 0.0) return phis[i];
     if (i > 0 && (gs[i - 1] < 0.0) != (gs[i] < 0.0)) {
       return root(phis[i - 1], gs[i - 1], phis[i], gs[i]);

@@ -8,6 +8,7 @@
 //     by a bracketed root find on the forward model itself.
 // Degenerate cases fall back to the end of [0, φ_max] whose force is closer to F_des
 // and are counted.
+#include <array>
 #include <cstdint>
 
 #include "damper/mr_tanh_damper.hpp"
@@ -18,7 +19,7 @@ enum class InverseKind { kPaperQuadratic, kExact };
 
 class InverseModel {
  public:
-  InverseModel(const MrTanhDamper& damper, InverseKind kind) : damper_(damper), kind_(kind) {}
+  InverseModel(const MrTanhDamper& damper, InverseKind kind);
 
   // voltage in [0, φ_max] for the desired force at stroke x, ẋ, ẍ
   double Voltage(double f_des_n, double x_m, double xd_m_per_s, double xdd_m_per_s2) noexcept;
@@ -38,8 +39,13 @@ class InverseModel {
   double Exact(double f_des_n, double x, double xd, double xdd) noexcept;
   double CloserEnd(double f_des_n, double x, double xd, double xdd) const noexcept;
 
+  // the exact inverse scans [0, φ_max] at kScan + 1 evenly spaced voltages for a bracket;
+  // their coefficients (eq. 27–33) do not depend on the stroke state and are computed once
+  static constexpr int kScan = 8;
   MrTanhDamper damper_;
   InverseKind kind_;
+  std::array<double, kScan + 1> scan_phi_{};
+  std::array<TanhCoefficients, kScan + 1> scan_coeffs_{};
   std::int64_t fallbacks_ = 0;
   std::int64_t calls_ = 0;
 };

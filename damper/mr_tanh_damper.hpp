@@ -4,6 +4,7 @@
 
 #include "damper/force_range.hpp"
 #include "damper/mr_damper_params.hpp"
+#include "damper/tanh.hpp"
 
 namespace seatbench::damper {
 
@@ -24,12 +25,15 @@ class MrTanhDamper {
                              double accel_sign) const noexcept {
     const double offset = p_.include_offset_force ? p_.f0_n : 0.0;
     return offset + c.k_d_n_per_m * x_m + c.c_po_n_s_per_m * xd_m_per_s +
-           c.f_y_n * std::tanh((xd_m_per_s + p_.lambda1_m_per_s * accel_sign) * c.lambda2_s_per_m);
+           c.f_y_n * Tanh((xd_m_per_s + p_.lambda1_m_per_s * accel_sign) * c.lambda2_s_per_m);
   }
 
   // the whole eq. 7 force at voltage φ for stroke x, ẋ, ẍ
   double Force(double phi_v, double x_m, double xd_m_per_s, double xdd_m_per_s2) const noexcept {
-    const TanhCoefficients c = At(phi_v);
+    return Force(At(phi_v), x_m, xd_m_per_s, xdd_m_per_s2);
+  }
+  // the same with the coefficients of a voltage already evaluated
+  double Force(const TanhCoefficients& c, double x_m, double xd_m_per_s, double xdd_m_per_s2) const noexcept {
     return ForceWithoutInertia(c, x_m, xd_m_per_s, Sign(xdd_m_per_s2)) + c.m_f_kg * xdd_m_per_s2;
   }
 

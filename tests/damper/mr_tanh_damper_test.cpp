@@ -2,6 +2,7 @@
 
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <stdexcept>
 
@@ -223,6 +224,28 @@ TEST_CASE("MrDamperParams validation", "[damper][params]") {
     p.cpo0_n_s_per_m = 1000.0 * 1.2345 * 1.2345 - 0.1;
     CHECK_THROWS_WITH(MrTanhDamper(p), Contains("c_po"));
   }
+}
+
+TEST_CASE("damper::Tanh is within 3e-16 of tanh everywhere, odd, and saturates", "[damper][forward]") {
+  // long double tanh as the reference (64-bit mantissa on x86-64)
+  double worst = 0.0;
+  double worst_at = 0.0;
+  for (int i = -200000; i <= 200000; ++i) {
+    // dense near 0 (where the formula cancels) and out to ±25 (beyond the ±1 cut)
+    const double y = 25.0 * std::pow(static_cast<double>(i) / 200000.0, 3);
+    const double err = std::abs(static_cast<long double>(Tanh(y)) - std::tanh(static_cast<long double>(y)));
+    if (err > worst) {
+      worst = static_cast<double>(err);
+      worst_at = y;
+    }
+    REQUIRE(Tanh(-y) == -Tanh(y));
+  }
+  INFO("worst absolute error " << worst << " at y = " << worst_at);
+  CHECK(worst <= 3e-16);
+  CHECK(Tanh(0.0) == 0.0);
+  CHECK(Tanh(19.5) == 1.0);
+  CHECK(Tanh(-std::numeric_limits<double>::infinity()) == -1.0);
+  CHECK(std::isnan(Tanh(std::numeric_limits<double>::quiet_NaN())));
 }
 
 }  // namespace
