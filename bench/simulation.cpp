@@ -133,10 +133,12 @@ class DirectPath {
   DirectPath(const controllers::Actuator& actuator) : actuator_(actuator) {}
 
   // at a control sample: hold the actuation for the coming period
-  void Sample(const controllers::Actuation& act, const X&, double xdd_prev) noexcept {
+  void Sample(const plant::QuarterSeatModel& model, const controllers::Actuation& act, const X&,
+              double xdd_prev) noexcept {
     act_ = act;
     coeffs_ = actuator_.damper().At(act.voltage_v);
     accel_sign_ = damper::MrTanhDamper::Sign(xdd_prev);
+    mass_inverse_ = model.InverseMass(act.drives_damper ? coeffs_.m_f_kg : 0.0);
   }
 
   AppliedForces Forces(const X& x, double /*t_in_period*/) const noexcept {
@@ -144,7 +146,7 @@ class DirectPath {
   }
 
   X Derivative(const plant::QuarterSeatModel& model, const X& x, double z0, double t) const noexcept {
-    return model.Derivative(x, z0, Forces(x, t));
+    return model.Derivative(x, z0, Forces(x, t), mass_inverse_);
   }
 
   void EndPeriod() noexcept {}
@@ -158,6 +160,7 @@ class DirectPath {
   controllers::Actuation act_;
   damper::TanhCoefficients coeffs_{};
   double accel_sign_ = 0.0;
+  plant::QuarterSeatModel::MassInverse mass_inverse_{};
 };
 
 class HilPath {
@@ -173,7 +176,8 @@ class HilPath {
         sensor_(spec.hil, spec.sensor_seed),
         delay_line_(static_cast<std::size_t>(spec.hil.computation_delay_samples) + 1, 0.0) {}
 
-  void Sample(const controllers::Actuation& act, const X& x, double xdd_prev) noexcept {
+  void Sample(const plant::QuarterSeatModel&, const controllers::Actuation& act, const X& x,
+              double xdd_prev) noexcept {
     // the command computed now reaches the bench after the computation delay
     delay_line_[head_] = act.voltage_v;
     head_ = (head_ + 1) % delay_line_.size();
@@ -300,7 +304,7 @@ RunOutput Loop(const RunSpec& spec, controllers::Controller& controller,
     const controllers::Command cmd = controller.Step(obs);
     const auto t1 = Clock::now();
     const controllers::Actuation act = actuator.Apply(cmd, obs);
-    path.Sample(act, x, xdd_prev);
+    path.Sample(model, act, x, xdd_prev);
     const auto t2 = Clock::now();
     step_ns[static_cast<std::size_t>(k)] = std::chrono::duration_cast<std::chrono::nanoseconds>(t1 - t0).count();
     cycle_ns[static_cast<std::size_t>(k)] = std::chrono::duration_cast<std::chrono::nanoseconds>(t2 - t0).count();

@@ -5,7 +5,10 @@
 
 namespace seatbench::plant {
 
-QuarterSeatModel::QuarterSeatModel(const PlantParams& params) : p_(params) { p_.Validate(); }
+QuarterSeatModel::QuarterSeatModel(const PlantParams& params) : p_(params) {
+  p_.Validate();
+  inv_m_t_ = 1.0 / p_.m_t_kg;
+}
 
 Eigen::Matrix<double, 6, 6> QuarterSeatModel::A() const { return ALinearDamper(0.0, 0.0); }
 

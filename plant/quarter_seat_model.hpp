@@ -36,8 +36,25 @@ class QuarterSeatModel {
 
   const PlantParams& params() const { return p_; }
 
+  // the inverse of the seat–body mass matrix [[m_s+m_f, −m_f], [−m_f, m_v+m_f]] for a
+  // damper fluid inertia m_f (symmetric: seat row, coupling, body row)
+  struct MassInverse {
+    double ss, sv, vv;
+  };
+  MassInverse InverseMass(double m_f_kg) const noexcept {
+    const double a11 = p_.m_s_kg + m_f_kg;
+    const double a22 = p_.m_v_kg + m_f_kg;
+    const double inv_det = 1.0 / (a11 * a22 - m_f_kg * m_f_kg);
+    return {a22 * inv_det, m_f_kg * inv_det, a11 * inv_det};
+  }
+
   // time derivative of the state for road height z0_m and the applied forces
   State Derivative(const State& z, double z0_m, const AppliedForces& f) const noexcept {
+    return Derivative(z, z0_m, f, InverseMass(f.stroke_inertia_kg));
+  }
+  // the same with InverseMass(f.stroke_inertia_kg) computed beforehand (it holds while the
+  // voltage does: the simulation loop's control period)
+  State Derivative(const State& z, double z0_m, const AppliedForces& f, const MassInverse& m) const noexcept {
     const double x = z[kZs] - z[kZv];
     const double xd = z[kVs] - z[kVv];
     const double susp = p_.c_v_n_s_per_m * (z[kVv] - z[kVt]) + p_.k_v_n_per_m * (z[kZv] - z[kZt]);
@@ -46,22 +63,8 @@ class QuarterSeatModel {
     const double rs = -seat_link + f.seat_force_n;
     const double rv = seat_link - susp;
     const double rt = susp - p_.k_t_n_per_m * (z[kZt] - z0_m);
-    double as = 0.0;
-    double av = 0.0;
-    if (f.stroke_inertia_kg == 0.0) {
-      as = rs / p_.m_s_kg;
-      av = rv / p_.m_v_kg;
-    } else {
-      // solve [[m_s+m_f, −m_f], [−m_f, m_v+m_f]] [as, av]ᵀ = [rs, rv]ᵀ
-      const double mf = f.stroke_inertia_kg;
-      const double a11 = p_.m_s_kg + mf;
-      const double a22 = p_.m_v_kg + mf;
-      const double det = a11 * a22 - mf * mf;
-      as = (a22 * rs + mf * rv) / det;
-      av = (mf * rs + a11 * rv) / det;
-    }
     State d;
-    d << z[kVs], as, z[kVv], av, z[kVt], rt / p_.m_t_kg;
+    d << z[kVs], m.ss * rs + m.sv * rv, z[kVv], m.sv * rs + m.vv * rv, z[kVt], rt * inv_m_t_;
     return d;
   }
 
@@ -77,6 +80,7 @@ class QuarterSeatModel {
 
  private:
   PlantParams p_;
+  double inv_m_t_;
 };
 
 // largest RK4 step that keeps every eigenvalue of `a` inside RK4's stability region
