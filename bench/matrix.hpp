@@ -19,7 +19,7 @@ struct MatrixSpec {
   std::vector<controllers::ActuationLayer> layers;
   int repetitions = 1;  // seeds per random scenario (deterministic ones run once)
   bool keep_series = false;
-  int jobs = 1;  // road instances run in parallel; results do not depend on it
+  int jobs = 1;  // runs in parallel; results do not depend on it
   // run only the road instances (scenario, repetition) whose index i in this block has
   // i % shard_count == shard_index (complete passive-referenced groups)
   int shard_index = 0;
@@ -75,6 +75,15 @@ std::size_t CountRuns(const Config& config, const MatrixSpec& spec);
 // checks every name first (throws std::invalid_argument before any run); passive is
 // added when missing (MatrixSpec::passive_reference), as the reference of every reduction
 std::vector<RunRecord> RunMatrix(const Config& config, MatrixSpec spec,
+                                 const ProgressFn& progress = {}, const RunControl& control = {});
+
+// several blocks as one job, each as RunMatrix would run it, with every run of every block
+// in one pool of max(jobs) threads (one run per work item: no block waits for another's
+// last road). A run an earlier block has (same controller, scenario, layer, repetition:
+// the same inputs) runs once and is returned with the earlier block only. Records come in
+// block order with RunRecord::block set; progress counts the job's distinct runs, starting
+// after the runs kept from an interrupted job.
+std::vector<RunRecord> RunBlocks(const Config& config, std::vector<MatrixSpec> blocks,
                                  const ProgressFn& progress = {}, const RunControl& control = {});
 
 }  // namespace seatbench::bench

@@ -318,42 +318,12 @@ MatrixSpec Flatten(const MatrixDefinition& m) {
 std::vector<RunRecord> RunMatrixDefinition(const Config& config, const MatrixDefinition& m,
                                            bool keep_series, int jobs, const ProgressFn& progress,
                                            const RunControl& control) {
-  // check every block and count the runs before running any
-  std::vector<std::size_t> counts;
-  std::size_t total = 0;
-  for (MatrixSpec b : m.blocks) {
-    b.keep_series = keep_series;
-    counts.push_back(CountRuns(config, b));
-    total += counts.back();
-  }
-  std::vector<RunRecord> records;
-  records.reserve(total);
-  // a run an earlier block already did (the passive reference of blocks that share a
-  // scenario and layer) is identical and kept once: its inputs are the same
-  using RunId = std::tuple<std::string, std::string, controllers::ActuationLayer, int>;
-  auto id = [](const RunRecord& r) { return RunId{r.controller, r.scenario, r.layer, r.repetition}; };
-  std::set<RunId> earlier;
-  std::size_t kept = 0;
-  int block_index = -1;
-  for (MatrixSpec b : m.blocks) {
-    ++block_index;
+  std::vector<MatrixSpec> blocks = m.blocks;
+  for (MatrixSpec& b : blocks) {
     b.keep_series = keep_series;
     b.jobs = jobs;
-    auto block = RunMatrix(config, b, [&](std::size_t, std::size_t, const RunRecord& r) {
-      if (earlier.count(id(r)) > 0) {
-        --total;
-      } else if (progress) {
-        progress(++kept, total, r);
-      }
-    }, control);
-    for (auto& r : block) {
-      if (earlier.count(id(r)) > 0) continue;
-      r.block = block_index;
-      records.push_back(std::move(r));
-    }
-    for (const auto& r : records) earlier.insert(id(r));
   }
-  return records;
+  return RunBlocks(config, std::move(blocks), progress, control);
 }
 
 }  // namespace seatbench::bench

@@ -54,8 +54,9 @@ void FilterMatrix(MatrixDefinition& m, const std::vector<std::string>& controlle
 // their largest repetition count (for descriptions of the whole matrix)
 MatrixSpec Flatten(const MatrixDefinition& m);
 
-// runs every block in order, with one progress count across them; `control` as in
-// RunMatrix (interruption, runs kept from an interrupted job)
+// every block as one job (RunBlocks: one pool, one progress count, a run shared by two
+// blocks kept with the first); `control` as in RunMatrix (interruption, runs kept from an
+// interrupted job)
 std::vector<RunRecord> RunMatrixDefinition(const Config& config, const MatrixDefinition& m,
                                            bool keep_series, int jobs = 1,
                                            const ProgressFn& progress = {}, const RunControl& control = {});

@@ -1,5 +1,7 @@
 // Scenario matrix files: the embedded default, sweeps, filters, and strict errors.
 #include <catch2/catch.hpp>
+#include <cstring>
+#include <set>
 
 #include "bench/matrix_file.hpp"
 
@@ -16,6 +18,15 @@ std::string ErrorOf(const std::string& text) {
     return e.what();
   }
   return "";
+}
+
+// the same keys and bit patterns (a NaN metric, e.g. a voltage under an ideal layer, equals itself)
+bool SameBits(const Metrics& a, const Metrics& b) {
+  if (a.size() != b.size()) return false;
+  for (auto i = a.begin(), j = b.begin(); i != a.end(); ++i, ++j) {
+    if (i->first != j->first || std::memcmp(&i->second, &j->second, sizeof(double)) != 0) return false;
+  }
+  return true;
 }
 
 }  // namespace
@@ -71,6 +82,55 @@ TEST_CASE("a run two blocks share is kept once, and progress counts it once", "[
   for (const auto& r : runs) {
     if (r.controller == "skyhook_onoff") CHECK(r.metrics.count("seat_accel_rms_m_per_s2_reduction_pct") == 1);
   }
+}
+
+TEST_CASE("blocks run as one pool: any --jobs gives the same records, a shared run equals its own", "[matrix-file][determinism]") {
+  Config config;
+  const MatrixDefinition m = ParseMatrix(Json::parse(R"({
+      "duration_s": 2, "repetitions": 2,
+      "blocks": [{"controllers": ["smc", "skyhook_backstepping"], "scenarios": ["paper_road", "hil_sine"], "layers": ["mr", "ideal_semiactive"]},
+                 {"controllers": ["groundhook"], "scenarios": ["paper_road"], "layers": ["mr"]}]})"),
+                                         "m.json", config);
+  std::vector<std::size_t> done_seen;
+  std::set<std::size_t> totals;
+  const auto serial = RunMatrixDefinition(config, m, false, 1);
+  const auto parallel = RunMatrixDefinition(config, m, false, 2, [&](std::size_t done, std::size_t total, const RunRecord&) {
+    done_seen.push_back(done);
+    totals.insert(total);
+  });
+  // block 0: 3 controllers x (2 paper_road seeds + 1 hil_sine) x 2 layers; block 1 adds groundhook on 2 roads
+  REQUIRE(serial.size() == 3 * 3 * 2 + 2);
+  REQUIRE(parallel.size() == serial.size());
+  for (std::size_t i = 0; i < serial.size(); ++i) {
+    INFO(i << ": " << serial[i].controller << " on " << serial[i].scenario);
+    CHECK(parallel[i].controller == serial[i].controller);
+    CHECK(parallel[i].scenario == serial[i].scenario);
+    CHECK(parallel[i].layer == serial[i].layer);
+    CHECK(parallel[i].repetition == serial[i].repetition);
+    CHECK(parallel[i].block == serial[i].block);
+    CHECK(SameBits(parallel[i].metrics, serial[i].metrics));
+  }
+  // progress: one count over both blocks, in order, with one total
+  REQUIRE(done_seen.size() == serial.size());
+  for (std::size_t i = 0; i < done_seen.size(); ++i) CHECK(done_seen[i] == i + 1);
+  CHECK(totals == std::set<std::size_t>{serial.size()});
+  // block 1 run alone (its own passive run) gives groundhook the same metrics and reductions
+  MatrixDefinition alone = m;
+  alone.blocks.erase(alone.blocks.begin());
+  alone.block_names.erase(alone.block_names.begin());
+  const auto own = RunMatrixDefinition(config, alone, false, 1);
+  std::size_t compared = 0;
+  for (const auto& r : own) {
+    if (r.controller != "groundhook") continue;
+    for (const auto& s : serial) {
+      if (s.controller == r.controller && s.repetition == r.repetition) {
+        CHECK(SameBits(s.metrics, r.metrics));
+        CHECK(s.block == 1);
+        ++compared;
+      }
+    }
+  }
+  CHECK(compared == 2);
 }
 
 TEST_CASE("filters keep the named controllers and scenarios", "[matrix-file]") {
