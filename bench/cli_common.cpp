@@ -6,6 +6,7 @@
 
 #include "bench/atomic_output.hpp"
 #include "bench/cli.hpp"
+#include "bench/parallel.hpp"
 #include "bench/preset.hpp"
 #include "bench/report.hpp"
 
@@ -103,15 +104,24 @@ int WriteJob(const JobOptions& o, const Config& config, const MatrixSpec& matrix
   Json summary = SummaryJson(parameters, records);
   if (!o.shard.is_null()) summary["shard"] = o.shard;
   files["summary.json"] = summary.dump(2) + "\n";
+  // one JSON (and CSV) per run, formatted on o.jobs threads
+  std::vector<std::string> run_json(records.size()), series_csv(records.size());
+  ParallelFor(records.size(), o.jobs, [&](std::size_t i) {
+    const RunRecord& r = records[i];
+    if (r.missing) return;
+    run_json[i] = RunJson(r, parameters).dump(2) + "\n";
+    // a run kept from an interrupted job has its series in `extra`
+    if (o.save_series && r.series.size() > 0) series_csv[i] = SeriesCsv(r.series);
+  });
   int diverged = 0;
   std::size_t done = 0;
-  for (const auto& r : records) {
+  for (std::size_t i = 0; i < records.size(); ++i) {
+    const RunRecord& r = records[i];
     if (r.missing) continue;
     ++done;
     const std::string stem = RunFileStem(r);
-    files["runs/" + stem + ".json"] = RunJson(r, parameters).dump(2) + "\n";
-    // a run kept from an interrupted job has its series in `extra`
-    if (o.save_series && r.series.size() > 0) files["series/" + stem + ".csv"] = SeriesCsv(r.series);
+    files["runs/" + stem + ".json"] = std::move(run_json[i]);
+    if (!series_csv[i].empty()) files["series/" + stem + ".csv"] = std::move(series_csv[i]);
     diverged += r.status == RunStatus::kOk ? 0 : 1;
   }
   WriteResultsDir(o.out_dir, files);

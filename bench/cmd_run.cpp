@@ -94,7 +94,8 @@ CliCommand AddRunCommand(CLI::App& app) {
             const std::string comfort = ComfortTables(records, config.analysis);
             std::cout << tables << comfort;
             const std::string report =
-                JobHtmlReport(config, records, plots, "seatbench run: " + matrix.name, {{"tables", "Tables", tables}});
+                JobHtmlReport(config, records, plots, "seatbench run: " + matrix.name, {{"tables", "Tables", tables}},
+                              st->job.jobs);
             std::map<std::string, std::string> files = resumed.series_files;
             files["tables.md"] = "# seatbench run: " + matrix.name + "\n\n" + tables + comfort;
             files["report.html"] = report;
@@ -129,7 +130,8 @@ CliCommand AddReproduceCommand(CLI::App& app) {
             const std::string comfort = ComfortTables(records, config.analysis);
             const std::string report = JobHtmlReport(
                 config, records, plots, "seatbench reproduce",
-                {{"reproduce", "The paper's Tables 3-5 beside ours", text}, {"tables", "Tables 3-5", tables}});
+                {{"reproduce", "The paper's Tables 3-5 beside ours", text}, {"tables", "Tables 3-5", tables}},
+                job->jobs);
             return WriteJob(*job, config, matrix, records,
                             {{"reproduce.md", "# seatbench reproduce\n\n" + text},
                              {"tables.md", "# seatbench reproduce\n\n" + tables + comfort},

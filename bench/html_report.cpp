@@ -11,6 +11,7 @@
 
 #include "analysis/iso2631.hpp"
 #include "bench/gnuplot.hpp"
+#include "bench/parallel.hpp"
 #include "bench/report.hpp"
 #include "bench/text_table.hpp"
 
@@ -333,10 +334,14 @@ struct PlotJob {
   std::ostringstream script;
   std::vector<FigureGroup> groups;
   std::vector<std::string> outputs;
+  std::vector<std::size_t> figure_starts;  // script offset of each output's figure
 };
+
+constexpr const char* kScriptPreamble = "set encoding utf8\n";
 
 // starts a figure: a fresh state, the PNG terminal and the output file
 void BeginFigure(PlotJob& job, const std::string& file, int width, int height) {
+  job.figure_starts.push_back(static_cast<std::size_t>(job.script.tellp()));
   job.script << "reset\nset terminal pngcairo size " << width << "," << height
              << " noenhanced font 'sans,10'\nset output " << Quote(file)
              << "\nset grid\nset key outside right top\n";
@@ -365,7 +370,7 @@ PlotJob MakePlotJob(const std::vector<RunPlot>& plots) {
   for (const RunPlot& p : plots) {
     if (!colours.contains(p.controller)) colours[p.controller] = kColours[colours.size() % std::size(kColours)];
   }
-  job.script << "set encoding utf8\n";
+  job.script << kScriptPreamble;
   const std::vector<Group> groups = GroupsOf(plots);
   for (std::size_t gi = 0; gi < groups.size(); ++gi) {
     const Group& g = groups[gi];
@@ -487,6 +492,36 @@ PlotJob MakePlotJob(const std::vector<RunPlot>& plots) {
   return job;
 }
 
+// draws the job with up to `jobs` gnuplot processes at once: each figure starts from
+// `reset`, so the figures split into contiguous parts, each with the data files its part
+// of the script names; the images are the same as from one process
+GnuplotResult Draw(const std::string& gnuplot, const PlotJob& job, int jobs) {
+  const std::string script = job.script.str();
+  const std::size_t figures = job.outputs.size();
+  const std::size_t parts = std::clamp<std::size_t>(static_cast<std::size_t>(std::max(jobs, 1)), 1, figures);
+  std::vector<GnuplotResult> drawn(parts);
+  ParallelFor(parts, jobs, [&](std::size_t part) {
+    const std::size_t first = figures * part / parts;
+    const std::size_t last = figures * (part + 1) / parts;
+    const std::size_t end = last < figures ? job.figure_starts[last] : script.size();
+    const std::string body = script.substr(job.figure_starts[first], end - job.figure_starts[first]);
+    std::map<std::string, std::string> files;
+    for (const auto& [name, content] : job.files) {
+      if (body.find(Quote(name)) != std::string::npos) files.emplace(name, content);
+    }
+    drawn[part] = RunGnuplot(gnuplot, kScriptPreamble + body, files,
+                             {job.outputs.begin() + static_cast<std::ptrdiff_t>(first),
+                              job.outputs.begin() + static_cast<std::ptrdiff_t>(last)});
+  });
+  GnuplotResult all;
+  all.found = all.ok = true;
+  for (GnuplotResult& d : drawn) {
+    if (!d.ok) return d;
+    all.outputs.merge(d.outputs);
+  }
+  return all;
+}
+
 // the plots sorted as their runs stand in `records` (parallel runs finish in any order)
 std::vector<RunPlot> InRecordOrder(const std::vector<RunPlot>& plots, const std::vector<RunRecord>& records) {
   const auto position = [&](const RunPlot& p) {
@@ -559,8 +594,7 @@ HtmlReport RenderHtmlReport(const Config& config, const std::vector<RunRecord>& 
   if (job.outputs.empty()) {
     report.note = "No figures: the job kept no time series to plot.";
   } else {
-    const std::string gnuplot = GnuplotCommand(options.gnuplot);
-    const GnuplotResult drawn = RunGnuplot(gnuplot, job.script.str(), job.files, job.outputs);
+    const GnuplotResult drawn = Draw(GnuplotCommand(options.gnuplot), job, options.jobs);
     if (drawn.ok) {
       report.has_figures = true;
       for (FigureGroup& fg : job.groups) {
@@ -642,9 +676,10 @@ HtmlReport RenderHtmlReport(const Config& config, const std::vector<RunRecord>& 
 
 std::string JobHtmlReport(const Config& config, const std::vector<RunRecord>& records,
                           const std::vector<RunPlot>& plots, const std::string& title,
-                          std::vector<ReportSection> sections) {
+                          std::vector<ReportSection> sections, int jobs) {
   ReportOptions options;
   options.title = title;
+  options.jobs = jobs;
   options.sections = std::move(sections);
   options.warnings = &std::cerr;
   return RenderHtmlReport(config, records, plots, options).html;

@@ -71,6 +71,7 @@ struct ReportOptions {
   std::string gnuplot;  // binary; empty: GnuplotCommand() ($SEATBENCH_GNUPLOT, else gnuplot)
   std::vector<ReportSection> sections;  // after the figures
   std::ostream* warnings = nullptr;     // gets one line when the figures are left out
+  int jobs = 1;                         // gnuplot processes at once (the same images for any number)
 };
 
 struct HtmlReport {
@@ -83,10 +84,10 @@ struct HtmlReport {
 HtmlReport RenderHtmlReport(const Config& config, const std::vector<RunRecord>& records,
                             const std::vector<RunPlot>& plots, const ReportOptions& options);
 
-// the page of a `run` or `reproduce` job: RenderHtmlReport with the default options,
-// the note (if any) on stderr
+// the page of a `run` or `reproduce` job: RenderHtmlReport with the default options and
+// `jobs` gnuplot processes, the note (if any) on stderr
 std::string JobHtmlReport(const Config& config, const std::vector<RunRecord>& records,
                           const std::vector<RunPlot>& plots, const std::string& title,
-                          std::vector<ReportSection> sections);
+                          std::vector<ReportSection> sections, int jobs = 1);
 
 }  // namespace seatbench::bench
