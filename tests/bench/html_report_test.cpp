@@ -48,10 +48,11 @@ const SmallJob& Job() {
 }
 
 HtmlReport Render(const std::string& gnuplot, std::ostream* warnings = nullptr,
-                  const std::vector<RunPlot>& plots = Job().plots) {
+                  const std::vector<RunPlot>& plots = Job().plots, int jobs = 1) {
   ReportOptions o;
   o.title = "test report";
   o.gnuplot = gnuplot;
+  o.jobs = jobs;
   o.sections = {{"tables", "Tables 3-5", PaperTables(Job().records)}};
   o.warnings = warnings;
   return RenderHtmlReport(Job().config, Job().records, plots, o);
@@ -156,6 +157,9 @@ TEST_CASE("with gnuplot the figures are embedded and deterministic", "[report][g
   // parallel runs finish in any order: the page does not depend on it
   const std::vector<RunPlot> reversed(Job().plots.rbegin(), Job().plots.rend());
   CHECK(Render("", nullptr, reversed).html == r.html);
+  // drawn by 2 or 3 gnuplot processes (parts of the script): the same page
+  CHECK(Render("", nullptr, Job().plots, 2).html == r.html);
+  CHECK(Render("", nullptr, Job().plots, 3).html == r.html);
 }
 
 TEST_CASE("comfort tables name every controller with its class", "[report]") {
