@@ -494,24 +494,41 @@ PlotJob MakePlotJob(const std::vector<RunPlot>& plots) {
 
 // draws the job with up to `jobs` gnuplot processes at once: each figure starts from
 // `reset`, so the figures split into contiguous parts, each with the data files its part
-// of the script names; the images are the same as from one process
-GnuplotResult Draw(const std::string& gnuplot, const PlotJob& job, int jobs) {
+// of the script names (moved, not copied, where only one part names a file); the images
+// are the same as from one process
+GnuplotResult Draw(const std::string& gnuplot, PlotJob& job, int jobs) {
   const std::string script = job.script.str();
   const std::size_t figures = job.outputs.size();
   const std::size_t parts = std::clamp<std::size_t>(static_cast<std::size_t>(std::max(jobs, 1)), 1, figures);
-  std::vector<GnuplotResult> drawn(parts);
-  ParallelFor(parts, jobs, [&](std::size_t part) {
-    const std::size_t first = figures * part / parts;
-    const std::size_t last = figures * (part + 1) / parts;
-    const std::size_t end = last < figures ? job.figure_starts[last] : script.size();
-    const std::string body = script.substr(job.figure_starts[first], end - job.figure_starts[first]);
+  struct Part {
+    std::string script;
     std::map<std::string, std::string> files;
-    for (const auto& [name, content] : job.files) {
-      if (body.find(Quote(name)) != std::string::npos) files.emplace(name, content);
+    std::vector<std::string> outputs;
+  };
+  std::vector<Part> part(parts);
+  for (std::size_t k = 0; k < parts; ++k) {
+    const std::size_t first = figures * k / parts;
+    const std::size_t last = figures * (k + 1) / parts;
+    const std::size_t end = last < figures ? job.figure_starts[last] : script.size();
+    part[k].script = kScriptPreamble + script.substr(job.figure_starts[first], end - job.figure_starts[first]);
+    part[k].outputs.assign(job.outputs.begin() + static_cast<std::ptrdiff_t>(first),
+                           job.outputs.begin() + static_cast<std::ptrdiff_t>(last));
+  }
+  for (auto& [name, content] : job.files) {
+    const std::string quoted = Quote(name);
+    std::vector<std::size_t> users;
+    for (std::size_t k = 0; k < parts; ++k) {
+      if (part[k].script.find(quoted) != std::string::npos) users.push_back(k);
     }
-    drawn[part] = RunGnuplot(gnuplot, kScriptPreamble + body, files,
-                             {job.outputs.begin() + static_cast<std::ptrdiff_t>(first),
-                              job.outputs.begin() + static_cast<std::ptrdiff_t>(last)});
+    for (std::size_t u = 0; u < users.size(); ++u) {
+      part[users[u]].files.emplace(name, u + 1 < users.size() ? content : std::move(content));
+    }
+  }
+  job.files.clear();
+  std::vector<GnuplotResult> drawn(parts);
+  ParallelFor(parts, jobs, [&](std::size_t k) {
+    drawn[k] = RunGnuplot(gnuplot, part[k].script, part[k].files, part[k].outputs);
+    part[k].files.clear();
   });
   GnuplotResult all;
   all.found = all.ok = true;
