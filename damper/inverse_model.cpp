@@ -88,7 +88,7 @@ double InverseModel::Exact(double f_des_n, double x, double xd, double xdd) noex
     }
   }
   // g has one sign at every scan point, but near an extremum of the force it may still cross
-  // zero between them: golden-section search |g| around each discrete minimum; a crossing
+  // zero between them: minimise |g| around each discrete minimum (LocalMin); a crossing
   // gives a bracket, else the minimum is the closest reachable force
   const double sign = gs[0] < 0.0 ? -1.0 : 1.0;
   double best_phi = 0.0;
@@ -108,9 +108,9 @@ double InverseModel::Exact(double f_des_n, double x, double xd, double xdd) noex
       if (sign * g(inside) >= here) continue;
     }
     const int left = std::max(i - 1, 0);
-    const GoldenMinimum m = GoldenSectionMin([&](double phi) { return sign * g(phi); }, phis[left],
-                                             phis[std::min(i + 1, kScan)], kVoltageTolerance,
-                                             [](double f) { return f <= 0.0; });
+    const Minimum m = LocalMin([&](double phi) { return sign * g(phi); }, phis[left],
+                               phis[std::min(i + 1, kScan)], kVoltageTolerance,
+                               [](double f) { return f <= 0.0; });
     if (m.f <= 0.0) return m.f == 0.0 ? m.x : root(phis[left], gs[left], m.x, sign * m.f);
     if (m.f < best) {
       best = m.f;

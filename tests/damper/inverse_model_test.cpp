@@ -188,6 +188,36 @@ double CloserEnd(double f_des, double x, double xd, double xdd) {
              : 0.0;
 }
 
+TEST_CASE("LocalMin finds the minimum within its tolerance, stops early, and needs few evaluations",
+          "[damper][inverse]") {
+  const auto never = [](double) { return false; };
+  SECTION("smooth: a shifted quartic well, far fewer evaluations than golden section") {
+    int calls = 0;
+    const auto f = [&](double x) {
+      ++calls;
+      return std::pow(x - 0.7312, 2) * (1.0 + 0.3 * x) + 0.1 * std::pow(x - 0.7312, 4);
+    };
+    const Minimum m = LocalMin(f, 0.0, 2.5, 1e-7, never);
+    CHECK_THAT(m.x, WithinAbs(0.7312, 1e-7));
+    // golden section needs log(2.5/1e-7)/log(1.618) + 2 = 37 evaluations
+    CHECK(calls <= 15);
+  }
+  SECTION("a kink (|x - c|): golden-section steps still reach the tolerance") {
+    const Minimum m = LocalMin([](double x) { return std::abs(x - 1.234567); }, 0.0, 2.5, 1e-7, never);
+    CHECK_THAT(m.x, WithinAbs(1.234567, 1e-7));
+  }
+  SECTION("at an end of the interval") {
+    const Minimum m = LocalMin([](double x) { return x; }, 0.5, 1.0, 1e-7, never);
+    CHECK_THAT(m.x, WithinAbs(0.5, 1e-7));
+  }
+  SECTION("stop returns the first point that satisfies it") {
+    const Minimum m = LocalMin([](double x) { return std::pow(x - 2.0, 2) - 0.25; }, 0.0, 2.5, 1e-7,
+                               [](double v) { return v <= 0.0; });
+    CHECK(m.f <= 0.0);
+    CHECK(std::abs(m.x - 2.0) <= 0.5);
+  }
+}
+
 TEST_CASE("paper_quadratic inverse is eq. 34-36 taken literally", "[damper][inverse]") {
   const MrTanhDamper damper(MrDamperParams{});
   InverseModel inverse(damper, InverseKind::kPaperQuadratic);
