@@ -16,7 +16,8 @@ CliCommand AddMergeCommand(CLI::App& app) {
   CLI::App* merge = app.add_subcommand(
       "merge", "Combine the results folders of `seatbench run --shard K/N` (all N shards, any order) "
                "into one summary.json identical to an unsharded run's (same runs, metrics and order), "
-               "plus the shards' runs/ and series/ files.");
+               "the shards' runs/ and series/ files, and tables.md and report.html as the unsharded run "
+               "writes them (the report without figures).");
   merge->add_option("dirs", st->dirs, "shard results folders")->required()->check(CLI::ExistingDirectory);
   merge->add_option("--out", st->out_dir, "merged results folder (replaced atomically)")->capture_default_str();
   return {merge, [st] {

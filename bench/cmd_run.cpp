@@ -89,16 +89,11 @@ CliCommand AddRunCommand(CLI::App& app) {
                         << " runs not run; finish them with the same command and --resume " << st->job.out_dir << "\n";
               return 128 + signal.load();
             }
-            const std::string tables = MatrixSummaryTable(records) + PaperTables(records) + HilTables(records) +
-                                       FailedRunsTable(records);
-            const std::string comfort = ComfortTables(records, config.analysis);
-            std::cout << tables << comfort;
-            const std::string report =
-                JobHtmlReport(config, records, plots, "seatbench run: " + matrix.name, {{"tables", "Tables", tables}},
-                              st->job.jobs);
+            MatrixReport report =
+                MakeMatrixReport(config, records, plots, "seatbench run: " + matrix.name, st->job.jobs);
+            std::cout << report.text;
             std::map<std::string, std::string> files = resumed.series_files;
-            files["tables.md"] = "# seatbench run: " + matrix.name + "\n\n" + tables + comfort;
-            files["report.html"] = report;
+            files.merge(report.files);
             return WriteJob(st->job, config, Flatten(matrix), records, files) > 0
                        ? 1
                        : 0;

@@ -702,4 +702,16 @@ std::string JobHtmlReport(const Config& config, const std::vector<RunRecord>& re
   return RenderHtmlReport(config, records, plots, options).html;
 }
 
+MatrixReport MakeMatrixReport(const Config& config, const std::vector<RunRecord>& records,
+                              const std::vector<RunPlot>& plots, const std::string& title, int jobs) {
+  const std::string tables =
+      MatrixSummaryTable(records) + PaperTables(records) + HilTables(records) + FailedRunsTable(records);
+  const std::string comfort = ComfortTables(records, config.analysis);
+  MatrixReport out;
+  out.text = tables + comfort;
+  out.files["tables.md"] = "# " + title + "\n\n" + tables + comfort;
+  out.files["report.html"] = JobHtmlReport(config, records, plots, title, {{"tables", "Tables", tables}}, jobs);
+  return out;
+}
+
 }  // namespace seatbench::bench

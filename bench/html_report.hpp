@@ -12,6 +12,7 @@
 // runs (CollectRunPlots). Without gnuplot the page is written all the same, with a note
 // saying how to install it.
 #include <iosfwd>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -89,5 +90,14 @@ HtmlReport RenderHtmlReport(const Config& config, const std::vector<RunRecord>& 
 std::string JobHtmlReport(const Config& config, const std::vector<RunRecord>& records,
                           const std::vector<RunPlot>& plots, const std::string& title,
                           std::vector<ReportSection> sections, int jobs = 1);
+
+// what a matrix job (`run`, and `merge` of its shards) prints and writes besides the run
+// files: the matrix summary, Tables 3-5, the HIL tables, failed runs and the comfort tables
+struct MatrixReport {
+  std::string text;                            // for stdout
+  std::map<std::string, std::string> files;    // tables.md, report.html
+};
+MatrixReport MakeMatrixReport(const Config& config, const std::vector<RunRecord>& records,
+                              const std::vector<RunPlot>& plots, const std::string& title, int jobs);
 
 }  // namespace seatbench::bench

@@ -7,6 +7,7 @@
 #include <tuple>
 
 #include "bench/atomic_output.hpp"
+#include "bench/html_report.hpp"
 #include "bench/report.hpp"
 #include "bench/results_io.hpp"
 #include "bench/scenario_catalog.hpp"
@@ -143,6 +144,45 @@ Json MergeShardSummaries(const std::vector<Json>& summaries, const std::vector<s
   return out;
 }
 
+namespace {
+
+// the runs of a results document as the report reads them
+std::vector<RunRecord> RunRecords(const ResultsDoc& doc) {
+  std::vector<RunRecord> records;
+  for (const RunResult& r : doc.runs) {
+    RunRecord out;
+    out.controller = r.key.controller;
+    out.scenario = r.key.scenario;
+    if (!plant::EnumFromString(r.key.layer, out.layer)) {
+      throw std::invalid_argument(doc.source + ": run " + r.key.Label() + ": unknown layer '" + r.key.layer + "'");
+    }
+    out.repetition = r.key.repetition;
+    out.seed = r.key.seed;
+    out.status = r.status == "ok" ? RunStatus::kOk : RunStatus::kDiverged;
+    out.message = r.message;
+    out.failure = r.failure;
+    out.metrics = r.metrics;
+    out.wall_s = r.wall_time_s;
+    out.timing = r.timing;
+    records.push_back(std::move(out));
+  }
+  return records;
+}
+
+// the settings the report shows (simulation, analysis, seed) from a summary's resolved
+// parameters: each field's "value"
+Config ReportSettings(const Json& parameters) {
+  Json j;
+  for (const char* section : {"simulation", "analysis"}) {
+    for (const auto& [key, field] : parameters.at(section).items()) j[section][key] = field.at("value");
+  }
+  j["seed"] = parameters.at("seed");
+  return ParseConfig(j, Config{}, ParamOrigin{plant::Provenance::kAssumed, "merged summary.json"},
+                     "summary.json $.parameters");
+}
+
+}  // namespace
+
 std::size_t MergeShardDirs(const std::vector<std::string>& dirs, const std::string& out_dir) {
   namespace fs = std::filesystem;
   std::vector<Json> summaries;
@@ -164,6 +204,11 @@ std::size_t MergeShardDirs(const std::vector<std::string>& dirs, const std::stri
   }
   const Json merged = MergeShardSummaries(summaries, sources);
   files["summary.json"] = merged.dump(2) + "\n";
+  // tables.md and report.html as the unsharded run writes them, from the merged runs (no
+  // figures: those need the time series of the runs)
+  const ResultsDoc doc = ParseResults(merged, out_dir + "/summary.json");
+  const std::string title = "seatbench merge: " + std::to_string(dirs.size()) + " shard(s)";
+  files.merge(MakeMatrixReport(ReportSettings(doc.parameters), RunRecords(doc), {}, title, 1).files);
   WriteResultsDir(out_dir, files);
   return merged.at("runs").size();
 }

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "bench/atomic_output.hpp"
+#include "bench/html_report.hpp"
 #include "bench/matrix_file.hpp"
 #include "bench/report.hpp"
 #include "bench/results_io.hpp"
@@ -104,6 +105,12 @@ TEST_CASE("three shards merged equal the unsharded run exactly", "[shard][determ
   }
   // the strict loader reads the merged summary
   CHECK(LoadResultsFile(out + "/summary.json").runs.size() == unsharded["runs"].size());
+  // tables.md and report.html as the unsharded run writes them (title line aside; no figures)
+  const MatrixReport report = MakeMatrixReport(config, all, {}, "unsharded", 1);
+  const auto body = [](const std::string& text) { return text.substr(text.find('\n')); };
+  CHECK(body(ReadTextFile(out + "/tables.md")) == body(report.files.at("tables.md")));
+  CHECK_THAT(ReadTextFile(out + "/tables.md"), Catch::Matchers::StartsWith("# seatbench merge: 3 shard(s)"));
+  CHECK_THAT(ReadTextFile(out + "/report.html"), Catch::Matchers::Contains("No figures"));
 
   SECTION("a missing or repeated shard is refused") {
     CHECK_THROWS_AS(MergeShardDirs({dirs[0], dirs[1]}, (tmp / "bad").string()), std::invalid_argument);
