@@ -10,21 +10,16 @@ namespace seatbench::bench {
 
 namespace fs = std::filesystem;
 
-namespace {
-
-RunRecord FromResult(const RunResult& r, const RunRecord& planned) {
-  RunRecord out = planned;
-  out.missing = false;
-  out.status = r.status == "ok" ? RunStatus::kOk : RunStatus::kDiverged;
-  out.message = r.message;
-  out.failure = r.failure;
-  out.metrics = r.metrics;
-  out.wall_s = r.wall_time_s;
-  out.timing = r.timing;
-  return out;
+RunRecord WithResult(RunRecord identity, const RunResult& r) {
+  identity.missing = false;
+  identity.status = r.status == "ok" ? RunStatus::kOk : RunStatus::kDiverged;
+  identity.message = r.message;
+  identity.failure = r.failure;
+  identity.metrics = r.metrics;
+  identity.wall_s = r.wall_time_s;
+  identity.timing = r.timing;
+  return identity;
 }
-
-}  // namespace
 
 InterruptedJob LoadInterruptedJob(const std::string& dir, const JobIdentity& job) {
   const std::string where = "--resume " + dir;
@@ -64,7 +59,7 @@ InterruptedJob LoadInterruptedJob(const std::string& dir, const JobIdentity& job
              " is not one of this job's: another matrix, filter, seed or repetition count)");
     }
     seen.insert(it->first);
-    out.done.push_back(FromResult(r, *it->second));
+    out.done.push_back(WithResult(*it->second, r));
   }
   for (const std::string& label : doc.missing_runs) {
     if (planned.count(label) == 0) refuse("the runs differ (missing run " + label + " is not one of this job's)");

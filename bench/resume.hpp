@@ -33,4 +33,8 @@ struct JobIdentity {
 // naming DIR when it is missing, not a results folder, complete, or of another job
 InterruptedJob LoadInterruptedJob(const std::string& dir, const JobIdentity& job);
 
+// a run read back from a results file: `identity` (names, layer, repetition, seed, block,
+// group) with the file's outcome (status, message, failure, metrics, timing)
+RunRecord WithResult(RunRecord identity, const RunResult& r);
+
 }  // namespace seatbench::bench

@@ -9,6 +9,7 @@
 #include "bench/atomic_output.hpp"
 #include "bench/html_report.hpp"
 #include "bench/report.hpp"
+#include "bench/resume.hpp"
 #include "bench/results_io.hpp"
 #include "bench/scenario_catalog.hpp"
 
@@ -158,13 +159,7 @@ std::vector<RunRecord> RunRecords(const ResultsDoc& doc) {
     }
     out.repetition = r.key.repetition;
     out.seed = r.key.seed;
-    out.status = r.status == "ok" ? RunStatus::kOk : RunStatus::kDiverged;
-    out.message = r.message;
-    out.failure = r.failure;
-    out.metrics = r.metrics;
-    out.wall_s = r.wall_time_s;
-    out.timing = r.timing;
-    records.push_back(std::move(out));
+    records.push_back(WithResult(std::move(out), r));
   }
   return records;
 }
