@@ -183,7 +183,9 @@ std::vector<RunRecord> RunBlocks(const Config& config, std::vector<MatrixSpec> b
       run_spec.sensor_seed = scenarios::DeriveSeed(road.seed, "force_sensor", 0);
       auto controller = config.MakeController(r.controller);
       const auto start = std::chrono::steady_clock::now();
-      RunOutput out = Simulate(run_spec, *controller, *road.profile);
+      // the first repetition may be plotted (CollectRunPlots): it logs every signal
+      const SeriesLog log = spec.keep_series || r.repetition == 0 ? SeriesLog::kAll : SeriesLog::kMetrics;
+      RunOutput out = Simulate(run_spec, *controller, *road.profile, log);
       const auto stop = std::chrono::steady_clock::now();
       r.status = out.status;
       r.message = out.message;

@@ -87,13 +87,16 @@ void RunSpec::Validate() const {
   }
 }
 
-void Series::Reserve(std::size_t n) {
-  for (auto* v : {&time_s, &road_m, &seat_disp_m, &seat_vel_m_per_s, &seat_accel_m_per_s2,
-                  &body_disp_m, &body_vel_m_per_s, &body_accel_m_per_s2, &tyre_disp_m,
-                  &tyre_load_n, &ref_seat_disp_m, &ref_seat_vel_m_per_s,
-                  &ref_seat_accel_m_per_s2, &e1_m_s, &e2_m, &e3_m_per_s, &sliding_surface,
-                  &stroke_m, &stroke_vel_m_per_s, &demanded_force_n, &damper_force_n,
-                  &produced_force_n, &cylinder_disp_m, &voltage_v}) {
+void Series::Reserve(std::size_t n, bool full) {
+  for (auto* v : {&seat_disp_m, &seat_vel_m_per_s, &seat_accel_m_per_s2, &body_accel_m_per_s2,
+                  &tyre_load_n, &e1_m_s, &e2_m, &e3_m_per_s, &sliding_surface, &stroke_m,
+                  &stroke_vel_m_per_s, &demanded_force_n, &damper_force_n, &produced_force_n,
+                  &cylinder_disp_m, &voltage_v}) {
+    v->reserve(n);
+  }
+  if (!full) return;
+  for (auto* v : {&time_s, &road_m, &body_disp_m, &body_vel_m_per_s, &tyre_disp_m, &ref_seat_disp_m,
+                  &ref_seat_vel_m_per_s, &ref_seat_accel_m_per_s2}) {
     v->reserve(n);
   }
 }
@@ -261,7 +264,8 @@ class HilPath {
 // the one simulation loop, for either actuation path
 template <class Path>
 RunOutput Loop(const RunSpec& spec, controllers::Controller& controller,
-               const scenarios::RoadProfile& road, controllers::Actuator& actuator, Path& path) {
+               const scenarios::RoadProfile& road, controllers::Actuator& actuator, Path& path,
+               SeriesLog log) {
   using X = typename Path::X;
   const SimulationParams& sim = spec.sim;
   const std::int64_t steps = sim.ControlSteps();
@@ -273,7 +277,8 @@ RunOutput Loop(const RunSpec& spec, controllers::Controller& controller,
 
   RunOutput out;
   Series& s = out.series;
-  s.Reserve(static_cast<std::size_t>(steps));
+  const bool full = log == SeriesLog::kAll;
+  s.Reserve(static_cast<std::size_t>(steps), full);
 
   X x = X::Zero();
   x[plant::kZs] = sim.initial_seat_disp_m;
@@ -313,22 +318,24 @@ RunOutput Loop(const RunSpec& spec, controllers::Controller& controller,
     // log sample k
     const AppliedForces f_now = path.Forces(x, 0.0);
     const State dz = model.Derivative(z, road.z0_m[i0], f_now);
-    const State dzr = reference.Derivative(zr, road.z0_m[i0], obs.c_sh_n_s_per_m);
     const double xdd = dz[plant::kVs] - dz[plant::kVv];
     const double plant_force = f_now.stroke_force_n + f_now.stroke_inertia_kg * xdd;
-    s.time_s.push_back(obs.time_s);
-    s.road_m.push_back(road.z0_m[i0]);
+    if (full) {
+      const State dzr = reference.Derivative(zr, road.z0_m[i0], obs.c_sh_n_s_per_m);
+      s.time_s.push_back(obs.time_s);
+      s.road_m.push_back(road.z0_m[i0]);
+      s.body_disp_m.push_back(z[plant::kZv]);
+      s.body_vel_m_per_s.push_back(z[plant::kVv]);
+      s.tyre_disp_m.push_back(z[plant::kZt]);
+      s.ref_seat_disp_m.push_back(zr[plant::kZs]);
+      s.ref_seat_vel_m_per_s.push_back(zr[plant::kVs]);
+      s.ref_seat_accel_m_per_s2.push_back(dzr[plant::kVs]);
+    }
     s.seat_disp_m.push_back(z[plant::kZs]);
     s.seat_vel_m_per_s.push_back(z[plant::kVs]);
     s.seat_accel_m_per_s2.push_back(dz[plant::kVs]);
-    s.body_disp_m.push_back(z[plant::kZv]);
-    s.body_vel_m_per_s.push_back(z[plant::kVv]);
     s.body_accel_m_per_s2.push_back(dz[plant::kVv]);
-    s.tyre_disp_m.push_back(z[plant::kZt]);
     s.tyre_load_n.push_back(spec.plant.k_t_n_per_m * (z[plant::kZt] - road.z0_m[i0]));
-    s.ref_seat_disp_m.push_back(zr[plant::kZs]);
-    s.ref_seat_vel_m_per_s.push_back(zr[plant::kVs]);
-    s.ref_seat_accel_m_per_s2.push_back(dzr[plant::kVs]);
     s.e1_m_s.push_back(e1);
     s.e2_m.push_back(z[plant::kZs] - zr[plant::kZs]);
     s.e3_m_per_s.push_back(z[plant::kVs] - zr[plant::kVs]);
@@ -386,7 +393,7 @@ RunOutput Loop(const RunSpec& spec, controllers::Controller& controller,
 }  // namespace
 
 RunOutput Simulate(const RunSpec& spec, controllers::Controller& controller,
-                   const scenarios::RoadProfile& road) {
+                   const scenarios::RoadProfile& road, SeriesLog log) {
   spec.Validate();
   const SimulationParams& sim = spec.sim;
   const double dt = sim.dt_plant_s;
@@ -404,10 +411,10 @@ RunOutput Simulate(const RunSpec& spec, controllers::Controller& controller,
   controller.Reset();
   if (spec.actuation.layer == controllers::ActuationLayer::kHil) {
     HilPath path(spec, sim.dt_ctrl_s);
-    return Loop(spec, controller, road, actuator, path);
+    return Loop(spec, controller, road, actuator, path, log);
   }
   DirectPath path(actuator);
-  return Loop(spec, controller, road, actuator, path);
+  return Loop(spec, controller, road, actuator, path, log);
 }
 
 }  // namespace seatbench::bench

@@ -86,9 +86,15 @@ struct Series {
   std::vector<double> cylinder_disp_m;   // hil: the cylinder's displacement; NaN otherwise
   std::vector<double> voltage_v;         // command voltage; NaN for the ideal layers
 
-  void Reserve(std::size_t n);
-  std::size_t size() const { return time_s.size(); }
+  void Reserve(std::size_t n, bool full);
+  // samples logged (every run logs the signals its metrics read)
+  std::size_t size() const { return seat_accel_m_per_s2.size(); }
 };
+
+// which signals a run logs: all (for --save-series and the report's plots), or only those
+// ComputeRunMetrics reads — without time_s, road_m, body_disp_m, body_vel_m_per_s,
+// tyre_disp_m and the three ref_seat_* signals, which stay empty
+enum class SeriesLog { kAll, kMetrics };
 
 enum class RunStatus { kOk, kDiverged };
 
@@ -135,6 +141,6 @@ struct RunOutput {
 // runs one simulation; `road` must be sampled at sim.dt_plant_s and cover duration_s
 // (validated: throws std::invalid_argument). The controller is Reset() first.
 RunOutput Simulate(const RunSpec& spec, controllers::Controller& controller,
-                   const scenarios::RoadProfile& road);
+                   const scenarios::RoadProfile& road, SeriesLog log = SeriesLog::kAll);
 
 }  // namespace seatbench::bench

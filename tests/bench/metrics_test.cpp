@@ -11,6 +11,7 @@
 
 #include "analysis/iso2631.hpp"
 #include "bench/config.hpp"
+#include "bench/scenario_catalog.hpp"
 
 using namespace seatbench::bench;
 using Catch::Matchers::Contains;
@@ -149,5 +150,32 @@ TEST_CASE("the analysis section of a parameter file", "[metrics][config]") {
   for (const Bad& b : cases) {
     INFO(b.json);
     CHECK_THROWS_WITH(ParseConfig(Json::parse(b.json)), Contains(b.expect));
+  }
+}
+
+TEST_CASE("a run that logs only its metrics' signals has the same metrics", "[metrics][memory]") {
+  Config config;
+  config.spec.sim.duration_s = 3.0;
+  const ScenarioDef& def = config.Scenario("paper_road");
+  const auto road = MakeRoad(def, config.spec.sim.duration_s, config.spec.sim.dt_plant_s, 7);
+  for (const char* name : {"passive", "backstepping_smc"}) {
+    INFO(name);
+    auto a = config.MakeController(name);
+    auto b = config.MakeController(name);
+    const RunOutput all = Simulate(config.spec, *a, road, SeriesLog::kAll);
+    const RunOutput lean = Simulate(config.spec, *b, road, SeriesLog::kMetrics);
+    REQUIRE(lean.series.size() == all.series.size());
+    CHECK(lean.series.time_s.empty());
+    CHECK(lean.series.road_m.empty());
+    CHECK(lean.series.ref_seat_accel_m_per_s2.empty());
+    CHECK(lean.series.seat_accel_m_per_s2 == all.series.seat_accel_m_per_s2);
+    const auto analysis = config.analysis;
+    const Metrics ma = ComputeRunMetrics(all, config.spec.sim, config.spec.damper.phi_max_v, analysis);
+    const Metrics ml = ComputeRunMetrics(lean, config.spec.sim, config.spec.damper.phi_max_v, analysis);
+    REQUIRE(ma.size() == ml.size());
+    for (const auto& [key, value] : ma) {
+      INFO(key);
+      CHECK((value == ml.at(key) || (std::isnan(value) && std::isnan(ml.at(key)))));
+    }
   }
 }
