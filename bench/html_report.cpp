@@ -520,9 +520,9 @@ GnuplotResult Draw(const std::string& gnuplot, PlotJob& job, int jobs) {
     for (std::size_t k = 0; k < parts; ++k) {
       if (part[k].script.find(quoted) != std::string::npos) users.push_back(k);
     }
-    for (std::size_t u = 0; u < users.size(); ++u) {
-      part[users[u]].files.emplace(name, u + 1 < users.size() ? content : std::move(content));
-    }
+    if (users.empty()) continue;
+    for (std::size_t u = 0; u + 1 < users.size(); ++u) part[users[u]].files.emplace(name, content);
+    part[users.back()].files.emplace(name, std::move(content));
   }
   job.files.clear();
   std::vector<GnuplotResult> drawn(parts);
