@@ -130,7 +130,7 @@ std::vector<double> SeatAcceleration(std::size_t n) {
   return a;
 }
 
-void BM_ControllerStep(benchmark::State& state, std::string name) {
+void BM_ControllerStep(benchmark::State& state, const std::string& name) {
   auto controller = DefaultConfig().MakeController(name);
   const auto& obs = Observations();
   controller->Reset();
@@ -144,7 +144,7 @@ void BM_ControllerStep(benchmark::State& state, std::string name) {
 }
 
 // observation → controller → gate and layer (incl. the inverse model) → command
-void BM_ControlCycle(benchmark::State& state, std::string name, damper::InverseKind kind) {
+void BM_ControlCycle(benchmark::State& state, const std::string& name, damper::InverseKind kind) {
   const bench::Config& config = DefaultConfig();
   auto controller = config.MakeController(name);
   controllers::ActuationParams params = config.spec.actuation;
@@ -254,7 +254,7 @@ void BM_IsoWkWeighting(benchmark::State& state) {
 }
 
 // one full 50 s paper-road run (mr layer); the road is generated once, outside the loop
-void BM_PaperRoadRun(benchmark::State& state, std::string name) {
+void BM_PaperRoadRun(benchmark::State& state, const std::string& name) {
   const bench::Config& config = DefaultConfig();
   bench::RunSpec spec = config.spec;
   spec.actuation.layer = controllers::ActuationLayer::kMr;

@@ -81,7 +81,7 @@ bool Rk4Stable(std::complex<double> hl) {
 
 double MaxStableRk4Step(const Eigen::Matrix<double, 6, 6>& a) {
   const Eigen::EigenSolver<Eigen::Matrix<double, 6, 6>> solver(a, false);
-  const auto eig = solver.eigenvalues();
+  const auto& eig = solver.eigenvalues();
   double max_abs = 0.0;
   for (int i = 0; i < eig.size(); ++i) max_abs = std::max(max_abs, std::abs(eig[i]));
   if (max_abs == 0.0) return kInf;
