@@ -200,15 +200,19 @@ void BM_PlantRk4Step(benchmark::State& state) {
   const auto& obs = Observations();
   const double dt = config.spec.sim.dt_plant_s;
   std::size_t i = 0;
+  // as in the mr layer's integration stages: the voltage (coefficients, mass inverse) held,
+  // the damper force evaluated at every stage's stroke state
+  const damper::TanhCoefficients c = damper.At(0.5 * damper.phi_max_v());
+  const plant::QuarterSeatModel::MassInverse m_inv = model.InverseMass(c.m_f_kg);
   for (auto _ : state) {
     const controllers::Observation& o = obs[i];
-    // a held damper force on the stroke, as in the mr layer's integration stages
-    plant::AppliedForces f;
-    f.stroke_force_n = 100.0 * std::tanh(plant::StrokeRate(o.plant));
-    f.stroke_inertia_kg = damper.At(0.5 * damper.phi_max_v()).m_f_kg;
-    const double za = 1e-3 * std::sin(o.time_s);
+    const double za = o.plant[plant::kZt] * 0.5;
+    const double sign = damper::MrTanhDamper::Sign(o.stroke_accel_m_per_s2);
     plant::State next = plant::Rk4Step<6>(o.plant, dt, [&](const plant::State& s, double tau) {
-      return model.Derivative(s, za + 1e-6 * tau, f);
+      plant::AppliedForces f;
+      f.stroke_force_n = damper.ForceWithoutInertia(c, plant::Stroke(s), plant::StrokeRate(s), sign);
+      f.stroke_inertia_kg = c.m_f_kg;
+      return model.Derivative(s, za + 1e-6 * tau, f, m_inv);
     });
     benchmark::DoNotOptimize(next);
     if (++i == obs.size()) i = 0;
