@@ -1,6 +1,7 @@
 #pragma once
 // Running the real seatbench binary (SEATBENCH_CLI) from a test, and scratch files.
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <catch2/catch.hpp>
 #include <cstdio>
@@ -26,9 +27,11 @@ inline CliResult RunCli(const std::string& args) {
   return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
 }
 
-// a fresh scratch folder per test
+// a fresh scratch folder per test and process (another build's CTest may run the same test
+// at the same time)
 inline std::filesystem::path Scratch(const std::string& name) {
-  const std::filesystem::path dir = std::filesystem::temp_directory_path() / ("seatbench_cli_" + name);
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() /
+                                    ("seatbench_cli_" + name + "_" + std::to_string(::getpid()));
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
   return dir;

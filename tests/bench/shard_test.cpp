@@ -1,5 +1,7 @@
 // seatbench run --shard K/N and seatbench merge: three shards of a small two-block
 // matrix, written to results folders, merged, equal the unsharded run exactly.
+#include <unistd.h>
+
 #include <catch2/catch.hpp>
 
 #include <filesystem>
@@ -73,7 +75,8 @@ TEST_CASE("three shards merged equal the unsharded run exactly", "[shard][determ
   const Json unsharded = Summary(config, matrix, all);
   REQUIRE(unsharded["runs"].size() == 4 * 3 + 2 * 2);
 
-  const auto tmp = std::filesystem::temp_directory_path() / "seatbench_shard_test";
+  const auto tmp = std::filesystem::temp_directory_path() /
+                   ("seatbench_shard_test_" + std::to_string(::getpid()));
   std::filesystem::remove_all(tmp);
   std::vector<std::string> dirs;
   std::size_t sharded_runs = 0;

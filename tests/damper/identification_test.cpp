@@ -5,8 +5,7 @@
 #include <Eigen/Dense>
 #include <catch2/catch.hpp>
 #include <cmath>
-#include <filesystem>
-#include <fstream>
+#include <sstream>
 
 #include "damper/mr_tanh_damper.hpp"
 #include "damper/rig_synth.hpp"
@@ -15,7 +14,6 @@
 namespace seatbench::damper {
 namespace {
 
-namespace fs = std::filesystem;
 using Catch::Matchers::Contains;
 using Catch::Matchers::WithinRel;
 
@@ -41,11 +39,11 @@ RigSeries RigTest(const DamperModelParams& model, double phi_v, std::uint64_t se
   SynthNoise n;
   n.force_fraction = 0.01;
   const RigSeries s = SynthesizeRig(model, e, v, n, RandomSourceOf(rng));
-  const fs::path dir = fs::temp_directory_path() / "seatbench_identification_test";
-  fs::create_directories(dir);
-  const fs::path path = dir / (std::string(ModelName(model)) + "_" + std::to_string(seed) + ".csv");
-  std::ofstream(path) << RigCsvText(s, false);
-  return ReadRigCsv(path.string(), RigCsvOptions{});
+  // in memory, not a file in the temp folder: CTest runs each test case as its own process,
+  // and the Table 1 cases, in parallel, would rewrite and read the same files at once
+  std::istringstream csv(RigCsvText(s, false));
+  return ReadRigCsv(csv, std::string(ModelName(model)) + "_" + std::to_string(seed) + ".csv",
+                    RigCsvOptions{});
 }
 
 IdentifyOptions TestOptions() {

@@ -1,6 +1,8 @@
 // Rig CSV import (columns, units, bad rows) and the Savitzky–Golay differentiator.
 #include "damper/rig_data.hpp"
 
+#include <unistd.h>
+
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <cstdio>
@@ -21,7 +23,9 @@ using Catch::Matchers::WithinAbs;
 using Catch::Matchers::WithinRel;
 
 std::string WriteTemp(const std::string& name, const std::string& text) {
-  const fs::path dir = fs::temp_directory_path() / "seatbench_rig_data_test";
+  // per process: another build's CTest may run the same test at the same time
+  const fs::path dir =
+      fs::temp_directory_path() / ("seatbench_rig_data_test_" + std::to_string(::getpid()));
   fs::create_directories(dir);
   const fs::path path = dir / name;
   std::ofstream(path) << text;
