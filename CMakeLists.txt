@@ -60,6 +60,8 @@ if(SEATBENCH_BUILD_TESTS)
   add_subdirectory(tests)
 endif()
 
-if(SEATBENCH_BUILD_FUZZERS)
+# the libFuzzer targets, or (tests without fuzzers) the same targets over replay_main.cpp with
+# a CTest corpus replay each
+if(SEATBENCH_BUILD_FUZZERS OR SEATBENCH_BUILD_TESTS)
   add_subdirectory(fuzz)
 endif()
