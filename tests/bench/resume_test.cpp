@@ -69,7 +69,7 @@ int RunAndInterrupt(const std::vector<std::string>& args, const fs::path& log) {
 
 }  // namespace
 
-TEST_CASE("SIGINT keeps the completed runs; --resume finishes the job as if uninterrupted", "[cli][resume]") {
+TEST_CASE("SIGINT keeps the completed runs, and --resume finishes the job as if uninterrupted", "[cli][resume]") {
   const fs::path dir = Scratch("resume");
   const std::string matrix = Matrix(dir);
   const std::string out = (dir / "interrupted").string();

@@ -181,7 +181,7 @@ TEST_CASE("identify: a single-frequency sine cannot separate k_d from m_f", "[da
   CHECK(r.curves[1].coeff[2] == 0.0);
 }
 
-TEST_CASE("identify is deterministic for a seed; fixed parameters stay fixed", "[damper][identify]") {
+TEST_CASE("identify is deterministic for a seed, and fixed parameters stay fixed", "[damper][identify]") {
   RigSeries s = RigTest(MrDamperParams{}, 2.0, 11);
   s = SplitTail(s, 0.75).first;  // 1 s is enough here
   IdentifyOptions o = TestOptions();

@@ -120,7 +120,7 @@ TEST_CASE("Road CSV errors name the file and line and column", "[scenarios][csv]
   }
 }
 
-TEST_CASE("Road CSV from a stream; a profile beyond 1e8 samples is refused", "[scenarios][csv]") {
+TEST_CASE("Road CSV from a stream, and a profile beyond 1e8 samples is refused", "[scenarios][csv]") {
   std::istringstream ok("time_s,z0_m\n0,0\n0.002,0.002\n");
   const RoadProfile road = ReadRoadCsv(ok, "mem.csv", 1e-3, std::nullopt);
   REQUIRE(road.z0_m.size() == 3);
