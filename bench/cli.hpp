@@ -35,6 +35,10 @@ struct JobOptions {
 
 void AddJobOptions(CLI::App& cmd, JobOptions& o, const std::string& default_out);
 
+// the check of every --seed option: an unsigned 64-bit integer (CLI11 alone would wrap -1 to
+// 2^64 - 1, and CLI::NonNegativeNumber's message prints DBL_MAX in full)
+CLI::Validator SeedValidator();
+
 // `base` with the preset, the parameter file (if any) and the command-line overrides applied
 Config LoadJobConfig(const JobOptions& o, Config base = {});
 

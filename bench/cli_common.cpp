@@ -1,5 +1,6 @@
 // Shared pieces of the matrix-running commands.
 #include <chrono>
+#include <cstdint>
 #include <cstdio>
 #include <iostream>
 #include <thread>
@@ -13,6 +14,17 @@ namespace seatbench::bench {
 
 namespace sc = controllers;
 
+CLI::Validator SeedValidator() {
+  return CLI::Validator(
+      [](std::string& text) {
+        std::uint64_t v = 0;
+        return text.find('-') == std::string::npos && CLI::detail::lexical_cast(text, v)
+                   ? std::string()
+                   : "expected an integer from 0 to 2^64 - 1, got " + text;
+      },
+      "SEED >= 0");
+}
+
 void AddJobOptions(CLI::App& cmd, JobOptions& o, const std::string& default_out) {
   o.out_dir = default_out;
   cmd.add_option("--preset", o.preset,
@@ -23,7 +35,7 @@ void AddJobOptions(CLI::App& cmd, JobOptions& o, const std::string& default_out)
   cmd.add_option("--out", o.out_dir, "results folder (replaced atomically when the job completes)")
       ->capture_default_str();
   cmd.add_option("--seed", o.seed, "base seed of the random roads (default: 1, or the file's)")
-      ->check(CLI::NonNegativeNumber);  // CLI11 wraps -1 to 2^64 - 1 otherwise
+      ->check(SeedValidator());
   cmd.add_option("--duration", o.duration_s, "simulated seconds per run (default: 50)")
       ->check(CLI::Validator(
           [](std::string& text) {

@@ -20,7 +20,8 @@ void AddStudyOptions(CLI::App& cmd, StudyOptions& o, const std::string& default_
   cmd.add_option("--duration", o.job.duration_s, "simulated seconds per run")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
-  cmd.add_option("--seed", o.job.seed, "base seed every other seed derives from (default: 1, or the file's)");
+  cmd.add_option("--seed", o.job.seed, "base seed every other seed derives from (default: 1, or the file's)")
+      ->check(SeedValidator());
   o.job.jobs = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   cmd.add_option("--jobs", o.job.jobs, jobs_doc + " (results do not depend on it)")
       ->check(CLI::Range(1, 256))

@@ -125,6 +125,7 @@ CliCommand AddDamperCommand(CLI::App& app) {
   synth->add_option("--disp-noise", c->noise.displacement_m, "displacement noise sigma (m)")
       ->capture_default_str();
   synth->add_option("--seed", c->seed, "seed of the random excitation, voltage and noise")
+      ->check(SeedValidator())
       ->capture_default_str();
   synth->add_flag("--with-derivatives", c->with_derivatives,
                   "also write the exact velocity and acceleration columns");

@@ -429,7 +429,9 @@ CliCommand AddIdentifyCommand(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--swarm", c->identify.pso.swarm_size, "PSO particles")->capture_default_str();
   cmd->add_option("--iterations", c->identify.pso.iterations, "PSO iterations")->capture_default_str();
-  cmd->add_option("--seed", c->seed, "seed of the PSO's random numbers")->capture_default_str();
+  cmd->add_option("--seed", c->seed, "seed of the PSO's random numbers")
+      ->check(SeedValidator())
+      ->capture_default_str();
   cmd->add_flag("--no-lm", c->no_lm, "skip the Levenberg-Marquardt refinement");
   cmd->add_option("--bound", c->bounds,
                   "NAME=LOWER:UPPER overriding a default bound (k_d, c_po, m_f, f_y, lambda1, "

@@ -25,7 +25,7 @@ namespace {
 std::string ReadGlob(const Json& j, const char* key, const std::string& path) {
   if (!j.contains(key)) return "*";
   if (!j[key].is_string() || j[key].get<std::string>().empty()) {
-    ThrowAtPath(path + "." + key, "expected a glob pattern (a non-empty string), got " + j[key].dump());
+    ThrowAtPath(path + "." + key, "expected a glob pattern (a non-empty string), got " + controllers::ValueText(j[key]));
   }
   return j[key].get<std::string>();
 }
@@ -38,7 +38,7 @@ double ReadTolerance(const Json& j, const char* key, const std::string& path, do
   }
   const Json& v = j[key];
   if (!v.is_number() || !std::isfinite(v.get<double>()) || v.get<double>() < 0.0) {
-    ThrowAtPath(path + "." + key, "expected a finite number >= 0, got " + v.dump());
+    ThrowAtPath(path + "." + key, "expected a finite number >= 0, got " + controllers::ValueText(v));
   }
   return v.get<double>();
 }
@@ -58,7 +58,7 @@ ToleranceRule ReadRule(const Json& j, const std::string& path, const ToleranceRu
     rule.scenario = ReadGlob(j, "scenario", path);
     rule.layer = ReadGlob(j, "layer", path);
     if (j.contains("ignore")) {
-      if (!j["ignore"].is_boolean()) ThrowAtPath(path + ".ignore", "expected true or false, got " + j["ignore"].dump());
+      if (!j["ignore"].is_boolean()) ThrowAtPath(path + ".ignore", "expected true or false, got " + controllers::ValueText(j["ignore"]));
       rule.ignore = j["ignore"].get<bool>();
     }
     rule.name = path.substr(2);  // "rules[3]"
@@ -66,7 +66,7 @@ ToleranceRule ReadRule(const Json& j, const std::string& path, const ToleranceRu
   rule.rel = ReadTolerance(j, "rel", path, fallback ? fallback->rel : 0.0, fallback == nullptr);
   rule.abs = ReadTolerance(j, "abs", path, fallback ? fallback->abs : 0.0, fallback == nullptr);
   if (j.contains("why")) {
-    if (!j["why"].is_string()) ThrowAtPath(path + ".why", "expected a string, got " + j["why"].dump());
+    if (!j["why"].is_string()) ThrowAtPath(path + ".why", "expected a string, got " + controllers::ValueText(j["why"]));
     rule.why = j["why"].get<std::string>();
   }
   return rule;
@@ -124,7 +124,7 @@ Tolerances ParseTolerances(const Json& j, const std::string& source) {
       } else if (b == "higher") {
         d.better = Better::kHigher;
       } else {
-        ThrowAtPath(path + ".better", "expected \"lower\" or \"higher\", got " + b.dump());
+        ThrowAtPath(path + ".better", "expected \"lower\" or \"higher\", got " + controllers::ValueText(b));
       }
       t.directions.push_back(d);
     }

@@ -72,7 +72,7 @@ Config ParseConfig(const Json& j, Config base, const ParamOrigin& origin, const 
   if (j.contains("analysis")) base.analysis = ReadAnalysisParams(j["analysis"], JsonPath(root, "analysis"), base.analysis);
   if (j.contains("seed")) {
     if (!j["seed"].is_number_unsigned()) {
-      controllers::ThrowAtPath(JsonPath(root, "seed"), "expected a non-negative integer, got " + j["seed"].dump());
+      controllers::ThrowAtPath(JsonPath(root, "seed"), "expected a non-negative integer, got " + controllers::ValueText(j["seed"]));
     }
     base.seed = j["seed"].get<std::uint64_t>();
   }

@@ -32,7 +32,7 @@ std::string OptionalString(const Json& obj, const char* key, const std::string& 
                            std::string fallback) {
   if (!obj.contains(key)) return fallback;
   const Json& v = obj[key];
-  if (!v.is_string()) ThrowAtPath(JsonPath(path, key), "expected a string, got " + v.dump());
+  if (!v.is_string()) ThrowAtPath(JsonPath(path, key), "expected a string, got " + controllers::ValueText(v));
   return v.get<std::string>();
 }
 
@@ -41,7 +41,7 @@ std::vector<std::string> StringList(const Json& j, const std::string& path) {
   std::vector<std::string> out;
   for (std::size_t i = 0; i < j.size(); ++i) {
     if (!j[i].is_string()) {
-      ThrowAtPath(path + "[" + std::to_string(i) + "]", "expected a name, got " + j[i].dump());
+      ThrowAtPath(path + "[" + std::to_string(i) + "]", "expected a name, got " + controllers::ValueText(j[i]));
     }
     out.push_back(j[i].get<std::string>());
   }
@@ -50,7 +50,7 @@ std::vector<std::string> StringList(const Json& j, const std::string& path) {
 
 int PositiveInt(const Json& j, const std::string& path) {
   if (!j.is_number_integer() || j.get<long long>() < 1 || j.get<long long>() > 10000) {
-    ThrowAtPath(path, "expected an integer in [1, 10000], got " + j.dump());
+    ThrowAtPath(path, "expected an integer in [1, 10000], got " + controllers::ValueText(j));
   }
   return j.get<int>();
 }
@@ -103,7 +103,7 @@ std::map<std::string, std::vector<std::string>> AddScenarios(const Json& j, cons
       for (const auto& existing : config.scenarios) {
         if (existing.name == name) ThrowAtPath(p, "scenario '" + name + "' is defined twice");
       }
-      ScenarioDef sd{name, generator, member_params, description};
+      ScenarioDef sd{name, generator, member_params, description, JsonPath(p, "params")};
       DescribeScenario(sd);  // validates the parameters now, with their path
       config.scenarios.push_back(sd);
       groups[item.key()].push_back(name);
@@ -179,7 +179,7 @@ MatrixDefinition ParseMatrix(const Json& j, const std::string& source, Config& c
     }
     for (const char* key : {"duration_s", "settle_s"}) {
       if (!j.contains(key)) continue;
-      if (!j[key].is_number()) ThrowAtPath(JsonPath("$", key), "expected a number, got " + j[key].dump());
+      if (!j[key].is_number()) ThrowAtPath(JsonPath("$", key), "expected a number, got " + controllers::ValueText(j[key]));
       (std::string(key) == "duration_s" ? config.spec.sim.duration_s : config.spec.sim.settle_s) =
           j[key].get<double>();
     }

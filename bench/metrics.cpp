@@ -92,13 +92,13 @@ AnalysisParams ReadAnalysisParams(const controllers::Json& j, const std::string&
   if (j.contains("bands_hz")) {
     const std::string list_path = controllers::JsonPath(path, "bands_hz");
     const controllers::Json& list = j["bands_hz"];
-    if (!list.is_array()) controllers::ThrowAtPath(list_path, "expected a list of [lo_hz, hi_hz] pairs, got " + list.dump());
+    if (!list.is_array()) controllers::ThrowAtPath(list_path, "expected a list of [lo_hz, hi_hz] pairs, got " + controllers::ValueText(list));
     defaults.bands_hz.clear();
     for (std::size_t i = 0; i < list.size(); ++i) {
       const controllers::Json& pair = list[i];
       const std::string item_path = list_path + "[" + std::to_string(i) + "]";
       if (!pair.is_array() || pair.size() != 2 || !pair[0].is_number() || !pair[1].is_number()) {
-        controllers::ThrowAtPath(item_path, "expected [lo_hz, hi_hz], got " + pair.dump());
+        controllers::ThrowAtPath(item_path, "expected [lo_hz, hi_hz], got " + controllers::ValueText(pair));
       }
       defaults.bands_hz.push_back({pair[0].get<double>(), pair[1].get<double>()});
     }

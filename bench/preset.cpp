@@ -20,7 +20,7 @@ plant::Provenance ParseProvenance(const Json& j, const std::string& path) {
                        plant::Provenance::kCalibrated}) {
     if (j.is_string() && j.get<std::string>() == plant::ToString(p)) return p;
   }
-  controllers::ThrowAtPath(path, "expected one of Paper, Derived, Assumed, Calibrated, got " + j.dump());
+  controllers::ThrowAtPath(path, "expected one of Paper, Derived, Assumed, Calibrated, got " + controllers::ValueText(j));
 }
 
 }  // namespace

@@ -95,13 +95,13 @@ std::vector<ParameterDistribution> ParseDistributions(const Json& j, const std::
           if (!u.is_array() || u.size() != 2 || !u[0].is_number() || !u[1].is_number() ||
               !std::isfinite(u[0].get<double>()) || !std::isfinite(u[1].get<double>()) ||
               u[0].get<double>() > u[1].get<double>()) {
-            sc::ThrowAtPath(path + ".uniform", "expected [lo, hi] with finite lo <= hi, got " + u.dump());
+            sc::ThrowAtPath(path + ".uniform", "expected [lo, hi] with finite lo <= hi, got " + controllers::ValueText(u));
           }
           Upsert(list, {section.key(), entry.key(), false, 0.0, u[0].get<double>(), u[1].get<double>()});
         } else {
           const Json& f = e["relative"];
           if (!f.is_number() || !(f.get<double>() >= 0.0 && f.get<double>() < 1.0)) {
-            sc::ThrowAtPath(path + ".relative", "expected a fraction in [0, 1), got " + f.dump());
+            sc::ThrowAtPath(path + ".relative", "expected a fraction in [0, 1), got " + controllers::ValueText(f));
           }
           Upsert(list, Relative(config, section.key(), entry.key(), f.get<double>()));
         }

@@ -82,6 +82,10 @@ const std::array kGenerators{
                    Deterministic<SineRoadParams, GenerateSineRoad>, Describe<SineRoadParams>},
 };
 
+std::string ParamsPath(const ScenarioDef& def) {
+  return def.params_path.empty() ? "$.scenarios." + def.name : def.params_path;
+}
+
 }  // namespace
 
 std::span<const GeneratorEntry> Generators() { return kGenerators; }
@@ -108,11 +112,11 @@ std::vector<ScenarioDef> BuiltinScenarios() {
 scenarios::RoadProfile MakeRoad(const ScenarioDef& def, double duration_s, double dt_s,
                                 std::uint64_t seed) {
   return FindGenerator(def.generator)
-      .make(def.params, "$.scenarios." + def.name, duration_s, dt_s, seed);
+      .make(def.params, ParamsPath(def), duration_s, dt_s, seed);
 }
 
 Json DescribeScenario(const ScenarioDef& def) {
-  return FindGenerator(def.generator).describe(def.params, "$.scenarios." + def.name);
+  return FindGenerator(def.generator).describe(def.params, ParamsPath(def));
 }
 
 bool IsRandom(const ScenarioDef& def) { return FindGenerator(def.generator).random; }

@@ -33,6 +33,9 @@ struct ScenarioDef {
   std::string generator;
   Json params = Json::object();
   std::string description;
+  // JSON path of `params` in the file that defined them, for messages (empty:
+  // "$.scenarios.<name>", where a --params file holds them)
+  std::string params_path;
 };
 
 // the built-in scenarios: paper_road (SPEC §7.1) and hil_sine (SPEC §7.3)

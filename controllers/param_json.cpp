@@ -3,11 +3,15 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "damper/csv_fields.hpp"
+
 namespace seatbench::controllers {
 
 std::string JsonPath(const std::string& parent, std::string_view key) {
   return parent + "." + std::string(key);
 }
+
+std::string ValueText(const Json& j) { return damper::Shorten(j.dump()); }
 
 void ThrowAtPath(const std::string& path, const std::string& message) {
   throw std::invalid_argument(path + ": " + message);
@@ -43,7 +47,7 @@ void JsonFieldReader::operator()(std::string_view name, double& value,
   const Json* j = Find(name);
   if (j == nullptr) return;
   const std::string path = JsonPath(path_, name);
-  if (!j->is_number()) ThrowAtPath(path, "expected a number, got " + j->dump());
+  if (!j->is_number()) ThrowAtPath(path, "expected a number, got " + ValueText(*j));
   value = j->get<double>();
   try {
     plant::CheckRange("", "value", value, meta);
@@ -57,7 +61,7 @@ void JsonFieldReader::operator()(std::string_view name, int& value, const plant:
   const Json* j = Find(name);
   if (j == nullptr) return;
   const std::string path = JsonPath(path_, name);
-  if (!j->is_number_integer()) ThrowAtPath(path, "expected an integer, got " + j->dump());
+  if (!j->is_number_integer()) ThrowAtPath(path, "expected an integer, got " + ValueText(*j));
   const auto wide = j->get<long long>();
   try {
     plant::CheckRange("", "value", static_cast<double>(wide), meta);
@@ -71,7 +75,7 @@ void JsonFieldReader::operator()(std::string_view name, bool& value, const plant
   known_.emplace(name);
   const Json* j = Find(name);
   if (j == nullptr) return;
-  if (!j->is_boolean()) ThrowAtPath(JsonPath(path_, name), "expected true or false, got " + j->dump());
+  if (!j->is_boolean()) ThrowAtPath(JsonPath(path_, name), "expected true or false, got " + ValueText(*j));
   value = j->get<bool>();
 }
 
@@ -79,7 +83,7 @@ void JsonFieldReader::operator()(std::string_view name, std::string& value, cons
   known_.emplace(name);
   const Json* j = Find(name);
   if (j == nullptr) return;
-  if (!j->is_string()) ThrowAtPath(JsonPath(path_, name), "expected a string, got " + j->dump());
+  if (!j->is_string()) ThrowAtPath(JsonPath(path_, name), "expected a string, got " + ValueText(*j));
   value = j->get<std::string>();
 }
 

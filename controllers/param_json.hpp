@@ -15,6 +15,10 @@ using Json = nlohmann::json;
 // "$.a.b" style path of `key` below `parent`
 std::string JsonPath(const std::string& parent, std::string_view key);
 
+// `j` as JSON text for a message, cut like a CSV field (damper::Shorten): a bad value can be
+// megabytes long
+std::string ValueText(const Json& j);
+
 // throws std::invalid_argument "<path>: <message>"
 [[noreturn]] void ThrowAtPath(const std::string& path, const std::string& message);
 
@@ -41,7 +45,7 @@ class JsonFieldReader {
     if (j == nullptr) return;
     if (!j->is_string() || !plant::EnumFromString(j->get<std::string>(), value)) {
       ThrowAtPath(JsonPath(path_, name),
-                  "expected one of " + plant::EnumChoices<E>() + ", got " + j->dump());
+                  "expected one of " + plant::EnumChoices<E>() + ", got " + ValueText(*j));
     }
   }
 
