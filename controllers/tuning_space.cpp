@@ -57,7 +57,7 @@ struct Row {
 
 // alphabetical; skyhook_backstepping's eq. 25 coefficients are fixed by its derivation; the
 // skyhook/groundhook coefficients span 0.1-20 kN*s/m around the 2 kN*s/m defaults
-const std::array kTable{
+constexpr std::array kTable{
     Row{"add", kOnOff},
     Row{"backstepping_smc", kBacksteppingSmc},
     Row{"fuzzy_smc", kFuzzySmc},
