@@ -5,11 +5,12 @@
 #   ./dev.sh seatbench ARGS...             any seatbench command
 #   ./dev.sh bench [benchmark options]     the micro benchmarks (JSON: results/out/micro.json)
 #   ./dev.sh build | deps
-# CI stages (.ci/run runs them in this order after `test`; README "CI stages"):
+# CI stages (.ci/run runs `./dev.sh ci`: build, test, baseline, then these; README "CI stages"):
 #   ./dev.sh asan                          the whole suite built with ASan + UBSan (build-asan)
 #   ./dev.sh tidy                          clang-tidy (.clang-tidy) over the sources (build-tidy)
 #   ./dev.sh fuzz [SECONDS]                each libFuzzer target for SECONDS, default 30 (build-fuzz)
-#   ./dev.sh ci                            every stage in order with its time (SEATBENCH_WERROR=ON)
+#   ./dev.sh ci                            every stage in order with its time (SEATBENCH_WERROR=ON);
+#                                          SEATBENCH_FUZZ_SECONDS sets the fuzz stage's seconds
 # SEATBENCH_WERROR=ON makes warnings on the project's own code errors (CI sets it).
 set -euo pipefail
 cd "$(dirname "$0")"
@@ -99,12 +100,14 @@ stage() {
 
 ci() {
   WERROR=ON
+  local start=$SECONDS
   stage build build
   stage test ctest --test-dir "$BUILD_DIR" --output-on-failure -j"$JOBS"
   stage baseline "$BUILD_DIR/bench/seatbench" baseline check --quiet --markdown "$BUILD_DIR/regression.md"
   stage asan asan
   stage tidy tidy
   stage fuzz fuzz "${SEATBENCH_FUZZ_SECONDS:-30}"
+  echo "== all stages passed in $((SECONDS - start)) s" >&2
 }
 
 cmd=${1:-run}
