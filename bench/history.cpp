@@ -141,7 +141,7 @@ std::string HistoryTable(const std::vector<HistoryEntry>& entries, const std::st
   for (std::size_t i = first; i < entries.size(); ++i) {
     table.header.push_back(entries[i].revision.substr(0, 8) + (entries[i].dirty ? "+" : ""));
   }
-  table.header.push_back("change %");
+  table.header.emplace_back("change %");
   // every series present in any shown entry, in label order
   std::map<std::string, std::set<std::string>> series;
   for (std::size_t i = first; i < entries.size(); ++i) {
@@ -160,7 +160,7 @@ std::string HistoryTable(const std::vector<HistoryEntry>& entries, const std::st
       for (std::size_t i = first; i < entries.size(); ++i) {
         const auto r = entries[i].runs.find(run);
         if (r == entries[i].runs.end() || r->second.count(metric) == 0) {
-          row.push_back("-");
+          row.emplace_back("-");
           continue;
         }
         const double value = r->second.at(metric);

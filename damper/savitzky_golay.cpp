@@ -22,7 +22,8 @@ int SavitzkyGolayOptions::ResolveWindow(double dt_s) const {
     }
     // in double: densely sampled data would overflow an int
     const double half = std::round(auto_window_s / dt_s / 2.0);
-    if (!(half <= (kMaxWindow - 1) / 2)) {
+    constexpr int kMaxHalf = (kMaxWindow - 1) / 2;  // kMaxWindow is odd
+    if (!(half <= kMaxHalf)) {
       std::ostringstream out;
       out << "savitzky_golay: the auto window of " << auto_window_s << " s at a sample step of "
           << dt_s << " s is " << 2.0 * half + 1.0 << " samples, more than " << kMaxWindow
