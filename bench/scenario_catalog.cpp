@@ -103,9 +103,9 @@ const GeneratorEntry& FindGenerator(std::string_view name) {
 std::vector<ScenarioDef> BuiltinScenarios() {
   return {
       ScenarioDef{"hil_sine", "sine", Json::object(),
-                  "the HIL bench input 0.03 sin(4 pi t) m as a plain road (Paper)"},
+                  "the HIL bench input 0.03 sin(4 pi t) m as a plain road (Paper)", ""},
       ScenarioDef{"paper_road", "paper_ou", Json::object(),
-                  "random road, G_q 3.2e-5 m^3, 20 m/s, q = 1 (Paper)"},
+                  "random road, G_q 3.2e-5 m^3, 20 m/s, q = 1 (Paper)", ""},
   };
 }
 
