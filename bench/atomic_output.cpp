@@ -18,8 +18,14 @@ namespace {
 
 // ".<name>.<tag>-<pid>" beside `target`
 fs::path HiddenSibling(const fs::path& target, const char* tag) {
-  return target.parent_path() /
-         ("." + target.filename().string() + "." + tag + "-" + std::to_string(::getpid()));
+  // appended, not `"." + string + …`: g++ 12 -O3 reports a false -Wrestrict in the latter
+  std::string name = ".";
+  name += target.filename().string();
+  name += '.';
+  name += tag;
+  name += '-';
+  name += std::to_string(::getpid());
+  return target.parent_path() / name;
 }
 
 void WriteBytes(const fs::path& path, const std::string& content, const std::string& name) {
