@@ -168,7 +168,7 @@ SlidingReport CheckSliding(const SlidingTrace& t, double h, Dissipation dissipat
     rep.worst = std::max(rep.worst, (dv - bound) / (h * t.gain * std::abs(t.s[k])));
     if (bound <= 0.0) {
       ++rep.strict;
-      if (dv > 0.0) FAIL_CHECK("V rose outside the sampling band at t = " << k * h);
+      if (dv > 0.0) FAIL_CHECK("V rose outside the sampling band at t = " << static_cast<double>(k) * h);
     }
   }
   for (std::size_t k = rep.reach; k < n; ++k)
@@ -234,7 +234,7 @@ TEST_CASE(
     ++reach;
   }
   // measured: 36 ms (sgn) and 34 ms to the layer (sat) against bounds of 38.9 and 35.5 ms
-  CHECK(reach * h <= (std::abs(t.s[0]) - edge) / (eta - slack) + h);
+  CHECK(static_cast<double>(reach) * h <= (std::abs(t.s[0]) - edge) / (eta - slack) + h);
   const double sgn_floor = eta * eta * h * h / 8.0;  // s alternating ±ηh/2
   if (c_sky == 0.0 && switching == "sgn") CHECK_THAT(v_tail, WithinAbs(sgn_floor, 0.1 * sgn_floor));
   // the boundary layer removes the chattering floor
@@ -278,7 +278,7 @@ TEST_CASE("smc: s^2/2 is non-increasing outside the sampling band", "[lyapunov]"
   CHECK(rep.max_s_after <= rep.max_band);
   double slack = 0.0;
   for (std::size_t k = 0; k < rep.reach; ++k) slack = std::max(slack, t.d[k]);
-  CHECK(rep.reach * h <= std::abs(t.s[0]) / (eps - slack) + h);
+  CHECK(static_cast<double>(rep.reach) * h <= std::abs(t.s[0]) / (eps - slack) + h);
 }
 
 // ---------------------------------------------------------------------------------------------
