@@ -37,7 +37,10 @@ find_package(CLI11 2.0 REQUIRED)
 
 # warnings on the project's own code only (imported libraries are SYSTEM includes)
 add_library(seatbench_warnings INTERFACE)
-target_compile_options(seatbench_warnings INTERFACE -Wall -Wextra -Wpedantic)
+# -Wconversion for g++ (clang's also takes in -Wsign-conversion); -Wshadow joins once
+# bench/simulation.cpp:344 (t0 shadows a local) is fixed
+target_compile_options(seatbench_warnings INTERFACE -Wall -Wextra -Wpedantic
+                       $<$<CXX_COMPILER_ID:GNU>:-Wconversion>)
 if(SEATBENCH_WERROR)
   target_compile_options(seatbench_warnings INTERFACE -Werror)
 endif()
