@@ -82,6 +82,10 @@ const std::array kGenerators{
                    Deterministic<SineRoadParams, GenerateSineRoad>, Describe<SineRoadParams>},
 };
 
+std::string ParamsPath(const ScenarioDef& def) {
+  return def.params_path.empty() ? "$.scenarios." + def.name : def.params_path;
+}
+
 }  // namespace
 
 std::span<const GeneratorEntry> Generators() { return kGenerators; }
@@ -99,20 +103,20 @@ const GeneratorEntry& FindGenerator(std::string_view name) {
 std::vector<ScenarioDef> BuiltinScenarios() {
   return {
       ScenarioDef{"hil_sine", "sine", Json::object(),
-                  "the HIL bench input 0.03 sin(4 pi t) m as a plain road (Paper)"},
+                  "the HIL bench input 0.03 sin(4 pi t) m as a plain road (Paper)", ""},
       ScenarioDef{"paper_road", "paper_ou", Json::object(),
-                  "random road, G_q 3.2e-5 m^3, 20 m/s, q = 1 (Paper)"},
+                  "random road, G_q 3.2e-5 m^3, 20 m/s, q = 1 (Paper)", ""},
   };
 }
 
 scenarios::RoadProfile MakeRoad(const ScenarioDef& def, double duration_s, double dt_s,
                                 std::uint64_t seed) {
   return FindGenerator(def.generator)
-      .make(def.params, "$.scenarios." + def.name, duration_s, dt_s, seed);
+      .make(def.params, ParamsPath(def), duration_s, dt_s, seed);
 }
 
 Json DescribeScenario(const ScenarioDef& def) {
-  return FindGenerator(def.generator).describe(def.params, "$.scenarios." + def.name);
+  return FindGenerator(def.generator).describe(def.params, ParamsPath(def));
 }
 
 bool IsRandom(const ScenarioDef& def) { return FindGenerator(def.generator).random; }
