@@ -37,10 +37,9 @@ find_package(CLI11 2.0 REQUIRED)
 
 # warnings on the project's own code only (imported libraries are SYSTEM includes)
 add_library(seatbench_warnings INTERFACE)
-# -Wconversion for g++ (clang's also takes in -Wsign-conversion); -Wshadow joins once
-# bench/simulation.cpp:344 (t0 shadows a local) is fixed
+# -Wconversion and -Wshadow for g++ (clang's -Wconversion also takes in -Wsign-conversion)
 target_compile_options(seatbench_warnings INTERFACE -Wall -Wextra -Wpedantic
-                       $<$<CXX_COMPILER_ID:GNU>:-Wconversion>)
+                       $<$<CXX_COMPILER_ID:GNU>:-Wconversion> $<$<CXX_COMPILER_ID:GNU>:-Wshadow>)
 if(SEATBENCH_WERROR)
   target_compile_options(seatbench_warnings INTERFACE -Werror)
 endif()

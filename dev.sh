@@ -9,7 +9,8 @@
 #   ./dev.sh asan                          the whole suite built with ASan + UBSan (build-asan)
 #   ./dev.sh tidy                          clang-tidy (.clang-tidy) over the sources (build-tidy)
 #   ./dev.sh fuzz [SECONDS]                each libFuzzer target for SECONDS, default 30 (build-fuzz)
-#   ./dev.sh ci                            every stage in order with its time (SEATBENCH_WERROR=ON);
+#   ./dev.sh ci                            every stage in order with its time (SEATBENCH_WERROR=ON;
+#                                          SEATBENCH_CI_SLOW=OFF leaves out asan and fuzz);
 #                                          SEATBENCH_FUZZ_SECONDS sets the fuzz stage's seconds;
 #                                          tidy leaves tests/ out (SEATBENCH_TIDY_TESTS=ON: in)
 # SEATBENCH_WERROR=ON makes warnings on the project's own code errors (CI sets it).
@@ -66,11 +67,8 @@ tidy() {
   [ "${SEATBENCH_TIDY_TESTS:-ON}" = OFF ] || folders+="|tests"
   deps "${CI_PACKAGES[@]}"
   CXX=clang++-14 cmake -S . -B build-tidy -DCMAKE_BUILD_TYPE=Release >/dev/null
-  # the generated build_info.cpp is not a project source. Left out until the performance work
-  # in them lands: plant/quarter_seat_model.cpp (performance-unnecessary-copy-initialization)
-  # and bench/micro_benchmarks.cpp (performance-unnecessary-value-param)
-  local skip="(?!plant/quarter_seat_model\.cpp$|bench/micro_benchmarks\.cpp$)"
-  run-clang-tidy-14 -p build-tidy -j"$JOBS" -quiet "$@" "^$PWD/$skip($folders)/"
+  # the generated build_info.cpp is not a project source
+  run-clang-tidy-14 -p build-tidy -j"$JOBS" -quiet "$@" "^$PWD/($folders)/"
 }
 
 # clang 14 libFuzzer targets (ASan + UBSan) over a copy of the checked-in corpora; a crash,
@@ -113,9 +111,13 @@ ci() {
   stage build build
   stage test ctest --test-dir "$BUILD_DIR" --output-on-failure -j"$JOBS"
   stage baseline "$BUILD_DIR/bench/seatbench" baseline check --quiet --markdown "$BUILD_DIR/regression.md"
-  stage asan asan
   stage tidy tidy
-  stage fuzz fuzz "${SEATBENCH_FUZZ_SECONDS:-30}"
+  # the two slow stages (on 2 cores: the ASan build alone ~20 min, the fuzz build ~8 min)
+  # run when SEATBENCH_CI_SLOW=ON; .ci/run leaves them out to keep CI near 15 min
+  if [ "${SEATBENCH_CI_SLOW:-ON}" = ON ]; then
+    stage asan asan
+    stage fuzz fuzz "${SEATBENCH_FUZZ_SECONDS:-30}"
+  fi
   echo "== all stages passed in $((SECONDS - start)) s" >&2
 }
 

@@ -352,9 +352,9 @@ RunOutput Loop(const RunSpec& spec, controllers::Controller& controller,
     for (int j = 0; j < sub; ++j) {
       const double za = road.z0_m[i0 + j];
       const double zb = road.z0_m[i0 + j + 1];
-      const double t0 = j * dt;
+      const double t_step = j * dt;
       const X x_next = plant::Rk4Step<6 + Path::kExtra>(x, dt, [&](const X& st, double tau) {
-        return path.Derivative(model, st, za + (zb - za) * (tau / dt), t0 + tau);
+        return path.Derivative(model, st, za + (zb - za) * (tau / dt), t_step + tau);
       });
       const State zr_next = reference_step.Step(zr, za, zb, obs.c_sh_n_s_per_m);
       // e1 by the trapezoidal rule at the plant step

@@ -233,9 +233,10 @@ TEST_CASE("damper::Tanh is within 3e-16 of tanh everywhere, odd, and saturates",
   for (int i = -200000; i <= 200000; ++i) {
     // dense near 0 (where the formula cancels) and out to ±25 (beyond the ±1 cut)
     const double y = 25.0 * std::pow(static_cast<double>(i) / 200000.0, 3);
-    const double err = std::abs(static_cast<long double>(Tanh(y)) - std::tanh(static_cast<long double>(y)));
+    const auto err = static_cast<double>(
+        std::abs(static_cast<long double>(Tanh(y)) - std::tanh(static_cast<long double>(y))));
     if (err > worst) {
-      worst = static_cast<double>(err);
+      worst = err;
       worst_at = y;
     }
     REQUIRE(Tanh(-y) == -Tanh(y));
