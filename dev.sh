@@ -5,7 +5,8 @@
 #   ./dev.sh seatbench ARGS...             any seatbench command
 #   ./dev.sh bench [benchmark options]     the micro benchmarks (JSON: results/out/micro.json)
 #   ./dev.sh build | deps
-# CI stages (.ci/run runs `./dev.sh ci`: build, test, baseline, then these; README "CI stages"):
+# CI stages (`./dev.sh ci`: build, test, baseline, then these; .ci/run leaves out asan and fuzz;
+# README "CI stages"):
 #   ./dev.sh asan                          the whole suite built with ASan + UBSan (build-asan)
 #   ./dev.sh tidy                          clang-tidy (.clang-tidy) over the sources (build-tidy)
 #   ./dev.sh fuzz [SECONDS]                each libFuzzer target for SECONDS, default 30 (build-fuzz)
