@@ -78,8 +78,14 @@ std::map<std::string, std::vector<std::string>> AddScenarios(const Json& j, cons
     const Json params = def.value("params", Json::object());
     RequireObject(params, JsonPath(p, "params"));
     const std::string description = OptionalString(def, "description", p, "");
-    // cartesian product of the sweep values
-    std::vector<std::pair<std::string, Json>> members{{item.key(), params}};
+    // cartesian product of the sweep values; each member remembers where its swept values
+    // came from, so that an error on one names the sweep entry and not `params`
+    struct Member {
+      std::string name;
+      Json params;
+      std::map<std::string, std::string> swept;  // key -> "$.….sweep.<key>[i]"
+    };
+    std::vector<Member> members{{item.key(), params, {}}};
     if (def.contains("sweep")) {
       const Json& sweep = def["sweep"];
       RequireObject(sweep, JsonPath(p, "sweep"));
@@ -88,25 +94,36 @@ std::map<std::string, std::vector<std::string>> AddScenarios(const Json& j, cons
         if (!axis.value().is_array() || axis.value().empty()) {
           ThrowAtPath(ap, "expected a non-empty array of values");
         }
-        std::vector<std::pair<std::string, Json>> next;
-        for (const auto& [name, base] : members) {
-          for (const Json& v : axis.value()) {
-            Json merged = base;
-            merged[axis.key()] = v;
-            next.emplace_back(name + "_" + ValueName(v), merged);
+        std::vector<Member> next;
+        for (const Member& base : members) {
+          for (std::size_t i = 0; i < axis.value().size(); ++i) {
+            Member m = base;
+            m.name.append("_").append(ValueName(axis.value()[i]));  // not "_" + …: g++ 12's false -Wrestrict
+            m.params[axis.key()] = axis.value()[i];
+            m.swept[axis.key()] = ap + "[" + std::to_string(i) + "]";
+            next.push_back(std::move(m));
           }
         }
         members = std::move(next);
       }
     }
-    for (const auto& [name, member_params] : members) {
+    for (const Member& m : members) {
       for (const auto& existing : config.scenarios) {
-        if (existing.name == name) ThrowAtPath(p, "scenario '" + name + "' is defined twice");
+        if (existing.name == m.name) ThrowAtPath(p, "scenario '" + m.name + "' is defined twice");
       }
-      ScenarioDef sd{name, generator, member_params, description, JsonPath(p, "params")};
-      DescribeScenario(sd);  // validates the parameters now, with their path
+      ScenarioDef sd{m.name, generator, m.params, description, JsonPath(p, "params")};
+      try {
+        DescribeScenario(sd);  // validates the parameters now, with their path
+      } catch (const std::invalid_argument& e) {
+        const std::string what = e.what();
+        for (const auto& [key, at] : m.swept) {
+          const std::string prefix = JsonPath(sd.params_path, key) + ":";
+          if (what.starts_with(prefix)) ThrowAtPath(at, what.substr(prefix.size() + 1));
+        }
+        throw;
+      }
       config.scenarios.push_back(sd);
-      groups[item.key()].push_back(name);
+      groups[item.key()].push_back(m.name);
     }
   }
   return groups;

@@ -14,10 +14,7 @@
 
 namespace fs = std::filesystem;
 using Catch::Matchers::Contains;
-using seatbench::testing::CliResult;
-using seatbench::testing::RunCli;
-using seatbench::testing::Scratch;
-using seatbench::testing::WriteFile;
+using namespace seatbench::testing;  // RunCli, Scratch, WriteFile (cli_runner.hpp)
 
 namespace {
 
@@ -169,6 +166,10 @@ TEST_CASE("bad input: exit 2, a message naming where and what, nothing written",
       {"--matrix", "generator parameter of the wrong type, 100 kB long",
        road("m_long.json", "sine", R"({"amplitude_m": ")" + Repeat("x", 100000) + R"("})"),
        {"m_long.json", "$.scenarios.s.params.amplitude_m", "expected a number", "(100002 characters)"}},
+      {"--matrix", "swept generator parameter out of range",
+       matrix("m_sweep.json", R"({"blocks": [{"controllers": ["passive"], "scenarios": ["s"], "layers": ["mr"]}],
+                                 "scenarios": {"s": {"generator": "sine", "sweep": {"amplitude_m": [0.01, 2]}}}})"),
+       {"m_sweep.json", "$.scenarios.s.sweep.amplitude_m[1]", "[0, 1] m"}},
       {"--matrix", "bad parameters section",
        matrix("m_par.json", R"({"controllers": ["passive"], "scenarios": ["paper_road"], "layers": ["mr"],
                                "parameters": {"plant": {"m_s_kg": 0}}})"),

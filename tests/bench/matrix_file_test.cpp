@@ -173,6 +173,15 @@ TEST_CASE("bad matrix files name the file and the JSON path", "[matrix-file][bad
   CHECK_THAT(ErrorOf(R"({"scenarios": {"r": {"generator": "iso_filtered", "sweep": {"speed_m_per_s": []}}},
                          "blocks": [{"controllers": ["smc"], "scenarios": ["r"], "layers": ["mr"]}]})"),
              Contains("$.scenarios.r.sweep.speed_m_per_s") && Contains("non-empty"));
+  // an error on a swept value names the sweep entry, not `params`
+  CHECK_THAT(ErrorOf(R"({"scenarios": {"r": {"generator": "iso_filtered", "params": {"iso_class": "C"},
+                                             "sweep": {"speed_m_per_s": [10, -5]}}},
+                         "blocks": [{"controllers": ["smc"], "scenarios": ["r"], "layers": ["mr"]}]})"),
+             Contains("$.scenarios.r.sweep.speed_m_per_s[1]:") && Contains("-5") && !Contains("params"));
+  CHECK_THAT(ErrorOf(R"({"scenarios": {"r": {"generator": "iso_filtered",
+                                             "sweep": {"iso_class": ["C", 4]}}},
+                         "blocks": [{"controllers": ["smc"], "scenarios": ["r"], "layers": ["mr"]}]})"),
+             Contains("$.scenarios.r.sweep.iso_class[1]:") && Contains("A, B"));
   CHECK_THAT(ErrorOf(R"({"scenarios": {"r": {"generator": "iso_filtered", "params": {"iso_class": "Z"}}},
                          "blocks": [{"controllers": ["smc"], "scenarios": ["r"], "layers": ["mr"]}]})"),
              Contains("iso_class") && Contains("A, B"));
