@@ -49,7 +49,7 @@ void AddJobOptions(CLI::App& cmd, JobOptions& o, const std::string& default_out)
       ->check(CLI::Range(1, 1000));
   cmd.add_flag("--save-series", o.save_series, "also write one CSV time series per run");
   o.jobs = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  cmd.add_option("--jobs", o.jobs, "road instances simulated in parallel (results do not depend on it)")
+  cmd.add_option("--jobs", o.jobs, "runs simulated in parallel (results do not depend on it)")
       ->check(CLI::Range(1, 256))
       ->capture_default_str();
 }

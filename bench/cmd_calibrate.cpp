@@ -7,14 +7,12 @@
 #include <iostream>
 #include <sstream>
 
+#include "bench/atomic_output.hpp"
 #include "bench/calibration.hpp"
 #include "bench/cli.hpp"
 #include "bench/preset.hpp"
 #include "bench/report.hpp"
 #include "controllers/tracking.hpp"
-#if __has_include("bench/atomic_output.hpp")
-#include "bench/atomic_output.hpp"
-#endif
 
 namespace seatbench::bench {
 
@@ -34,6 +32,13 @@ struct CalibrateOptions {
 // SPEC §9 agreement thresholds for the verdict
 constexpr double kRmsTolerancePct = 10.0;       // velocity RMS, relative
 constexpr double kReductionTolerancePts = 5.0;  // reductions, points
+
+// the items with `separator` between them
+std::string Joined(const std::vector<std::string>& items, const char* separator = ",") {
+  std::string out;
+  for (const auto& item : items) out += (out.empty() ? "" : separator) + item;
+  return out;
+}
 
 std::string Num(double v, int digits = 4) {
   char buf[64];
@@ -177,8 +182,12 @@ CliCommand AddCalibrateCommand(CLI::App& app) {
                    "best match to the paper's Table 4, reductions and ranking; print the residuals, sensitivity and "
                    "verdict and write the paper_calibrated preset.");
   AddJobOptions(*cmd, o->job, "results/out/calibrate");
+  // calibrate's own defaults, and no series: its runs are objective evaluations
   o->job.duration_s = 20.0;
   o->job.repetitions = 2;
+  cmd->get_option("--duration")->description("simulated seconds per run")->capture_default_str();
+  cmd->get_option("--repetitions")->description("seeds of the paper road per evaluation (default: 2)");
+  cmd->remove_option(cmd->get_option("--save-series"));
   cmd->add_option("--budget", o->budget, "objective evaluations per sweep (each: the five controllers on the paper road)")
       ->check(CLI::Range(2, 1000000))
       ->capture_default_str();
@@ -197,9 +206,9 @@ CliCommand AddCalibrateCommand(CLI::App& app) {
             }
             for (const auto& f : o->free) {
               if (std::none_of(dims.begin(), dims.end(), [&](const auto& d) { return d.path == f; })) {
-                std::string known;
-                for (const auto& d : PaperCalibrationSpace()) known += (known.empty() ? "" : ", ") + d.path;
-                throw std::invalid_argument("--free: unknown parameter '" + f + "'; known: " + known);
+                std::vector<std::string> known;
+                for (const auto& d : PaperCalibrationSpace()) known.push_back(d.path);
+                throw std::invalid_argument("--free: unknown parameter '" + f + "'; known: " + Joined(known, ", "));
               }
             }
             const auto layers = ParseLayers(o->layers);
@@ -243,7 +252,9 @@ CliCommand AddCalibrateCommand(CLI::App& app) {
             }
             std::ostringstream command;
             command << "seatbench calibrate --budget " << o->budget << " --swarm " << o->swarm << " --seed " << base.seed
-                    << " --duration " << base.spec.sim.duration_s << " --repetitions " << *o->job.repetitions;
+                    << " --duration " << base.spec.sim.duration_s << " --repetitions " << *o->job.repetitions
+                    << " --sweep-layers " << Joined(o->layers) << " --switching " << Joined(o->switching);
+            if (!o->free.empty()) command << " --free " << Joined(o->free);
             std::ostringstream text;
             text << "# seatbench calibrate\n\n" << command.str() << "; objective J = sum of w·((ours − paper)/|paper|)^2 "
                  << "over the values below (w = 1) + 0.1 per ranking pair out of order; road seeds fixed; CPU "
