@@ -13,9 +13,7 @@
 namespace fs = std::filesystem;
 namespace sb = seatbench::bench;
 using Catch::Matchers::Contains;
-using seatbench::testing::RunCli;
-using seatbench::testing::Scratch;
-using seatbench::testing::WriteFile;
+using namespace seatbench::testing;  // RunCli, Scratch, WriteFile (cli_runner.hpp)
 
 namespace {
 

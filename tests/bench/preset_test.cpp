@@ -9,9 +9,7 @@
 
 using namespace seatbench::bench;
 using Catch::Matchers::Contains;
-using seatbench::testing::RunCli;
-using seatbench::testing::Scratch;
-using seatbench::testing::WriteFile;
+using namespace seatbench::testing;  // RunCli, Scratch, WriteFile (cli_runner.hpp)
 
 namespace {
 

@@ -21,10 +21,7 @@
 #include "cli_runner.hpp"
 
 using Catch::Matchers::Contains;
-using seatbench::testing::CliResult;
-using seatbench::testing::RunCli;
-using seatbench::testing::Scratch;
-using seatbench::testing::WriteFile;
+using namespace seatbench::testing;  // RunCli, Scratch, WriteFile (cli_runner.hpp)
 namespace fs = std::filesystem;
 namespace sb = seatbench::bench;
 

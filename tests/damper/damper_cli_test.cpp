@@ -13,10 +13,7 @@ namespace {
 
 namespace fs = std::filesystem;
 using Catch::Matchers::Contains;
-using seatbench::testing::CliResult;
-using seatbench::testing::RunCli;
-using seatbench::testing::Scratch;
-using seatbench::testing::WriteFile;
+using namespace seatbench::testing;  // RunCli, Scratch, WriteFile (cli_runner.hpp)
 
 std::string Slurp(const fs::path& path) {
   std::ifstream file(path);
