@@ -30,8 +30,8 @@ inline CliResult RunCli(const std::string& args) {
 // a fresh scratch folder per test and process (another build's CTest may run the same test
 // at the same time)
 inline std::filesystem::path Scratch(const std::string& name) {
-  const std::filesystem::path dir = std::filesystem::temp_directory_path() /
-                                    ("seatbench_cli_" + name + "_" + std::to_string(::getpid()));
+  std::filesystem::path dir = std::filesystem::temp_directory_path() /
+                              ("seatbench_cli_" + name + "_" + std::to_string(::getpid()));
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
   return dir;

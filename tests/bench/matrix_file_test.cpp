@@ -1,6 +1,7 @@
 // Scenario matrix files: the embedded default, sweeps, filters, and strict errors.
+#include <bit>
 #include <catch2/catch.hpp>
-#include <cstring>
+#include <cstdint>
 #include <set>
 
 #include "bench/matrix_file.hpp"
@@ -24,7 +25,7 @@ std::string ErrorOf(const std::string& text) {
 bool SameBits(const Metrics& a, const Metrics& b) {
   if (a.size() != b.size()) return false;
   for (auto i = a.begin(), j = b.begin(); i != a.end(); ++i, ++j) {
-    if (i->first != j->first || std::memcmp(&i->second, &j->second, sizeof(double)) != 0) return false;
+    if (i->first != j->first || std::bit_cast<std::uint64_t>(i->second) != std::bit_cast<std::uint64_t>(j->second)) return false;
   }
   return true;
 }
@@ -44,7 +45,7 @@ TEST_CASE("the default matrix has the issue's grid", "[matrix-file]") {
   CHECK(config.Scenario("iso_C_20").params.at("speed_m_per_s") == 20);
   CHECK(config.Scenario("iso_C_20").params.at("iso_class") == "C");
   // random roads run over 3 seeds, the deterministic ones once
-  CHECK(CountRuns(config, roads) == 5 * (3 + 9 * 3 + 3));
+  CHECK(CountRuns(config, roads) == std::size_t{5} * (3 + 9 * 3 + 3));
   // the extra baselines and passive on the same roads, seeds and layer
   const MatrixSpec& baselines = m.blocks[1];
   CHECK(m.block_names[1] == "baselines");

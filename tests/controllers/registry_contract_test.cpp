@@ -189,7 +189,7 @@ TEST_CASE("registry: every entry honours the controller contract", "[registry]")
     for (const auto& item : params.items()) {
       if (!item.value().is_number_float()) continue;
       ++real_fields;
-      const std::string field = item.key();
+      const std::string& field = item.key();
       INFO("field " << field);
       const Json bad = {{field, "abc"}};
       CHECK_THROWS_AS(entry.make(model, bad, path), std::invalid_argument);

@@ -3,6 +3,7 @@
 
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <cstdint>
 
 #include "scenarios/rng.hpp"
 
@@ -48,7 +49,7 @@ TEST_CASE("PSO finds the minimum of a shifted 4-D sphere", "[damper][pso]") {
   for (int d = 0; d < 4; ++d) CHECK_THAT(run.result.best[d], WithinAbs(optimum[d], 1e-6));
   CHECK(run.result.best_value < 1e-12);
   CHECK(run.result.iterations == 300);
-  CHECK(run.result.evaluations == 30 * 301);
+  CHECK(run.result.evaluations == std::int64_t{30} * 301);
   CHECK(run.evaluated.size() == static_cast<std::size_t>(run.result.evaluations));
 }
 

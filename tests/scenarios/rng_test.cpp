@@ -36,7 +36,7 @@ TEST_CASE("DeriveSeed is deterministic and separates names and repetitions", "[s
       seeds.insert(DeriveSeed(42, name, repetition));
     }
   }
-  CHECK(seeds.size() == 4 * 16);
+  CHECK(seeds.size() == std::size_t{4} * 16);
   CHECK(DeriveSeed(42, "paper_road", 0) != DeriveSeed(43, "paper_road", 0));
   // a name is not confused with a repetition number
   CHECK(DeriveSeed(1, "a", 0) != DeriveSeed(1, "", 0));
