@@ -5,15 +5,14 @@
 #   ./dev.sh seatbench ARGS...             any seatbench command
 #   ./dev.sh bench [benchmark options]     the micro benchmarks (JSON: results/out/micro.json)
 #   ./dev.sh build | deps
-# CI stages (`./dev.sh ci`: build, test, baseline, then these; .ci/run leaves out asan and fuzz;
-# README "CI stages"):
-#   ./dev.sh asan                          the whole suite built with ASan + UBSan (build-asan)
+# CI stages (`./dev.sh ci`, which .ci/run runs: build, test, baseline, then these; README
+# "CI stages"):
 #   ./dev.sh tidy                          clang-tidy (.clang-tidy) over the sources (build-tidy)
-#   ./dev.sh fuzz [SECONDS]                each libFuzzer target for SECONDS, default 30 (build-fuzz)
-#   ./dev.sh ci                            every stage in order with its time (SEATBENCH_WERROR=ON;
-#                                          SEATBENCH_CI_SLOW=OFF leaves out asan and fuzz);
-#                                          SEATBENCH_FUZZ_SECONDS sets the fuzz stage's seconds;
-#                                          tidy leaves tests/ out (SEATBENCH_TIDY_TESTS=ON: in)
+#   ./dev.sh asan                          the whole suite built by clang with ASan + UBSan (build-san)
+#   ./dev.sh fuzz [SECONDS]                each libFuzzer target for SECONDS, default 30 (build-san)
+#   ./dev.sh ci                            every stage in order with its time (SEATBENCH_WERROR=ON);
+#                                          SEATBENCH_FUZZ_SECONDS sets the fuzz stage's seconds
+#                                          (default 60)
 # SEATBENCH_WERROR=ON makes warnings on the project's own code errors (CI sets it).
 set -euo pipefail
 cd "$(dirname "$0")"
@@ -47,22 +46,28 @@ build() {
   cmake --build "$BUILD_DIR" -j"$JOBS"
 }
 
-# g++ with AddressSanitizer and UndefinedBehaviorSanitizer (-O1, assertions on); any finding
-# aborts the test that hit it. No -Werror here: under the sanitizers g++ 12 reports
-# -Wmaybe-uninitialized inside libstdc++'s <regex> (bench/results_io.cpp); the normal build
-# holds the warnings
-asan() {
+# One clang 14 build with AddressSanitizer + UndefinedBehaviorSanitizer (-O1 -g1, assertions
+# on) serves the asan and fuzz stages: the whole test suite and the libFuzzer targets are built
+# from the same instrumented objects (libraries with libFuzzer's coverage hooks; only the fuzz
+# targets link its main). Any sanitizer finding aborts the test or fuzz run that hit it. Its
+# warnings are always errors: it is a check build, and a second compiler's -Wall -Wextra
+# -Wpedantic (one setting also keeps `asan` and `ci` from rebuilding it for each other).
+san_build() {
   deps "${CI_PACKAGES[@]}"
-  cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG="-g -O1" \
-    -DSEATBENCH_SANITIZE=address,undefined -DSEATBENCH_BUILD_BENCHMARKS=OFF \
-    -DSEATBENCH_WERROR=OFF >/dev/null
-  cmake --build build-asan -j"$JOBS"
-  ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1 \
-    ctest --test-dir build-asan --output-on-failure -j"$JOBS" "$@"
+  CXX=clang++-14 cmake -S . -B build-san -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG="-g1 -O1" \
+    -DSEATBENCH_SANITIZE=address,undefined -DSEATBENCH_BUILD_FUZZERS=ON \
+    -DSEATBENCH_BUILD_BENCHMARKS=OFF -DSEATBENCH_WERROR=ON >/dev/null
+  cmake --build build-san -j"$JOBS"
 }
 
-# clang-tidy 14 over every project source in compile_commands.json (SEATBENCH_TIDY_TESTS=OFF:
-# without tests/); a finding fails
+asan() {
+  san_build
+  ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1 \
+    ctest --test-dir build-san --output-on-failure -j"$JOBS" "$@"
+}
+
+# clang-tidy 14 over every project source in compile_commands.json, tests/ included
+# (SEATBENCH_TIDY_TESTS=OFF: without, for a quicker look); a finding fails
 tidy() {
   local folders="plant|damper|controllers|scenarios|analysis|bench|fuzz"
   [ "${SEATBENCH_TIDY_TESTS:-ON}" = OFF ] || folders+="|tests"
@@ -72,25 +77,21 @@ tidy() {
   run-clang-tidy-14 -p build-tidy -j"$JOBS" -quiet "$@" "^$PWD/($folders)/"
 }
 
-# clang 14 libFuzzer targets (ASan + UBSan) over a copy of the checked-in corpora; a crash,
-# leak, timeout or out-of-memory input is written to build-fuzz/crashes/ and fails
+# each libFuzzer target of build-san for SECONDS over a copy of the checked-in corpora; a crash,
+# leak, timeout or out-of-memory input is written to build-san/crashes/ and fails
 fuzz() {
   local seconds=${1:-30}
-  deps "${CI_PACKAGES[@]}"
-  CXX=clang++-14 cmake -S . -B build-fuzz -DCMAKE_BUILD_TYPE=RelWithDebInfo \
-    -DSEATBENCH_BUILD_FUZZERS=ON -DSEATBENCH_SANITIZE=address,undefined \
-    -DSEATBENCH_BUILD_TESTS=OFF -DSEATBENCH_BUILD_BENCHMARKS=OFF -DSEATBENCH_WERROR="$WERROR" >/dev/null
-  cmake --build build-fuzz -j"$JOBS" --target "${FUZZ_TARGETS[@]/#/fuzz_}"
-  mkdir -p build-fuzz/crashes
+  san_build
+  mkdir -p build-san/crashes
   for t in "${FUZZ_TARGETS[@]}"; do
     # new inputs go to a scratch corpus, never into tests/
-    rm -rf "build-fuzz/corpus/$t" && mkdir -p "build-fuzz/corpus/$t"
+    rm -rf "build-san/corpus/$t" && mkdir -p "build-san/corpus/$t"
     echo "fuzz_$t: ${seconds} s" >&2
-    "build-fuzz/fuzz/fuzz_$t" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 \
-      -max_len=8192 -print_final_stats=1 -artifact_prefix="build-fuzz/crashes/$t-" \
-      "build-fuzz/corpus/$t" "tests/fuzz/corpus/$t" 2>"build-fuzz/fuzz_$t.log" || {
-        tail -n 60 "build-fuzz/fuzz_$t.log" >&2; return 1; }
-    grep -E "stat::number_of_executed_units|Done [0-9]+ runs" "build-fuzz/fuzz_$t.log" >&2
+    "build-san/fuzz/fuzz_$t" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 \
+      -max_len=8192 -print_final_stats=1 -artifact_prefix="build-san/crashes/$t-" \
+      "build-san/corpus/$t" "tests/fuzz/corpus/$t" 2>"build-san/fuzz_$t.log" || {
+        tail -n 60 "build-san/fuzz_$t.log" >&2; return 1; }
+    grep -E "stat::number_of_executed_units|Done [0-9]+ runs" "build-san/fuzz_$t.log" >&2
   done
 }
 
@@ -105,20 +106,14 @@ stage() {
 
 ci() {
   WERROR=ON
-  # CI tidies the library and command sources; the tests/ folder (44 Catch2 files) would
-  # about double the stage's time
-  export SEATBENCH_TIDY_TESTS=${SEATBENCH_TIDY_TESTS:-OFF}
   local start=$SECONDS
   stage build build
   stage test ctest --test-dir "$BUILD_DIR" --output-on-failure -j"$JOBS"
   stage baseline "$BUILD_DIR/bench/seatbench" baseline check --quiet --markdown "$BUILD_DIR/regression.md"
   stage tidy tidy
-  # the two slow stages (on 2 cores: the ASan build alone ~20 min, the fuzz build ~8 min)
-  # run when SEATBENCH_CI_SLOW=ON; .ci/run leaves them out to keep CI near 15 min
-  if [ "${SEATBENCH_CI_SLOW:-ON}" = ON ]; then
-    stage asan asan
-    stage fuzz fuzz "${SEATBENCH_FUZZ_SECONDS:-30}"
-  fi
+  # one sanitizer build (clang, ~11 min cold on 2 cores) serves both stages below
+  stage asan asan
+  stage fuzz fuzz "${SEATBENCH_FUZZ_SECONDS:-60}"
   echo "== all stages passed in $((SECONDS - start)) s" >&2
 }
 
