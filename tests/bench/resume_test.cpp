@@ -41,6 +41,7 @@ int RunAndInterrupt(const std::vector<std::string>& args, const fs::path& log) {
   std::vector<std::string> argv_text{SEATBENCH_CLI};
   argv_text.insert(argv_text.end(), args.begin(), args.end());
   std::vector<char*> argv;
+  argv.reserve(argv_text.size() + 1);
   for (auto& a : argv_text) argv.push_back(a.data());
   argv.push_back(nullptr);
   posix_spawn_file_actions_t files;
@@ -78,7 +79,7 @@ TEST_CASE("SIGINT keeps the completed runs, and --resume finishes the job as if 
   // completed runs kept, the others named, no tables of a partial job
   const sb::ResultsDoc partial = sb::LoadResultsFile(out + "/summary.json");
   CHECK_FALSE(partial.complete);
-  CHECK(partial.runs.size() >= 1);
+  CHECK_FALSE(partial.runs.empty());
   CHECK(partial.runs.size() + partial.missing_runs.size() == 9);
   REQUIRE_FALSE(partial.missing_runs.empty());
   for (const auto& r : partial.runs) CHECK(fs::exists(out + "/runs/" + r.key.scenario + "__" + r.key.controller + "__mr__rep" + std::to_string(r.key.repetition) + ".json"));
