@@ -53,15 +53,23 @@ MatrixSpec Checked(const Config& config, MatrixSpec spec) {
   return spec;
 }
 
-std::size_t Count(const Config& config, const MatrixSpec& spec) {
-  std::size_t groups = 0;
-  std::size_t index = 0;
-  for (const auto& s : spec.scenarios) {
-    const int reps = IsRandom(config.Scenario(s)) ? spec.repetitions : 1;
-    for (int rep = 0; rep < reps; ++rep, ++index) {
-      if (index % static_cast<std::size_t>(spec.shard_count) == static_cast<std::size_t>(spec.shard_index)) ++groups;
+// calls f(scenario name, definition, repetition, group index) for each road instance of the
+// spec in its shard: group i is in shard i % shard_count (whole passive-referenced groups)
+template <class F>
+void ForEachGroupInShard(const Config& config, const MatrixSpec& spec, F&& f) {
+  int group_index = 0;
+  for (const auto& scenario_name : spec.scenarios) {
+    const ScenarioDef& def = config.Scenario(scenario_name);
+    const int reps = IsRandom(def) ? spec.repetitions : 1;
+    for (int rep = 0; rep < reps; ++rep, ++group_index) {
+      if (group_index % spec.shard_count == spec.shard_index) f(scenario_name, def, rep, group_index);
     }
   }
+}
+
+std::size_t Count(const Config& config, const MatrixSpec& spec) {
+  std::size_t groups = 0;
+  ForEachGroupInShard(config, spec, [&](const std::string&, const ScenarioDef&, int, int) { ++groups; });
   return groups * spec.controllers.size() * spec.layers.size();
 }
 
@@ -121,48 +129,43 @@ std::vector<RunRecord> RunBlocks(const Config& config, std::vector<MatrixSpec> b
   std::size_t kept = 0;
   for (std::size_t bi = 0; bi < blocks.size(); ++bi) {
     const MatrixSpec& spec = blocks[bi];
-    int group_index = 0;
-    for (const auto& scenario_name : spec.scenarios) {
-      const ScenarioDef& def = config.Scenario(scenario_name);
-      const int reps = IsRandom(def) ? spec.repetitions : 1;
-      for (int rep = 0; rep < reps; ++rep, ++group_index) {
-        if (group_index % spec.shard_count != spec.shard_index) continue;
-        Road& road = roads[{scenario_name, rep}];
-        road.def = &def;
-        road.seed = scenarios::DeriveSeed(config.seed, scenario_name, static_cast<std::uint64_t>(rep));
-        for (const auto layer : spec.layers) {
-          const std::size_t first = records.size();
-          for (const auto& controller_name : spec.controllers) {
-            RunRecord r;
-            r.controller = controller_name;
-            r.scenario = scenario_name;
-            r.layer = layer;
-            r.repetition = rep;
+    ForEachGroupInShard(config, spec, [&](const std::string& scenario_name, const ScenarioDef& def, int rep,
+                                          int group_index) {
+      Road& road = roads[{scenario_name, rep}];
+      road.def = &def;
+      road.seed = scenarios::DeriveSeed(config.seed, scenario_name, static_cast<std::uint64_t>(rep));
+      for (const auto layer : spec.layers) {
+        const std::size_t first = records.size();
+        for (const auto& controller_name : spec.controllers) {
+          RunRecord r;
+          r.controller = controller_name;
+          r.scenario = scenario_name;
+          r.layer = layer;
+          r.repetition = rep;
+          r.block = static_cast<int>(bi);
+          r.group = group_index;
+          r.seed = road.seed;
+          Slot slot{&road, &spec};
+          const auto [it, fresh] = first_slot.try_emplace(RunId{controller_name, scenario_name, layer, rep},
+                                                          records.size());
+          if (!fresh) {
+            slot.same_as = it->second;
+          } else if (const auto k = earlier.find({scenario_name, controller_name, layer, rep, road.seed});
+                     k != earlier.end()) {
+            r = *k->second;
             r.block = static_cast<int>(bi);
             r.group = group_index;
-            r.seed = road.seed;
-            Slot slot{&road, &spec};
-            const auto [it, fresh] = first_slot.try_emplace(RunId{controller_name, scenario_name, layer, rep},
-                                                            records.size());
-            if (!fresh) {
-              slot.same_as = it->second;
-            } else if (const auto k = earlier.find({scenario_name, controller_name, layer, rep, road.seed});
-                       k != earlier.end()) {
-              r = *k->second;
-              r.block = static_cast<int>(bi);
-              r.group = group_index;
-              ++kept;
-            } else {
-              to_run.push_back(records.size());
-              ++road.users;
-            }
-            records.push_back(std::move(r));
-            slots.push_back(slot);
+            ++kept;
+          } else {
+            to_run.push_back(records.size());
+            ++road.users;
           }
-          ranges.push_back({first, records.size()});
+          records.push_back(std::move(r));
+          slots.push_back(slot);
         }
+        ranges.push_back({first, records.size()});
       }
-    }
+    });
   }
 
   std::mutex progress_mutex;
