@@ -56,7 +56,7 @@ struct CalibrationSetup {
   std::string scenario = "paper_road";
   controllers::ActuationLayer layer = controllers::ActuationLayer::kMr;
   int repetitions = 1;  // road seeds averaged per evaluation
-  int jobs = 1;         // road instances simulated in parallel (results do not depend on it)
+  int jobs = 1;         // runs of one evaluation simulated in parallel (results do not depend on it)
 };
 
 struct CalibrationEvaluation {
