@@ -39,7 +39,7 @@ TEST_CASE("a run writes summary, tables and one JSON per run", "[cli]") {
 TEST_CASE("calibrate's help gives its own defaults and fit.command repeats the search", "[cli]") {
   const CliResult help = RunCli("calibrate --help");
   REQUIRE(help.exit_code == 0);
-  CHECK_THAT(help.output, Contains("simulated seconds per run") && Contains("20"));
+  CHECK_THAT(help.output, Contains("SECONDS > 0=20") && Contains("simulated seconds per run"));
   CHECK_THAT(help.output, !Contains("--save-series") && !Contains("default: 50"));
 
   const fs::path out = Scratch("calibrate") / "out";
