@@ -3,10 +3,10 @@
 # checked-in corpus tests/fuzz/corpus/<name>/ (regression inputs included).
 set(SEATBENCH_FUZZ_TARGETS params_json matrix_json tolerances_json damper_json rig_csv road_csv)
 # the library each target's loader lives in
-set(fuzz_lib_params_json seatbench::bench)
-set(fuzz_lib_matrix_json seatbench::bench)
-set(fuzz_lib_tolerances_json seatbench::bench)
-set(fuzz_lib_damper_json seatbench::bench)
+set(fuzz_lib_params_json seatbench::bench_engine)
+set(fuzz_lib_matrix_json seatbench::bench_studies)
+set(fuzz_lib_tolerances_json seatbench::bench_regression)
+set(fuzz_lib_damper_json seatbench::bench_engine)
 set(fuzz_lib_rig_csv seatbench::damper)
 set(fuzz_lib_road_csv seatbench::scenarios)
 if(NOT SEATBENCH_BUILD_FUZZERS)

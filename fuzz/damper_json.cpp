@@ -1,6 +1,6 @@
-// A damper synth --model-params file, for each forward model (bench/damper_model.hpp).
-#include "bench/config.hpp"
-#include "bench/damper_model.hpp"
+// A damper synth --model-params file, for each forward model (bench/engine/damper_model.hpp).
+#include "bench/engine/config.hpp"
+#include "bench/engine/damper_model.hpp"
 #include "fuzz/fuzz_target.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {

@@ -1,5 +1,5 @@
-// A --matrix file: blocks, sweeps and parameters (bench/matrix_file.hpp).
-#include "bench/matrix_file.hpp"
+// A --matrix file: blocks, sweeps and parameters (bench/studies/matrix_file.hpp).
+#include "bench/studies/matrix_file.hpp"
 #include "fuzz/fuzz_target.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {

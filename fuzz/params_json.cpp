@@ -1,5 +1,5 @@
-// A --params file: strict JSON over the embedded defaults (bench/config.hpp).
-#include "bench/config.hpp"
+// A --params file: strict JSON over the embedded defaults (bench/engine/config.hpp).
+#include "bench/engine/config.hpp"
 #include "fuzz/fuzz_target.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {

@@ -1,6 +1,6 @@
-// A compare --tolerances file (bench/compare.hpp).
-#include "bench/compare.hpp"
-#include "bench/config.hpp"
+// A compare --tolerances file (bench/regression/compare.hpp).
+#include "bench/regression/compare.hpp"
+#include "bench/engine/config.hpp"
 #include "fuzz/fuzz_target.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {

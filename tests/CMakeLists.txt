@@ -1,7 +1,9 @@
-# One Catch2 executable per source folder, tests/<folder>/*.cpp, discovered by CTest.
+# One Catch2 executable per source folder, tests/<folder>/*.cpp, discovered by CTest; a
+# sub-folder (bench/engine) gives seatbench_tests_bench_engine and the prefix "bench/engine: ".
 function(seatbench_test_suite folder)
-  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
-  set(target seatbench_tests_${folder})
+  cmake_parse_arguments(ARG "CLI" "" "SOURCES;LIBS" ${ARGN})
+  string(REPLACE "/" "_" target_name ${folder})
+  set(target seatbench_tests_${target_name})
   # catch_discover_tests splits a test name at ';' into two CTest tests that match nothing
   # and pass without running
   foreach(source IN LISTS ARG_SOURCES)
@@ -15,6 +17,11 @@ function(seatbench_test_suite folder)
   target_compile_definitions(${target} PRIVATE
     SEATBENCH_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data")
   catch_discover_tests(${target} TEST_PREFIX "${folder}: " PROPERTIES TIMEOUT 600)
+  # CLI: the suite runs the real binary (tests/bench/cli_runner.hpp)
+  if(ARG_CLI)
+    add_dependencies(${target} seatbench)
+    target_compile_definitions(${target} PRIVATE SEATBENCH_CLI="$<TARGET_FILE:seatbench>")
+  endif()
 endfunction()
 
 add_subdirectory(plant)
@@ -23,3 +30,13 @@ add_subdirectory(controllers)
 add_subdirectory(scenarios)
 add_subdirectory(analysis)
 add_subdirectory(bench)
+
+# the include graph stays one-way (tests/layers_test.cmake); the fixture tree
+# tests/data/layers_upward holds two upward includes, so the check is seen to fail on them
+add_test(NAME "layers: includes go one way"
+         COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/layers_test.cmake)
+add_test(NAME "layers: an upward include fails the check"
+         COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR}/tests/data/layers_upward
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/layers_test.cmake)
+set_tests_properties("layers: an upward include fails the check" PROPERTIES
+  PASS_REGULAR_EXPRESSION "plant/upward.hpp: includes damper/mr_tanh_damper.hpp.*bench/engine/upward.hpp: includes bench/cli/cli.hpp")

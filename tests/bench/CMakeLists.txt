@@ -1,6 +1,20 @@
-seatbench_test_suite(bench
-  SOURCES bad_input_test.cpp calibration_test.cpp config_test.cpp hil_test.cpp matrix_file_test.cpp matrix_test.cpp cli_test.cpp compare_test.cpp history_test.cpp html_report_test.cpp metrics_test.cpp resume_test.cpp preset_test.cpp shard_test.cpp tune_test.cpp
-  LIBS seatbench::bench)
-# the CLI tests run the real binary
-add_dependencies(seatbench_tests_bench seatbench)
-target_compile_definitions(seatbench_tests_bench PRIVATE SEATBENCH_CLI="$<TARGET_FILE:seatbench>")
+# One suite per bench/ sub-folder; CLI: the suite runs the real binary too.
+seatbench_test_suite(bench/engine CLI
+  SOURCES engine/config_test.cpp engine/metrics_test.cpp engine/preset_test.cpp
+  LIBS seatbench::bench_engine)
+seatbench_test_suite(bench/report CLI
+  SOURCES report/html_report_test.cpp
+  LIBS seatbench::bench_studies)  # the matrix makes the records the report is drawn from
+seatbench_test_suite(bench/studies CLI
+  SOURCES studies/calibration_test.cpp studies/hil_test.cpp studies/matrix_file_test.cpp
+          studies/matrix_test.cpp studies/tune_test.cpp
+  LIBS seatbench::bench_studies)
+seatbench_test_suite(bench/results CLI
+  SOURCES results/resume_test.cpp results/shard_test.cpp
+  LIBS seatbench::bench_results)
+seatbench_test_suite(bench/regression CLI
+  SOURCES regression/compare_test.cpp regression/history_test.cpp
+  LIBS seatbench::bench_regression)
+seatbench_test_suite(bench/cli CLI
+  SOURCES cli/bad_input_test.cpp cli/cli_test.cpp
+  LIBS seatbench_root)

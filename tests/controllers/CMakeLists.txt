@@ -7,4 +7,4 @@ seatbench_test_suite(controllers
     registry_contract_test.cpp
     switching_fuzzy_test.cpp
     tuning_space_test.cpp
-  LIBS seatbench::controllers seatbench::bench seatbench::scenarios)
+  LIBS seatbench::controllers seatbench::bench_engine seatbench::scenarios)

@@ -10,7 +10,7 @@
 #include <utility>
 #include <vector>
 
-#include "bench/simulation.hpp"
+#include "bench/engine/simulation.hpp"
 #include "controllers/controller.hpp"
 #include "controllers/registry.hpp"
 #include "plant/reference_model.hpp"

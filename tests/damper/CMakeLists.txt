@@ -9,6 +9,4 @@ seatbench_test_suite(damper
   LIBS seatbench::damper seatbench::scenarios)
 
 # the identify and damper commands run the real binary
-seatbench_test_suite(damper_cli SOURCES damper_cli_test.cpp LIBS seatbench_root)
-add_dependencies(seatbench_tests_damper_cli seatbench)
-target_compile_definitions(seatbench_tests_damper_cli PRIVATE SEATBENCH_CLI="$<TARGET_FILE:seatbench>")
+seatbench_test_suite(damper_cli CLI SOURCES damper_cli_test.cpp LIBS seatbench_root)

@@ -7,7 +7,7 @@
 #include <vector>
 
 #include "analysis/statistics.hpp"
-#include "bench/simulation.hpp"
+#include "bench/engine/simulation.hpp"
 #include "controllers/passive.hpp"
 #include "scenarios/road.hpp"
 

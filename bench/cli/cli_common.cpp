@@ -1,0 +1,147 @@
+// Shared pieces of the matrix-running commands.
+#include <chrono>
+#include <cstdint>
+#include <cstdio>
+#include <iostream>
+#include <thread>
+
+#include "bench/results/atomic_output.hpp"
+#include "bench/cli/cli.hpp"
+#include "bench/engine/parallel.hpp"
+#include "bench/engine/preset.hpp"
+#include "bench/results/results_io.hpp"
+
+namespace seatbench::bench {
+
+namespace sc = controllers;
+
+CLI::Validator SeedValidator() {
+  return CLI::Validator(
+      [](std::string& text) {
+        std::uint64_t v = 0;
+        return text.find('-') == std::string::npos && CLI::detail::lexical_cast(text, v)
+                   ? std::string()
+                   : "expected an integer from 0 to 2^64 - 1, got " + text;
+      },
+      "SEED >= 0");
+}
+
+void AddJobOptions(CLI::App& cmd, JobOptions& o, const std::string& default_out) {
+  o.out_dir = default_out;
+  cmd.add_option("--preset", o.preset,
+                 "parameter preset applied before --params: " + PresetNames() + ", or a preset file (.json)");
+  cmd.add_option("--params", o.params_file,
+                 "JSON parameter file overriding the embedded defaults (see `seatbench list parameters`)")
+      ->check(CLI::ExistingFile);
+  cmd.add_option("--out", o.out_dir, "results folder (replaced atomically when the job completes)")
+      ->capture_default_str();
+  cmd.add_option("--seed", o.seed, "base seed of the random roads (default: 1, or the file's)")
+      ->check(SeedValidator());
+  cmd.add_option("--duration", o.duration_s, "simulated seconds per run (default: 50)")
+      ->check(CLI::Validator(
+          [](std::string& text) {
+            double v = 0.0;  // nan fails the comparison; inf fails Validate()
+            return CLI::detail::lexical_cast(text, v) && v > 0.0 ? std::string()
+                                                                 : "expected seconds > 0, got " + text;
+          },
+          "SECONDS > 0"));
+  cmd.add_option("--repetitions", o.repetitions, "seeds per random scenario (default: the matrix's)")
+      ->check(CLI::Range(1, 1000));
+  cmd.add_flag("--save-series", o.save_series, "also write one CSV time series per run");
+  o.jobs = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  cmd.add_option("--jobs", o.jobs, "runs simulated in parallel (results do not depend on it)")
+      ->check(CLI::Range(1, 256))
+      ->capture_default_str();
+}
+
+Config LoadJobConfig(const JobOptions& o, Config base) {
+  Config config = o.preset.empty() ? std::move(base) : ApplyPreset(FindPreset(o.preset), std::move(base));
+  if (!o.params_file.empty()) config = LoadConfigFile(o.params_file, std::move(config));
+  if (o.seed) config.seed = *o.seed;
+  if (o.duration_s != 0.0) {  // also nan, which CLI11's PositiveNumber lets through
+    config.spec.sim.duration_s = o.duration_s;
+    try {
+      config.spec.Validate();
+    } catch (const std::invalid_argument& e) {
+      throw std::invalid_argument(std::string("--duration: ") + e.what());
+    }
+    config.origins["simulation.duration_s"] = {plant::Provenance::kAssumed, "command line --duration"};
+  }
+  return config;
+}
+
+std::vector<sc::ActuationLayer> ParseLayers(const std::vector<std::string>& names) {
+  std::vector<sc::ActuationLayer> layers;
+  for (const auto& n : names) {
+    sc::ActuationLayer layer{};
+    if (!plant::EnumFromString(n, layer)) {
+      throw std::invalid_argument("unknown actuation layer '" + n +
+                                  "'; known layers: " + plant::EnumChoices<sc::ActuationLayer>());
+    }
+    layers.push_back(layer);
+  }
+  return layers;
+}
+
+ProgressFn StderrProgress() {
+  const auto start = std::chrono::steady_clock::now();
+  return [start](std::size_t done, std::size_t total, const RunRecord& r) {
+    const double elapsed =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    const double eta = elapsed / static_cast<double>(done) * static_cast<double>(total - done);
+    std::fprintf(stderr, "[%zu/%zu] %s on %s (%s, seed %llu): %.2f s%s | elapsed %.1f s, ~%.1f s left\n",
+                 done, total, r.controller.c_str(), r.scenario.c_str(),
+                 std::string(plant::EnumToString(r.layer)).c_str(),
+                 static_cast<unsigned long long>(r.seed), r.wall_s,
+                 r.status == RunStatus::kOk ? "" : (" DIVERGED: " + r.message).c_str(), elapsed,
+                 eta);
+  };
+}
+
+Json JobParameters(const JobOptions& o, const Config& config, const MatrixSpec& matrix,
+                   const std::vector<RunRecord>& records) {
+  std::vector<std::string> controllers = o.controller_order;
+  for (const auto& r : records) {
+    if (std::find(controllers.begin(), controllers.end(), r.controller) == controllers.end()) {
+      controllers.push_back(r.controller);
+    }
+  }
+  return DescribeConfig(config, controllers, matrix.scenarios);
+}
+
+int WriteJob(const JobOptions& o, const Config& config, const MatrixSpec& matrix,
+             const std::vector<RunRecord>& records, const std::map<std::string, std::string>& extra) {
+  const Json parameters = JobParameters(o, config, matrix, records);
+  std::map<std::string, std::string> files = extra;
+  Json summary = SummaryJson(parameters, records);
+  if (!o.shard.is_null()) summary["shard"] = o.shard;
+  files["summary.json"] = summary.dump(2) + "\n";
+  // one JSON (and CSV) per run, formatted on o.jobs threads
+  std::vector<std::string> run_json(records.size()), series_csv(records.size());
+  ParallelFor(records.size(), o.jobs, [&](std::size_t i) {
+    const RunRecord& r = records[i];
+    if (r.missing) return;
+    run_json[i] = RunJson(r, parameters).dump(2) + "\n";
+    // a run kept from an interrupted job has its series in `extra`
+    if (o.save_series && r.series.size() > 0) series_csv[i] = SeriesCsv(r.series);
+  });
+  int diverged = 0;
+  std::size_t done = 0;
+  for (std::size_t i = 0; i < records.size(); ++i) {
+    const RunRecord& r = records[i];
+    if (r.missing) continue;
+    ++done;
+    const std::string stem = RunFileStem(r);
+    files["runs/" + stem + ".json"] = std::move(run_json[i]);
+    if (!series_csv[i].empty()) files["series/" + stem + ".csv"] = std::move(series_csv[i]);
+    diverged += r.status == RunStatus::kOk ? 0 : 1;
+  }
+  WriteResultsDir(o.out_dir, files);
+  std::cerr << "wrote " << o.out_dir << " (" << done << " runs";
+  if (done < records.size()) std::cerr << "; " << records.size() - done << " not run, listed in summary.json";
+  std::cerr << ")\n";
+  if (diverged > 0) std::cerr << diverged << " run(s) diverged; see their message in summary.json\n";
+  return diverged;
+}
+
+}  // namespace seatbench::bench

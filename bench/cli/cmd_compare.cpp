@@ -1,0 +1,62 @@
+// seatbench compare: regression comparison of two result sets against per-metric
+// tolerances. Exit 0 within tolerance, 1 on a regression, 2 on unusable input.
+#include <iostream>
+#include <memory>
+
+#include "bench/results/atomic_output.hpp"
+#include "bench/cli/cli.hpp"
+#include "bench/regression/compare.hpp"
+
+namespace seatbench::bench {
+
+void AddComparisonOptions(CLI::App& cmd, ComparisonOptions& o) {
+  cmd.add_option("--tolerances", o.tolerances_file, "tolerance file (README \"Regression tracking\")")
+      ->capture_default_str();
+  cmd.add_flag("--exact", o.exact, "zero tolerance: every metric must be bitwise identical")
+      ->excludes("--tolerances");
+  cmd.add_flag("--json", o.json, "print the comparison as JSON instead of tables");
+  cmd.add_option("--markdown", o.markdown_file, "also write a Markdown summary (pull-request comment)");
+}
+
+Tolerances LoadComparisonTolerances(const ComparisonOptions& o) {
+  return o.exact ? ExactTolerances() : LoadTolerancesFile(o.tolerances_file);
+}
+
+int ReportComparison(const Comparison& c, const ComparisonOptions& o) {
+  if (o.json) {
+    std::cout << ComparisonJson(c).dump(2) << "\n";
+  } else {
+    std::cout << ComparisonText(c);
+  }
+  if (!o.markdown_file.empty()) {
+    WriteFileAtomic(o.markdown_file, ComparisonMarkdown(c));
+  }
+  return c.Regressed() ? 1 : 0;
+}
+
+CliCommand AddCompareCommand(CLI::App& app) {
+  struct State {
+    std::string baseline;
+    std::string current;
+    ComparisonOptions options;
+  };
+  auto st = std::make_shared<State>();
+  CLI::App* cmd = app.add_subcommand(
+      "compare",
+      "Compare CURRENT results with BASELINE: runs matched by (scenario, controller, layer, "
+      "repetition, seed), every metric checked against its relative/absolute tolerance. Each "
+      "side is a summary.json, a results folder, or a folder of jobs (results/baseline). Exit 0 "
+      "within tolerance, 1 on a regression (metric beyond tolerance, diverged run, run or metric "
+      "removed), 2 on unusable input.");
+  cmd->add_option("BASELINE", st->baseline, "baseline results")->required();
+  cmd->add_option("CURRENT", st->current, "results to check")->required();
+  AddComparisonOptions(*cmd, st->options);
+  return {cmd, [st] {
+            const Tolerances tolerances = LoadComparisonTolerances(st->options);
+            const ResultSet baseline = LoadResultSet(st->baseline);
+            const ResultSet current = LoadResultSet(st->current);
+            return ReportComparison(Compare(baseline, current, tolerances), st->options);
+          }};
+}
+
+}  // namespace seatbench::bench

@@ -1,0 +1,139 @@
+// seatbench run and seatbench reproduce: a matrix of runs, Tables 3–5, and the
+// comparison with the paper.
+#include <algorithm>
+#include <iostream>
+#include <memory>
+
+#include "bench/cli/cli.hpp"
+#include "bench/studies/matrix_file.hpp"
+#include "bench/report/html_report.hpp"
+#include "bench/cli/interrupt.hpp"
+#include "bench/engine/preset.hpp"
+#include "bench/report/tables.hpp"
+#include "bench/results/resume.hpp"
+#include "bench/results/shard.hpp"
+
+namespace seatbench::bench {
+
+CliCommand AddRunCommand(CLI::App& app) {
+  struct State {
+    JobOptions job;
+    std::string matrix_file;
+    std::vector<std::string> controllers, scenarios, layers;
+    std::string shard;
+    std::string resume_dir;
+  };
+  auto st = std::make_shared<State>();
+  CLI::App* run = app.add_subcommand(
+      "run", "Run a scenario matrix (default: the embedded matrix — the paper's five controllers "
+             "on the paper road, ISO 8608 B/C/D at 10/20/30 m/s, the HIL sine, a chirp and a bump, "
+             "layer mr, 3 seeds, 50 s; plus paper_hil on the emulated bench), print the tables "
+             "and write summary.json, tables.md and one JSON per run.");
+  AddJobOptions(*run, st->job, "results/out/run");
+  run->add_option("--matrix", st->matrix_file, "scenario matrix file (JSON; see README)")
+      ->check(CLI::ExistingFile);
+  run->add_option("--controllers", st->controllers, "only these controllers of the matrix (comma separated)")
+      ->delimiter(',');
+  run->add_option("--scenarios", st->scenarios, "only these scenarios of the matrix (comma separated)")
+      ->delimiter(',');
+  run->add_option("--layers", st->layers,
+                  "replace every block's layers: ideal_active, ideal_semiactive, mr, hil")
+      ->delimiter(',');
+  run->add_option("--shard", st->shard,
+                  "run only shard K of N (0 <= K < N): the road instances of every block with "
+                  "index % N == K; combine the shards with `seatbench merge`");
+  run->add_option("--resume", st->resume_dir,
+                  "finish the job that SIGINT/SIGTERM interrupted in this results folder: run only its "
+                  "missing runs (same matrix, options and parameter files as the interrupted job)")
+      ->excludes("--out");
+  return {run, [st] {
+            Config config;
+            MatrixDefinition matrix = st->matrix_file.empty() ? DefaultMatrixDefinition(config)
+                                                              : LoadMatrixFile(st->matrix_file, config);
+            config = LoadJobConfig(st->job, std::move(config));
+            std::optional<std::vector<controllers::ActuationLayer>> layers;
+            if (!st->layers.empty()) layers = ParseLayers(st->layers);
+            FilterMatrix(matrix, st->controllers, st->scenarios, layers, st->job.repetitions);
+            std::optional<Shard> shard;
+            if (!st->shard.empty()) {
+              shard = ParseShard(st->shard);
+              ApplyShard(matrix, *shard);
+              st->job.controller_order = MatrixControllerOrder(matrix);
+            }
+            InterruptedJob resumed;
+            if (!st->resume_dir.empty()) {
+              st->job.out_dir = st->resume_dir;
+              // the job's runs without running any: every run missing
+              const std::atomic<int> stopped{1};
+              RunControl none;
+              none.stop = &stopped;
+              JobIdentity job;
+              job.plan = RunMatrixDefinition(config, matrix, false, 1, {}, none);
+              job.save_series = st->job.save_series;
+              job.parameters = JobParameters(st->job, config, Flatten(matrix), job.plan);
+              if (shard) job.shard = ShardJson(config, matrix, *shard, job.plan);
+              resumed = LoadInterruptedJob(st->resume_dir, job);
+            }
+            const std::atomic<int>& signal = InstallInterruptHandler();
+            std::vector<RunPlot> plots;
+            RunControl control;
+            control.stop = &signal;
+            control.done = &resumed.done;
+            const auto records = RunMatrixDefinition(config, matrix, st->job.save_series, st->job.jobs,
+                                                     CollectRunPlots(config, plots, StderrProgress()), control);
+            if (shard) st->job.shard = ShardJson(config, matrix, *shard, records);
+            const auto missing = std::count_if(records.begin(), records.end(), [](const RunRecord& r) { return r.missing; });
+            if (missing > 0) {
+              WriteJob(st->job, config, Flatten(matrix), records, resumed.series_files);
+              std::cerr << "interrupted (signal " << signal.load() << "): " << missing << " of " << records.size()
+                        << " runs not run; finish them with the same command and --resume " << st->job.out_dir << "\n";
+              return 128 + signal.load();
+            }
+            MatrixReport report =
+                MakeMatrixReport(config, records, plots, "seatbench run: " + matrix.name, st->job.jobs);
+            std::cout << report.text;
+            std::map<std::string, std::string> files = resumed.series_files;
+            files.merge(report.files);
+            return WriteJob(st->job, config, Flatten(matrix), records, files) > 0
+                       ? 1
+                       : 0;
+          }};
+}
+
+CliCommand AddReproduceCommand(CLI::App& app) {
+  auto job = std::make_shared<JobOptions>();
+  CLI::App* reproduce = app.add_subcommand(
+      "reproduce", "Compare with the paper: the five controllers on paper_road under the layers "
+                   "ideal_active, ideal_semiactive and mr, our Tables 3-5 beside the paper's "
+                   "values with the gap, and whether the paper's ranking holds.");
+  AddJobOptions(*reproduce, *job, "results/out/reproduce");
+  return {reproduce, [job] {
+            const Config config = LoadJobConfig(*job);
+            MatrixSpec matrix = ReproduceMatrix();
+            if (job->repetitions) matrix.repetitions = *job->repetitions;
+            matrix.keep_series = job->save_series;
+            matrix.jobs = job->jobs;
+            std::vector<RunPlot> plots;
+            const auto records = RunMatrix(config, matrix, CollectRunPlots(config, plots, StderrProgress()));
+            std::string text = ReproduceTables(records, "paper_road");
+            if (!job->preset.empty()) {
+              const Preset preset = FindPreset(job->preset);
+              text = "Parameters: preset " + preset.name + " (" + preset.doc + ")\n\n" + text;
+            }
+            std::cout << text;
+            const std::string tables = PaperTables(records) + FailedRunsTable(records);
+            const std::string comfort = ComfortTables(records, config.analysis);
+            const std::string report = JobHtmlReport(
+                config, records, plots, "seatbench reproduce",
+                {{"reproduce", "The paper's Tables 3-5 beside ours", text}, {"tables", "Tables 3-5", tables}},
+                job->jobs);
+            return WriteJob(*job, config, matrix, records,
+                            {{"reproduce.md", "# seatbench reproduce\n\n" + text},
+                             {"tables.md", "# seatbench reproduce\n\n" + tables + comfort},
+                             {"report.html", report}}) > 0
+                       ? 1
+                       : 0;
+          }};
+}
+
+}  // namespace seatbench::bench

@@ -1,0 +1,47 @@
+# build facts, refreshed on every build
+set(BUILD_INFO_CPP ${CMAKE_CURRENT_BINARY_DIR}/build_info_generated.cpp)
+add_custom_target(seatbench_build_info
+  COMMAND ${CMAKE_COMMAND} -DSRC=${PROJECT_SOURCE_DIR} -DOUT=${BUILD_INFO_CPP}
+          "-DCOMPILER=${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION}"
+          -DBUILD_TYPE=${CMAKE_BUILD_TYPE}
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/build_info.cmake
+  BYPRODUCTS ${BUILD_INFO_CPP}
+  COMMENT "build info")
+
+# embedded parameter presets: every presets/<name>.json compiled in as a string
+file(GLOB SEATBENCH_PRESET_FILES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/presets/*.json)
+list(SORT SEATBENCH_PRESET_FILES)
+set(SEATBENCH_PRESET_ENTRIES "")
+foreach(preset_file IN LISTS SEATBENCH_PRESET_FILES)
+  get_filename_component(preset_name ${preset_file} NAME_WE)
+  file(READ ${preset_file} preset_text)
+  string(APPEND SEATBENCH_PRESET_ENTRIES "    {\"${preset_name}\", R\"seatbench_preset(${preset_text})seatbench_preset\"},\n")
+  set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${preset_file})
+endforeach()
+set(PRESET_DATA_CPP ${CMAKE_CURRENT_BINARY_DIR}/preset_data.cpp)
+configure_file(preset_data.cpp.in ${PRESET_DATA_CPP} @ONLY)
+
+add_library(seatbench_bench_engine STATIC
+  build_info.cpp
+  config.cpp
+  damper_model.cpp
+  metrics.cpp
+  parallel.cpp
+  preset.cpp
+  run_record.cpp
+  scenario_catalog.cpp
+  simulation.cpp
+  ${BUILD_INFO_CPP}
+  ${PRESET_DATA_CPP})
+add_library(seatbench::bench_engine ALIAS seatbench_bench_engine)
+add_dependencies(seatbench_bench_engine seatbench_build_info)
+target_link_libraries(seatbench_bench_engine
+  PUBLIC seatbench::controllers seatbench::scenarios seatbench::analysis
+  PRIVATE seatbench_warnings)
+
+if(SEATBENCH_BUILD_BENCHMARKS)
+  find_package(benchmark REQUIRED)
+  add_executable(seatbench_micro micro_benchmarks.cpp)
+  target_link_libraries(seatbench_micro PRIVATE seatbench::bench_engine benchmark::benchmark seatbench_warnings)
+  set_target_properties(seatbench_micro PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bench)
+endif()

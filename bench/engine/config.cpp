@@ -1,0 +1,202 @@
+#include "bench/engine/config.hpp"
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+
+#include "controllers/registry.hpp"
+
+namespace seatbench::bench {
+
+using controllers::ReadParams;
+using controllers::WriteParamsWithProvenance;
+
+const ScenarioDef& Config::Scenario(std::string_view name) const {
+  std::string known;
+  for (const auto& s : scenarios) {
+    if (s.name == name) return s;
+    known += (known.empty() ? "" : ", ") + s.name;
+  }
+  throw std::invalid_argument("unknown scenario '" + std::string(name) +
+                              "'; known scenarios: " + known);
+}
+
+Json Config::ControllerParams(std::string_view name) const {
+  const auto it = controller_params.find(std::string(name));
+  return it == controller_params.end() ? Json::object() : it->second;
+}
+
+std::unique_ptr<controllers::Controller> Config::MakeController(std::string_view name) const {
+  return controllers::FindController(name).make(spec.plant, ControllerParams(name),
+                                                "$.controllers." + std::string(name));
+}
+
+std::vector<std::string> ParameterPaths(const Json& j) {
+  std::vector<std::string> paths;
+  if (!j.is_object()) return paths;
+  for (const auto& section : j.items()) {
+    if (section.key() == "seed" || !section.value().is_object()) continue;
+    // controllers and scenarios hold one object of fields per name
+    const bool named = section.key() == "controllers" || section.key() == "scenarios";
+    for (const auto& item : section.value().items()) {
+      const std::string path = section.key() + "." + item.key();
+      if (!named) {
+        paths.push_back(path);
+      } else if (item.value().is_object()) {
+        for (const auto& field : item.value().items()) paths.push_back(path + "." + field.key());
+      }
+    }
+  }
+  return paths;
+}
+
+Config ParseConfig(const Json& j, Config base, const ParamOrigin& origin, const std::string& root) {
+  using controllers::JsonPath;
+  controllers::RequireObject(j, root);
+  controllers::RejectUnknownKeys(
+      j, root,
+      {"plant", "reference", "damper", "actuation", "hil", "simulation", "controllers", "scenarios",
+       "analysis", "seed"});
+  if (j.contains("plant")) base.spec.plant = ReadParams(j["plant"], JsonPath(root, "plant"), base.spec.plant);
+  if (j.contains("reference")) {
+    base.spec.reference = ReadParams(j["reference"], JsonPath(root, "reference"), base.spec.reference);
+  }
+  if (j.contains("damper")) base.spec.damper = ReadParams(j["damper"], JsonPath(root, "damper"), base.spec.damper);
+  if (j.contains("actuation")) {
+    base.spec.actuation = ReadParams(j["actuation"], JsonPath(root, "actuation"), base.spec.actuation);
+  }
+  if (j.contains("hil")) base.spec.hil = ReadParams(j["hil"], JsonPath(root, "hil"), base.spec.hil);
+  if (j.contains("simulation")) base.spec.sim = ReadParams(j["simulation"], JsonPath(root, "simulation"), base.spec.sim);
+  if (j.contains("analysis")) base.analysis = ReadAnalysisParams(j["analysis"], JsonPath(root, "analysis"), base.analysis);
+  if (j.contains("seed")) {
+    if (!j["seed"].is_number_unsigned()) {
+      controllers::ThrowAtPath(JsonPath(root, "seed"), "expected a non-negative integer, got " + controllers::ValueText(j["seed"]));
+    }
+    base.seed = j["seed"].get<std::uint64_t>();
+  }
+  if (j.contains("controllers")) {
+    const Json& c = j["controllers"];
+    controllers::RequireObject(c, JsonPath(root, "controllers"));
+    for (const auto& item : c.items()) {
+      const std::string path = JsonPath(JsonPath(root, "controllers"), item.key());
+      try {
+        controllers::FindController(item.key());
+      } catch (const std::invalid_argument& e) {
+        controllers::ThrowAtPath(path, e.what());
+      }
+      Json merged = base.ControllerParams(item.key());
+      controllers::RequireObject(item.value(), path);
+      merged.update(item.value());
+      // build once so that a bad value fails now, with its path
+      controllers::FindController(item.key()).make(base.spec.plant, merged, path);
+      base.controller_params[item.key()] = merged;
+    }
+  }
+  if (j.contains("scenarios")) {
+    const Json& s = j["scenarios"];
+    controllers::RequireObject(s, JsonPath(root, "scenarios"));
+    for (const auto& item : s.items()) {
+      ScenarioDef* def = nullptr;
+      for (auto& candidate : base.scenarios) {
+        if (candidate.name == item.key()) def = &candidate;
+      }
+      if (def == nullptr) {
+        try {
+          base.Scenario(item.key());
+        } catch (const std::invalid_argument& e) {
+          controllers::ThrowAtPath(JsonPath(JsonPath(root, "scenarios"), item.key()), e.what());
+        }
+      }
+      controllers::RequireObject(item.value(), JsonPath(JsonPath(root, "scenarios"), item.key()));
+      def->params.update(item.value());
+      DescribeScenario(*def);  // validates the merged parameters
+    }
+  }
+  try {
+    base.spec.Validate();
+  } catch (const std::invalid_argument& e) {
+    controllers::ThrowAtPath(root, e.what());
+  }
+  for (const auto& path : ParameterPaths(j)) base.origins[path] = origin;
+  return base;
+}
+
+Json ParseJsonText(const std::string& text, const std::string& source) {
+  // no input of seatbench nests deeply; a bound keeps recursive walks (dump, copy) off
+  // the end of the stack
+  constexpr int kMaxDepth = 64;
+  const auto bounded = [&](int depth, Json::parse_event_t event, Json&) {
+    if (depth >= kMaxDepth && (event == Json::parse_event_t::object_start ||
+                               event == Json::parse_event_t::array_start)) {
+      throw std::invalid_argument(source + ": not valid JSON: nested deeper than " +
+                                  std::to_string(kMaxDepth) + " levels");
+    }
+    return true;
+  };
+  try {
+    return Json::parse(text, bounded);
+  } catch (const Json::parse_error& e) {
+    throw std::invalid_argument(source + ": not valid JSON (byte " + std::to_string(e.byte) +
+                                "): " + e.what());
+  } catch (const Json::exception& e) {  // a number beyond the double range (1e999)
+    throw std::invalid_argument(source + ": not valid JSON: " + e.what());
+  }
+}
+
+std::string ReadTextFile(const std::string& path) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) throw std::invalid_argument(path + ": is a folder, expected a file");
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw std::invalid_argument(path + ": cannot open the file");
+  std::ostringstream text;
+  text << in.rdbuf();
+  if (in.bad()) throw std::invalid_argument(path + ": cannot read the file");
+  return text.str();
+}
+
+Json ReadJsonFile(const std::string& path) { return ParseJsonText(ReadTextFile(path), path); }
+
+Config LoadConfigFile(const std::string& path, Config base) {
+  const Json j = ReadJsonFile(path);
+  try {
+    return ParseConfig(j, std::move(base), {plant::Provenance::kAssumed, "params file " + path});
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(path + ": " + e.what());
+  }
+}
+
+Json DescribeConfig(const Config& config, const std::vector<std::string>& controllers,
+                    const std::vector<std::string>& scenarios) {
+  Json out;
+  out["plant"] = WriteParamsWithProvenance(config.spec.plant);
+  out["reference"] = WriteParamsWithProvenance(config.spec.reference);
+  out["damper"] = WriteParamsWithProvenance(config.spec.damper);
+  out["actuation"] = WriteParamsWithProvenance(config.spec.actuation);
+  out["hil"] = WriteParamsWithProvenance(config.spec.hil);
+  out["simulation"] = WriteParamsWithProvenance(config.spec.sim);
+  out["analysis"] = DescribeAnalysisParams(config.analysis);
+  out["seed"] = config.seed;
+  for (const auto& name : controllers) {
+    out["controllers"][name] =
+        controllers::FindController(name).describe(config.ControllerParams(name), "$.controllers." + name);
+  }
+  for (const auto& name : scenarios) {
+    const ScenarioDef& def = config.Scenario(name);
+    out["scenarios"][name] = {{"generator", def.generator}, {"params", DescribeScenario(def)}};
+  }
+  for (const auto& [path, origin] : config.origins) {
+    // "scenarios.<name>.<field>" lives under the scenario's "params"
+    std::string pointer = "/" + path;
+    std::replace(pointer.begin(), pointer.end(), '.', '/');
+    if (path.rfind("scenarios.", 0) == 0) pointer.insert(pointer.rfind('/'), "/params");
+    const Json::json_pointer at(pointer);
+    if (!out.contains(at)) continue;  // a controller or scenario this job does not describe
+    out[at]["provenance"] = std::string(plant::ToString(origin.provenance));
+    out[at]["source"] = origin.source;
+  }
+  return out;
+}
+
+}  // namespace seatbench::bench

@@ -1,0 +1,73 @@
+#pragma once
+// The resolved configuration of a seatbench job: embedded defaults (SPEC §10),
+// optionally overridden by a JSON parameter file read strictly:
+//   { "plant": {...}, "reference": {...}, "damper": {...}, "actuation": {...}, "hil": {...},
+//     "simulation": {...}, "controllers": { "<name>": {...} },
+//     "scenarios": { "<name>": {...} }, "analysis": {...}, "seed": 1 }
+#include <cstdint>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "bench/engine/metrics.hpp"
+#include "bench/engine/scenario_catalog.hpp"
+#include "bench/engine/simulation.hpp"
+#include "controllers/controller.hpp"
+
+namespace seatbench::bench {
+
+// where a parameter's value comes from when it is not the embedded default: the label
+// replaces the field's default provenance in results and `list`, and `source` says who set it
+// ("params file foo.json", "preset paper_calibrated", "command line --duration")
+struct ParamOrigin {
+  plant::Provenance provenance = plant::Provenance::kAssumed;
+  std::string source;
+};
+
+struct Config {
+  RunSpec spec;
+  std::map<std::string, Json> controller_params;  // per controller, validated overrides
+  std::vector<ScenarioDef> scenarios = BuiltinScenarios();
+  AnalysisParams analysis;  // PSD segment, reported bands, chattering cut-off
+  std::uint64_t seed = 1;
+  // the fields set over the defaults, keyed by their path in the parameters block
+  // ("plant.m_s_kg", "controllers.smc.c1_per_s2", "scenarios.paper_road.intensity_q")
+  std::map<std::string, ParamOrigin> origins;
+
+  // the scenario of that name; throws listing the known ones
+  const ScenarioDef& Scenario(std::string_view name) const;
+  // the JSON overrides of one controller (an empty object when there are none)
+  Json ControllerParams(std::string_view name) const;
+  // the controller of that name built with its overrides; throws listing the known ones
+  std::unique_ptr<controllers::Controller> MakeController(std::string_view name) const;
+};
+
+// strict: unknown keys, wrong types and out-of-range values throw std::invalid_argument
+// naming the JSON path ("$.plant.m_s_kg: ..."; `root` is the path of `j`); every field `j`
+// sets is recorded in `origins` with `origin` (the base seed is a job setting, not a parameter)
+Config ParseConfig(const Json& j, Config base = {},
+                   const ParamOrigin& origin = {plant::Provenance::kAssumed, "parameter JSON"},
+                   const std::string& root = "$");
+
+// reads and parses a file over `base` (origin: Assumed, "params file <path>"); messages
+// name the file (and the parse position)
+Config LoadConfigFile(const std::string& path, Config base = {});
+
+// the paths ("plant.m_s_kg") of the fields a parameter JSON sets (sorted)
+std::vector<std::string> ParameterPaths(const Json& j);
+
+// the JSON document of a file; messages name the file (and the parse position)
+Json ReadJsonFile(const std::string& path);
+
+// the text of a file; throws naming it when it cannot be read
+std::string ReadTextFile(const std::string& path);
+
+// parses JSON text; a syntax error names `source` and the byte position
+Json ParseJsonText(const std::string& text, const std::string& source);
+
+// every resolved parameter with unit and provenance, for results files and `list`; a field
+// in `origins` carries that provenance and a "source" key
+Json DescribeConfig(const Config& config, const std::vector<std::string>& controllers,
+                    const std::vector<std::string>& scenarios);
+
+}  // namespace seatbench::bench

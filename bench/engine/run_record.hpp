@@ -1,0 +1,54 @@
+#pragma once
+// The outcome of one run (a controller on a road instance and an actuation layer) as the
+// engine returns it, and the averages over repetitions that every table is built from.
+#include <compare>
+#include <cstdint>
+#include <functional>
+#include <map>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "bench/engine/metrics.hpp"
+#include "bench/engine/simulation.hpp"
+
+namespace seatbench::bench {
+
+struct RunRecord {
+  std::string controller;
+  std::string scenario;
+  controllers::ActuationLayer layer = controllers::ActuationLayer::kMr;
+  int repetition = 0;
+  int block = 0;  // index of the matrix block (RunMatrixDefinition)
+  int group = 0;  // index of the road instance (scenario, repetition) in its block
+  std::uint64_t seed = 0;
+  RunStatus status = RunStatus::kOk;
+  std::string message;
+  RunFailure failure;  // when status is kDiverged
+  Metrics metrics;
+  double wall_s = 0.0;
+  RunTiming timing;  // loop latency (not a metric: it varies from run to run)
+  Series series;  // empty unless MatrixSpec::keep_series
+  bool missing = false;  // not run: the job was interrupted before it (RunControl::stop)
+};
+
+// metrics averaged over repetitions, keyed by (scenario, layer, controller)
+struct GroupKey {
+  std::string scenario;
+  controllers::ActuationLayer layer;
+  std::string controller;
+  auto operator<=>(const GroupKey&) const = default;
+};
+std::map<GroupKey, Metrics> MeanOverRepetitions(const std::vector<RunRecord>& records);
+
+// "paper_road/smc/mr/rep0": how a run is named in messages and results files
+std::string RunLabel(std::string_view scenario, std::string_view controller, std::string_view layer,
+                     int repetition);
+std::string RunLabel(const RunRecord& record);
+
+// called after each run, one call at a time (in completion order when runs are
+// parallel); `last` carries the run's series even when the matrix does not keep them
+// (they are dropped after the call)
+using ProgressFn = std::function<void(std::size_t done, std::size_t total, const RunRecord& last)>;
+
+}  // namespace seatbench::bench

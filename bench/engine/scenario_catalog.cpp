@@ -1,0 +1,124 @@
+#include "bench/engine/scenario_catalog.hpp"
+
+#include <array>
+#include <optional>
+#include <stdexcept>
+
+namespace seatbench::bench {
+
+namespace {
+
+using controllers::ReadParams;
+
+// a road profile from a CSV file (scenarios::ReadRoadCsv)
+struct CsvRoadParams {
+  std::string path;
+  double speed_m_per_s = 0.0;
+
+  template <class V>
+  void VisitFields(V& v) {
+    constexpr auto A = plant::Provenance::kAssumed;
+    v("path", path, plant::FieldMeta{"", A, -plant::kInf, plant::kInf, false, false,
+                                     "CSV with columns time_s,z0_m or distance_m,z0_m"});
+    v("speed_m_per_s", speed_m_per_s,
+      plant::FieldMeta{"m/s", A, 0.0, 200.0, false, false,
+                       "vehicle speed for a distance_m profile (0: the file has time_s)"});
+  }
+  void Validate() const {
+    if (path.empty()) throw std::invalid_argument("csv road: path is required");
+    auto copy = *this;
+    plant::ValidateFields(copy, "csv_road.");
+  }
+};
+
+// adapters from the generators' signatures to the table's
+template <class P, scenarios::RoadProfile (*F)(const P&, double, double, std::uint64_t)>
+scenarios::RoadProfile Seeded(const Json& j, const std::string& path, double duration_s,
+                              double dt_s, std::uint64_t seed) {
+  return F(ReadParams<P>(j, path), duration_s, dt_s, seed);
+}
+
+template <class P, scenarios::RoadProfile (*F)(const P&, double, double)>
+scenarios::RoadProfile Deterministic(const Json& j, const std::string& path, double duration_s,
+                                     double dt_s, std::uint64_t) {
+  return F(ReadParams<P>(j, path), duration_s, dt_s);
+}
+
+scenarios::RoadProfile Csv(const Json& j, const std::string& path, double duration_s, double dt_s,
+                           std::uint64_t) {
+  const CsvRoadParams p = ReadParams<CsvRoadParams>(j, path);
+  std::optional<double> speed;
+  if (p.speed_m_per_s > 0.0) speed = p.speed_m_per_s;
+  scenarios::RoadProfile road = scenarios::ReadRoadCsv(p.path, dt_s, speed);
+  if (road.DurationS() + 1e-9 < duration_s) {
+    throw std::invalid_argument(p.path + ": the profile lasts " + std::to_string(road.DurationS()) +
+                                " s, the run needs " + std::to_string(duration_s) + " s");
+  }
+  return road;
+}
+
+template <class P>
+Json Describe(const Json& j, const std::string& path) {
+  return controllers::WriteParamsWithProvenance(ReadParams<P>(j, path));
+}
+
+using namespace scenarios;
+
+// alphabetical
+const std::array kGenerators{
+    GeneratorEntry{"bump", "single cosine bump h/2 (1 - cos(2 pi x / L)) at speed v", false,
+                   Deterministic<BumpParams, GenerateBumpRoad>, Describe<BumpParams>},
+    GeneratorEntry{"chirp", "logarithmic (or linear) sine sweep, 0.5-20 Hz by default", false,
+                   Deterministic<ChirpParams, GenerateChirpRoad>, Describe<ChirpParams>},
+    GeneratorEntry{"csv", "a measured profile: time_s,z0_m or distance_m,z0_m with a speed", false,
+                   Csv, Describe<CsvRoadParams>},
+    GeneratorEntry{"iso_filtered", "ISO 8608 class A-H, filtered white noise with a low cut-off",
+                   true, Seeded<IsoRoadParams, GenerateIsoRoadFilteredNoise>, Describe<IsoRoadParams>},
+    GeneratorEntry{"iso_harmonic", "ISO 8608 class A-H, harmonic superposition 0.011-2.83 cycle/m",
+                   true, Seeded<IsoRoadParams, GenerateIsoRoadHarmonic>, Describe<IsoRoadParams>},
+    GeneratorEntry{"paper_ou", "the paper's filtered white noise road, exact OU steps (SPEC 7.1)",
+                   true, Seeded<PaperRoadParams, GeneratePaperRoad>, Describe<PaperRoadParams>},
+    GeneratorEntry{"sine", "z0 = A sin(2 pi f t)", false,
+                   Deterministic<SineRoadParams, GenerateSineRoad>, Describe<SineRoadParams>},
+};
+
+std::string ParamsPath(const ScenarioDef& def) {
+  return def.params_path.empty() ? "$.scenarios." + def.name : def.params_path;
+}
+
+}  // namespace
+
+std::span<const GeneratorEntry> Generators() { return kGenerators; }
+
+const GeneratorEntry& FindGenerator(std::string_view name) {
+  std::string known;
+  for (const auto& g : kGenerators) {
+    if (g.name == name) return g;
+    known += (known.empty() ? "" : ", ") + std::string(g.name);
+  }
+  throw std::invalid_argument("unknown road generator '" + std::string(name) +
+                              "'; known generators: " + known);
+}
+
+std::vector<ScenarioDef> BuiltinScenarios() {
+  return {
+      ScenarioDef{"hil_sine", "sine", Json::object(),
+                  "the HIL bench input 0.03 sin(4 pi t) m as a plain road (Paper)", ""},
+      ScenarioDef{"paper_road", "paper_ou", Json::object(),
+                  "random road, G_q 3.2e-5 m^3, 20 m/s, q = 1 (Paper)", ""},
+  };
+}
+
+scenarios::RoadProfile MakeRoad(const ScenarioDef& def, double duration_s, double dt_s,
+                                std::uint64_t seed) {
+  return FindGenerator(def.generator)
+      .make(def.params, ParamsPath(def), duration_s, dt_s, seed);
+}
+
+Json DescribeScenario(const ScenarioDef& def) {
+  return FindGenerator(def.generator).describe(def.params, ParamsPath(def));
+}
+
+bool IsRandom(const ScenarioDef& def) { return FindGenerator(def.generator).random; }
+
+}  // namespace seatbench::bench

@@ -1,0 +1,431 @@
+#include "bench/regression/compare.hpp"
+
+#include <fnmatch.h>
+
+#include <algorithm>
+#include <cmath>
+#include <set>
+#include <stdexcept>
+
+#include "bench/engine/config.hpp"
+#include "bench/report/text_table.hpp"
+
+namespace seatbench::bench {
+
+using controllers::RejectUnknownKeys;
+using controllers::RequireObject;
+using controllers::ThrowAtPath;
+
+bool GlobMatch(const std::string& pattern, const std::string& text) {
+  return ::fnmatch(pattern.c_str(), text.c_str(), 0) == 0;
+}
+
+namespace {
+
+std::string ReadGlob(const Json& j, const char* key, const std::string& path) {
+  if (!j.contains(key)) return "*";
+  if (!j[key].is_string() || j[key].get<std::string>().empty()) {
+    ThrowAtPath(path + "." + key, "expected a glob pattern (a non-empty string), got " + controllers::ValueText(j[key]));
+  }
+  return j[key].get<std::string>();
+}
+
+double ReadTolerance(const Json& j, const char* key, const std::string& path, double fallback,
+                     bool required) {
+  if (!j.contains(key)) {
+    if (required) ThrowAtPath(path, std::string("missing key \"") + key + "\"");
+    return fallback;
+  }
+  const Json& v = j[key];
+  if (!v.is_number() || !std::isfinite(v.get<double>()) || v.get<double>() < 0.0) {
+    ThrowAtPath(path + "." + key, "expected a finite number >= 0, got " + controllers::ValueText(v));
+  }
+  return v.get<double>();
+}
+
+ToleranceRule ReadRule(const Json& j, const std::string& path, const ToleranceRule* fallback) {
+  RequireObject(j, path);
+  ToleranceRule rule;
+  if (fallback == nullptr) {
+    RejectUnknownKeys(j, path, {"rel", "abs", "why"});
+    rule.name = "default";
+  } else {
+    RejectUnknownKeys(j, path,
+                      {"metric", "controller", "scenario", "layer", "rel", "abs", "ignore", "why"});
+    if (!j.contains("metric")) ThrowAtPath(path, "missing key \"metric\" (a glob such as \"*_rms_*\")");
+    rule.metric = ReadGlob(j, "metric", path);
+    rule.controller = ReadGlob(j, "controller", path);
+    rule.scenario = ReadGlob(j, "scenario", path);
+    rule.layer = ReadGlob(j, "layer", path);
+    if (j.contains("ignore")) {
+      if (!j["ignore"].is_boolean()) ThrowAtPath(path + ".ignore", "expected true or false, got " + controllers::ValueText(j["ignore"]));
+      rule.ignore = j["ignore"].get<bool>();
+    }
+    rule.name = path.substr(2);  // "rules[3]"
+  }
+  rule.rel = ReadTolerance(j, "rel", path, fallback ? fallback->rel : 0.0, fallback == nullptr);
+  rule.abs = ReadTolerance(j, "abs", path, fallback ? fallback->abs : 0.0, fallback == nullptr);
+  if (j.contains("why")) {
+    if (!j["why"].is_string()) ThrowAtPath(path + ".why", "expected a string, got " + controllers::ValueText(j["why"]));
+    rule.why = j["why"].get<std::string>();
+  }
+  return rule;
+}
+
+const Json& RequiredArray(const Json& j, const char* key, const std::string& path) {
+  static const Json kEmpty = Json::array();
+  if (!j.contains(key)) return kEmpty;
+  if (!j[key].is_array()) ThrowAtPath(path + "." + key, "expected an array, got " + std::string(j[key].type_name()));
+  return j[key];
+}
+
+}  // namespace
+
+const ToleranceRule& Tolerances::For(const RunKey& run, const std::string& metric) const {
+  for (const auto& r : rules) {
+    if (GlobMatch(r.metric, metric) && GlobMatch(r.controller, run.controller) &&
+        GlobMatch(r.scenario, run.scenario) && GlobMatch(r.layer, run.layer)) {
+      return r;
+    }
+  }
+  return fallback;
+}
+
+Better Tolerances::BetterOf(const std::string& metric) const {
+  for (const auto& d : directions) {
+    if (GlobMatch(d.metric, metric)) return d.better;
+  }
+  return Better::kUnknown;
+}
+
+Tolerances ParseTolerances(const Json& j, const std::string& source) {
+  Tolerances t;
+  t.source = source;
+  try {
+    RequireObject(j, "$");
+    RejectUnknownKeys(j, "$", {"doc", "default", "rules", "better"});
+    if (!j.contains("default")) ThrowAtPath("$", "missing key \"default\" ({\"rel\": …, \"abs\": …})");
+    t.fallback = ReadRule(j["default"], "$.default", nullptr);
+    const Json& rules = RequiredArray(j, "rules", "$");
+    for (std::size_t i = 0; i < rules.size(); ++i) {
+      t.rules.push_back(ReadRule(rules[i], "$.rules[" + std::to_string(i) + "]", &t.fallback));
+    }
+    const Json& better = RequiredArray(j, "better", "$");
+    for (std::size_t i = 0; i < better.size(); ++i) {
+      const std::string path = "$.better[" + std::to_string(i) + "]";
+      RequireObject(better[i], path);
+      RejectUnknownKeys(better[i], path, {"metric", "better"});
+      DirectionRule d;
+      if (!better[i].contains("metric")) ThrowAtPath(path, "missing key \"metric\"");
+      d.metric = ReadGlob(better[i], "metric", path);
+      const Json& b = better[i].contains("better") ? better[i]["better"] : Json();
+      if (b == "lower") {
+        d.better = Better::kLower;
+      } else if (b == "higher") {
+        d.better = Better::kHigher;
+      } else {
+        ThrowAtPath(path + ".better", "expected \"lower\" or \"higher\", got " + controllers::ValueText(b));
+      }
+      t.directions.push_back(d);
+    }
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(source + ": " + e.what());
+  }
+  return t;
+}
+
+Tolerances LoadTolerancesFile(const std::string& path) {
+  return ParseTolerances(ParseJsonText(ReadTextFile(path), path), path);
+}
+
+Tolerances ExactTolerances() {
+  Tolerances t;
+  t.source = "exact (zero tolerance)";
+  t.fallback.name = "exact";
+  return t;
+}
+
+bool WithinTolerance(double baseline, double current, const ToleranceRule& rule) {
+  if (std::isnan(baseline) || std::isnan(current)) return std::isnan(baseline) && std::isnan(current);
+  if (baseline == current) return true;  // also equal infinities
+  const double delta = std::abs(current - baseline);
+  return delta <= std::max(rule.abs, rule.rel * std::abs(baseline));
+}
+
+std::string MetricChange::Direction() const {
+  if (better == Better::kUnknown || std::isnan(baseline) || std::isnan(current)) return "moved";
+  const bool lower = current < baseline;
+  return lower == (better == Better::kLower) ? "better" : "worse";
+}
+
+bool Comparison::Regressed() const {
+  return !moved.empty() || !status.empty() || !removed_runs.empty() || !removed_metrics.empty();
+}
+
+std::string Comparison::Verdict() const {
+  std::vector<std::string> parts;
+  auto count = [&](std::size_t n, const char* what) {
+    if (n > 0) parts.push_back(std::to_string(n) + " " + what);
+  };
+  count(moved.size(), moved.size() == 1 ? "metric beyond tolerance" : "metrics beyond tolerance");
+  count(status.size(), status.size() == 1 ? "diverged run" : "diverged runs");
+  count(removed_runs.size(), removed_runs.size() == 1 ? "run removed" : "runs removed");
+  count(removed_metrics.size(), removed_metrics.size() == 1 ? "metric removed" : "metrics removed");
+  std::string text = Regressed() ? "REGRESSION: " : "within tolerance: ";
+  if (Regressed()) {
+    for (std::size_t i = 0; i < parts.size(); ++i) text += (i ? ", " : "") + parts[i];
+  } else {
+    text += std::to_string(runs_matched) + " runs, " + std::to_string(metrics_checked) + " metrics";
+  }
+  return text;
+}
+
+namespace {
+
+std::string BuildLabel(const Json& b) {
+  const std::string rev = b["git_revision"].get<std::string>();
+  return "rev " + rev.substr(0, 12) + (b["git_dirty"].get<bool>() ? "+dirty" : "") + ", " +
+         b["compiler"].get<std::string>() + " " + b["build_type"].get<std::string>() + ", host " +
+         b["host"].get<std::string>();
+}
+
+std::string SetLabel(const ResultSet& set) {
+  std::string sources;
+  for (const auto& [job, doc] : set) sources += (sources.empty() ? "" : ", ") + doc.source;
+  return sources + " (" + BuildLabel(set.begin()->second.build) + ")";
+}
+
+std::string Prefix(const std::string& job) { return job.empty() ? "" : job + ": "; }
+
+std::string SeedText(const RunKey& k) { return "seed " + std::to_string(k.seed); }
+
+// what differs between two parameter blocks, as JSON-pointer paths (RFC 6902 patch)
+void NoteParameterChanges(const std::string& job, const Json& base, const Json& cur,
+                          std::vector<std::string>& notes) {
+  constexpr std::size_t kMaxNotes = 20;
+  const Json patch = Json::diff(base, cur);
+  for (std::size_t i = 0; i < patch.size() && i < kMaxNotes; ++i) {
+    const Json& op = patch[i];
+    const std::string path = op["path"].get<std::string>();
+    std::string text = Prefix(job) + "parameter " + path + " ";
+    if (op["op"] == "remove") {
+      text += "removed (was " + base.at(Json::json_pointer(path)).dump() + ")";
+    } else if (op["op"] == "add") {
+      text += "added: " + op["value"].dump();
+    } else {
+      text += base.at(Json::json_pointer(path)).dump() + " -> " + op["value"].dump();
+    }
+    notes.push_back(text);
+  }
+  if (patch.size() > kMaxNotes) {
+    notes.push_back(Prefix(job) + "… and " + std::to_string(patch.size() - kMaxNotes) +
+                    " more parameter differences");
+  }
+}
+
+void CompareRun(const std::string& label, const RunResult& base, const RunResult& cur,
+                const Tolerances& tol, Comparison& out) {
+  if (cur.status != "ok") {
+    out.status.push_back({label, "diverged: " + cur.message});
+    return;
+  }
+  if (base.status != "ok") {
+    out.status.push_back({label, "diverged in the baseline (" + base.message + "), ok now"});
+    return;
+  }
+  for (const auto& [metric, b] : base.metrics) {
+    const ToleranceRule& rule = tol.For(cur.key, metric);
+    if (rule.ignore) {
+      ++out.metrics_ignored;
+      continue;
+    }
+    const auto it = cur.metrics.find(metric);
+    if (it == cur.metrics.end()) {
+      out.removed_metrics.push_back({label, metric});
+      continue;
+    }
+    ++out.metrics_checked;
+    const double c = it->second;
+    if (!WithinTolerance(b, c, rule)) {
+      out.moved.push_back({label, metric, b, c, rule, tol.BetterOf(metric)});
+    } else if (b != c && !std::isnan(b)) {
+      const double rel = b == 0.0 ? std::abs(c) : std::abs(c - b) / std::abs(b);
+      if (rel > out.largest_rel_within) {
+        out.largest_rel_within = rel;
+        out.largest_within = label + " " + metric;
+      }
+    }
+  }
+  for (const auto& [metric, c] : cur.metrics) {
+    if (base.metrics.count(metric) == 0) out.added_metrics.push_back({label, metric});
+  }
+}
+
+}  // namespace
+
+Comparison Compare(const ResultSet& baseline, const ResultSet& current, const Tolerances& tol) {
+  if (baseline.empty() || current.empty()) throw std::invalid_argument("nothing to compare");
+  Comparison out;
+  out.baseline_label = SetLabel(baseline);
+  out.current_label = SetLabel(current);
+  out.tolerances_source = tol.source;
+  std::set<std::string> jobs;
+  for (const auto& [job, doc] : baseline) jobs.insert(job);
+  for (const auto& [job, doc] : current) jobs.insert(job);
+  for (const auto& job : jobs) {
+    const auto b = baseline.find(job);
+    const auto c = current.find(job);
+    if (c == current.end()) {
+      for (const auto& r : b->second.runs) {
+        out.removed_runs.push_back({Prefix(job) + r.key.Label(), "job missing, " + SeedText(r.key)});
+      }
+      continue;
+    }
+    if (b == baseline.end()) {
+      for (const auto& r : c->second.runs) {
+        out.added_runs.push_back({Prefix(job) + r.key.Label(), "new job, " + SeedText(r.key)});
+      }
+      continue;
+    }
+    NoteParameterChanges(job, b->second.parameters, c->second.parameters, out.notes);
+    std::map<RunKey, const RunResult*> current_runs;
+    for (const auto& r : c->second.runs) current_runs[r.key] = &r;
+    for (const auto& r : b->second.runs) {
+      const std::string label = Prefix(job) + r.key.Label();
+      const auto it = current_runs.find(r.key);
+      if (it == current_runs.end()) {
+        out.removed_runs.push_back({label, SeedText(r.key)});
+        continue;
+      }
+      ++out.runs_matched;
+      CompareRun(label, r, *it->second, tol, out);
+      current_runs.erase(it);
+    }
+    for (const auto& [key, r] : current_runs) {
+      out.added_runs.push_back({Prefix(job) + key.Label(), SeedText(key)});
+    }
+  }
+  return out;
+}
+
+namespace {
+
+struct Section {
+  std::string title;
+  TextTable table;
+};
+
+std::string ToleranceText(const ToleranceRule& r) {
+  return "abs " + FormatNumber(r.abs, 3) + ", rel " + FormatNumber(r.rel, 3) + " (" + r.name + ")";
+}
+
+std::string RelChange(double b, double c) {
+  if (b == 0.0 || std::isnan(b) || std::isnan(c)) return "n/a";
+  return FormatNumber(100.0 * (c - b) / std::abs(b), 3) + " %";
+}
+
+std::vector<Section> Sections(const Comparison& c) {
+  std::vector<Section> out;
+  if (!c.moved.empty()) {
+    Section s{"metrics beyond tolerance (" + std::to_string(c.moved.size()) + ")",
+              {{"run", "metric", "baseline", "current", "change", "change %", "tolerance", "direction"}, {}}};
+    for (const auto& m : c.moved) {
+      s.table.rows.push_back({m.run, m.metric, FormatNumber(m.baseline), FormatNumber(m.current),
+                              FormatNumber(m.current - m.baseline, 3), RelChange(m.baseline, m.current),
+                              ToleranceText(m.rule), m.Direction()});
+    }
+    out.push_back(std::move(s));
+  }
+  auto runs = [&](const std::vector<RunChange>& list, const std::string& title, const char* what) {
+    if (list.empty()) return;
+    Section s{title + " (" + std::to_string(list.size()) + ")", {{"run", what}, {}}};
+    for (const auto& r : list) s.table.rows.push_back({r.run, r.what});
+    out.push_back(std::move(s));
+  };
+  runs(c.status, "diverged runs", "status");
+  runs(c.removed_runs, "runs removed", "detail");
+  runs(c.removed_metrics, "metrics removed", "metric");
+  runs(c.added_runs, "runs added, not a regression", "detail");
+  runs(c.added_metrics, "metrics added, not a regression", "metric");
+  return out;
+}
+
+std::string DriftText(const Comparison& c) {
+  if (c.largest_rel_within == 0.0) {
+    return c.moved.empty() ? "all compared metrics bitwise identical"
+                           : "the metrics within tolerance are bitwise identical";
+  }
+  return "largest drift within tolerance " + FormatNumber(c.largest_rel_within, 3) +
+         " relative (" + c.largest_within + ")";
+}
+
+std::string CountsText(const Comparison& c) {
+  return std::to_string(c.runs_matched) + " runs matched, " + std::to_string(c.metrics_checked) +
+         " metrics checked, " + std::to_string(c.metrics_ignored) + " ignored; " + DriftText(c);
+}
+
+}  // namespace
+
+std::string ComparisonText(const Comparison& c) {
+  std::string out = "baseline:   " + c.baseline_label + "\ncurrent:    " + c.current_label +
+                    "\ntolerances: " + c.tolerances_source + "\n" + CountsText(c) + "\n";
+  for (const auto& s : Sections(c)) out += "\n" + s.title + ":\n" + s.table.Plain();
+  if (!c.notes.empty()) {
+    out += "\nnotes:\n";
+    for (const auto& n : c.notes) out += "  " + n + "\n";
+  }
+  return out + "\n" + c.Verdict() + "\n";
+}
+
+std::string ComparisonMarkdown(const Comparison& c) {
+  constexpr std::size_t kMaxRows = 100;  // a pull-request comment stays readable
+  std::string out = "### seatbench compare: " +
+                    std::string(c.Regressed() ? "**regression**" : "within tolerance") + "\n\n" +
+                    "- baseline: `" + c.baseline_label + "`\n- current: `" + c.current_label +
+                    "`\n- tolerances: `" + c.tolerances_source + "`\n- " + CountsText(c) + "\n\n" +
+                    c.Verdict() + "\n";
+  for (const auto& s : Sections(c)) out += "\n#### " + s.title + "\n\n" + s.table.Markdown(kMaxRows);
+  if (!c.notes.empty()) {
+    out += "\n#### notes\n\n";
+    for (const auto& n : c.notes) out += "- " + n + "\n";
+  }
+  return out;
+}
+
+Json ComparisonJson(const Comparison& c) {
+  Json j;
+  j["verdict"] = c.Regressed() ? "regression" : "ok";
+  j["summary"] = c.Verdict();
+  j["baseline"] = c.baseline_label;
+  j["current"] = c.current_label;
+  j["tolerances"] = c.tolerances_source;
+  j["runs_matched"] = c.runs_matched;
+  j["metrics_checked"] = c.metrics_checked;
+  j["metrics_ignored"] = c.metrics_ignored;
+  j["largest_rel_within"] = {{"value", c.largest_rel_within}, {"where", c.largest_within}};
+  j["moved"] = Json::array();
+  for (const auto& m : c.moved) {
+    j["moved"].push_back({{"run", m.run},
+                          {"metric", m.metric},
+                          {"baseline", m.baseline},
+                          {"current", m.current},
+                          {"delta", m.current - m.baseline},
+                          {"abs_tol", m.rule.abs},
+                          {"rel_tol", m.rule.rel},
+                          {"rule", m.rule.name},
+                          {"direction", m.Direction()}});
+  }
+  auto list = [&](const char* key, const std::vector<RunChange>& items, const char* what) {
+    j[key] = Json::array();
+    for (const auto& r : items) j[key].push_back({{"run", r.run}, {what, r.what}});
+  };
+  list("diverged", c.status, "status");
+  list("removed_runs", c.removed_runs, "detail");
+  list("added_runs", c.added_runs, "detail");
+  list("removed_metrics", c.removed_metrics, "metric");
+  list("added_metrics", c.added_metrics, "metric");
+  j["notes"] = c.notes;
+  return j;
+}
+
+}  // namespace seatbench::bench

@@ -1,0 +1,8 @@
+add_library(seatbench_bench_report STATIC
+  gnuplot.cpp
+  html_report.cpp
+  tables.cpp
+  text_table.cpp
+)
+add_library(seatbench::bench_report ALIAS seatbench_bench_report)
+target_link_libraries(seatbench_bench_report PUBLIC seatbench::bench_engine PRIVATE seatbench_warnings)

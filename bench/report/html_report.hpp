@@ -1,0 +1,103 @@
+#pragma once
+// report.html of a `run` or `reproduce` job: one self-contained page with the comfort
+// tables (ISO 2631-1 a_w, VDV, MTVV, SEAT, the 4–12 Hz and configured bands, working
+// space, road holding and actuation), Tables 3–5 and the paper comparison, and the
+// paper's figures drawn by gnuplot and embedded as base64 PNG data URIs:
+//   Fig. 14     seat-acceleration PSD per controller (log-log) with a 4–12 Hz zoom
+//   Fig. 11–13  seat acceleration, velocity and displacement against the reference model
+//   Fig. 10     tracking errors e1, e2, e3
+//   Fig. 18     demanded against produced force of the first backstepping_smc run of each
+//               scenario that demands a force
+// Figures use the first repetition of each (scenario, layer), collected while the job
+// runs (CollectRunPlots). Without gnuplot the page is written all the same, with a note
+// saying how to install it.
+#include <iosfwd>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "analysis/welch_psd.hpp"
+#include "bench/engine/config.hpp"
+#include "bench/engine/run_record.hpp"
+
+namespace seatbench::bench {
+
+// what the figures of one run need: its seat-acceleration PSD and a window of its
+// time histories (a few thousand samples, so every plotted run can be kept)
+struct RunPlot {
+  std::string controller;
+  std::string scenario;
+  controllers::ActuationLayer layer = controllers::ActuationLayer::kMr;
+  analysis::Psd seat_accel_psd;
+  std::vector<double> time_s;
+  std::vector<double> seat_accel_m_per_s2, seat_vel_m_per_s, seat_disp_m;
+  std::vector<double> ref_seat_accel_m_per_s2, ref_seat_vel_m_per_s, ref_seat_disp_m;
+  std::vector<double> e1_m_s, e2_m, e3_m_per_s;
+  std::vector<double> demanded_force_n, produced_force_n;  // demanded: NaN for voltage laws
+};
+
+// time-history window of the figures, from settle_s on
+inline constexpr double kPlotWindow_s = 5.0;
+
+// the PSD over t ≥ settle_s (SeatAccelPsd) and the window [settle_s, settle_s + window_s)
+// of a record with series; throws std::invalid_argument when the record has no series
+RunPlot MakeRunPlot(const RunRecord& record, const Config& config, double window_s = kPlotWindow_s);
+
+// a progress callback for RunMatrix / RunMatrixDefinition that appends the plot data
+// of every first-repetition run to `plots` (in completion order; RunMatrix makes one call
+// at a time) and then calls `next`, so the report needs no run's full series kept.
+// `config` and `plots` must outlive the job.
+ProgressFn CollectRunPlots(const Config& config, std::vector<RunPlot>& plots, ProgressFn next = {});
+
+// Markdown, per (scenario, layer): ISO 2631-1 comfort (a_w, VDV, MTVV, the
+// additional-methods ratios, crest factor, SEAT, 4–12 Hz band RMS, reductions, comfort
+// class), band RMS in every configured band with the reduction vs passive, and working
+// space, road holding and actuation. Means over repetitions.
+std::string ComfortTables(const std::vector<RunRecord>& records, const AnalysisParams& analysis);
+
+// the subset of Markdown that PaperTables, ReproduceTables and ComfortTables write
+// (## and ### headings, | tables |, - bullets, paragraphs) as HTML; headings move down
+// `heading_shift` levels
+std::string MarkdownToHtml(const std::string& markdown, int heading_shift = 1);
+
+// a section of Markdown text, e.g. Tables 3–5 or the paper comparison
+struct ReportSection {
+  std::string id;  // HTML id of the <section>
+  std::string title;
+  std::string markdown;
+};
+
+struct ReportOptions {
+  std::string title = "seatbench run";
+  std::string gnuplot;  // binary; empty: GnuplotCommand() ($SEATBENCH_GNUPLOT, else gnuplot)
+  std::vector<ReportSection> sections;  // after the figures
+  std::ostream* warnings = nullptr;     // gets one line when the figures are left out
+  int jobs = 1;                         // gnuplot processes at once (the same images for any number)
+};
+
+struct HtmlReport {
+  std::string html;
+  bool has_figures = false;
+  std::string note;  // why the figures are missing (empty when they are there)
+};
+
+// the page from the records' metrics and the plot data (drawn in record order)
+HtmlReport RenderHtmlReport(const Config& config, const std::vector<RunRecord>& records,
+                            const std::vector<RunPlot>& plots, const ReportOptions& options);
+
+// the page of a `run` or `reproduce` job: RenderHtmlReport with the default options and
+// `jobs` gnuplot processes, the note (if any) on stderr
+std::string JobHtmlReport(const Config& config, const std::vector<RunRecord>& records,
+                          const std::vector<RunPlot>& plots, const std::string& title,
+                          std::vector<ReportSection> sections, int jobs = 1);
+
+// what a matrix job (`run`, and `merge` of its shards) prints and writes besides the run
+// files: the matrix summary, Tables 3-5, the HIL tables, failed runs and the comfort tables
+struct MatrixReport {
+  std::string text;                            // for stdout
+  std::map<std::string, std::string> files;    // tables.md, report.html
+};
+MatrixReport MakeMatrixReport(const Config& config, const std::vector<RunRecord>& records,
+                              const std::vector<RunPlot>& plots, const std::string& title, int jobs);
+
+}  // namespace seatbench::bench

@@ -1,0 +1,394 @@
+#include "bench/results/results_io.hpp"
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <limits>
+#include <regex>
+#include <sstream>
+#include <stdexcept>
+
+#include "bench/engine/config.hpp"
+#include "bench/engine/build_info.hpp"
+
+namespace seatbench::bench {
+
+namespace fs = std::filesystem;
+using controllers::RejectUnknownKeys;
+using controllers::RequireObject;
+using controllers::ThrowAtPath;
+
+std::string RunKey::Label() const { return RunLabel(scenario, controller, layer, repetition); }
+
+namespace {
+
+// 1.0 → 1.1: the build block gained the host name (a 1.0 file cannot know it) and runs
+// gained an optional "timing" block (absent from 1.0 files)
+void AddBuildHost(Json& doc) {
+  if (doc.contains("build") && doc["build"].is_object() && !doc["build"].contains("host")) {
+    doc["build"]["host"] = "unknown";
+  }
+}
+
+// 1.1 → 1.2: a matrix says whether it is complete (interrupted jobs, "missing_runs") and
+// lists its failed runs; a diverged run records where it stopped ("failure")
+void MarkComplete(Json& doc) {
+  if (doc.value("kind", "") == "matrix" && !doc.contains("complete")) doc["complete"] = true;
+}
+
+const Json& Required(const Json& j, const std::string& key, const std::string& path) {
+  const auto it = j.find(key);
+  if (it == j.end()) ThrowAtPath(path, "missing key \"" + key + "\"");
+  return *it;
+}
+
+std::string RequiredString(const Json& j, const std::string& key, const std::string& path) {
+  const Json& v = Required(j, key, path);
+  if (!v.is_string()) ThrowAtPath(path + "." + key, "expected a string, got " + controllers::ValueText(v));
+  return v.get<std::string>();
+}
+
+double RequiredNumber(const Json& j, const std::string& key, const std::string& path) {
+  const Json& v = Required(j, key, path);
+  if (!v.is_number()) ThrowAtPath(path + "." + key, "expected a number, got " + controllers::ValueText(v));
+  return v.get<double>();
+}
+
+void CheckBuild(const Json& build) {
+  RequireObject(build, "$.build");
+  RejectUnknownKeys(build, "$.build", {"git_revision", "git_dirty", "compiler", "build_type", "host"});
+  for (const char* key : {"git_revision", "compiler", "build_type", "host"}) {
+    RequiredString(build, key, "$.build");
+  }
+  if (!Required(build, "git_dirty", "$.build").is_boolean()) {
+    ThrowAtPath("$.build.git_dirty", "expected true or false, got " + controllers::ValueText(build["git_dirty"]));
+  }
+}
+
+// a number, or null for a non-finite value
+double NumberOrNull(const Json& j, const std::string& key, const std::string& path) {
+  const Json& v = Required(j, key, path);
+  if (v.is_null()) return std::numeric_limits<double>::quiet_NaN();
+  if (!v.is_number()) ThrowAtPath(path + "." + key, "expected a number or null, got " + controllers::ValueText(v));
+  return v.get<double>();
+}
+
+RunFailure ParseFailure(const Json& j, const std::string& path) {
+  RequireObject(j, path);
+  RejectUnknownKeys(j, path, {"time_s", "state"});
+  RunFailure f;
+  f.time_s = RequiredNumber(j, "time_s", path);
+  const Json& state = Required(j, "state", path);
+  RequireObject(state, path + ".state");
+  RejectUnknownKeys(state, path + ".state", {kFailureStateNames.begin(), kFailureStateNames.end()});
+  for (std::size_t i = 0; i < kFailureStateNames.size(); ++i) {
+    f.state[i] = NumberOrNull(state, kFailureStateNames[i], path + ".state");
+  }
+  return f;
+}
+
+RunTiming ParseTiming(const Json& j, const std::string& path) {
+  RequireObject(j, path);
+  RejectUnknownKeys(j, path, {"controller_step", "control_cycle", "loop_wall_s", "realtime_factor"});
+  auto latency = [&](const char* key) {
+    const std::string at = path + "." + key;
+    const Json& l = Required(j, key, path);
+    RequireObject(l, at);
+    RejectUnknownKeys(l, at, {"mean_s", "p50_s", "p99_s", "max_s"});
+    return LatencyStats{RequiredNumber(l, "mean_s", at), RequiredNumber(l, "p50_s", at),
+                        RequiredNumber(l, "p99_s", at), RequiredNumber(l, "max_s", at)};
+  };
+  RunTiming t;
+  t.controller_step = latency("controller_step");
+  t.control_cycle = latency("control_cycle");
+  t.wall_s = RequiredNumber(j, "loop_wall_s", path);
+  t.realtime_factor = RequiredNumber(j, "realtime_factor", path);
+  return t;
+}
+
+std::vector<std::string> StringList(const Json& j, const std::string& key, const std::string& path) {
+  const Json& v = Required(j, key, path);
+  if (!v.is_array()) ThrowAtPath(path + "." + key, "expected an array of run names, got " + controllers::ValueText(v));
+  std::vector<std::string> out;
+  for (std::size_t i = 0; i < v.size(); ++i) {
+    if (!v[i].is_string()) ThrowAtPath(path + "." + key + "[" + std::to_string(i) + "]", "expected a string");
+    out.push_back(v[i].get<std::string>());
+  }
+  return out;
+}
+
+RunResult ParseRun(const Json& j, const std::string& path) {
+  RequireObject(j, path);
+  RejectUnknownKeys(j, path,
+                    {"controller", "scenario", "layer", "repetition", "seed", "status", "message",
+                     "failure", "metrics", "wall_time_s", "timing"});
+  RunResult r;
+  r.key.controller = RequiredString(j, "controller", path);
+  r.key.scenario = RequiredString(j, "scenario", path);
+  r.key.layer = RequiredString(j, "layer", path);
+  const Json& rep = Required(j, "repetition", path);
+  if (!rep.is_number_integer() || rep.get<std::int64_t>() < 0) {
+    ThrowAtPath(path + ".repetition", "expected a non-negative integer, got " + controllers::ValueText(rep));
+  }
+  r.key.repetition = rep.get<int>();
+  const Json& seed = Required(j, "seed", path);
+  if (!seed.is_number_integer() || (!seed.is_number_unsigned() && seed.get<std::int64_t>() < 0)) {
+    ThrowAtPath(path + ".seed", "expected a non-negative integer, got " + controllers::ValueText(seed));
+  }
+  r.key.seed = seed.get<std::uint64_t>();
+  r.status = RequiredString(j, "status", path);
+  if (r.status != "ok" && r.status != "diverged") {
+    ThrowAtPath(path + ".status", "expected \"ok\" or \"diverged\", got " + controllers::ValueText(j["status"]));
+  }
+  if (j.contains("message")) r.message = RequiredString(j, "message", path);
+  if (j.contains("failure")) r.failure = ParseFailure(j["failure"], path + ".failure");
+  r.wall_time_s = RequiredNumber(j, "wall_time_s", path);
+  // loop latencies vary from run to run: kept out of the metrics and never compared
+  if (j.contains("timing")) r.timing = ParseTiming(j["timing"], path + ".timing");
+  const Json& metrics = Required(j, "metrics", path);
+  RequireObject(metrics, path + ".metrics");
+  for (const auto& item : metrics.items()) {
+    const Json& v = item.value();
+    if (v.is_null()) {
+      r.metrics[item.key()] = std::numeric_limits<double>::quiet_NaN();
+    } else if (v.is_number()) {
+      r.metrics[item.key()] = v.get<double>();
+    } else {
+      ThrowAtPath(path + ".metrics." + item.key(), "expected a number or null, got " + controllers::ValueText(v));
+    }
+  }
+  return r;
+}
+
+std::string WithSource(const std::string& source, const std::string& what) {
+  return what.rfind(source, 0) == 0 ? what : source + ": " + what;
+}
+
+}  // namespace
+
+const std::vector<Migration>& SchemaMigrations() {
+  static const std::vector<Migration> kMigrations{
+      {0, AddBuildHost, "1.0 -> 1.1: build.host (\"unknown\" for 1.0 files); runs[].timing optional"},
+      {1, MarkComplete, "1.1 -> 1.2: complete (true for 1.1 files), missing_runs, failed_runs; runs[].failure"},
+  };
+  return kMigrations;
+}
+
+std::pair<int, int> ParseSchemaVersion(const Json& version, const std::string& source) {
+  static const std::regex kPattern(R"(([0-9]{1,4})\.([0-9]{1,4}))");
+  std::smatch m;
+  const std::string text = version.is_string() ? version.get<std::string>() : std::string();
+  if (!version.is_string() || !std::regex_match(text, m, kPattern)) {
+    throw std::invalid_argument(source + ": $.schema_version: expected \"major.minor\", got " +
+                                version.dump());
+  }
+  return {std::stoi(m[1].str()), std::stoi(m[2].str())};
+}
+
+Json MigrateResults(Json doc, const std::string& source, int current_major, int current_minor,
+                    const std::vector<Migration>& migrations) {
+  if (!doc.is_object() || !doc.contains("schema_version")) {
+    throw std::invalid_argument(source +
+                                ": not a seatbench results file (no \"schema_version\" at the top)");
+  }
+  const auto [major, minor] = ParseSchemaVersion(doc["schema_version"], source);
+  const std::string current = std::to_string(current_major) + "." + std::to_string(current_minor);
+  if (major != current_major) {
+    throw std::invalid_argument(
+        source + ": results schema version " + doc["schema_version"].get<std::string>() +
+        " is not readable by this seatbench, which reads major version " +
+        std::to_string(current_major) + " (current " + current + "); regenerate the file with " +
+        "this binary or use a seatbench of major version " + std::to_string(major));
+  }
+  if (minor > current_minor) {
+    throw std::invalid_argument(
+        source + ": results schema version " + doc["schema_version"].get<std::string>() +
+        " is newer than this seatbench's " + current + "; rebuild seatbench from a newer revision");
+  }
+  for (int m = minor; m < current_minor; ++m) {
+    const Migration* step = nullptr;
+    for (const auto& candidate : migrations) {
+      if (candidate.from_minor == m) step = &candidate;
+    }
+    if (step == nullptr) {
+      throw std::logic_error("no results migration from schema " + std::to_string(major) + "." +
+                             std::to_string(m));
+    }
+    step->apply(doc);
+  }
+  doc["schema_version"] = current;
+  return doc;
+}
+
+ResultsDoc ParseResults(const Json& raw, const std::string& source) {
+  ResultsDoc out;
+  out.source = source;
+  try {
+    if (raw.is_object() && raw.contains("schema_version") && raw["schema_version"].is_string()) {
+      out.schema_version_read = raw["schema_version"].get<std::string>();
+    }
+    const Json doc =
+        MigrateResults(raw, source, kSchemaVersionMajor, kSchemaVersionMinor, SchemaMigrations());
+    out.kind = RequiredString(doc, "kind", "$");
+    if (out.kind == "matrix") {
+      RejectUnknownKeys(doc, "$", {"schema_version", "build", "kind", "parameters", "runs", "shard",
+                                   "complete", "missing_runs", "failed_runs"});
+      const Json& complete = Required(doc, "complete", "$");
+      if (!complete.is_boolean()) ThrowAtPath("$.complete", "expected true or false, got " + controllers::ValueText(complete));
+      out.complete = complete.get<bool>();
+      if (doc.contains("missing_runs")) out.missing_runs = StringList(doc, "missing_runs", "$");
+      if (doc.contains("failed_runs")) StringList(doc, "failed_runs", "$");
+      if (doc.contains("shard")) out.shard = doc["shard"];
+      const Json& runs = Required(doc, "runs", "$");
+      if (!runs.is_array()) ThrowAtPath("$.runs", "expected an array, got " + std::string(runs.type_name()));
+      for (std::size_t i = 0; i < runs.size(); ++i) {
+        out.runs.push_back(ParseRun(runs[i], "$.runs[" + std::to_string(i) + "]"));
+      }
+    } else if (out.kind == "run") {
+      RejectUnknownKeys(doc, "$", {"schema_version", "build", "kind", "parameters", "run"});
+      out.runs.push_back(ParseRun(Required(doc, "run", "$"), "$.run"));
+    } else {
+      ThrowAtPath("$.kind", "expected \"matrix\" or \"run\", got " + controllers::ValueText(doc["kind"]));
+    }
+    out.build = Required(doc, "build", "$");
+    CheckBuild(out.build);
+    out.parameters = Required(doc, "parameters", "$");
+    RequireObject(out.parameters, "$.parameters");
+    // the same run twice would make matching ambiguous
+    std::map<RunKey, std::size_t> seen;
+    for (std::size_t i = 0; i < out.runs.size(); ++i) {
+      const auto [it, fresh] = seen.emplace(out.runs[i].key, i);
+      if (!fresh) {
+        ThrowAtPath("$.runs[" + std::to_string(i) + "]",
+                    "run " + out.runs[i].key.Label() + " appears twice (also $.runs[" +
+                        std::to_string(it->second) + "])");
+      }
+    }
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(WithSource(source, e.what()));
+  }
+  return out;
+}
+
+ResultsDoc LoadResultsFile(const std::string& path) {
+  return ParseResults(ParseJsonText(ReadTextFile(path), path), path);
+}
+
+ResultSet LoadResultSet(const std::string& path) {
+  std::error_code ec;
+  if (!fs::is_directory(path, ec)) {
+    if (!fs::exists(path, ec)) throw std::invalid_argument(path + ": no such file or folder");
+    return {{"", LoadResultsFile(path)}};
+  }
+  const fs::path dir(path);
+  if (fs::exists(dir / "summary.json")) return {{"", LoadResultsFile((dir / "summary.json").string())}};
+  ResultSet jobs;
+  for (const auto& entry : fs::directory_iterator(dir)) {
+    const fs::path summary = entry.path() / "summary.json";
+    if (entry.is_directory() && fs::exists(summary)) {
+      jobs.emplace(entry.path().filename().string(), LoadResultsFile(summary.string()));
+    }
+  }
+  if (jobs.empty()) {
+    throw std::invalid_argument(path + ": no summary.json in the folder nor in any subfolder");
+  }
+  return jobs;
+}
+
+namespace {
+
+Json RunCore(const RunRecord& r) {
+  Json j;
+  j["controller"] = r.controller;
+  j["scenario"] = r.scenario;
+  j["layer"] = std::string(plant::EnumToString(r.layer));
+  j["repetition"] = r.repetition;
+  j["seed"] = r.seed;
+  j["status"] = r.status == RunStatus::kOk ? "ok" : "diverged";
+  if (!r.message.empty()) j["message"] = r.message;
+  if (r.status == RunStatus::kDiverged) {
+    Json state;
+    for (std::size_t i = 0; i < kFailureStateNames.size(); ++i) state[kFailureStateNames[i]] = r.failure.state[i];
+    j["failure"] = {{"time_s", r.failure.time_s}, {"state", state}};
+  }
+  j["metrics"] = r.metrics;
+  j["wall_time_s"] = r.wall_s;
+  auto latency = [](const LatencyStats& l) {
+    return Json{{"mean_s", l.mean_s}, {"p50_s", l.p50_s}, {"p99_s", l.p99_s}, {"max_s", l.max_s}};
+  };
+  j["timing"] = {{"controller_step", latency(r.timing.controller_step)},
+                 {"control_cycle", latency(r.timing.control_cycle)},
+                 {"loop_wall_s", r.timing.wall_s},
+                 {"realtime_factor", r.timing.realtime_factor}};
+  return j;
+}
+
+Json Header() {
+  return {{"schema_version", std::to_string(kSchemaVersionMajor) + "." +
+                                 std::to_string(kSchemaVersionMinor)},
+          {"build", BuildInfo()}};
+}
+
+}  // namespace
+
+std::string RunFileStem(const RunRecord& r) {
+  return r.scenario + "__" + r.controller + "__" + std::string(plant::EnumToString(r.layer)) + "__rep" + std::to_string(r.repetition);
+}
+
+Json RunJson(const RunRecord& record, const Json& parameters) {
+  Json j = Header();
+  j["kind"] = "run";
+  j["parameters"] = parameters;
+  j["run"] = RunCore(record);
+  return j;
+}
+
+Json SummaryJson(const Json& parameters, const std::vector<RunRecord>& records) {
+  Json j = Header();
+  j["kind"] = "matrix";
+  j["parameters"] = parameters;
+  j["runs"] = Json::array();
+  Json missing = Json::array();
+  Json failed = Json::array();
+  for (const auto& r : records) {
+    if (r.missing) {
+      missing.push_back(RunLabel(r));
+      continue;
+    }
+    j["runs"].push_back(RunCore(r));
+    if (r.status != RunStatus::kOk) failed.push_back(RunLabel(r));
+  }
+  j["complete"] = missing.empty();
+  if (!missing.empty()) j["missing_runs"] = missing;
+  j["failed_runs"] = failed;
+  return j;
+}
+
+std::string SeriesCsv(const Series& s) {
+  std::ostringstream out;
+  out << std::setprecision(10);
+  out << "time_s,road_m,seat_disp_m,seat_vel_m_per_s,seat_accel_m_per_s2,body_disp_m,"
+         "body_vel_m_per_s,body_accel_m_per_s2,tyre_disp_m,tyre_load_n,ref_seat_disp_m,"
+         "ref_seat_vel_m_per_s,ref_seat_accel_m_per_s2,e1_m_s,e2_m,e3_m_per_s,sliding_surface,"
+         "stroke_m,stroke_vel_m_per_s,demanded_force_n,damper_force_n,produced_force_n,"
+         "cylinder_disp_m,voltage_v\n";
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    const double row[] = {s.time_s[i], s.road_m[i], s.seat_disp_m[i], s.seat_vel_m_per_s[i],
+                          s.seat_accel_m_per_s2[i], s.body_disp_m[i], s.body_vel_m_per_s[i],
+                          s.body_accel_m_per_s2[i], s.tyre_disp_m[i], s.tyre_load_n[i],
+                          s.ref_seat_disp_m[i], s.ref_seat_vel_m_per_s[i],
+                          s.ref_seat_accel_m_per_s2[i], s.e1_m_s[i], s.e2_m[i], s.e3_m_per_s[i],
+                          s.sliding_surface[i], s.stroke_m[i], s.stroke_vel_m_per_s[i],
+                          s.demanded_force_n[i], s.damper_force_n[i], s.produced_force_n[i],
+                          s.cylinder_disp_m[i], s.voltage_v[i]};
+    for (std::size_t c = 0; c < std::size(row); ++c) {
+      if (c) out << ',';
+      if (std::isfinite(row[c])) out << row[c];
+    }
+    out << '\n';
+  }
+  return out.str();
+}
+
+}  // namespace seatbench::bench

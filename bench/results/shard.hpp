@@ -1,0 +1,46 @@
+#pragma once
+// Sharding a matrix for clusters (issue 6): `seatbench run --shard K/N` runs the road
+// instances (scenario, repetition) of every block whose index i has i % N == K — each a
+// complete group with its passive reference — and records in summary.json which groups
+// it holds; `seatbench merge` puts the shards' runs back into the unsharded order.
+#include <string>
+#include <vector>
+
+#include "bench/engine/config.hpp"
+#include "bench/studies/matrix.hpp"
+#include "bench/studies/matrix_file.hpp"
+
+namespace seatbench::bench {
+
+struct Shard {
+  int index = 0;
+  int count = 1;
+};
+
+// "K/N" with 0 <= K < N; throws std::invalid_argument otherwise
+Shard ParseShard(const std::string& text);
+
+// sets the shard on every block
+void ApplyShard(MatrixDefinition& m, const Shard& shard);
+
+// controllers in the order an unsharded run of `m` first meets them (passive first in a
+// block that does not name it), so the shards describe the same parameters
+std::vector<std::string> MatrixControllerOrder(const MatrixDefinition& m);
+
+// the "shard" object of a shard's summary.json: index, count, the road instances of
+// every block, and the groups this shard holds with their number of runs, in run order
+Json ShardJson(const Config& config, const MatrixDefinition& m, const Shard& shard,
+               const std::vector<RunRecord>& records);
+
+// one summary from shard summaries (any order): checks that they are shards of one job
+// (same count and parameters, every index once, every group once) and returns the
+// summary an unsharded run writes (same runs in the same order, no "shard" key);
+// throws std::invalid_argument naming `sources`
+Json MergeShardSummaries(const std::vector<Json>& summaries, const std::vector<std::string>& sources);
+
+// reads DIR/summary.json of every shard folder (validated by the strict results loader),
+// merges them, and writes `out_dir` with the merged summary.json and the shards' runs/
+// and series/ files; returns the number of runs
+std::size_t MergeShardDirs(const std::vector<std::string>& dirs, const std::string& out_dir);
+
+}  // namespace seatbench::bench

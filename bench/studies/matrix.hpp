@@ -1,0 +1,67 @@
+#pragma once
+// A matrix of runs: controllers × scenarios × actuation layers × repetitions. Each
+// (scenario, repetition) road is generated once, seeded by DeriveSeed(seed, scenario,
+// repetition), and shared by every controller and layer, so all laws see the same road
+// and adding a controller never shifts another's noise.
+#include <atomic>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "bench/engine/config.hpp"
+#include "bench/engine/metrics.hpp"
+#include "bench/engine/run_record.hpp"
+
+namespace seatbench::bench {
+
+struct MatrixSpec {
+  std::vector<std::string> controllers;
+  std::vector<std::string> scenarios;
+  std::vector<controllers::ActuationLayer> layers;
+  int repetitions = 1;  // seeds per random scenario (deterministic ones run once)
+  bool keep_series = false;
+  int jobs = 1;  // runs in parallel; results do not depend on it
+  // run only the road instances (scenario, repetition) whose index i in this block has
+  // i % shard_count == shard_index (complete passive-referenced groups)
+  int shard_index = 0;
+  int shard_count = 1;
+  // add passive when missing, as the reference of every reduction; false runs only the
+  // listed controllers (no reductions unless passive is among them)
+  bool passive_reference = true;
+};
+
+// the embedded default job: the paper's five controllers on paper_road and hil_sine, mr
+MatrixSpec DefaultMatrix();
+
+// the `reproduce` job: the paper's five controllers on paper_road under ideal_active,
+// ideal_semiactive and mr
+MatrixSpec ReproduceMatrix();
+
+// interruption and resumption of a matrix (seatbench run, README "Interruption")
+struct RunControl {
+  // non-zero: start no new run (runs in progress finish); the others come back with
+  // RunRecord::missing set. InstallInterruptHandler's flag.
+  const std::atomic<int>* stop = nullptr;
+  // runs of an interrupted job, kept instead of rerun: matched by (scenario, controller,
+  // layer, repetition, seed), with their metrics, status and timing
+  const std::vector<RunRecord>* done = nullptr;
+};
+
+// the number of runs RunMatrix would do (checks every name; throws like RunMatrix)
+std::size_t CountRuns(const Config& config, const MatrixSpec& spec);
+
+// checks every name first (throws std::invalid_argument before any run); passive is
+// added when missing (MatrixSpec::passive_reference), as the reference of every reduction
+std::vector<RunRecord> RunMatrix(const Config& config, MatrixSpec spec,
+                                 const ProgressFn& progress = {}, const RunControl& control = {});
+
+// several blocks as one job, each as RunMatrix would run it, with every run of every block
+// in one pool of max(jobs) threads (one run per work item: no block waits for another's
+// last road). A run an earlier block has (same controller, scenario, layer, repetition:
+// the same inputs) runs once and is returned with the earlier block only. Records come in
+// block order with RunRecord::block set; progress counts the job's distinct runs, starting
+// after the runs kept from an interrupted job.
+std::vector<RunRecord> RunBlocks(const Config& config, std::vector<MatrixSpec> blocks,
+                                 const ProgressFn& progress = {}, const RunControl& control = {});
+
+}  // namespace seatbench::bench

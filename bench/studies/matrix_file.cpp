@@ -1,0 +1,346 @@
+#include "bench/studies/matrix_file.hpp"
+
+#include <algorithm>
+#include <cstdio>
+#include <set>
+#include <stdexcept>
+#include <tuple>
+
+#include "controllers/registry.hpp"
+
+namespace seatbench::bench {
+
+namespace {
+
+using controllers::JsonPath;
+using controllers::RejectUnknownKeys;
+using controllers::RequireObject;
+using controllers::ThrowAtPath;
+
+std::string ValueName(const Json& v) {
+  if (v.is_string()) return v.get<std::string>();
+  if (v.is_number()) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%g", v.get<double>());
+    return buf;
+  }
+  return v.dump();
+}
+
+// an optional string member of `obj`: `fallback` when absent, an error at its path when not a string
+std::string OptionalString(const Json& obj, const char* key, const std::string& path,
+                           std::string fallback) {
+  if (!obj.contains(key)) return fallback;
+  const Json& v = obj[key];
+  if (!v.is_string()) ThrowAtPath(JsonPath(path, key), "expected a string, got " + controllers::ValueText(v));
+  return v.get<std::string>();
+}
+
+std::vector<std::string> StringList(const Json& j, const std::string& path) {
+  if (!j.is_array() || j.empty()) ThrowAtPath(path, "expected a non-empty array of names");
+  std::vector<std::string> out;
+  for (std::size_t i = 0; i < j.size(); ++i) {
+    if (!j[i].is_string()) {
+      ThrowAtPath(path + "[" + std::to_string(i) + "]", "expected a name, got " + controllers::ValueText(j[i]));
+    }
+    out.push_back(j[i].get<std::string>());
+  }
+  return out;
+}
+
+int PositiveInt(const Json& j, const std::string& path) {
+  if (!j.is_number_integer() || j.get<long long>() < 1 || j.get<long long>() > 10000) {
+    ThrowAtPath(path, "expected an integer in [1, 10000], got " + controllers::ValueText(j));
+  }
+  return j.get<int>();
+}
+
+// adds the scenario definitions of a "scenarios" object to the config; returns the
+// members of each (one for a plain scenario, the product for a sweep)
+std::map<std::string, std::vector<std::string>> AddScenarios(const Json& j, const std::string& path,
+                                                             Config& config) {
+  RequireObject(j, path);
+  std::map<std::string, std::vector<std::string>> groups;
+  for (const auto& item : j.items()) {
+    const std::string p = JsonPath(path, item.key());
+    const Json& def = item.value();
+    RequireObject(def, p);
+    RejectUnknownKeys(def, p, {"generator", "params", "sweep", "description"});
+    if (!def.contains("generator") || !def["generator"].is_string()) {
+      ThrowAtPath(JsonPath(p, "generator"), "required: the name of a road generator");
+    }
+    const std::string generator = def["generator"].get<std::string>();
+    try {
+      FindGenerator(generator);
+    } catch (const std::invalid_argument& e) {
+      ThrowAtPath(JsonPath(p, "generator"), e.what());
+    }
+    const Json params = def.value("params", Json::object());
+    RequireObject(params, JsonPath(p, "params"));
+    const std::string description = OptionalString(def, "description", p, "");
+    // cartesian product of the sweep values; each member remembers where its swept values
+    // came from, so that an error on one names the sweep entry and not `params`
+    struct Member {
+      std::string name;
+      Json params;
+      std::map<std::string, std::string> swept;  // key -> "$.….sweep.<key>[i]"
+    };
+    std::vector<Member> members{{item.key(), params, {}}};
+    if (def.contains("sweep")) {
+      const Json& sweep = def["sweep"];
+      RequireObject(sweep, JsonPath(p, "sweep"));
+      for (const auto& axis : sweep.items()) {
+        const std::string ap = JsonPath(JsonPath(p, "sweep"), axis.key());
+        if (!axis.value().is_array() || axis.value().empty()) {
+          ThrowAtPath(ap, "expected a non-empty array of values");
+        }
+        std::vector<Member> next;
+        for (const Member& base : members) {
+          for (std::size_t i = 0; i < axis.value().size(); ++i) {
+            Member m = base;
+            m.name.append("_").append(ValueName(axis.value()[i]));  // not "_" + …: g++ 12's false -Wrestrict
+            m.params[axis.key()] = axis.value()[i];
+            m.swept[axis.key()] = ap + "[" + std::to_string(i) + "]";
+            next.push_back(std::move(m));
+          }
+        }
+        members = std::move(next);
+      }
+    }
+    for (const Member& m : members) {
+      for (const auto& existing : config.scenarios) {
+        if (existing.name == m.name) ThrowAtPath(p, "scenario '" + m.name + "' is defined twice");
+      }
+      ScenarioDef sd{m.name, generator, m.params, description, JsonPath(p, "params")};
+      try {
+        DescribeScenario(sd);  // validates the parameters now, with their path
+      } catch (const std::invalid_argument& e) {
+        const std::string what = e.what();
+        for (const auto& [key, at] : m.swept) {
+          const std::string prefix = JsonPath(sd.params_path, key) + ":";
+          if (what.starts_with(prefix)) ThrowAtPath(at, what.substr(prefix.size() + 1));
+        }
+        throw;
+      }
+      config.scenarios.push_back(sd);
+      groups[item.key()].push_back(m.name);
+    }
+  }
+  return groups;
+}
+
+MatrixSpec ParseBlock(const Json& b, const std::string& path, const Config& config,
+                      const std::map<std::string, std::vector<std::string>>& groups,
+                      int default_repetitions) {
+  RequireObject(b, path);
+  RejectUnknownKeys(b, path, {"name", "controllers", "scenarios", "layers", "repetitions"});
+  MatrixSpec spec;
+  spec.repetitions = default_repetitions;
+  for (const char* key : {"controllers", "scenarios", "layers"}) {
+    if (!b.contains(key)) ThrowAtPath(JsonPath(path, key), "required");
+  }
+  spec.controllers = StringList(b["controllers"], JsonPath(path, "controllers"));
+  for (std::size_t i = 0; i < spec.controllers.size(); ++i) {
+    try {
+      controllers::FindController(spec.controllers[i]);
+    } catch (const std::invalid_argument& e) {
+      ThrowAtPath(JsonPath(path, "controllers") + "[" + std::to_string(i) + "]", e.what());
+    }
+  }
+  const auto scenario_names = StringList(b["scenarios"], JsonPath(path, "scenarios"));
+  for (std::size_t i = 0; i < scenario_names.size(); ++i) {
+    const auto g = groups.find(scenario_names[i]);
+    if (g != groups.end()) {
+      spec.scenarios.insert(spec.scenarios.end(), g->second.begin(), g->second.end());
+      continue;
+    }
+    try {
+      config.Scenario(scenario_names[i]);
+    } catch (const std::invalid_argument& e) {
+      ThrowAtPath(JsonPath(path, "scenarios") + "[" + std::to_string(i) + "]", e.what());
+    }
+    spec.scenarios.push_back(scenario_names[i]);
+  }
+  const auto layer_names = StringList(b["layers"], JsonPath(path, "layers"));
+  for (std::size_t i = 0; i < layer_names.size(); ++i) {
+    controllers::ActuationLayer layer{};
+    if (!plant::EnumFromString(layer_names[i], layer)) {
+      ThrowAtPath(JsonPath(path, "layers") + "[" + std::to_string(i) + "]",
+                  "unknown actuation layer '" + layer_names[i] + "'; known layers: " +
+                      plant::EnumChoices<controllers::ActuationLayer>());
+    }
+    spec.layers.push_back(layer);
+  }
+  if (b.contains("repetitions")) spec.repetitions = PositiveInt(b["repetitions"], JsonPath(path, "repetitions"));
+  return spec;
+}
+
+}  // namespace
+
+MatrixDefinition ParseMatrix(const Json& j, const std::string& source, Config& config) {
+  try {
+    RequireObject(j, "$");
+    const std::set<std::string> block_keys{"controllers", "scenarios", "layers", "repetitions"};
+    RejectUnknownKeys(j, "$",
+                      {"name", "duration_s", "settle_s", "seed", "repetitions", "parameters",
+                       "scenarios", "blocks", "controllers", "layers"});
+    MatrixDefinition m;
+    m.name = OptionalString(j, "name", "$", "matrix");
+    if (j.contains("parameters")) {
+      config = ParseConfig(j["parameters"], config, {plant::Provenance::kAssumed, "matrix file " + source},
+                           "$.parameters");
+    }
+    if (j.contains("seed")) {
+      if (!j["seed"].is_number_unsigned()) ThrowAtPath("$.seed", "expected a non-negative integer");
+      config.seed = j["seed"].get<std::uint64_t>();
+    }
+    for (const char* key : {"duration_s", "settle_s"}) {
+      if (!j.contains(key)) continue;
+      if (!j[key].is_number()) ThrowAtPath(JsonPath("$", key), "expected a number, got " + controllers::ValueText(j[key]));
+      (std::string(key) == "duration_s" ? config.spec.sim.duration_s : config.spec.sim.settle_s) =
+          j[key].get<double>();
+    }
+    try {
+      config.spec.Validate();
+    } catch (const std::invalid_argument& e) {
+      ThrowAtPath("$", e.what());
+    }
+    const int repetitions = j.contains("repetitions") ? PositiveInt(j["repetitions"], "$.repetitions") : 1;
+    // "scenarios" is a definitions object when blocks are given, a name list otherwise
+    std::map<std::string, std::vector<std::string>> groups;
+    if (j.contains("blocks")) {
+      if (j.contains("scenarios")) groups = AddScenarios(j["scenarios"], "$.scenarios", config);
+      const Json& blocks = j["blocks"];
+      if (!blocks.is_array() || blocks.empty()) ThrowAtPath("$.blocks", "expected a non-empty array of blocks");
+      for (std::size_t i = 0; i < blocks.size(); ++i) {
+        const std::string path = "$.blocks[" + std::to_string(i) + "]";
+        m.blocks.push_back(ParseBlock(blocks[i], path, config, groups, repetitions));
+        m.block_names.push_back(OptionalString(blocks[i], "name", path, "block" + std::to_string(i)));
+      }
+    } else {
+      Json block = Json::object();
+      for (const auto& key : block_keys) {
+        if (j.contains(key) && key != "repetitions") block[key] = j[key];
+      }
+      m.blocks.push_back(ParseBlock(block, "$", config, groups, repetitions));
+      m.block_names.push_back(m.name);
+    }
+    return m;
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(source + ": " + e.what());
+  }
+}
+
+MatrixDefinition LoadMatrixFile(const std::string& path, Config& config) {
+  return ParseMatrix(ReadJsonFile(path), path, config);
+}
+
+const char* DefaultMatrixJson() {
+  return R"json({
+  "name": "default",
+  "duration_s": 50,
+  "settle_s": 1,
+  "repetitions": 3,
+  "scenarios": {
+    "iso": {"generator": "iso_filtered",
+            "description": "ISO 8608 class and speed grid (filtered white noise)",
+            "sweep": {"iso_class": ["B", "C", "D"], "speed_m_per_s": [10, 20, 30]}},
+    "chirp": {"generator": "chirp", "description": "0.5-20 Hz logarithmic sweep, 10 mm"},
+    "bump": {"generator": "bump", "description": "50 mm x 1 m cosine bump at 5 m/s"},
+    "paper_hil": {"generator": "sine",
+                  "description": "the paper's HIL experiment: 0.03 sin(4 pi t) m on the emulated bench"}
+  },
+  "blocks": [
+    {"name": "roads",
+     "controllers": ["passive", "smc", "fuzzy_smc", "skyhook_backstepping", "backstepping_smc"],
+     "scenarios": ["paper_road", "iso", "hil_sine", "chirp", "bump"],
+     "layers": ["mr"]},
+    {"name": "baselines",
+     "controllers": ["passive", "skyhook_onoff", "skyhook_continuous", "groundhook",
+                     "hybrid_skyhook_groundhook", "add", "sh_add", "lqr_clipped"],
+     "scenarios": ["paper_road", "iso", "hil_sine", "chirp", "bump"],
+     "layers": ["mr"]},
+    {"name": "paper_hil",
+     "controllers": ["passive", "backstepping_smc"],
+     "scenarios": ["paper_hil"],
+     "layers": ["hil"]}
+  ]
+})json";
+}
+
+MatrixDefinition DefaultMatrixDefinition(Config& config) {
+  return ParseMatrix(Json::parse(DefaultMatrixJson()), "default matrix", config);
+}
+
+void FilterMatrix(MatrixDefinition& m, const std::vector<std::string>& controllers,
+                  const std::vector<std::string>& scenarios,
+                  const std::optional<std::vector<controllers::ActuationLayer>>& layers,
+                  std::optional<int> repetitions) {
+  auto check = [](const std::vector<std::string>& wanted, const std::set<std::string>& present,
+                  const char* what) {
+    for (const auto& w : wanted) {
+      if (present.count(w) == 0) {
+        std::string list;
+        for (const auto& p : present) list += (list.empty() ? "" : ", ") + p;
+        throw std::invalid_argument(std::string("unknown ") + what + " '" + w + "' for this matrix; its " +
+                                    what + "s: " + list);
+      }
+    }
+  };
+  std::set<std::string> all_controllers, all_scenarios;
+  for (const auto& b : m.blocks) {
+    all_controllers.insert(b.controllers.begin(), b.controllers.end());
+    all_scenarios.insert(b.scenarios.begin(), b.scenarios.end());
+  }
+  check(controllers, all_controllers, "controller");
+  check(scenarios, all_scenarios, "scenario");
+  auto keep = [](std::vector<std::string>& names, const std::vector<std::string>& wanted) {
+    if (wanted.empty()) return;
+    std::erase_if(names, [&](const std::string& n) {
+      return std::find(wanted.begin(), wanted.end(), n) == wanted.end();
+    });
+  };
+  MatrixDefinition out{m.name, {}, {}};
+  for (std::size_t i = 0; i < m.blocks.size(); ++i) {
+    MatrixSpec b = m.blocks[i];
+    keep(b.controllers, controllers);
+    keep(b.scenarios, scenarios);
+    if (layers) b.layers = *layers;
+    if (repetitions) b.repetitions = *repetitions;
+    if (b.controllers.empty() || b.scenarios.empty()) continue;
+    out.blocks.push_back(b);
+    out.block_names.push_back(m.block_names[i]);
+  }
+  if (out.blocks.empty()) throw std::invalid_argument("the filters leave no run in the matrix");
+  m = std::move(out);
+}
+
+MatrixSpec Flatten(const MatrixDefinition& m) {
+  MatrixSpec out;
+  auto add = [](auto& to, const auto& from) {
+    for (const auto& v : from) {
+      if (std::find(to.begin(), to.end(), v) == to.end()) to.push_back(v);
+    }
+  };
+  out.repetitions = 1;
+  for (const auto& b : m.blocks) {
+    add(out.controllers, b.controllers);
+    add(out.scenarios, b.scenarios);
+    add(out.layers, b.layers);
+    out.repetitions = std::max(out.repetitions, b.repetitions);
+  }
+  return out;
+}
+
+std::vector<RunRecord> RunMatrixDefinition(const Config& config, const MatrixDefinition& m,
+                                           bool keep_series, int jobs, const ProgressFn& progress,
+                                           const RunControl& control) {
+  std::vector<MatrixSpec> blocks = m.blocks;
+  for (MatrixSpec& b : blocks) {
+    b.keep_series = keep_series;
+    b.jobs = jobs;
+  }
+  return RunBlocks(config, std::move(blocks), progress, control);
+}
+
+}  // namespace seatbench::bench

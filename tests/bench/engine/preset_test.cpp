@@ -1,0 +1,105 @@
+// Parameter presets and the provenance of overridden fields: a field set by a preset shows
+// the preset's label, one set by a parameter file shows Assumed and the file, and results
+// and `list` no longer show the default's label for either.
+#include <catch2/catch.hpp>
+#include <filesystem>
+
+#include "bench/engine/preset.hpp"
+#include "tests/bench/cli_runner.hpp"
+
+using namespace seatbench::bench;
+using Catch::Matchers::Contains;
+using namespace seatbench::testing;  // RunCli, Scratch, WriteFile (cli_runner.hpp)
+
+namespace {
+
+const char* kPresetText = R"({
+  "preset": "test_fit", "doc": "a fitted seat mass and road",
+  "parameters": {"plant": {"m_s_kg": 95}, "scenarios": {"paper_road": {"intensity_q": 0.5}}},
+  "provenance": {"plant.m_s_kg": "Calibrated", "scenarios.paper_road.intensity_q": "Calibrated"},
+  "fit": {"objective": 0.25}})";
+
+std::string ErrorOf(const Json& j) {
+  try {
+    ParsePreset(j, "p.json");
+  } catch (const std::invalid_argument& e) {
+    return e.what();
+  }
+  return "";
+}
+
+}  // namespace
+
+TEST_CASE("the paper preset is the embedded defaults and marks nothing", "[preset]") {
+  const Config c = ApplyPreset(FindPreset("paper"), Config{});
+  CHECK(c.origins.empty());
+  CHECK(DescribeConfig(c, {"smc"}, {"paper_road"}) == DescribeConfig(Config{}, {"smc"}, {"paper_road"}));
+  CHECK_THAT(PresetNames(), Contains("paper"));
+}
+
+TEST_CASE("a preset's fields carry its label and name in the results", "[preset]") {
+  const Preset p = ParsePreset(Json::parse(kPresetText), "test");
+  const Config c = ApplyPreset(p, Config{});
+  CHECK(c.spec.plant.m_s_kg == 95.0);
+  const Json d = DescribeConfig(c, {}, {"paper_road"});
+  CHECK(d["plant"]["m_s_kg"]["provenance"] == "Calibrated");
+  CHECK(d["plant"]["m_s_kg"]["source"] == "preset test_fit");
+  CHECK(d["scenarios"]["paper_road"]["params"]["intensity_q"]["provenance"] == "Calibrated");
+  // untouched fields keep their default label and have no source
+  CHECK(d["plant"]["k_s_n_per_m"]["provenance"] == "Assumed");
+  CHECK_FALSE(d["plant"]["k_s_n_per_m"].contains("source"));
+  // the file format round-trips
+  CHECK(PresetJson(ParsePreset(PresetJson(p), "again")) == PresetJson(p));
+}
+
+TEST_CASE("a parameter file over a preset wins and is named as the source", "[preset]") {
+  const auto dir = Scratch("preset_params");
+  const std::string file =
+      WriteFile(dir / "mine.json", R"({"plant": {"m_s_kg": 70}, "controllers": {"smc": {"c1_per_s2": 30}}})");
+  const Config c = LoadConfigFile(file, ApplyPreset(ParsePreset(Json::parse(kPresetText), "test"), Config{}));
+  CHECK(c.spec.plant.m_s_kg == 70.0);
+  const Json d = DescribeConfig(c, {"smc"}, {"paper_road"});
+  CHECK(d["plant"]["m_s_kg"]["provenance"] == "Assumed");
+  CHECK(d["plant"]["m_s_kg"]["source"] == "params file " + file);
+  // a Paper gain set by the user is no longer labelled Paper
+  CHECK(DescribeConfig(Config{}, {"smc"}, {})["controllers"]["smc"]["c1_per_s2"]["provenance"] == "Paper");
+  CHECK(d["controllers"]["smc"]["c1_per_s2"]["provenance"] == "Assumed");
+  CHECK(d["controllers"]["smc"]["c1_per_s2"]["source"] == "params file " + file);
+  CHECK(d["scenarios"]["paper_road"]["params"]["intensity_q"]["source"] == "preset test_fit");
+}
+
+TEST_CASE("bad presets name the file and the JSON path", "[preset][bad-input]") {
+  Json j = Json::parse(kPresetText);
+  j["provenance"].erase("plant.m_s_kg");
+  CHECK_THAT(ErrorOf(j), Contains("p.json: $.provenance: no label for plant.m_s_kg"));
+  j = Json::parse(kPresetText);
+  j["provenance"]["plant.m_s_kg"] = "Guessed";
+  CHECK_THAT(ErrorOf(j), Contains("$.provenance.plant.m_s_kg: expected one of Paper, Derived"));
+  j = Json::parse(kPresetText);
+  j["provenance"]["plant.k_s_n_per_m"] = "Calibrated";
+  CHECK_THAT(ErrorOf(j), Contains("plant.k_s_n_per_m: labels a field the parameters do not set"));
+  j = Json::parse(kPresetText);
+  j["parameters"]["plant"]["m_s_kg"] = -1;
+  CHECK_THAT(ErrorOf(j), Contains("$.plant.m_s_kg"));
+  j = Json::parse(kPresetText);
+  j["extra"] = 1;
+  CHECK_THAT(ErrorOf(j), Contains("$.extra: unknown key"));
+}
+
+TEST_CASE("an unknown preset exits 2 naming the known ones and writes nothing", "[preset][bad-input][cli]") {
+  const auto dir = Scratch("preset_unknown");
+  const auto r = RunCli("reproduce --preset paper_typo --duration 2 --out " + (dir / "out").string());
+  CHECK(r.exit_code == 2);
+  CHECK_THAT(r.output, Contains("unknown preset 'paper_typo'; known presets: paper"));
+  CHECK_FALSE(std::filesystem::exists(dir / "out"));
+}
+
+TEST_CASE("list shows the provenance of a preset's and a file's fields", "[preset][cli]") {
+  const auto dir = Scratch("preset_list");
+  const std::string preset = WriteFile(dir / "fit.json", kPresetText);
+  const std::string params = WriteFile(dir / "mine.json", R"({"plant": {"k_s_n_per_m": 12000}})");
+  const auto r = RunCli("list parameters --preset " + preset + " --params " + params);
+  REQUIRE(r.exit_code == 0);
+  CHECK_THAT(r.output, Contains("m_s_kg = 95.0 kg in (0, inf) [Calibrated, preset test_fit]"));
+  CHECK_THAT(r.output, Contains("k_s_n_per_m = 12000.0 N/m in [0, inf) [Assumed, params file " + params + "]"));
+}

@@ -1,0 +1,213 @@
+// report.html: its sections, the note when gnuplot is missing or fails, and — only
+// where gnuplot is installed — the embedded figures and their determinism.
+#include "bench/report/html_report.hpp"
+
+#include <catch2/catch.hpp>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <optional>
+#include <sstream>
+#include <string>
+
+#include "bench/report/gnuplot.hpp"
+#include "bench/report/tables.hpp"
+#include "bench/studies/matrix.hpp"
+#include "tests/bench/cli_runner.hpp"
+
+using namespace seatbench::bench;
+using Catch::Matchers::Contains;
+using Catch::Matchers::WithinAbs;
+
+namespace {
+
+constexpr const char* kMissingGnuplot = "/nonexistent/seatbench-test/gnuplot";
+
+Config ShortConfig() {
+  Config c;
+  c.spec.sim.duration_s = 4.0;
+  return c;
+}
+
+// passive and backstepping_smc on paper_road (2 seeds) and hil_sine, layer mr
+struct SmallJob {
+  Config config = ShortConfig();
+  std::vector<RunPlot> plots;
+  std::vector<RunRecord> records;
+  SmallJob() {
+    MatrixSpec m = DefaultMatrix();
+    m.controllers = {"passive", "backstepping_smc"};
+    m.scenarios = {"paper_road", "hil_sine"};
+    m.repetitions = 2;
+    records = RunMatrix(config, m, CollectRunPlots(config, plots));
+  }
+};
+
+const SmallJob& Job() {
+  static const SmallJob job;
+  return job;
+}
+
+HtmlReport Render(const std::string& gnuplot, std::ostream* warnings = nullptr,
+                  const std::vector<RunPlot>& plots = Job().plots, int jobs = 1) {
+  ReportOptions o;
+  o.title = "test report";
+  o.gnuplot = gnuplot;
+  o.jobs = jobs;
+  o.sections = {{"tables", "Tables 3-5", PaperTables(Job().records)}};
+  o.warnings = warnings;
+  return RenderHtmlReport(Job().config, Job().records, plots, o);
+}
+
+bool GnuplotInstalled() { return RunGnuplot(GnuplotCommand(), "", {}, {}).ok; }
+
+// sets an environment variable for the scope, then restores it
+class ScopedEnv {
+ public:
+  ScopedEnv(const char* name, const char* value) : name_(name) {
+    if (const char* old = std::getenv(name)) old_ = old;
+    ::setenv(name, value, 1);
+  }
+  ~ScopedEnv() {
+    if (old_) {
+      ::setenv(name_, old_->c_str(), 1);
+    } else {
+      ::unsetenv(name_);
+    }
+  }
+  ScopedEnv(const ScopedEnv&) = delete;
+  ScopedEnv& operator=(const ScopedEnv&) = delete;
+
+ private:
+  const char* name_;
+  std::optional<std::string> old_;
+};
+
+std::string ReadText(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream out;
+  out << in.rdbuf();
+  return out.str();
+}
+
+}  // namespace
+
+TEST_CASE("plot data is collected for the first repetition only, without keeping series", "[report]") {
+  const SmallJob& job = Job();
+  REQUIRE(job.records.size() == 6);
+  for (const RunRecord& r : job.records) CHECK(r.series.size() == 0);
+  REQUIRE(job.plots.size() == 4);
+  for (const RunPlot& p : job.plots) {
+    INFO(p.scenario << " " << p.controller);
+    CHECK(p.time_s.size() == 3000);  // 3 s after the 1 s settle, at 1 kHz
+    CHECK_THAT(p.time_s.front(), WithinAbs(1.0, 1e-9));
+    CHECK(p.seat_accel_psd.segment_length == 3000);
+    CHECK(p.seat_vel_m_per_s.size() == p.time_s.size());
+    CHECK(p.produced_force_n.size() == p.time_s.size());
+  }
+}
+
+TEST_CASE("without gnuplot the report has every section and a note", "[report]") {
+  std::ostringstream warnings;
+  const HtmlReport r = Render(kMissingGnuplot, &warnings);
+  CHECK_FALSE(r.has_figures);
+  CHECK_THAT(r.note, Contains("gnuplot-nox") && Contains(kMissingGnuplot));
+  CHECK_THAT(warnings.str(), Contains("report.html") && Contains("gnuplot-nox"));
+  for (const char* id : {"summary", "comfort", "figures", "tables", "definitions", "figures-note"}) {
+    INFO(id);
+    CHECK_THAT(r.html, Contains(std::string("id=\"") + id + "\""));
+  }
+  CHECK_THAT(r.html, Contains("<!DOCTYPE html>") && Contains("</html>"));
+  CHECK_THAT(r.html, Contains("<th>a_w (m/s^2)</th>") && Contains("<th>SEAT (%)</th>") &&
+                         Contains("<td>backstepping_smc</td>") && Contains("Table 4"));
+  CHECK_THAT(r.html, !Contains("<img"));
+}
+
+TEST_CASE("the gnuplot binary can be named by SEATBENCH_GNUPLOT", "[report]") {
+  const ScopedEnv env(kGnuplotEnv, kMissingGnuplot);
+  CHECK(GnuplotCommand() == kMissingGnuplot);
+  CHECK(GnuplotCommand("/usr/local/bin/gnuplot") == "/usr/local/bin/gnuplot");
+  const HtmlReport r = Render("");
+  CHECK_FALSE(r.has_figures);
+  CHECK_THAT(r.note, Contains(kMissingGnuplot));
+}
+
+TEST_CASE("a failing gnuplot gives a note, not an error", "[report]") {
+  const HtmlReport r = Render("false");  // exits 1 without writing anything
+  CHECK_FALSE(r.has_figures);
+  CHECK_THAT(r.note, Contains("gnuplot failed"));
+  CHECK_THAT(r.html, Contains("id=\"comfort\""));
+}
+
+TEST_CASE("with gnuplot the figures are embedded and deterministic", "[report][gnuplot]") {
+  if (!GnuplotInstalled()) {
+    WARN("gnuplot is not installed: figure checks skipped");
+    return;
+  }
+  const HtmlReport r = Render("");
+  REQUIRE(r.has_figures);
+  CHECK(r.note.empty());
+  for (const char* id : {"fig14-paper_road-mr", "fig11-paper_road-mr", "fig12-hil_sine-mr", "fig13-hil_sine-mr",
+                         "fig10-paper_road-mr", "fig18-paper_road-mr", "fig18-hil_sine-mr"}) {
+    INFO(id);
+    CHECK_THAT(r.html, Contains(std::string("<figure id=\"") + id + "\"><img"));
+  }
+  CHECK_THAT(r.html, Contains("src=\"data:image/png;base64,iVBORw0KGgo"));  // the PNG signature
+  CHECK_THAT(r.html, !Contains("id=\"figures-note\""));
+  CHECK(Render("").html == r.html);
+  // parallel runs finish in any order: the page does not depend on it
+  const std::vector<RunPlot> reversed(Job().plots.rbegin(), Job().plots.rend());
+  CHECK(Render("", nullptr, reversed).html == r.html);
+  // drawn by 2 or 3 gnuplot processes (parts of the script): the same page
+  CHECK(Render("", nullptr, Job().plots, 2).html == r.html);
+  CHECK(Render("", nullptr, Job().plots, 3).html == r.html);
+}
+
+TEST_CASE("comfort tables name every controller with its class", "[report]") {
+  const std::string md = ComfortTables(Job().records, Job().config.analysis);
+  CHECK_THAT(md, Contains("## Comfort: paper_road — layer mr (mean of 2 seeds)") &&
+                     Contains("## Comfort: hil_sine — layer mr"));
+  CHECK_THAT(md, Contains("| passive |") && Contains("| backstepping_smc |") && Contains("uncomfortable"));
+  CHECK_THAT(md, Contains("4-12 Hz RMS (m/s^2)") && Contains("0.5-80 Hz RMS") && Contains("stroke RMS (mm)"));
+}
+
+TEST_CASE("Markdown subset to HTML", "[report]") {
+  const std::string html = MarkdownToHtml("## A & B\n\n| x | y |\n|---|---|\n| 1 | <2> |\n\n- one\n- two\ntext\n", 1);
+  CHECK(html ==
+        "<h3>A &amp; B</h3>\n"
+        "<table>\n<thead><tr><th>x</th><th>y</th></tr></thead>\n<tbody>\n<tr><td>1</td><td>&lt;2&gt;</td></tr>\n"
+        "</tbody></table>\n"
+        "<ul>\n<li>one</li>\n<li>two</li>\n</ul>\n"
+        "<p>text</p>\n");
+}
+
+TEST_CASE("base64 (RFC 4648 test vectors)", "[report]") {
+  CHECK(Base64("").empty());
+  CHECK(Base64("f") == "Zg==");
+  CHECK(Base64("fo") == "Zm8=");
+  CHECK(Base64("foo") == "Zm9v");
+  CHECK(Base64("foobar") == "Zm9vYmFy");
+  CHECK(Base64(std::string("\xff\x00\x10", 3)) == "/wAQ");
+}
+
+TEST_CASE("run and reproduce write report.html next to summary.json", "[report][cli]") {
+  using seatbench::testing::RunCli;
+  const auto dir = seatbench::testing::Scratch("report");
+  {
+    const ScopedEnv env(kGnuplotEnv, kMissingGnuplot);
+    const auto r = RunCli("run --controllers passive,smc --scenarios hil_sine --duration 3 --out " +
+                          (dir / "no_gnuplot").string());
+    INFO(r.output);
+    REQUIRE(r.exit_code == 0);
+    CHECK_THAT(r.output, Contains("report.html: ") && Contains("gnuplot-nox"));
+    const std::string html = ReadText(dir / "no_gnuplot" / "report.html");
+    CHECK_THAT(html, Contains("id=\"figures-note\"") && Contains("gnuplot-nox") && Contains("<td>smc</td>"));
+  }
+  const auto r = RunCli("reproduce --duration 2 --out " + (dir / "reproduce").string());
+  INFO(r.output);
+  REQUIRE(r.exit_code == 0);
+  CHECK(std::filesystem::exists(dir / "reproduce" / "summary.json"));
+  const std::string html = ReadText(dir / "reproduce" / "report.html");
+  CHECK_THAT(html, Contains("id=\"reproduce\"") && Contains("ideal_semiactive"));
+  if (GnuplotInstalled()) CHECK_THAT(html, Contains("<figure id=\"fig14-paper_road-ideal_active\"><img"));
+}

@@ -1,0 +1,211 @@
+// Interrupted matrices and numerical faults, through the real binary: SIGINT after the
+// first run keeps the completed runs and writes a summary marked incomplete; `run
+// --resume` finishes it and the result equals an uninterrupted run; --resume refuses
+// what it cannot finish; a diverged run records where it stopped, the matrix goes on and
+// compare counts it as a regression. Atomic writes replace files and folders whole.
+#include <fcntl.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <catch2/catch.hpp>
+#include <chrono>
+#include <filesystem>
+#include <string>
+#include <thread>
+
+#include "bench/results/atomic_output.hpp"
+#include "bench/engine/config.hpp"
+#include "bench/results/results_io.hpp"
+#include "tests/bench/cli_runner.hpp"
+
+using Catch::Matchers::Contains;
+using namespace seatbench::testing;  // RunCli, Scratch, WriteFile (cli_runner.hpp)
+namespace fs = std::filesystem;
+namespace sb = seatbench::bench;
+
+extern char** environ;
+
+namespace {
+
+// three seeds of the paper road × three controllers: nine runs of 4 s
+std::string Matrix(const fs::path& dir, const std::string& controllers = R"("passive", "smc", "backstepping_smc")") {
+  return WriteFile(dir / ("matrix" + std::to_string(controllers.size()) + ".json"), R"({"name": "resume", "duration_s": 4, "settle_s": 0.5, "seed": 3,
+    "repetitions": 3, "controllers": [)" + controllers + R"(], "scenarios": ["paper_road"], "layers": ["mr"]})");
+}
+
+// runs seatbench with `args`, output to `log`; sends SIGINT once the log shows the first
+// finished run; returns the exit status
+int RunAndInterrupt(const std::vector<std::string>& args, const fs::path& log) {
+  std::vector<std::string> argv_text{SEATBENCH_CLI};
+  argv_text.insert(argv_text.end(), args.begin(), args.end());
+  std::vector<char*> argv;
+  argv.reserve(argv_text.size() + 1);
+  for (auto& a : argv_text) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  posix_spawn_file_actions_t files;
+  posix_spawn_file_actions_init(&files);
+  posix_spawn_file_actions_addopen(&files, 1, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  posix_spawn_file_actions_adddup2(&files, 1, 2);
+  pid_t pid = 0;
+  REQUIRE(posix_spawn(&pid, argv[0], &files, nullptr, argv.data(), environ) == 0);
+  posix_spawn_file_actions_destroy(&files);
+  // the progress line of the first run: "[1/9] ..."
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  bool started = false;
+  while (!started && std::chrono::steady_clock::now() < deadline) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+    started = seatbench::bench::ReadTextFile(log.string()).find("[1/") != std::string::npos;
+  }
+  ::kill(pid, SIGINT);
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  REQUIRE(started);
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+}  // namespace
+
+TEST_CASE("SIGINT keeps the completed runs, and --resume finishes the job as if uninterrupted", "[cli][resume]") {
+  const fs::path dir = Scratch("resume");
+  const std::string matrix = Matrix(dir);
+  const std::string out = (dir / "interrupted").string();
+  const int status = RunAndInterrupt({"run", "--matrix", matrix, "--jobs", "2", "--out", out}, dir / "log.txt");
+  INFO(sb::ReadTextFile((dir / "log.txt").string()));
+  REQUIRE(status == 130);
+  CHECK_THAT(sb::ReadTextFile((dir / "log.txt").string()), Contains("--resume " + out));
+
+  // completed runs kept, the others named, no tables of a partial job
+  const sb::ResultsDoc partial = sb::LoadResultsFile(out + "/summary.json");
+  CHECK_FALSE(partial.complete);
+  CHECK_FALSE(partial.runs.empty());
+  CHECK(partial.runs.size() + partial.missing_runs.size() == 9);
+  REQUIRE_FALSE(partial.missing_runs.empty());
+  for (const auto& r : partial.runs) CHECK(fs::exists(out + "/runs/" + r.key.scenario + "__" + r.key.controller + "__mr__rep" + std::to_string(r.key.repetition) + ".json"));
+  CHECK(fs::directory_iterator(out + "/runs") != fs::directory_iterator());
+  CHECK_FALSE(fs::exists(out + "/tables.md"));
+  // compare counts the missing runs
+  const CliResult full = RunCli("run --matrix " + matrix + " --jobs 1 --out " + (dir / "full").string());
+  REQUIRE(full.exit_code == 0);
+  CHECK(RunCli("compare --exact " + (dir / "full").string() + " " + out).exit_code == 1);
+
+  const CliResult resumed = RunCli("run --matrix " + matrix + " --jobs 1 --resume " + out);
+  INFO(resumed.output);
+  REQUIRE(resumed.exit_code == 0);
+  const sb::ResultsDoc done = sb::LoadResultsFile(out + "/summary.json");
+  CHECK(done.complete);
+  CHECK(done.runs.size() == 9);
+  CHECK(fs::exists(out + "/tables.md"));
+  // every metric bitwise, the runs in the same order
+  const CliResult same = RunCli("compare --exact " + (dir / "full").string() + " " + out);
+  INFO(same.output);
+  CHECK(same.exit_code == 0);
+  const sb::ResultsDoc reference = sb::LoadResultsFile((dir / "full/summary.json").string());
+  REQUIRE(reference.runs.size() == done.runs.size());
+  for (std::size_t i = 0; i < done.runs.size(); ++i) CHECK(done.runs[i].key == reference.runs[i].key);
+  std::size_t files = 0;
+  for (const auto& e : fs::directory_iterator(out + "/runs")) files += e.is_regular_file() ? 1 : 0;
+  CHECK(files == 9);
+
+  SECTION("a complete folder, another matrix, another seed or no folder: exit 2, named") {
+    const CliResult complete = RunCli("run --matrix " + matrix + " --resume " + out);
+    CHECK(complete.exit_code == 2);
+    CHECK_THAT(complete.output, Contains(out) && Contains("complete"));
+    const CliResult none = RunCli("run --matrix " + matrix + " --resume " + (dir / "nowhere").string());
+    CHECK(none.exit_code == 2);
+    CHECK_THAT(none.output, Contains("nowhere") && Contains("no such folder"));
+    const CliResult not_results = RunCli("run --matrix " + matrix + " --resume " + dir.string());
+    CHECK(not_results.exit_code == 2);
+    CHECK_THAT(not_results.output, Contains("no summary.json"));
+
+    // a fresh interrupted folder, then resumed by other jobs
+    const std::string again = (dir / "again").string();
+    REQUIRE(RunAndInterrupt({"run", "--matrix", matrix, "--jobs", "1", "--out", again}, dir / "log2.txt") == 130);
+    const std::string other = Matrix(dir, R"("passive", "smc")");
+    const CliResult other_matrix = RunCli("run --matrix " + other + " --resume " + again);
+    CHECK(other_matrix.exit_code == 2);
+    CHECK_THAT(other_matrix.output, Contains(again) && Contains("runs differ"));
+    const CliResult other_seed = RunCli("run --matrix " + matrix + " --seed 4 --resume " + again);
+    CHECK(other_seed.exit_code == 2);
+    CHECK_THAT(other_seed.output, Contains("runs differ") && Contains("seed"));
+    const CliResult other_duration = RunCli("run --matrix " + matrix + " --duration 3 --resume " + again);
+    CHECK(other_duration.exit_code == 2);
+    CHECK_THAT(other_duration.output, Contains("parameters differ") && Contains("simulation"));
+    const CliResult series = RunCli("run --matrix " + matrix + " --save-series --resume " + again);
+    CHECK(series.exit_code == 2);
+    CHECK_THAT(series.output, Contains("without --save-series"));
+    // refused resumptions leave the folder as it was
+    CHECK_FALSE(sb::LoadResultsFile(again + "/summary.json").complete);
+  }
+}
+
+TEST_CASE("a diverged run records where it stopped, the matrix goes on, compare fails", "[cli][faults]") {
+  const fs::path dir = Scratch("faults");
+  const std::string matrix = WriteFile(dir / "matrix.json", R"({"name": "faults", "duration_s": 2, "settle_s": 0.5,
+    "controllers": ["passive", "smc"], "scenarios": ["paper_road", "hil_sine"], "layers": ["mr"]})");
+  const std::string ok = (dir / "ok").string();
+  REQUIRE(RunCli("run --matrix " + matrix + " --out " + ok).exit_code == 0);
+  // a 2 cm bound: the tyre velocity passes it within milliseconds on both roads; every
+  // run still runs and is reported
+  const std::string params = WriteFile(dir / "tight.json", R"({"simulation": {"divergence_bound_si": 0.02}})");
+  const std::string bad = (dir / "bad").string();
+  const CliResult r = RunCli("run --matrix " + matrix + " --params " + params + " --out " + bad);
+  INFO(r.output);
+  CHECK(r.exit_code == 1);
+  CHECK_THAT(r.output, Contains("DIVERGED") && Contains("divergence_bound_si"));
+
+  const sb::Json summary = sb::ParseJsonText(sb::ReadTextFile(bad + "/summary.json"), "summary.json");
+  CHECK(summary["complete"] == true);
+  REQUIRE(summary["runs"].size() == 4);
+  std::vector<std::string> failed;
+  for (const auto& run : summary["runs"]) {
+    if (run["status"] == "ok") {
+      CHECK_FALSE(run.contains("failure"));
+      continue;
+    }
+    failed.push_back(run["scenario"].get<std::string>() + "/" + run["controller"].get<std::string>() + "/mr/rep0");
+    const sb::Json& f = run["failure"];
+    CHECK(f["time_s"].get<double>() > 0.0);
+    CHECK(f["time_s"].get<double>() < 2.0);
+    double largest = 0.0;
+    for (const auto& v : f["state"]) largest = std::max(largest, std::abs(v.get<double>()));
+    CHECK(largest > 0.02);
+  }
+  CHECK(failed.size() == 4);
+  CHECK(summary["failed_runs"] == sb::Json(failed));
+  CHECK_THAT(sb::ReadTextFile(bad + "/tables.md"), Contains("## Failed runs") && Contains(failed[0]));
+  // the run file carries the failure too
+  const sb::ResultsDoc run = sb::LoadResultsFile(bad + "/runs/hil_sine__smc__mr__rep0.json");
+  CHECK(run.runs[0].status == "diverged");
+  CHECK(run.runs[0].failure.time_s > 0.0);
+
+  const CliResult c = RunCli("compare --exact " + ok + " " + bad);
+  CHECK(c.exit_code == 1);
+  CHECK_THAT(c.output, Contains("diverged"));
+  // a bound outside its range is bad input
+  const std::string zero = WriteFile(dir / "zero.json", R"({"simulation": {"divergence_bound_si": 0}})");
+  const CliResult z = RunCli("run --matrix " + matrix + " --params " + zero + " --out " + (dir / "z").string());
+  CHECK(z.exit_code == 2);
+  CHECK_THAT(z.output, Contains("divergence_bound_si") && Contains("(0, inf)"));
+  CHECK_FALSE(fs::exists(dir / "z"));
+}
+
+TEST_CASE("atomic writes replace a file or a folder whole and leave no temporary behind", "[atomic]") {
+  const fs::path dir = Scratch("atomic");
+  const std::string file = (dir / "sub" / "a.txt").string();
+  sb::WriteFileAtomic(file, "one");
+  sb::WriteFileAtomic(file, "two");
+  CHECK(sb::ReadTextFile(file) == "two");
+  sb::WriteResultsDir((dir / "out").string(), {{"summary.json", "{}"}, {"runs/x.json", "1"}});
+  sb::WriteResultsDir((dir / "out").string(), {{"summary.json", "[]"}});
+  CHECK(sb::ReadTextFile((dir / "out/summary.json").string()) == "[]");
+  CHECK_FALSE(fs::exists(dir / "out/runs"));
+  std::size_t entries = 0;
+  for (const auto& e : fs::directory_iterator(dir)) {
+    CHECK(e.path().filename().string()[0] != '.');
+    ++entries;
+  }
+  CHECK(entries == 2);  // sub, out
+  CHECK_THROWS_WITH(sb::WriteFileAtomic((dir / "sub" / "a.txt" / "b").string(), "x"), Contains("a.txt/b"));
+}

@@ -1,0 +1,194 @@
+// Scenario matrix files: the embedded default, sweeps, filters, and strict errors.
+#include <bit>
+#include <catch2/catch.hpp>
+#include <cstdint>
+#include <set>
+
+#include "bench/studies/matrix_file.hpp"
+
+using namespace seatbench::bench;
+using Catch::Matchers::Contains;
+
+namespace {
+
+std::string ErrorOf(const std::string& text) {
+  Config config;
+  try {
+    ParseMatrix(Json::parse(text), "m.json", config);
+  } catch (const std::invalid_argument& e) {
+    return e.what();
+  }
+  return "";
+}
+
+// the same keys and bit patterns (a NaN metric, e.g. a voltage under an ideal layer, equals itself)
+bool SameBits(const Metrics& a, const Metrics& b) {
+  if (a.size() != b.size()) return false;
+  for (auto i = a.begin(), j = b.begin(); i != a.end(); ++i, ++j) {
+    if (i->first != j->first || std::bit_cast<std::uint64_t>(i->second) != std::bit_cast<std::uint64_t>(j->second)) return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+TEST_CASE("the default matrix has the issue's grid", "[matrix-file]") {
+  Config config;
+  const MatrixDefinition m = DefaultMatrixDefinition(config);
+  REQUIRE(m.blocks.size() == 3);
+  const MatrixSpec& roads = m.blocks[0];
+  CHECK(roads.controllers.size() == 5);
+  CHECK(roads.repetitions == 3);
+  // paper road, 9 ISO class × speed members, HIL sine, chirp, bump
+  CHECK(roads.scenarios.size() == 13);
+  CHECK(std::find(roads.scenarios.begin(), roads.scenarios.end(), "iso_D_30") != roads.scenarios.end());
+  CHECK(config.Scenario("iso_C_20").params.at("speed_m_per_s") == 20);
+  CHECK(config.Scenario("iso_C_20").params.at("iso_class") == "C");
+  // random roads run over 3 seeds, the deterministic ones once
+  CHECK(CountRuns(config, roads) == std::size_t{5} * (3 + 9 * 3 + 3));
+  // the extra baselines and passive on the same roads, seeds and layer
+  const MatrixSpec& baselines = m.blocks[1];
+  CHECK(m.block_names[1] == "baselines");
+  CHECK(baselines.controllers.size() == 8);
+  CHECK(baselines.controllers.front() == "passive");
+  CHECK(baselines.scenarios == roads.scenarios);
+  CHECK(baselines.layers == roads.layers);
+  CHECK(baselines.repetitions == roads.repetitions);
+  CHECK(m.blocks[2].layers == std::vector{seatbench::controllers::ActuationLayer::kHil});
+  CHECK(config.spec.sim.duration_s == 50.0);
+}
+
+TEST_CASE("a run two blocks share is kept once, and progress counts it once", "[matrix-file]") {
+  Config config;
+  const MatrixDefinition m = ParseMatrix(Json::parse(R"({
+      "duration_s": 2, "repetitions": 1,
+      "blocks": [{"controllers": ["smc"], "scenarios": ["hil_sine", "paper_road"], "layers": ["mr"]},
+                 {"controllers": ["skyhook_onoff"], "scenarios": ["hil_sine"], "layers": ["mr"]}]})"),
+                                         "m.json", config);
+  std::size_t calls = 0, last_done = 0, last_total = 0;
+  const auto runs = RunMatrixDefinition(config, m, false, 1, [&](std::size_t done, std::size_t total, const RunRecord&) {
+    ++calls;
+    last_done = done;
+    last_total = total;
+  });
+  // block 0: passive and smc on two roads; block 1 adds skyhook_onoff, its passive is block 0's
+  REQUIRE(runs.size() == 5);
+  CHECK(calls == 5);
+  CHECK(last_done == 5);
+  CHECK(last_total == 5);
+  int passive_hil = 0;
+  for (const auto& r : runs) passive_hil += r.controller == "passive" && r.scenario == "hil_sine";
+  CHECK(passive_hil == 1);
+  // the block-1 run still has its reductions against the shared passive run
+  for (const auto& r : runs) {
+    if (r.controller == "skyhook_onoff") CHECK(r.metrics.count("seat_accel_rms_m_per_s2_reduction_pct") == 1);
+  }
+}
+
+TEST_CASE("blocks run as one pool: any --jobs gives the same records, a shared run equals its own", "[matrix-file][determinism]") {
+  Config config;
+  const MatrixDefinition m = ParseMatrix(Json::parse(R"({
+      "duration_s": 2, "repetitions": 2,
+      "blocks": [{"controllers": ["smc", "skyhook_backstepping"], "scenarios": ["paper_road", "hil_sine"], "layers": ["mr", "ideal_semiactive"]},
+                 {"controllers": ["groundhook"], "scenarios": ["paper_road"], "layers": ["mr"]}]})"),
+                                         "m.json", config);
+  std::vector<std::size_t> done_seen;
+  std::set<std::size_t> totals;
+  const auto serial = RunMatrixDefinition(config, m, false, 1);
+  const auto parallel = RunMatrixDefinition(config, m, false, 2, [&](std::size_t done, std::size_t total, const RunRecord&) {
+    done_seen.push_back(done);
+    totals.insert(total);
+  });
+  // block 0: 3 controllers x (2 paper_road seeds + 1 hil_sine) x 2 layers; block 1 adds groundhook on 2 roads
+  REQUIRE(serial.size() == 3 * 3 * 2 + 2);
+  REQUIRE(parallel.size() == serial.size());
+  for (std::size_t i = 0; i < serial.size(); ++i) {
+    INFO(i << ": " << serial[i].controller << " on " << serial[i].scenario);
+    CHECK(parallel[i].controller == serial[i].controller);
+    CHECK(parallel[i].scenario == serial[i].scenario);
+    CHECK(parallel[i].layer == serial[i].layer);
+    CHECK(parallel[i].repetition == serial[i].repetition);
+    CHECK(parallel[i].block == serial[i].block);
+    CHECK(SameBits(parallel[i].metrics, serial[i].metrics));
+  }
+  // progress: one count over both blocks, in order, with one total
+  REQUIRE(done_seen.size() == serial.size());
+  for (std::size_t i = 0; i < done_seen.size(); ++i) CHECK(done_seen[i] == i + 1);
+  CHECK(totals == std::set<std::size_t>{serial.size()});
+  // block 1 run alone (its own passive run) gives groundhook the same metrics and reductions
+  MatrixDefinition alone = m;
+  alone.blocks.erase(alone.blocks.begin());
+  alone.block_names.erase(alone.block_names.begin());
+  const auto own = RunMatrixDefinition(config, alone, false, 1);
+  std::size_t compared = 0;
+  for (const auto& r : own) {
+    if (r.controller != "groundhook") continue;
+    for (const auto& s : serial) {
+      if (s.controller == r.controller && s.repetition == r.repetition) {
+        CHECK(SameBits(s.metrics, r.metrics));
+        CHECK(s.block == 1);
+        ++compared;
+      }
+    }
+  }
+  CHECK(compared == 2);
+}
+
+TEST_CASE("filters keep the named controllers and scenarios", "[matrix-file]") {
+  Config config;
+  MatrixDefinition m = DefaultMatrixDefinition(config);
+  FilterMatrix(m, {"backstepping_smc"}, {"paper_road", "paper_hil"}, std::nullopt, 1);
+  REQUIRE(m.blocks.size() == 2);
+  CHECK(m.blocks[0].scenarios == std::vector<std::string>{"paper_road"});
+  CHECK(m.blocks[0].controllers == std::vector<std::string>{"backstepping_smc"});
+  CHECK(m.blocks[0].repetitions == 1);
+  Config c2;
+  MatrixDefinition m2 = DefaultMatrixDefinition(c2);
+  CHECK_THROWS_WITH(FilterMatrix(m2, {}, {"moon"}, std::nullopt, std::nullopt),
+                    Contains("moon") && Contains("iso_B_10"));
+}
+
+TEST_CASE("a single-block matrix file runs and counts", "[matrix-file]") {
+  Config config;
+  const MatrixDefinition m = ParseMatrix(Json::parse(R"({
+      "duration_s": 3, "controllers": ["passive", "smc"], "scenarios": ["hil_sine"], "layers": ["mr", "hil"]})"),
+                                         "m.json", config);
+  const auto runs = RunMatrixDefinition(config, m, false);
+  CHECK(runs.size() == 4);
+  CHECK(config.spec.sim.duration_s == 3.0);
+}
+
+TEST_CASE("bad matrix files name the file and the JSON path", "[matrix-file][bad-input]") {
+  CHECK_THAT(ErrorOf(R"({"controlers": ["smc"]})"), Contains("m.json") && Contains("$.controlers"));
+  CHECK_THAT(ErrorOf(R"({"controllers": "smc", "scenarios": ["paper_road"], "layers": ["mr"]})"),
+             Contains("$.controllers") && Contains("array"));
+  CHECK_THAT(ErrorOf(R"({"controllers": [], "scenarios": ["paper_road"], "layers": ["mr"]})"),
+             Contains("$.controllers") && Contains("non-empty"));
+  CHECK_THAT(ErrorOf(R"({"controllers": ["smc"], "scenarios": ["paper_road"], "layers": ["warp"]})"),
+             Contains("$.layers[0]") && Contains("warp"));
+  CHECK_THAT(ErrorOf(R"({"controllers": ["smcx"], "scenarios": ["paper_road"], "layers": ["mr"]})"),
+             Contains("$.controllers[0]") && Contains("smcx"));
+  CHECK_THAT(ErrorOf(R"({"scenarios": {"r": {"generator": "fractal"}},
+                         "blocks": [{"controllers": ["smc"], "scenarios": ["r"], "layers": ["mr"]}]})"),
+             Contains("$.scenarios.r.generator") && Contains("fractal") && Contains("iso_filtered"));
+  CHECK_THAT(ErrorOf(R"({"scenarios": {"r": {"generator": "iso_filtered", "sweep": {"speed_m_per_s": []}}},
+                         "blocks": [{"controllers": ["smc"], "scenarios": ["r"], "layers": ["mr"]}]})"),
+             Contains("$.scenarios.r.sweep.speed_m_per_s") && Contains("non-empty"));
+  // an error on a swept value names the sweep entry, not `params`
+  CHECK_THAT(ErrorOf(R"({"scenarios": {"r": {"generator": "iso_filtered", "params": {"iso_class": "C"},
+                                             "sweep": {"speed_m_per_s": [10, -5]}}},
+                         "blocks": [{"controllers": ["smc"], "scenarios": ["r"], "layers": ["mr"]}]})"),
+             Contains("$.scenarios.r.sweep.speed_m_per_s[1]:") && Contains("-5") && !Contains("params"));
+  CHECK_THAT(ErrorOf(R"({"scenarios": {"r": {"generator": "iso_filtered",
+                                             "sweep": {"iso_class": ["C", 4]}}},
+                         "blocks": [{"controllers": ["smc"], "scenarios": ["r"], "layers": ["mr"]}]})"),
+             Contains("$.scenarios.r.sweep.iso_class[1]:") && Contains("A, B"));
+  CHECK_THAT(ErrorOf(R"({"scenarios": {"r": {"generator": "iso_filtered", "params": {"iso_class": "Z"}}},
+                         "blocks": [{"controllers": ["smc"], "scenarios": ["r"], "layers": ["mr"]}]})"),
+             Contains("iso_class") && Contains("A, B"));
+  CHECK_THAT(ErrorOf(R"({"duration_s": "long", "controllers": ["smc"], "scenarios": ["paper_road"], "layers": ["mr"]})"),
+             Contains("$.duration_s"));
+  CHECK_THAT(ErrorOf(R"({"blocks": []})"), Contains("$.blocks"));
+  CHECK_THAT(ErrorOf(R"({"controllers": ["smc"], "scenarios": ["paper_road"], "layers": ["mr"], "repetitions": 0})"),
+             Contains("$.repetitions"));
+}
