@@ -15,7 +15,6 @@ option(SEATBENCH_BUILD_TESTS "Build the Catch2 test suite" ON)
 option(SEATBENCH_BUILD_BENCHMARKS "Build the Google Benchmark suite" ON)
 option(SEATBENCH_BUILD_FUZZERS "Build the libFuzzer targets in fuzz/ (clang only)" OFF)
 option(SEATBENCH_WERROR "Treat warnings on the project's own code as errors (CI builds)" OFF)
-option(SEATBENCH_PCH "Precompiled headers (Eigen, nlohmann_json, Catch2, the standard library) for every target" ON)
 set(SEATBENCH_SANITIZE "" CACHE STRING
     "Sanitizers for every target, e.g. address,undefined (empty: none)")
 
@@ -44,23 +43,6 @@ target_compile_options(seatbench_warnings INTERFACE -Wall -Wextra -Wpedantic
 if(SEATBENCH_WERROR)
   target_compile_options(seatbench_warnings INTERFACE -Werror)
 endif()
-
-# Precompiled headers: the library and standard headers most translation units parse, built
-# once by seatbench_plant (every library, executable and fuzz target reuses it) and once by
-# seatbench_tests_plant (with Catch2, reused by every test suite). Off for clang-tidy, which
-# reads compile_commands.json and cannot load a PCH the build has not made.
-set(SEATBENCH_PCH_HEADERS <algorithm> <cmath> <filesystem> <map> <sstream> <stdexcept> <string>
-    <vector> <Eigen/Core> <nlohmann/json.hpp>)
-function(seatbench_precompile target owner)
-  if(NOT SEATBENCH_PCH)
-    return()
-  endif()
-  if(target STREQUAL owner)
-    target_precompile_headers(${target} PRIVATE ${ARGN})
-  else()
-    target_precompile_headers(${target} REUSE_FROM ${owner})
-  endif()
-endfunction()
 
 # every folder includes from the repository root
 add_library(seatbench_root INTERFACE)

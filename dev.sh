@@ -72,8 +72,7 @@ tidy() {
   local folders="plant|damper|controllers|scenarios|analysis|bench|fuzz"
   [ "${SEATBENCH_TIDY_TESTS:-ON}" = OFF ] || folders+="|tests"
   deps "${CI_PACKAGES[@]}"
-  # no precompiled headers: clang-tidy reads compile_commands.json and never builds them
-  CXX=clang++-14 cmake -S . -B build-tidy -DCMAKE_BUILD_TYPE=Release -DSEATBENCH_PCH=OFF >/dev/null
+  CXX=clang++-14 cmake -S . -B build-tidy -DCMAKE_BUILD_TYPE=Release >/dev/null
   # the generated build_info.cpp is not a project source
   run-clang-tidy-14 -p build-tidy -j"$JOBS" -quiet "$@" "^$PWD/($folders)/"
 }

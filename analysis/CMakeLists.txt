@@ -11,5 +11,3 @@ target_link_libraries(seatbench_analysis
   PUBLIC seatbench_root
   PRIVATE PkgConfig::FFTW3 seatbench_warnings
 )
-
-seatbench_precompile(seatbench_analysis seatbench_plant)

@@ -18,5 +18,3 @@ add_library(seatbench::controllers ALIAS seatbench_controllers)
 target_link_libraries(seatbench_controllers
   PUBLIC seatbench::plant seatbench::damper nlohmann_json::nlohmann_json
   PRIVATE seatbench_warnings)
-
-seatbench_precompile(seatbench_controllers seatbench_plant)

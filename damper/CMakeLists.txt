@@ -10,5 +10,3 @@ add_library(seatbench_damper STATIC
   savitzky_golay.cpp)
 add_library(seatbench::damper ALIAS seatbench_damper)
 target_link_libraries(seatbench_damper PUBLIC seatbench::plant PRIVATE seatbench_warnings)
-
-seatbench_precompile(seatbench_damper seatbench_plant)

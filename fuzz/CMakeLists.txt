@@ -24,7 +24,6 @@ foreach(name IN LISTS SEATBENCH_FUZZ_TARGETS)
     set(replay)
   endif()
   target_link_libraries(${target} PRIVATE ${fuzz_lib_${name}} seatbench_warnings)
-  seatbench_precompile(${target} seatbench_plant)
   if(SEATBENCH_BUILD_TESTS)
     add_test(NAME "fuzz: corpus ${name}"
              COMMAND ${target} ${replay} ${PROJECT_SOURCE_DIR}/tests/fuzz/corpus/${name})

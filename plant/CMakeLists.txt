@@ -6,5 +6,3 @@ add_library(seatbench_plant STATIC
   half_vehicle.cpp)
 add_library(seatbench::plant ALIAS seatbench_plant)
 target_link_libraries(seatbench_plant PUBLIC Eigen3::Eigen seatbench_root PRIVATE seatbench_warnings)
-
-seatbench_precompile(seatbench_plant seatbench_plant ${SEATBENCH_PCH_HEADERS})

@@ -6,5 +6,3 @@ add_library(seatbench::scenarios ALIAS seatbench_scenarios)
 target_link_libraries(seatbench_scenarios
   PUBLIC seatbench::plant seatbench::damper seatbench_root
   PRIVATE seatbench_warnings)
-
-seatbench_precompile(seatbench_scenarios seatbench_plant)

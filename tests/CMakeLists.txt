@@ -14,19 +14,13 @@ function(seatbench_test_suite folder)
   endforeach()
   add_executable(${target} ${ARG_SOURCES})
   target_link_libraries(${target} PRIVATE ${ARG_LIBS} Catch2::Catch2WithMain seatbench_warnings)
-  # the same definitions for every suite, so that all share one precompiled header
   target_compile_definitions(${target} PRIVATE
-    SEATBENCH_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data"
-    SEATBENCH_CLI="$<TARGET_FILE:seatbench>")
-  if(target STREQUAL seatbench_tests_plant)
-    seatbench_precompile(${target} ${target} ${SEATBENCH_PCH_HEADERS} <catch2/catch.hpp>)
-  else()
-    seatbench_precompile(${target} seatbench_tests_plant)
-  endif()
+    SEATBENCH_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data")
   catch_discover_tests(${target} TEST_PREFIX "${folder}: " PROPERTIES TIMEOUT 600)
-  # CLI: the suite runs the real binary (SEATBENCH_CLI, tests/bench/cli_runner.hpp)
+  # CLI: the suite runs the real binary (tests/bench/cli_runner.hpp)
   if(ARG_CLI)
     add_dependencies(${target} seatbench)
+    target_compile_definitions(${target} PRIVATE SEATBENCH_CLI="$<TARGET_FILE:seatbench>")
   endif()
 endfunction()
 

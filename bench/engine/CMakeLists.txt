@@ -34,7 +34,6 @@ add_library(seatbench_bench_engine STATIC
   ${BUILD_INFO_CPP}
   ${PRESET_DATA_CPP})
 add_library(seatbench::bench_engine ALIAS seatbench_bench_engine)
-seatbench_precompile(seatbench_bench_engine seatbench_plant)
 add_dependencies(seatbench_bench_engine seatbench_build_info)
 target_link_libraries(seatbench_bench_engine
   PUBLIC seatbench::controllers seatbench::scenarios seatbench::analysis
@@ -44,6 +43,5 @@ if(SEATBENCH_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)
   add_executable(seatbench_micro micro_benchmarks.cpp)
   target_link_libraries(seatbench_micro PRIVATE seatbench::bench_engine benchmark::benchmark seatbench_warnings)
-  seatbench_precompile(seatbench_micro seatbench_plant)
   set_target_properties(seatbench_micro PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bench)
 endif()

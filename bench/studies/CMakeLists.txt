@@ -7,5 +7,4 @@ add_library(seatbench_bench_studies STATIC
   tune.cpp
 )
 add_library(seatbench::bench_studies ALIAS seatbench_bench_studies)
-seatbench_precompile(seatbench_bench_studies seatbench_plant)
 target_link_libraries(seatbench_bench_studies PUBLIC seatbench::bench_report PRIVATE seatbench_warnings)
