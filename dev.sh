@@ -72,7 +72,8 @@ tidy() {
   local folders="plant|damper|controllers|scenarios|analysis|bench|fuzz"
   [ "${SEATBENCH_TIDY_TESTS:-ON}" = OFF ] || folders+="|tests"
   deps "${CI_PACKAGES[@]}"
-  CXX=clang++-14 cmake -S . -B build-tidy -DCMAKE_BUILD_TYPE=Release >/dev/null
+  # file by file: the unity build's batches are not project sources
+  CXX=clang++-14 cmake -S . -B build-tidy -DCMAKE_BUILD_TYPE=Release -DSEATBENCH_UNITY=OFF >/dev/null
   # the generated build_info.cpp is not a project source
   run-clang-tidy-14 -p build-tidy -j"$JOBS" -quiet "$@" "^$PWD/($folders)/"
 }

@@ -18,6 +18,8 @@
 namespace seatbench::controllers {
 namespace {
 
+using testing::Make;
+
 using Catch::Matchers::WithinAbs;
 using Catch::Matchers::WithinRel;
 using plant::kVs;
@@ -25,7 +27,7 @@ using plant::kVv;
 
 // velocities to ±0.5 m/s, seat accelerations to ±10 m/s², plus the boundaries the
 // switching conditions meet: ż_s = 0, ż_v = 0, ẋ = 0, z̈_s = 0
-std::vector<Observation> Observations(std::uint64_t seed, int count) {
+std::vector<Observation> BaselineObservations(std::uint64_t seed, int count) {
   scenarios::Rng rng(seed);
   std::vector<Observation> out;
   for (int k = 0; k < count; ++k) {
@@ -50,16 +52,13 @@ std::vector<Observation> Observations(std::uint64_t seed, int count) {
   return out;
 }
 
-std::unique_ptr<Controller> Make(std::string_view name, const Json& params = Json::object()) {
-  return FindController(name).make(plant::PlantParams{}, params, "$.controller");
-}
 
 double StrokeRate(const Observation& o) { return o.plant[kVs] - o.plant[kVv]; }
 
 TEST_CASE("skyhook_onoff: on exactly when zs_dot * x_dot > 0", "[baselines]") {
   const auto law = Make("skyhook_onoff", {{"on_voltage_v", 2.0}, {"off_voltage_v", 0.5}});
   int on = 0, off = 0;
-  for (const Observation& o : Observations(11, 400)) {
+  for (const Observation& o : BaselineObservations(11, 400)) {
     const Command c = law->Step(o);
     REQUIRE_FALSE(c.force_based);
     const bool condition = o.plant[kVs] * StrokeRate(o) > 0.0;
@@ -75,7 +74,7 @@ TEST_CASE("add: on exactly when zs_ddot * x_dot > 0, with the sampled seat accel
           "[baselines]") {
   const auto law = Make("add");
   int on = 0;
-  for (const Observation& o : Observations(12, 400)) {
+  for (const Observation& o : BaselineObservations(12, 400)) {
     const Command c = law->Step(o);
     REQUIRE_FALSE(c.force_based);
     const bool condition = o.seat_accel_m_per_s2 * StrokeRate(o) > 0.0;
@@ -103,7 +102,7 @@ TEST_CASE("sh_add: skyhook's condition where |zs_ddot| <= alpha |zs_dot|, ADD's 
   const auto mixed = Make("sh_add");  // 2.5 Hz
   const double alpha = 2.0 * std::numbers::pi * 2.5;
   int skyhook_band = 0, add_band = 0;
-  for (const Observation& o : Observations(13, 400)) {
+  for (const Observation& o : BaselineObservations(13, 400)) {
     if (o.plant[kVs] != 0.0) CHECK(slow->Step(o).voltage_v == sh->Step(o).voltage_v);
     if (o.seat_accel_m_per_s2 != 0.0) CHECK(fast->Step(o).voltage_v == add->Step(o).voltage_v);
     const double a = o.seat_accel_m_per_s2;
@@ -120,7 +119,7 @@ TEST_CASE("sh_add: skyhook's condition where |zs_ddot| <= alpha |zs_dot|, ADD's 
 TEST_CASE("skyhook_continuous: F = c_sky zs_dot clipped to the dissipative side",
           "[baselines]") {
   const auto law = Make("skyhook_continuous", {{"c_sky_n_s_per_m", 1500.0}});
-  for (const Observation& o : Observations(14, 400)) {
+  for (const Observation& o : BaselineObservations(14, 400)) {
     const Command c = law->Step(o);
     REQUIRE(c.force_based);
     CHECK_FALSE(c.eq22_gate);
@@ -133,7 +132,7 @@ TEST_CASE("skyhook_continuous: F = c_sky zs_dot clipped to the dissipative side"
 TEST_CASE("groundhook: F = -c_gnd zv_dot clipped to the dissipative side", "[baselines]") {
   const auto law = Make("groundhook", {{"c_gnd_n_s_per_m", 1200.0}});
   int passed_where_eq22_cuts = 0;
-  for (const Observation& o : Observations(15, 400)) {
+  for (const Observation& o : BaselineObservations(15, 400)) {
     const Command c = law->Step(o);
     REQUIRE(c.force_based);
     CHECK_FALSE(c.eq22_gate);
@@ -154,7 +153,7 @@ TEST_CASE("hybrid_skyhook_groundhook: alpha = 1 is skyhook, 0 is groundhook, bet
   const auto one = Make("hybrid_skyhook_groundhook", {{"gain_n_s_per_m", g}, {"alpha", 1.0}});
   const auto zero = Make("hybrid_skyhook_groundhook", {{"gain_n_s_per_m", g}, {"alpha", 0.0}});
   const auto mix = Make("hybrid_skyhook_groundhook", {{"gain_n_s_per_m", g}, {"alpha", 0.3}});
-  for (const Observation& o : Observations(16, 400)) {
+  for (const Observation& o : BaselineObservations(16, 400)) {
     const double fs = sky->Step(o).force_n;
     const double fg = gnd->Step(o).force_n;
     CHECK(one->Step(o).force_n == fs);
@@ -235,7 +234,7 @@ TEST_CASE("lqr_clipped: the gain solves the CARE on eq. 6 and stabilises the loo
   // the law: F = −K Z where dissipative, else 0
   const auto law = Make("lqr_clipped");
   int active = 0;
-  for (const Observation& o : Observations(17, 400)) {
+  for (const Observation& o : BaselineObservations(17, 400)) {
     const Command c = law->Step(o);
     CHECK_FALSE(c.eq22_gate);
     const double f = -(d.k * o.plant)(0);

@@ -18,6 +18,11 @@
 
 namespace seatbench::controllers::testing {
 
+// a registry controller with default plant parameters and these overrides
+inline std::unique_ptr<Controller> Make(std::string_view name, const Json& params = Json::object()) {
+  return FindController(name).make(plant::PlantParams{}, params, "$.controller");
+}
+
 // forwards to an inner controller and records every observation and command
 class Recorder final : public Controller {
  public:

@@ -9,9 +9,12 @@
 #include "controllers/skyhook_backstepping.hpp"
 #include "controllers/smc.hpp"
 #include "controllers/tracking.hpp"
+#include "tests/controllers/closed_loop.hpp"
 
 namespace seatbench::controllers {
 namespace {
+
+using testing::Make;
 
 using Catch::Matchers::WithinAbs;
 using Catch::Matchers::WithinRel;
@@ -33,9 +36,6 @@ Observation HandObservation() {
   return o;
 }
 
-std::unique_ptr<Controller> Make(std::string_view name, const Json& params = Json::object()) {
-  return FindController(name).make(plant::PlantParams{}, params, "$.controller");
-}
 
 TEST_CASE("tracking terms: e1, e2, e3 and N of eq. 11-13", "[force_law]") {
   const TrackingTerms t = ComputeTracking(HandObservation(), plant::PlantParams{});

@@ -13,7 +13,7 @@ namespace {
 using Catch::Matchers::WithinAbs;
 using Catch::Matchers::WithinRel;
 
-constexpr double kPhiMax = 2.5;
+constexpr double kInversePhiMax = 2.5;
 
 // a fine scan of the forward force over [0, φ_max]
 struct Scan {
@@ -24,7 +24,7 @@ struct Scan {
 Scan ScanForce(const MrTanhDamper& damper, double x, double xd, double xdd, int n = 5000) {
   Scan s;
   for (int i = 0; i <= n; ++i) {
-    const double phi = kPhiMax * i / n;
+    const double phi = kInversePhiMax * i / n;
     s.phi.push_back(phi);
     s.force.push_back(damper.Force(phi, x, xd, xdd));
   }
@@ -53,16 +53,16 @@ TEST_CASE("Exact inverse round trip: F(phi) at a random phi gives phi back", "[d
     const double x = rng.Uniform(-0.03, 0.03);
     const double xd = rng.Uniform(-0.5, 0.5);
     const double xdd = rng.Uniform(-20.0, 20.0);
-    const double phi_star = rng.Uniform(0.0, kPhiMax);
+    const double phi_star = rng.Uniform(0.0, kInversePhiMax);
     const double f_star = damper.Force(phi_star, x, xd, xdd);
     const double phi = inverse.Voltage(f_star, x, xd, xdd);
     REQUIRE(phi >= 0.0);
-    REQUIRE(phi <= kPhiMax);
+    REQUIRE(phi <= kInversePhiMax);
     const double force_error = std::abs(damper.Force(phi, x, xd, xdd) - f_star);
     worst_force_error = std::max(worst_force_error, force_error);
     // the force need not be monotone in φ (k_d falls with φ while c_po and f_y rise): where the
     // level F* is crossed more than once another root is as good as φ*
-    const double slope = (damper.Force(std::min(phi_star + 1e-4, kPhiMax), x, xd, xdd) -
+    const double slope = (damper.Force(std::min(phi_star + 1e-4, kInversePhiMax), x, xd, xdd) -
                           damper.Force(std::max(phi_star - 1e-4, 0.0), x, xd, xdd));
     const bool unique = Crossings(ScanForce(damper, x, xd, xdd, 500), f_star) <= 1 &&
                         std::abs(slope) > 1e-6;
@@ -96,16 +96,16 @@ TEST_CASE("Exact inverse saturates out of reach and counts a fallback", "[damper
   SECTION("force rising with voltage (compression rate)") {
     const double x = 0.0, xd = 0.2, xdd = 0.0;
     const double f_lo = damper.Force(0.0, x, xd, xdd);
-    const double f_hi = damper.Force(kPhiMax, x, xd, xdd);
+    const double f_hi = damper.Force(kInversePhiMax, x, xd, xdd);
     REQUIRE(f_hi > f_lo);
-    CHECK(inverse.Voltage(f_hi + 100.0, x, xd, xdd) == kPhiMax);
+    CHECK(inverse.Voltage(f_hi + 100.0, x, xd, xdd) == kInversePhiMax);
     CHECK(inverse.fallback_count() == 1);
     CHECK(inverse.Voltage(f_lo - 100.0, x, xd, xdd) == 0.0);
     CHECK(inverse.fallback_count() == 2);
     // just inside the range: no fallback
     const double phi = inverse.Voltage(0.5 * (f_lo + f_hi), x, xd, xdd);
     CHECK(phi > 0.0);
-    CHECK(phi < kPhiMax);
+    CHECK(phi < kInversePhiMax);
     CHECK(inverse.fallback_count() == 2);
     CHECK(inverse.call_count() == 3);
     inverse.ResetCounters();
@@ -115,11 +115,11 @@ TEST_CASE("Exact inverse saturates out of reach and counts a fallback", "[damper
   SECTION("force falling with voltage (rebound rate)") {
     const double x = 0.0, xd = -0.2, xdd = 0.0;
     const double f_at_0 = damper.Force(0.0, x, xd, xdd);
-    const double f_at_max = damper.Force(kPhiMax, x, xd, xdd);
+    const double f_at_max = damper.Force(kInversePhiMax, x, xd, xdd);
     REQUIRE(f_at_max < f_at_0);
     // a pushing force is out of reach of a semi-active damper in rebound: minimum damping
     CHECK(inverse.Voltage(500.0, x, xd, xdd) == 0.0);
-    CHECK(inverse.Voltage(f_at_max - 1000.0, x, xd, xdd) == kPhiMax);
+    CHECK(inverse.Voltage(f_at_max - 1000.0, x, xd, xdd) == kInversePhiMax);
     CHECK(inverse.fallback_count() == 2);
   }
 }
@@ -136,7 +136,7 @@ TEST_CASE("Exact inverse where the force has an interior maximum in voltage",
   INFO("interior maximum F = " << f_top << " N at phi = " << phi_top << " V; F(0) = "
                                << s.force.front() << ", F(2.5) = " << s.force.back());
   REQUIRE(phi_top > 0.1);
-  REQUIRE(phi_top < kPhiMax - 0.1);
+  REQUIRE(phi_top < kInversePhiMax - 0.1);
   InverseModel inverse(damper, InverseKind::kExact);
   SECTION("above the maximum: the closest voltage is the maximiser") {
     const double phi = inverse.Voltage(f_top + 5.0, x, xd, xdd);
@@ -184,7 +184,7 @@ double HandForce(bool at_max, double x, double xd, double xdd) {
 double CloserEnd(double f_des, double x, double xd, double xdd) {
   return std::abs(HandForce(true, x, xd, xdd) - f_des) <
                  std::abs(HandForce(false, x, xd, xdd) - f_des)
-             ? kPhiMax
+             ? kInversePhiMax
              : 0.0;
 }
 
@@ -276,7 +276,7 @@ TEST_CASE("paper_quadratic degenerate cases fall back to the closer end", "[damp
     INFO(k.what << ": a = " << q.a << ", b = " << q.b << ", c = " << q.c << ", disc = " << disc);
     // the case is what it claims
     const bool degenerate = q.a == 0.0 || disc < 0.0 || PaperRoot(q) < 0.0 ||
-                            PaperRoot(q) > kPhiMax;
+                            PaperRoot(q) > kInversePhiMax;
     REQUIRE(degenerate);
     const double phi = inverse.Voltage(k.f_des, k.x, k.xd, k.xdd);
     ++expected_fallbacks;

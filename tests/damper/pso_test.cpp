@@ -13,16 +13,16 @@ namespace {
 using Catch::Matchers::Contains;
 using Catch::Matchers::WithinAbs;
 
-struct Run {
+struct PsoRun {
   PsoResult result;
   std::vector<Eigen::VectorXd> evaluated;
 };
 
 // minimises f with a fresh generator of that seed, recording every evaluated point
-Run Minimise(const std::function<double(const Eigen::VectorXd&)>& f, const Eigen::VectorXd& lower,
+PsoRun Minimise(const std::function<double(const Eigen::VectorXd&)>& f, const Eigen::VectorXd& lower,
              const Eigen::VectorXd& upper, const PsoOptions& options, std::uint64_t seed) {
   scenarios::Rng rng(seed);
-  Run run;
+  PsoRun run;
   auto recorded = [&](const Eigen::VectorXd& x) {
     run.evaluated.push_back(x);
     return f(x);
@@ -44,7 +44,7 @@ TEST_CASE("PSO finds the minimum of a shifted 4-D sphere", "[damper][pso]") {
   PsoOptions o;
   o.swarm_size = 30;
   o.iterations = 300;
-  const Run run = Minimise([&](const Eigen::VectorXd& x) { return (x - optimum).squaredNorm(); },
+  const PsoRun run = Minimise([&](const Eigen::VectorXd& x) { return (x - optimum).squaredNorm(); },
                            Eigen::Vector4d::Constant(-5.0), Eigen::Vector4d::Constant(5.0), o, 3);
   for (int d = 0; d < 4; ++d) CHECK_THAT(run.result.best[d], WithinAbs(optimum[d], 1e-6));
   CHECK(run.result.best_value < 1e-12);
@@ -57,7 +57,7 @@ TEST_CASE("PSO finds the Rosenbrock valley's minimum at (1, 1)", "[damper][pso]"
   PsoOptions o;
   o.swarm_size = 40;
   o.iterations = 500;
-  const Run run = Minimise(Rosenbrock, Eigen::Vector2d(-2.0, -1.0), Eigen::Vector2d(2.0, 3.0), o, 11);
+  const PsoRun run = Minimise(Rosenbrock, Eigen::Vector2d(-2.0, -1.0), Eigen::Vector2d(2.0, 3.0), o, 11);
   CHECK_THAT(run.result.best[0], WithinAbs(1.0, 1e-4));
   CHECK_THAT(run.result.best[1], WithinAbs(1.0, 1e-4));
   CHECK(run.result.best_value < 1e-8);
@@ -68,9 +68,9 @@ TEST_CASE("PSO is deterministic for a seed and reacts to it", "[damper][pso]") {
   o.swarm_size = 20;
   o.iterations = 60;
   const Eigen::Vector3d lo = Eigen::Vector3d::Constant(-2.0), hi = Eigen::Vector3d::Constant(2.0);
-  const Run a = Minimise(Rosenbrock, lo, hi, o, 5);
-  const Run b = Minimise(Rosenbrock, lo, hi, o, 5);
-  const Run c = Minimise(Rosenbrock, lo, hi, o, 6);
+  const PsoRun a = Minimise(Rosenbrock, lo, hi, o, 5);
+  const PsoRun b = Minimise(Rosenbrock, lo, hi, o, 5);
+  const PsoRun c = Minimise(Rosenbrock, lo, hi, o, 6);
   REQUIRE(a.evaluated.size() == b.evaluated.size());
   for (std::size_t i = 0; i < a.evaluated.size(); ++i) CHECK(a.evaluated[i] == b.evaluated[i]);
   CHECK(a.result.best == b.result.best);
@@ -84,7 +84,7 @@ TEST_CASE("PSO stays inside the bounds and ends on the bound nearest an outside 
   o.swarm_size = 20;
   o.iterations = 100;
   const Eigen::Vector3d lower(-1.0, -1.0, 0.5), upper(1.0, 1.0, 0.5);  // third dimension fixed
-  const Run run = Minimise(
+  const PsoRun run = Minimise(
       [](const Eigen::VectorXd& x) { return (x - Eigen::Vector3d(3.0, -0.25, 0.0)).squaredNorm(); },
       lower, upper, o, 2);
   for (const auto& x : run.evaluated) {

@@ -6,6 +6,7 @@
 
 #include "plant/plant_params.hpp"
 #include "scenarios/rng.hpp"
+#include "tests/plant/random_state.hpp"
 
 namespace seatbench::plant {
 namespace {
@@ -16,12 +17,7 @@ using Catch::Matchers::WithinRel;
 
 constexpr int kTrials = 200;
 
-// a random state of road-excitation size: displacements ±5 cm, velocities ±0.5 m/s
-State RandomState(scenarios::Rng& rng) {
-  State z;
-  for (int i = 0; i < 6; ++i) z[i] = (i % 2 == 0) ? rng.Uniform(-0.05, 0.05) : rng.Uniform(-0.5, 0.5);
-  return z;
-}
+using testing::RandomState;
 
 // a plant that differs from the defaults in every field, so swapped entries show up
 PlantParams OddPlant() {

@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "scenarios/rng.hpp"
+#include "tests/plant/random_state.hpp"
 
 namespace seatbench::plant {
 namespace {
@@ -14,11 +15,7 @@ using Catch::Matchers::Contains;
 using Catch::Matchers::WithinAbs;
 using Catch::Matchers::WithinRel;
 
-State RandomState(scenarios::Rng& rng) {
-  State z;
-  for (int i = 0; i < 6; ++i) z[i] = (i % 2 == 0) ? rng.Uniform(-0.05, 0.05) : rng.Uniform(-0.5, 0.5);
-  return z;
-}
+using testing::RandomState;
 
 TEST_CASE("Reference model with c_sky = 0 is the plant without a damper", "[plant][reference]") {
   const PlantParams p;

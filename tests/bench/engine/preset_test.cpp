@@ -19,7 +19,7 @@ const char* kPresetText = R"({
   "provenance": {"plant.m_s_kg": "Calibrated", "scenarios.paper_road.intensity_q": "Calibrated"},
   "fit": {"objective": 0.25}})";
 
-std::string ErrorOf(const Json& j) {
+std::string PresetError(const Json& j) {
   try {
     ParsePreset(j, "p.json");
   } catch (const std::invalid_argument& e) {
@@ -71,19 +71,19 @@ TEST_CASE("a parameter file over a preset wins and is named as the source", "[pr
 TEST_CASE("bad presets name the file and the JSON path", "[preset][bad-input]") {
   Json j = Json::parse(kPresetText);
   j["provenance"].erase("plant.m_s_kg");
-  CHECK_THAT(ErrorOf(j), Contains("p.json: $.provenance: no label for plant.m_s_kg"));
+  CHECK_THAT(PresetError(j), Contains("p.json: $.provenance: no label for plant.m_s_kg"));
   j = Json::parse(kPresetText);
   j["provenance"]["plant.m_s_kg"] = "Guessed";
-  CHECK_THAT(ErrorOf(j), Contains("$.provenance.plant.m_s_kg: expected one of Paper, Derived"));
+  CHECK_THAT(PresetError(j), Contains("$.provenance.plant.m_s_kg: expected one of Paper, Derived"));
   j = Json::parse(kPresetText);
   j["provenance"]["plant.k_s_n_per_m"] = "Calibrated";
-  CHECK_THAT(ErrorOf(j), Contains("plant.k_s_n_per_m: labels a field the parameters do not set"));
+  CHECK_THAT(PresetError(j), Contains("plant.k_s_n_per_m: labels a field the parameters do not set"));
   j = Json::parse(kPresetText);
   j["parameters"]["plant"]["m_s_kg"] = -1;
-  CHECK_THAT(ErrorOf(j), Contains("$.plant.m_s_kg"));
+  CHECK_THAT(PresetError(j), Contains("$.plant.m_s_kg"));
   j = Json::parse(kPresetText);
   j["extra"] = 1;
-  CHECK_THAT(ErrorOf(j), Contains("$.extra: unknown key"));
+  CHECK_THAT(PresetError(j), Contains("$.extra: unknown key"));
 }
 
 TEST_CASE("an unknown preset exits 2 naming the known ones and writes nothing", "[preset][bad-input][cli]") {
