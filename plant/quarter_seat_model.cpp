@@ -5,8 +5,10 @@
 
 namespace seatbench::plant {
 
-QuarterSeatModel::QuarterSeatModel(const PlantParams& params) : p_(params) {
+QuarterSeatModel::QuarterSeatModel(const PlantParams& params, const EndStopParams& end_stops)
+    : p_(params), end_stops_(end_stops) {
   p_.Validate();
+  end_stops_.Validate();
   inv_m_t_ = 1.0 / p_.m_t_kg;
 }
 

@@ -7,8 +7,10 @@
 // force resisting the stroke; a damper fluid inertia m_f adds m_f·ẍ to F_d and is
 // moved into the mass matrix [[m_s+m_f, −m_f], [−m_f, m_v+m_f]] (exact, no loop).
 // F_seat is an external force on the seat alone (the skyhook of the reference model).
+// With end stops enabled (plant/end_stop.hpp) their force F_es acts on the stroke like F_d.
 #include <Eigen/Core>
 
+#include "plant/end_stop.hpp"
 #include "plant/plant_params.hpp"
 
 namespace seatbench::plant {
@@ -32,9 +34,10 @@ inline double StrokeRate(const State& z) { return z[kVs] - z[kVv]; }
 class QuarterSeatModel {
  public:
   // validates the parameters (throws std::invalid_argument)
-  explicit QuarterSeatModel(const PlantParams& params);
+  explicit QuarterSeatModel(const PlantParams& params, const EndStopParams& end_stops = {});
 
   const PlantParams& params() const { return p_; }
+  const EndStopParams& end_stops() const { return end_stops_; }
 
   // the inverse of the seat–body mass matrix [[m_s+m_f, −m_f], [−m_f, m_v+m_f]] for a
   // damper fluid inertia m_f (symmetric: seat row, coupling, body row)
@@ -58,7 +61,8 @@ class QuarterSeatModel {
     const double x = z[kZs] - z[kZv];
     const double xd = z[kVs] - z[kVv];
     const double susp = p_.c_v_n_s_per_m * (z[kVv] - z[kVt]) + p_.k_v_n_per_m * (z[kZv] - z[kZt]);
-    const double seat_link = p_.c_s_n_s_per_m * xd + p_.k_s_n_per_m * x + f.stroke_force_n;
+    double seat_link = p_.c_s_n_s_per_m * xd + p_.k_s_n_per_m * x + f.stroke_force_n;
+    if (end_stops_.enabled) seat_link += EndStopForce(end_stops_, x, xd);
     // right-hand sides before the fluid-inertia coupling
     const double rs = -seat_link + f.seat_force_n;
     const double rv = seat_link - susp;
@@ -80,6 +84,7 @@ class QuarterSeatModel {
 
  private:
   PlantParams p_;
+  EndStopParams end_stops_;
   double inv_m_t_;
 };
 

@@ -57,9 +57,12 @@ Config ParseConfig(const Json& j, Config base, const ParamOrigin& origin, const 
   controllers::RequireObject(j, root);
   controllers::RejectUnknownKeys(
       j, root,
-      {"plant", "reference", "damper", "actuation", "hil", "simulation", "controllers", "scenarios",
-       "analysis", "seed"});
+      {"plant", "end_stops", "reference", "damper", "actuation", "hil", "simulation", "controllers",
+       "scenarios", "analysis", "seed"});
   if (j.contains("plant")) base.spec.plant = ReadParams(j["plant"], JsonPath(root, "plant"), base.spec.plant);
+  if (j.contains("end_stops")) {
+    base.spec.end_stops = ReadParams(j["end_stops"], JsonPath(root, "end_stops"), base.spec.end_stops);
+  }
   if (j.contains("reference")) {
     base.spec.reference = ReadParams(j["reference"], JsonPath(root, "reference"), base.spec.reference);
   }
@@ -171,6 +174,7 @@ Json DescribeConfig(const Config& config, const std::vector<std::string>& contro
                     const std::vector<std::string>& scenarios) {
   Json out;
   out["plant"] = WriteParamsWithProvenance(config.spec.plant);
+  out["end_stops"] = WriteParamsWithProvenance(config.spec.end_stops);
   out["reference"] = WriteParamsWithProvenance(config.spec.reference);
   out["damper"] = WriteParamsWithProvenance(config.spec.damper);
   out["actuation"] = WriteParamsWithProvenance(config.spec.actuation);

@@ -1,7 +1,8 @@
 #pragma once
 // The resolved configuration of a seatbench job: embedded defaults (SPEC §10),
 // optionally overridden by a JSON parameter file read strictly:
-//   { "plant": {...}, "reference": {...}, "damper": {...}, "actuation": {...}, "hil": {...},
+//   { "plant": {...}, "end_stops": {...}, "reference": {...}, "damper": {...},
+//     "actuation": {...}, "hil": {...},
 //     "simulation": {...}, "controllers": { "<name>": {...} },
 //     "scenarios": { "<name>": {...} }, "analysis": {...}, "seed": 1 }
 #include <cstdint>

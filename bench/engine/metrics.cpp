@@ -149,8 +149,35 @@ const std::vector<std::string>& ReductionKeys() {
   return keys;
 }
 
+namespace {
+
+// travel limits (SPEC §12.1) from the stroke at the controller rate: entries into a stop,
+// the largest stop force, the peak stroke against the free stroke, the time in contact
+void AddEndStopMetrics(Metrics& m, std::span<const double> stroke, std::span<const double> rate,
+                       const plant::EndStopParams& stops) {
+  std::size_t impacts = 0;
+  std::size_t in_contact = 0;
+  double peak_force = 0.0;
+  double peak_stroke = 0.0;
+  bool was_in = false;
+  for (std::size_t i = 0; i < stroke.size(); ++i) {
+    const bool in = plant::EndStopPenetration(stops, stroke[i]) > 0.0;
+    impacts += (in && !was_in) ? 1 : 0;
+    in_contact += in ? 1 : 0;
+    was_in = in;
+    peak_force = std::max(peak_force, std::abs(plant::EndStopForce(stops, stroke[i], rate[i])));
+    peak_stroke = std::max(peak_stroke, std::abs(stroke[i]));
+  }
+  m["end_stop_impact_count"] = static_cast<double>(impacts);
+  m["end_stop_peak_force_n"] = peak_force;
+  m["end_stop_contact_time_pct"] = 100.0 * static_cast<double>(in_contact) / static_cast<double>(stroke.size());
+  m["stroke_peak_free_travel_pct"] = 100.0 * peak_stroke / stops.free_stroke_m;
+}
+
+}  // namespace
+
 Metrics ComputeRunMetrics(const RunOutput& run, const SimulationParams& sim, double phi_max_v,
-                          const AnalysisParams& analysis) {
+                          const AnalysisParams& analysis, const plant::EndStopParams& end_stops) {
   const Series& s = run.series;
   const double fs = 1.0 / sim.dt_ctrl_s;
   const double settle = sim.settle_s;
@@ -163,6 +190,9 @@ Metrics ComputeRunMetrics(const RunOutput& run, const SimulationParams& sim, dou
   AddStats(m, "seat_disp", "m", Tail(s.seat_disp_m, fs, settle));
   AddRmsMax(m, "body_accel", "m_per_s2", Tail(s.body_accel_m_per_s2, fs, settle));
   AddRmsMax(m, "stroke", "m", Tail(s.stroke_m, fs, settle));
+  if (end_stops.enabled) {
+    AddEndStopMetrics(m, Tail(s.stroke_m, fs, settle), Tail(s.stroke_vel_m_per_s, fs, settle), end_stops);
+  }
   AddRmsMax(m, "tyre_load", "n", Tail(s.tyre_load_n, fs, settle));
   AddRmsMax(m, "e1", "m_s", Tail(s.e1_m_s, fs, settle));
   AddRmsMax(m, "e2", "m", Tail(s.e2_m, fs, settle));

@@ -68,9 +68,11 @@ analysis::Psd SeatAccelPsd(const Series& series, const SimulationParams& sim,
 // acceleration; working space; tyre load; e1–e3 and s RMS/max and s sign-change rate;
 // damper force and voltage statistics, chattering index; inverse-model force-tracking
 // error; ISO 2631-1 a_w, VDV, MTVV, crest factor, the additional-methods ratios and the
-// comfort class index; band RMS in 4–12 Hz and the configured bands
+// comfort class index; band RMS in 4–12 Hz and the configured bands; with end stops on,
+// their impact count (entries into a stop), peak force, contact time (% of t ≥ settle_s)
+// and the peak stroke in % of the free stroke, all from the stroke at the controller rate
 Metrics ComputeRunMetrics(const RunOutput& run, const SimulationParams& sim, double phi_max_v,
-                          const AnalysisParams& analysis = {});
+                          const AnalysisParams& analysis = {}, const plant::EndStopParams& end_stops = {});
 
 // adds "<key>_reduction_pct" = 100 (passive − value)/passive for the ReductionKeys()
 // and every band RMS present in both

@@ -56,33 +56,39 @@ int SimulationParams::SubSteps() const {
   return static_cast<int>(WholeMultiple(dt_ctrl_s, dt_plant_s));
 }
 
-double StiffestStableStep(const plant::PlantParams& plant, const damper::MrDamperParams& damper) {
+double StiffestStableStep(const plant::PlantParams& plant, const damper::MrDamperParams& damper,
+                          const plant::EndStopParams& end_stops) {
   const plant::QuarterSeatModel model(plant);
+  // in a stop, its slope adds to the damper's
+  const double stop_k = end_stops.enabled ? plant::EndStopStiffness(end_stops, 0.5 * end_stops.free_stroke_m) : 0.0;
+  const double stop_c = end_stops.enabled ? end_stops.c_n_s_per_m : 0.0;
   double limit = plant::kInf;
   constexpr int kSamples = 10;
   for (int i = 0; i <= kSamples; ++i) {
     const auto c = damper::CoefficientsAt(damper, damper.phi_max_v * i / kSamples);
     const double pre_yield = c.c_po_n_s_per_m + c.f_y_n * c.lambda2_s_per_m;
-    limit = std::min(limit, plant::MaxStableRk4Step(
-                                model.ALinearDamper(std::max(0.0, c.k_d_n_per_m), pre_yield)));
+    limit = std::min(limit, plant::MaxStableRk4Step(model.ALinearDamper(
+                                std::max(0.0, c.k_d_n_per_m) + stop_k, pre_yield + stop_c)));
   }
   return limit;
 }
 
 void RunSpec::Validate() const {
   plant.Validate();
+  end_stops.Validate();
   reference.Validate();
   damper.Validate();
   actuation.Validate();
   hil.Validate();
   sim.Validate();
-  const double limit = StiffestStableStep(plant, damper);
+  const double limit = StiffestStableStep(plant, damper, end_stops);
   // keep a margin: the pre-yield slope is a linearisation
   if (sim.dt_plant_s > 0.5 * limit) {
     std::ostringstream out;
     out << "simulation.dt_plant_s = " << sim.dt_plant_s
         << " s is too large for the stiffest mode (RK4 is stable up to " << limit
-        << " s with the damper's pre-yield slope); use dt_plant_s <= " << 0.5 * limit << " s";
+        << " s with the damper's pre-yield slope" << (end_stops.enabled ? " and the end stops" : "")
+        << "); use dt_plant_s <= " << 0.5 * limit << " s";
     throw std::invalid_argument(out.str());
   }
 }
@@ -271,7 +277,7 @@ RunOutput Loop(const RunSpec& spec, controllers::Controller& controller,
   const std::int64_t steps = sim.ControlSteps();
   const int sub = sim.SubSteps();
   const double dt = sim.dt_plant_s;
-  const plant::QuarterSeatModel model(spec.plant);
+  const plant::QuarterSeatModel model(spec.plant, spec.end_stops);
   const plant::ReferenceModel reference(spec.plant, spec.reference);
   const plant::ReferenceStepper reference_step(reference, dt);
 

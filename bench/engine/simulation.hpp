@@ -10,6 +10,7 @@
 #include "controllers/actuation.hpp"
 #include "controllers/controller.hpp"
 #include "damper/mr_damper_params.hpp"
+#include "plant/end_stop.hpp"
 #include "plant/plant_params.hpp"
 #include "scenarios/hil_bench.hpp"
 #include "scenarios/road.hpp"
@@ -54,6 +55,7 @@ struct SimulationParams {
 // everything a run needs besides the controller and the road
 struct RunSpec {
   plant::PlantParams plant;
+  plant::EndStopParams end_stops;  // travel limits of the plant's stroke (off: none)
   plant::ReferenceParams reference;
   damper::MrDamperParams damper;
   controllers::ActuationParams actuation;
@@ -63,13 +65,16 @@ struct RunSpec {
   std::uint64_t sensor_seed = 1;      // the bench force sensor's noise
 
   // every part's Validate(), plus the RK4 stability of dt_plant for the stiffest
-  // mode (the damper's pre-yield slope c_po + f_y·λ2 over [0, φ_max])
+  // mode (the damper's pre-yield slope c_po + f_y·λ2 over [0, φ_max], and the end
+  // stops' stiffness and damping half a free stroke deep when they are on)
   void Validate() const;
 };
 
 // the largest stable RK4 step for the plant with the damper linearised at its
-// stiffest (pre-yield) slope over the voltage range
-double StiffestStableStep(const plant::PlantParams& plant, const damper::MrDamperParams& damper);
+// stiffest (pre-yield) slope over the voltage range, plus the end stops (when on) half a
+// free stroke into a stop
+double StiffestStableStep(const plant::PlantParams& plant, const damper::MrDamperParams& damper,
+                          const plant::EndStopParams& end_stops = {});
 
 // signals at the controller rate, sample k at t = k·dt_ctrl
 struct Series {

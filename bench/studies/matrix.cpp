@@ -193,7 +193,7 @@ std::vector<RunRecord> RunBlocks(const Config& config, std::vector<MatrixSpec> b
       r.status = out.status;
       r.message = out.message;
       r.failure = out.failure;
-      r.metrics = ComputeRunMetrics(out, sim, run_spec.damper.phi_max_v, config.analysis);
+      r.metrics = ComputeRunMetrics(out, sim, run_spec.damper.phi_max_v, config.analysis, run_spec.end_stops);
       r.timing = out.timing;
       r.wall_s = std::chrono::duration<double>(stop - start).count();
       r.series = std::move(out.series);

@@ -6,4 +6,5 @@ seatbench_test_suite(plant
     half_vehicle_test.cpp
     linear_covariance_test.cpp
     dt_halving_test.cpp
+    end_stop_test.cpp
   LIBS seatbench::plant seatbench::scenarios seatbench::controllers seatbench::analysis seatbench::bench_engine)
