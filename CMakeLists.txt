@@ -50,6 +50,13 @@ if(SEATBENCH_WERROR)
   target_compile_options(seatbench_warnings INTERFACE -Werror)
 endif()
 
+# The code no run spends its time in (the command line, the report, results files, regression
+# and the tests) is compiled at -O1 in Release builds: about 20-30 % less compile time. The
+# libraries a simulation runs in keep -O3. Results do not depend on it (no -ffast-math, no FMA
+# contraction: the arithmetic is the same IEEE operations at any level).
+add_library(seatbench_cold INTERFACE)
+target_compile_options(seatbench_cold INTERFACE $<$<CONFIG:Release>:-O1>)
+
 # every folder includes from the repository root
 add_library(seatbench_root INTERFACE)
 target_include_directories(seatbench_root INTERFACE ${PROJECT_SOURCE_DIR})

@@ -21,7 +21,7 @@ BUILD_DIR=${SEATBENCH_BUILD_DIR:-build}
 BUILD_TYPE=${SEATBENCH_BUILD_TYPE:-Release}
 WERROR=${SEATBENCH_WERROR:-OFF}
 JOBS=$(nproc)
-PACKAGES=(cmake g++ make pkg-config libeigen3-dev nlohmann-json3-dev libfftw3-dev
+PACKAGES=(cmake g++ make ninja-build pkg-config libeigen3-dev nlohmann-json3-dev libfftw3-dev
           libbenchmark-dev catch2 libcli11-dev gnuplot-nox)
 # the sanitizer, clang-tidy and libFuzzer stages also need clang 14 and its runtimes
 CI_PACKAGES=(clang-14 clang-tidy-14 libclang-rt-14-dev)
@@ -40,9 +40,20 @@ deps() {
   DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq --no-install-recommends "${missing[@]}"
 }
 
+# cmake -S . -B DIR ARGS... with Ninja (it starts a library's objects before the libraries
+# below it are linked); a folder configured with another generator is configured anew
+configure() {
+  local dir=$1
+  shift
+  if [ -f "$dir/CMakeCache.txt" ] && ! grep -q '^CMAKE_GENERATOR:INTERNAL=Ninja$' "$dir/CMakeCache.txt"; then
+    rm -rf "$dir/CMakeCache.txt" "$dir/CMakeFiles"
+  fi
+  cmake -G Ninja -S . -B "$dir" "$@" >/dev/null
+}
+
 build() {
   deps
-  cmake -S . -B "$BUILD_DIR" -DCMAKE_BUILD_TYPE="$BUILD_TYPE" -DSEATBENCH_WERROR="$WERROR" >/dev/null
+  configure "$BUILD_DIR" -DCMAKE_BUILD_TYPE="$BUILD_TYPE" -DSEATBENCH_WERROR="$WERROR"
   cmake --build "$BUILD_DIR" -j"$JOBS"
 }
 
@@ -54,7 +65,7 @@ build() {
 # -Wpedantic (one setting also keeps `asan` and `ci` from rebuilding it for each other).
 san_build() {
   deps "${CI_PACKAGES[@]}"
-  CXX=clang++-14 cmake -S . -B build-san -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG="-g1 -O1" \
+  CXX=clang++-14 configure build-san -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG="-g1 -O1" \
     -DSEATBENCH_SANITIZE=address,undefined -DSEATBENCH_BUILD_FUZZERS=ON \
     -DSEATBENCH_BUILD_BENCHMARKS=OFF -DSEATBENCH_WERROR=ON >/dev/null
   cmake --build build-san -j"$JOBS"
@@ -73,7 +84,7 @@ tidy() {
   [ "${SEATBENCH_TIDY_TESTS:-ON}" = OFF ] || folders+="|tests"
   deps "${CI_PACKAGES[@]}"
   # file by file: the unity build's batches are not project sources
-  CXX=clang++-14 cmake -S . -B build-tidy -DCMAKE_BUILD_TYPE=Release -DSEATBENCH_UNITY=OFF >/dev/null
+  CXX=clang++-14 configure build-tidy -DCMAKE_BUILD_TYPE=Release -DSEATBENCH_UNITY=OFF
   # the generated build_info.cpp is not a project source
   run-clang-tidy-14 -p build-tidy -j"$JOBS" -quiet "$@" "^$PWD/($folders)/"
 }
@@ -84,16 +95,31 @@ fuzz() {
   local seconds=${1:-30}
   san_build
   mkdir -p build-san/crashes
+  # one target per core at a time (each libFuzzer process is single-threaded)
+  local pids=() failed=0
   for t in "${FUZZ_TARGETS[@]}"; do
-    # new inputs go to a scratch corpus, never into tests/
-    rm -rf "build-san/corpus/$t" && mkdir -p "build-san/corpus/$t"
-    echo "fuzz_$t: ${seconds} s" >&2
-    "build-san/fuzz/fuzz_$t" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 \
-      -max_len=8192 -print_final_stats=1 -artifact_prefix="build-san/crashes/$t-" \
-      "build-san/corpus/$t" "tests/fuzz/corpus/$t" 2>"build-san/fuzz_$t.log" || {
-        tail -n 60 "build-san/fuzz_$t.log" >&2; return 1; }
-    grep -E "stat::number_of_executed_units|Done [0-9]+ runs" "build-san/fuzz_$t.log" >&2
+    fuzz_one "$t" "$seconds" &
+    pids+=($!)
+    if [ ${#pids[@]} -ge "$JOBS" ]; then
+      wait "${pids[0]}" || failed=1
+      pids=("${pids[@]:1}")
+    fi
   done
+  for p in "${pids[@]}"; do wait "$p" || failed=1; done
+  return $failed
+}
+
+# one libFuzzer target for SECONDS; its log is build-san/fuzz_<target>.log
+fuzz_one() {
+  local t=$1 seconds=$2
+  # new inputs go to a scratch corpus, never into tests/
+  rm -rf "build-san/corpus/$t" && mkdir -p "build-san/corpus/$t"
+  echo "fuzz_$t: ${seconds} s" >&2
+  "build-san/fuzz/fuzz_$t" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 \
+    -max_len=8192 -print_final_stats=1 -artifact_prefix="build-san/crashes/$t-" \
+    "build-san/corpus/$t" "tests/fuzz/corpus/$t" 2>"build-san/fuzz_$t.log" || {
+      echo "fuzz_$t failed:" >&2; tail -n 60 "build-san/fuzz_$t.log" >&2; return 1; }
+  echo "fuzz_$t: $(grep -E "stat::number_of_executed_units" "build-san/fuzz_$t.log")" >&2
 }
 
 # one CI stage, timed; the quick ones first so that a failure shows early

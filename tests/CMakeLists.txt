@@ -13,7 +13,7 @@ function(seatbench_test_suite folder)
     endif()
   endforeach()
   add_executable(${target} ${ARG_SOURCES})
-  target_link_libraries(${target} PRIVATE ${ARG_LIBS} Catch2::Catch2WithMain seatbench_warnings)
+  target_link_libraries(${target} PRIVATE ${ARG_LIBS} Catch2::Catch2WithMain seatbench_warnings seatbench_cold)
   target_compile_definitions(${target} PRIVATE
     SEATBENCH_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data")
   catch_discover_tests(${target} TEST_PREFIX "${folder}: " PROPERTIES TIMEOUT 600)

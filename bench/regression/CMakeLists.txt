@@ -4,4 +4,4 @@ add_library(seatbench_bench_regression STATIC
   history.cpp
 )
 add_library(seatbench::bench_regression ALIAS seatbench_bench_regression)
-target_link_libraries(seatbench_bench_regression PUBLIC seatbench::bench_results PRIVATE seatbench_warnings)
+target_link_libraries(seatbench_bench_regression PUBLIC seatbench::bench_results PRIVATE seatbench_warnings seatbench_cold)

@@ -5,4 +5,4 @@ add_library(seatbench_bench_report STATIC
   text_table.cpp
 )
 add_library(seatbench::bench_report ALIAS seatbench_bench_report)
-target_link_libraries(seatbench_bench_report PUBLIC seatbench::bench_engine PRIVATE seatbench_warnings)
+target_link_libraries(seatbench_bench_report PUBLIC seatbench::bench_engine PRIVATE seatbench_warnings seatbench_cold)
