@@ -34,14 +34,14 @@ struct IdentifyCli {
   dm::IdentifyOptions identify;
 };
 
-std::string Num(double v, const char* format = "%.6g") {
+std::string FormatNum(double v, const char* format = "%.6g") {
   if (!std::isfinite(v)) return v > 0 ? "inf" : (v < 0 ? "-inf" : "nan");
   char buf[64];
   std::snprintf(buf, sizeof buf, format, v);
   return buf;
 }
 
-std::string WithError(double v, double se) { return Num(v) + " ± " + Num(se, "%.2g"); }
+std::string WithError(double v, double se) { return FormatNum(v) + " ± " + FormatNum(se, "%.2g"); }
 
 // "k_d=0:50000" → bounds["k_d"]
 void ParseBounds(const std::vector<std::string>& specs, dm::IdentifyOptions& o) {
@@ -293,9 +293,9 @@ int RunIdentify(IdentifyCli& c) {
   if (!fitted.empty() && fitted.front().report.sg_window > 0) {
     const auto& rep = fitted.front().report;
     md << "Velocity and acceleration: Savitzky-Golay, window " << rep.sg_window << " samples ("
-       << Num(rep.sg_window_s) << " s), order " << rep.sg_order << "; within 1 % of the exact "
-       << "derivative up to " << Num(rep.sg_velocity_band_hz, "%.1f") << " Hz (velocity) and "
-       << Num(rep.sg_acceleration_band_hz, "%.1f") << " Hz (acceleration).\n\n";
+       << FormatNum(rep.sg_window_s) << " s), order " << rep.sg_order << "; within 1 % of the exact "
+       << "derivative up to " << FormatNum(rep.sg_velocity_band_hz, "%.1f") << " Hz (velocity) and "
+       << FormatNum(rep.sg_acceleration_band_hz, "%.1f") << " Hz (acceleration).\n\n";
   }
   md << "| input | samples used | bad rows skipped | voltage V | velocity | acceleration |\n"
         "|---|---|---|---|---|---|\n";
@@ -308,8 +308,8 @@ int RunIdentify(IdentifyCli& c) {
     }
     if (!lines.empty()) lines += rep.skipped_rows > rep.skipped_lines.size() ? ", ...)" : ")";
     md << "| " << s.source << " | " << s.size() << " | " << rep.skipped_rows << lines << " | "
-       << Num(rep.voltage_min_v, "%.3g")
-       << (rep.constant_voltage ? "" : " to " + Num(rep.voltage_max_v, "%.3g")) << " | "
+       << FormatNum(rep.voltage_min_v, "%.3g")
+       << (rep.constant_voltage ? "" : " to " + FormatNum(rep.voltage_max_v, "%.3g")) << " | "
        << rep.velocity_source << " | " << rep.acceleration_source << " |\n";
   }
   md << "\n";
@@ -320,19 +320,19 @@ int RunIdentify(IdentifyCli& c) {
     }
     md << " NRMSE | on a bound |\n|---|---|---|---|---|---|---|---|---|---|\n";
     for (const auto& v : r.voltages) {
-      md << "| " << Num(v.phi_v, "%.3g") << " |";
+      md << "| " << FormatNum(v.phi_v, "%.3g") << " |";
       for (std::size_t i = 0; i < dm::TanhVoltageParams::kCount; ++i) {
         md << " " << WithError(v.params[i], v.std_error[i]) << " |";
       }
       std::string bound;
       for (const auto& b : v.stats.at_bound) bound += (bound.empty() ? "" : ", ") + b;
-      md << " " << Num(v.quality.nrmse, "%.4f") << " | " << (bound.empty() ? "-" : bound) << " |\n";
+      md << " " << FormatNum(v.quality.nrmse, "%.4f") << " | " << (bound.empty() ? "-" : bound) << " |\n";
     }
     md << "\n";
   } else {
     md << "## Direct fit over a time-varying voltage\n\nNodes (V):";
-    for (const double n : r.nodes_v) md << " " << Num(n, "%.3g");
-    md << "; SSE " << Num(r.direct.sse) << " N^2 (PSO " << Num(r.direct.pso_sse) << "); LM: "
+    for (const double n : r.nodes_v) md << " " << FormatNum(n, "%.3g");
+    md << "; SSE " << FormatNum(r.direct.sse) << " N^2 (PSO " << FormatNum(r.direct.pso_sse) << "); LM: "
        << r.direct.lm_note << ".\n\n";
   }
   md << "## Table 1 coefficients (SI), p(phi) = p2 phi^2 + p1 phi + p0\n\n"
@@ -343,7 +343,7 @@ int RunIdentify(IdentifyCli& c) {
        << " |\n";
   }
   md << "\nlambda1 = " << WithError(r.lambda1_m_per_s, r.lambda1_std_error) << " m/s, f0 = "
-     << WithError(r.f0_n, r.f0_std_error) << " N, phi_max = " << Num(r.table1.phi_max_v)
+     << WithError(r.f0_n, r.f0_std_error) << " N, phi_max = " << FormatNum(r.table1.phi_max_v)
      << " V, voltage-curve degree " << r.degree << ".\n\n";
   // identifiability: the relative standard error of each curve at its worst voltage
   md << "Identifiability (largest relative standard error of the curve over [0, phi_max]):";
@@ -353,16 +353,16 @@ int RunIdentify(IdentifyCli& c) {
       const double phi = r.table1.phi_max_v * k / 50;
       worst = std::max(worst, cv.StdErrorAt(phi) / std::max(std::abs(cv.At(phi)), 1e-300));
     }
-    md << " " << cv.name << " " << Num(100.0 * worst, "%.2g") << " %;";
+    md << " " << cv.name << " " << FormatNum(100.0 * worst, "%.2g") << " %;";
   }
-  md << " lambda1 " << Num(100.0 * r.lambda1_std_error / std::max(std::abs(r.lambda1_m_per_s), 1e-300), "%.2g")
+  md << " lambda1 " << FormatNum(100.0 * r.lambda1_std_error / std::max(std::abs(r.lambda1_m_per_s), 1e-300), "%.2g")
      << " %. A curve above a few % is weakly identified by these data.\n\n";
   md << "## Goodness of fit of the Table 1 model\n\n"
      << "| file | set | voltage V | samples | NRMSE | R^2 | max error N |\n|---|---|---|---|---|---|---|\n";
   for (const auto& e : evaluated) {
-    md << "| " << e.series->source << " | " << e.set << " | " << Num(e.phi_v, "%.3g") << " | "
-       << e.table1.samples << " | " << Num(e.table1.nrmse, "%.4f") << " | " << Num(e.table1.r2, "%.5f")
-       << " | " << Num(e.table1.max_abs_error_n, "%.4g") << " |\n";
+    md << "| " << e.series->source << " | " << e.set << " | " << FormatNum(e.phi_v, "%.3g") << " | "
+       << e.table1.samples << " | " << FormatNum(e.table1.nrmse, "%.4f") << " | " << FormatNum(e.table1.r2, "%.5f")
+       << " | " << FormatNum(e.table1.max_abs_error_n, "%.4g") << " |\n";
   }
   md << "\nNRMSE = RMSE / std(measured force); loops (force vs velocity and displacement, measured "
         "and model) in `loops/*.csv`.\n\n";

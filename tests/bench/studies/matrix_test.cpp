@@ -9,7 +9,7 @@ using Catch::Matchers::Contains;
 
 namespace {
 
-Config ShortConfig(std::uint64_t seed) {
+Config ShortMatrixConfig(std::uint64_t seed) {
   Config c;
   c.spec.sim.duration_s = 4.0;
   c.seed = seed;
@@ -26,9 +26,9 @@ MatrixSpec Small() {
 }  // namespace
 
 TEST_CASE("the same seed gives bitwise-identical metrics, another seed differs", "[matrix][determinism]") {
-  const auto a = RunMatrix(ShortConfig(11), Small());
-  const auto b = RunMatrix(ShortConfig(11), Small());
-  const auto c = RunMatrix(ShortConfig(12), Small());
+  const auto a = RunMatrix(ShortMatrixConfig(11), Small());
+  const auto b = RunMatrix(ShortMatrixConfig(11), Small());
+  const auto c = RunMatrix(ShortMatrixConfig(12), Small());
   REQUIRE(a.size() == 2);
   REQUIRE(b.size() == 2);
   for (std::size_t i = 0; i < a.size(); ++i) {
@@ -41,7 +41,7 @@ TEST_CASE("the same seed gives bitwise-identical metrics, another seed differs",
 TEST_CASE("all controllers of a matrix see the same road", "[matrix]") {
   MatrixSpec m = Small();
   m.keep_series = true;
-  const auto runs = RunMatrix(ShortConfig(3), m);
+  const auto runs = RunMatrix(ShortMatrixConfig(3), m);
   REQUIRE(runs.size() == 2);
   CHECK(runs[0].seed == runs[1].seed);
   CHECK(runs[0].series.road_m == runs[1].series.road_m);
@@ -50,7 +50,7 @@ TEST_CASE("all controllers of a matrix see the same road", "[matrix]") {
 TEST_CASE("passive is added as the reference and has zero reduction", "[matrix]") {
   MatrixSpec m = Small();
   m.controllers = {"smc"};
-  const auto runs = RunMatrix(ShortConfig(3), m);
+  const auto runs = RunMatrix(ShortMatrixConfig(3), m);
   REQUIRE(runs.size() == 2);
   CHECK(runs[0].controller == "passive");
   CHECK(runs[0].metrics.at("seat_vel_rms_m_per_s_reduction_pct") == 0.0);
@@ -63,16 +63,16 @@ TEST_CASE("passive is added as the reference and has zero reduction", "[matrix]"
 TEST_CASE("unknown names fail before anything runs", "[matrix][bad-input]") {
   MatrixSpec m = Small();
   m.controllers = {"passive", "lqr_magic"};
-  CHECK_THROWS_WITH(RunMatrix(ShortConfig(1), m), Contains("lqr_magic") && Contains("smc"));
+  CHECK_THROWS_WITH(RunMatrix(ShortMatrixConfig(1), m), Contains("lqr_magic") && Contains("smc"));
   m = Small();
   m.scenarios = {"moon_road"};
-  CHECK_THROWS_WITH(RunMatrix(ShortConfig(1), m), Contains("moon_road") && Contains("paper_road"));
+  CHECK_THROWS_WITH(RunMatrix(ShortMatrixConfig(1), m), Contains("moon_road") && Contains("paper_road"));
 }
 
 TEST_CASE("tables and the paper comparison have every controller and a ranking verdict", "[matrix][report]") {
   MatrixSpec m = DefaultMatrix();
   m.scenarios = {"paper_road"};
-  const auto runs = RunMatrix(ShortConfig(5), m);
+  const auto runs = RunMatrix(ShortMatrixConfig(5), m);
   const std::string tables = PaperTables(runs);
   for (const char* c : {"passive", "smc", "fuzzy_smc", "skyhook_backstepping", "backstepping_smc"}) {
     CHECK_THAT(tables, Contains(std::string("| ") + c + " |"));
