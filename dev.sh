@@ -73,6 +73,12 @@ san_build() {
 
 asan() {
   san_build
+  # CTest starts the costliest tests first when it knows their costs: give it the Release
+  # suite's (the test stage's) on a fresh folder (measured: 308 s -> 279 s for the suite)
+  if [ -f "$BUILD_DIR/Testing/Temporary/CTestCostData.txt" ] && [ ! -f build-san/Testing/Temporary/CTestCostData.txt ]; then
+    mkdir -p build-san/Testing/Temporary
+    cp "$BUILD_DIR/Testing/Temporary/CTestCostData.txt" build-san/Testing/Temporary/
+  fi
   ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1 \
     ctest --test-dir build-san --output-on-failure -j"$JOBS" "$@"
 }
