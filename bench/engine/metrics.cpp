@@ -158,7 +158,6 @@ void AddEndStopMetrics(Metrics& m, std::span<const double> stroke, std::span<con
   std::size_t impacts = 0;
   std::size_t in_contact = 0;
   double peak_force = 0.0;
-  double peak_stroke = 0.0;
   bool was_in = false;
   for (std::size_t i = 0; i < stroke.size(); ++i) {
     const bool in = plant::EndStopPenetration(stops, stroke[i]) > 0.0;
@@ -166,12 +165,12 @@ void AddEndStopMetrics(Metrics& m, std::span<const double> stroke, std::span<con
     in_contact += in ? 1 : 0;
     was_in = in;
     peak_force = std::max(peak_force, std::abs(plant::EndStopForce(stops, stroke[i], rate[i])));
-    peak_stroke = std::max(peak_stroke, std::abs(stroke[i]));
   }
   m["end_stop_impact_count"] = static_cast<double>(impacts);
   m["end_stop_peak_force_n"] = peak_force;
   m["end_stop_contact_time_pct"] = 100.0 * static_cast<double>(in_contact) / static_cast<double>(stroke.size());
-  m["stroke_peak_free_travel_pct"] = 100.0 * peak_stroke / stops.free_stroke_m;
+  // the peak stroke is the working-space metric already computed
+  m["stroke_peak_free_travel_pct"] = 100.0 * m.at("stroke_max_abs_m") / stops.free_stroke_m;
 }
 
 }  // namespace

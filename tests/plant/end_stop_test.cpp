@@ -81,7 +81,7 @@ Drop DropOntoStop(const EndStopParams& p, double mass_kg, double v0) {
     // the damping's share of the force times the speed: the power it takes out
     const double delta = EndStopPenetration(p, y[0]);
     const double spring = delta > 0.0 ? p.k_n_per_m * delta + p.k3_n_per_m3 * delta * delta * delta : 0.0;
-    const double damping = force - (delta > 0.0 ? spring : 0.0);
+    const double damping = force - spring;
     X d;
     d << y[1], -force / mass_kg, damping * y[1];
     return d;
