@@ -5,8 +5,8 @@
 
 namespace seatbench::plant {
 
-QuarterSeatModel::QuarterSeatModel(const PlantParams& params, const EndStopParams& end_stops)
-    : p_(params), end_stops_(end_stops) {
+QuarterSeatModel::QuarterSeatModel(const PlantParams& params, const EndStopParams& end_stops, Base base)
+    : p_(params), end_stops_(end_stops), base_(base) {
   p_.Validate();
   end_stops_.Validate();
   inv_m_t_ = 1.0 / p_.m_t_kg;
@@ -31,6 +31,8 @@ Eigen::Matrix<double, 6, 6> QuarterSeatModel::ALinearDamper(double k_d_n_per_m,
   a(kVs, kZv) = ks / ms;
   a(kVs, kVv) = cs / ms;
   a(kZv, kVv) = 1.0;
+  // on a platform the body and tyre rows are the prescribed input (B), not dynamics
+  if (base_ == Base::kPlatform) return a;
   a(kVv, kZs) = ks / mv;
   a(kVv, kVs) = cs / mv;
   a(kVv, kZv) = -(ks + kv) / mv;
@@ -48,6 +50,10 @@ Eigen::Matrix<double, 6, 6> QuarterSeatModel::ALinearDamper(double k_d_n_per_m,
 Eigen::Matrix<double, 6, 2> QuarterSeatModel::B() const {
   Eigen::Matrix<double, 6, 2> b = Eigen::Matrix<double, 6, 2>::Zero();
   b(kVs, 0) = -1.0 / p_.m_s_kg;
+  if (base_ == Base::kPlatform) {
+    b(kVv, 1) = 1.0;  // ż_v' = a_p
+    return b;
+  }
   b(kVv, 0) = 1.0 / p_.m_v_kg;
   b(kVt, 1) = p_.k_t_n_per_m / p_.m_t_kg;
   return b;

@@ -4,8 +4,8 @@
 
 namespace seatbench::plant {
 
-ReferenceModel::ReferenceModel(const PlantParams& plant, const ReferenceParams& params)
-    : model_(plant), params_(params) {
+ReferenceModel::ReferenceModel(const PlantParams& plant, const ReferenceParams& params, Base base)
+    : model_(plant, {}, base), params_(params) {
   params_.Validate();
 }
 

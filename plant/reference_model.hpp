@@ -14,23 +14,25 @@ namespace seatbench::plant {
 
 class ReferenceModel {
  public:
-  ReferenceModel(const PlantParams& plant, const ReferenceParams& params);
+  // on a platform (Base::kPlatform) the reference seat rides the same platform
+  ReferenceModel(const PlantParams& plant, const ReferenceParams& params, Base base = Base::kTyreOnRoad);
 
   // eq. 9: the skyhook coefficient switched on the reference state
   double SkyhookCoefficient(const State& zr) const noexcept {
     return zr[kVs] * (zr[kVs] - zr[kVv]) >= 0.0 ? params_.c_sky_n_s_per_m : 0.0;
   }
 
-  // eq. 8 with a given skyhook coefficient c_sh
-  State Derivative(const State& zr, double z0_m, double c_sh_n_s_per_m) const noexcept {
+  // eq. 8 with a given skyhook coefficient c_sh; `input` is the base input (road height
+  // or platform acceleration, as for QuarterSeatModel)
+  State Derivative(const State& zr, double input, double c_sh_n_s_per_m) const noexcept {
     AppliedForces f;
     f.seat_force_n = -c_sh_n_s_per_m * zr[kVs];
-    return model_.Derivative(zr, z0_m, f);
+    return model_.Derivative(zr, input, f);
   }
 
   // eq. 8 with c_sh switched continuously on the state (eq. 9)
-  State Derivative(const State& zr, double z0_m) const noexcept {
-    return Derivative(zr, z0_m, SkyhookCoefficient(zr));
+  State Derivative(const State& zr, double input) const noexcept {
+    return Derivative(zr, input, SkyhookCoefficient(zr));
   }
 
   // one RK4 step with the road interpolated linearly from z0_start to z0_end and c_sh

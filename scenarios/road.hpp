@@ -14,14 +14,18 @@
 #include <utility>
 #include <vector>
 
+#include "plant/base.hpp"
 #include "plant/parameter.hpp"
 
 namespace seatbench::scenarios {
 
-/// Road displacement z0 in m, sampled at t_k = k·dt_s for k = 0 … z0_m.size() − 1.
+/// Road displacement z0 in m, sampled at t_k = k·dt_s for k = 0 … z0_m.size() − 1; for a
+/// seat test rig (base kPlatform, scenarios/iso7096.hpp) z0_m holds the platform acceleration
+/// a_p in m/s² instead, and the plant runs as the seat on the platform (plant/base.hpp).
 struct RoadProfile {
   double dt_s = 0.0;
   std::vector<double> z0_m;
+  plant::Base base = plant::Base::kTyreOnRoad;
 
   /// Time of the last sample, (size − 1)·dt_s, in s (0 for an empty profile).
   double DurationS() const noexcept;

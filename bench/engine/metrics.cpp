@@ -192,7 +192,9 @@ Metrics ComputeRunMetrics(const RunOutput& run, const SimulationParams& sim, dou
   if (end_stops.enabled) {
     AddEndStopMetrics(m, Tail(s.stroke_m, fs, settle), Tail(s.stroke_vel_m_per_s, fs, settle), end_stops);
   }
-  AddRmsMax(m, "tyre_load", "n", Tail(s.tyre_load_n, fs, settle));
+  // no tyre on a seat test rig (logged as NaN)
+  const auto tyre = Tail(s.tyre_load_n, fs, settle);
+  if (std::isfinite(tyre[0])) AddRmsMax(m, "tyre_load", "n", tyre);
   AddRmsMax(m, "e1", "m_s", Tail(s.e1_m_s, fs, settle));
   AddRmsMax(m, "e2", "m", Tail(s.e2_m, fs, settle));
   AddRmsMax(m, "e3", "m_per_s", Tail(s.e3_m_per_s, fs, settle));

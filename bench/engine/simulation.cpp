@@ -277,8 +277,10 @@ RunOutput Loop(const RunSpec& spec, controllers::Controller& controller,
   const std::int64_t steps = sim.ControlSteps();
   const int sub = sim.SubSteps();
   const double dt = sim.dt_plant_s;
-  const plant::QuarterSeatModel model(spec.plant, spec.end_stops);
-  const plant::ReferenceModel reference(spec.plant, spec.reference);
+  // the base (road or test-rig platform) comes with the excitation
+  const plant::QuarterSeatModel model(spec.plant, spec.end_stops, road.base);
+  const plant::ReferenceModel reference(spec.plant, spec.reference, road.base);
+  const bool on_road = road.base == plant::Base::kTyreOnRoad;
   const plant::ReferenceStepper reference_step(reference, dt);
 
   RunOutput out;
@@ -329,7 +331,7 @@ RunOutput Loop(const RunSpec& spec, controllers::Controller& controller,
     if (full) {
       const State dzr = reference.Derivative(zr, road.z0_m[i0], obs.c_sh_n_s_per_m);
       s.time_s.push_back(obs.time_s);
-      s.road_m.push_back(road.z0_m[i0]);
+      s.road_m.push_back(on_road ? road.z0_m[i0] : kNaN);
       s.body_disp_m.push_back(z[plant::kZv]);
       s.body_vel_m_per_s.push_back(z[plant::kVv]);
       s.tyre_disp_m.push_back(z[plant::kZt]);
@@ -341,7 +343,7 @@ RunOutput Loop(const RunSpec& spec, controllers::Controller& controller,
     s.seat_vel_m_per_s.push_back(z[plant::kVs]);
     s.seat_accel_m_per_s2.push_back(dz[plant::kVs]);
     s.body_accel_m_per_s2.push_back(dz[plant::kVv]);
-    s.tyre_load_n.push_back(spec.plant.k_t_n_per_m * (z[plant::kZt] - road.z0_m[i0]));
+    s.tyre_load_n.push_back(on_road ? spec.plant.k_t_n_per_m * (z[plant::kZt] - road.z0_m[i0]) : kNaN);
     s.e1_m_s.push_back(e1);
     s.e2_m.push_back(z[plant::kZs] - zr[plant::kZs]);
     s.e3_m_per_s.push_back(z[plant::kVs] - zr[plant::kVs]);

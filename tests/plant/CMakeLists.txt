@@ -7,4 +7,5 @@ seatbench_test_suite(plant
     linear_covariance_test.cpp
     dt_halving_test.cpp
     end_stop_test.cpp
+    platform_test.cpp
   LIBS seatbench::plant seatbench::scenarios seatbench::controllers seatbench::analysis seatbench::bench_engine)
