@@ -25,6 +25,7 @@ add_library(seatbench_bench_engine STATIC
   build_info.cpp
   config.cpp
   damper_model.cpp
+  frontier.cpp
   metrics.cpp
   parallel.cpp
   preset.cpp

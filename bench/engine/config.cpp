@@ -1,7 +1,9 @@
 #include "bench/engine/config.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
+#include <iomanip>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
@@ -23,14 +25,50 @@ const ScenarioDef& Config::Scenario(std::string_view name) const {
                               "'; known scenarios: " + known);
 }
 
-Json Config::ControllerParams(std::string_view name) const {
-  const auto it = controller_params.find(std::string(name));
-  return it == controller_params.end() ? Json::object() : it->second;
+ControllerLabel ParseControllerLabel(std::string_view label) {
+  const auto at = label.find('@');
+  if (at == std::string_view::npos) return {std::string(label), Json::object()};
+  const std::string law(label.substr(0, at));
+  const std::string setting(label.substr(at + 1));
+  auto bad = [&](const std::string& why) {
+    return std::invalid_argument("controller label '" + std::string(label) + "': " + why +
+                                 " (a label is a controller name, or passive@<voltage>V as in passive@1.25V)");
+  };
+  if (law != "passive") throw bad("only passive takes a setting after '@'");
+  if (setting.size() < 2 || setting.back() != 'V') throw bad("the setting must be a voltage ending in V");
+  const std::string number = setting.substr(0, setting.size() - 1);
+  std::size_t used = 0;
+  double v = 0.0;
+  try {
+    v = std::stod(number, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used != number.size() || !std::isfinite(v) || v < 0.0) throw bad("'" + number + "' is not a voltage >= 0");
+  return {law, Json{{"voltage_v", v}}};
 }
 
-std::unique_ptr<controllers::Controller> Config::MakeController(std::string_view name) const {
-  return controllers::FindController(name).make(spec.plant, ControllerParams(name),
-                                                "$.controllers." + std::string(name));
+std::string PassiveLabel(double voltage_v) {
+  // the shortest decimal that reads back to the same double
+  for (int digits = 1; digits <= 17; ++digits) {
+    std::ostringstream out;
+    out << std::setprecision(digits) << voltage_v;
+    if (std::stod(out.str()) == voltage_v) return "passive@" + out.str() + "V";
+  }
+  return "passive@" + std::to_string(voltage_v) + "V";
+}
+
+Json Config::ControllerParams(std::string_view label) const {
+  const ControllerLabel parsed = ParseControllerLabel(label);
+  const auto it = controller_params.find(parsed.law);
+  Json params = it == controller_params.end() ? Json::object() : it->second;
+  params.update(parsed.params);
+  return params;
+}
+
+std::unique_ptr<controllers::Controller> Config::MakeController(std::string_view label) const {
+  return controllers::FindController(ParseControllerLabel(label).law)
+      .make(spec.plant, ControllerParams(label), "$.controllers." + std::string(label));
 }
 
 std::vector<std::string> ParameterPaths(const Json& j) {
@@ -183,8 +221,8 @@ Json DescribeConfig(const Config& config, const std::vector<std::string>& contro
   out["analysis"] = DescribeAnalysisParams(config.analysis);
   out["seed"] = config.seed;
   for (const auto& name : controllers) {
-    out["controllers"][name] =
-        controllers::FindController(name).describe(config.ControllerParams(name), "$.controllers." + name);
+    out["controllers"][name] = controllers::FindController(ParseControllerLabel(name).law)
+                                   .describe(config.ControllerParams(name), "$.controllers." + name);
   }
   for (const auto& name : scenarios) {
     const ScenarioDef& def = config.Scenario(name);

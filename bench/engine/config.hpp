@@ -25,6 +25,18 @@ struct ParamOrigin {
   std::string source;
 };
 
+// A controller label names a registry law, or "passive@<voltage>V": the passive law held at
+// that voltage (a point of the passive trade-off frontier, SPEC §12.4), e.g. passive@1.25V.
+struct ControllerLabel {
+  std::string law;              // the registry name
+  Json params = Json::object();  // parameters the label itself sets
+};
+// throws std::invalid_argument naming the label when it is malformed (the law itself is
+// checked when the controller is made)
+ControllerLabel ParseControllerLabel(std::string_view label);
+// "passive@<voltage>V" with the voltage in the shortest form that reads back exactly
+std::string PassiveLabel(double voltage_v);
+
 struct Config {
   RunSpec spec;
   std::map<std::string, Json> controller_params;  // per controller, validated overrides
@@ -37,10 +49,11 @@ struct Config {
 
   // the scenario of that name; throws listing the known ones
   const ScenarioDef& Scenario(std::string_view name) const;
-  // the JSON overrides of one controller (an empty object when there are none)
-  Json ControllerParams(std::string_view name) const;
-  // the controller of that name built with its overrides; throws listing the known ones
-  std::unique_ptr<controllers::Controller> MakeController(std::string_view name) const;
+  // the JSON overrides of one controller label (an empty object when there are none): the
+  // law's overrides, then what the label sets (passive@1.25V: voltage_v 1.25)
+  Json ControllerParams(std::string_view label) const;
+  // the controller of that label built with its overrides; throws listing the known ones
+  std::unique_ptr<controllers::Controller> MakeController(std::string_view label) const;
 };
 
 // strict: unknown keys, wrong types and out-of-range values throw std::invalid_argument

@@ -705,8 +705,9 @@ std::string JobHtmlReport(const Config& config, const std::vector<RunRecord>& re
 
 MatrixReport MakeMatrixReport(const Config& config, const std::vector<RunRecord>& records,
                               const std::vector<RunPlot>& plots, const std::string& title, int jobs) {
-  const std::string tables =
-      MatrixSummaryTable(records) + PaperTables(records) + HilTables(records) + FailedRunsTable(records);
+  // the verdict against the passive frontier first
+  const std::string tables = FrontierTables(records) + MatrixSummaryTable(records) + PaperTables(records) +
+                             HilTables(records) + FailedRunsTable(records);
   const std::string comfort = ComfortTables(records, config.analysis);
   MatrixReport out;
   out.text = tables + comfort;

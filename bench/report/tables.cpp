@@ -7,6 +7,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "bench/engine/frontier.hpp"
+#include "bench/report/text_table.hpp"
 #include "controllers/registry.hpp"
 
 namespace seatbench::bench {
@@ -304,6 +306,61 @@ std::string HilTables(const std::vector<RunRecord>& records) {
     out << "| BSMC e1 / e2 / e3 / s RMS | " << Fixed(Get(m, "e1_rms_m_s"), 6) << " m·s / "
         << Fixed(Get(m, "e2_rms_m"), 6) << " m / " << Fixed(Get(m, "e3_rms_m_per_s"), 5) << " m/s / "
         << Fixed(Get(m, "s_rms_si"), 5) << " | (Fig. 22–23) |\n\n";
+  }
+  return out.str();
+}
+
+namespace {
+
+// "+3.1 ± 1.2 *": mean ± 95 % half-width, * when the interval excludes zero
+std::string FigureText(const PairedFigure& f) {
+  if (f.n == 0 || !std::isfinite(f.mean)) return "n/a";
+  std::ostringstream out;
+  out << std::showpos << std::fixed << std::setprecision(1) << f.mean << std::noshowpos;
+  if (std::isfinite(f.half_width)) {
+    out << " ± " << std::setprecision(1) << f.half_width << (f.distinguishable ? " *" : "");
+  } else {
+    out << " (1 road)";
+  }
+  return out.str();
+}
+
+}  // namespace
+
+std::string FrontierTables(const std::vector<RunRecord>& records) {
+  const std::vector<Frontier> frontiers = ComputeFrontiers(records);
+  if (frontiers.empty()) return "";
+  std::ostringstream out;
+  out << "## Against the passive frontier\n\n"
+      << "Seat a_w against passive at constant voltages on the same roads. Reductions and the frontier gain "
+         "(a_w below the passive frontier at the same stroke RMS) are % (positive: better), the mean over "
+         "roads ± the 95 % interval, paired by road; * marks an interval that excludes zero. "
+         "A gain marked (clipped) lies outside the stroke range the passive settings span.\n\n";
+  for (const Frontier& f : frontiers) {
+    out << "### " << f.scenario << " — layer " << LayerName(f.layer) << " (" << f.roads
+        << (f.roads == 1 ? " road" : " roads") << "; best passive " << f.best_passive << ")\n\n";
+    std::vector<const ControllerVerdict*> order;
+    for (const ControllerVerdict& c : f.controllers) order.push_back(&c);
+    std::stable_sort(order.begin(), order.end(), [](const ControllerVerdict* a, const ControllerVerdict* b) {
+      return a->frontier_gain_pct.mean > b->frontier_gain_pct.mean;
+    });
+    TextTable t;
+    t.header = {"controller", "a_w m/s^2", "stroke RMS mm", "stroke peak mm", "impacts/run",
+                "vs 0 V passive %", "vs best passive %", "frontier gain %"};
+    for (const ControllerVerdict* c : order) {
+      t.rows.push_back({c->controller, Fixed(c->mean.a_w_m_per_s2, 3), Fixed(1e3 * c->mean.stroke_rms_m, 2),
+                        Fixed(1e3 * c->stroke_peak_m, 1), Fixed(c->impacts, 1), FigureText(c->reduction_vs_passive_pct),
+                        FigureText(c->reduction_vs_best_pct),
+                        FigureText(c->frontier_gain_pct) + (c->clipped ? " (clipped)" : "")});
+    }
+    out << t.Markdown() << "\n";
+    TextTable p;
+    p.header = {"passive setting", "a_w m/s^2", "stroke RMS mm", "stroke peak mm", "impacts/run", "on the frontier"};
+    for (const PassiveSetting& s : f.passive) {
+      p.rows.push_back({s.controller, Fixed(s.mean.a_w_m_per_s2, 3), Fixed(1e3 * s.mean.stroke_rms_m, 2),
+                        Fixed(1e3 * s.stroke_peak_m, 1), Fixed(s.impacts, 1), s.on_frontier ? "yes" : "no"});
+    }
+    out << p.Markdown() << "\n";
   }
   return out.str();
 }

@@ -35,6 +35,13 @@ std::string MatrixSummaryTable(const std::vector<RunRecord>& records);
 // produced force, cylinder vs model stroke, passive − backstepping_smc seat RMS
 std::string HilTables(const std::vector<RunRecord>& records);
 
+// "## Against the passive frontier" (SPEC §12.4): per block, scenario and layer with a
+// frontier, every controller's a_w and working space, its a_w reduction against 0 V
+// passive and the best passive setting, and its frontier gain, each the mean over roads
+// ± the 95 % half-width (paired by road; * where the interval excludes zero), best gain
+// first; then the passive settings. Empty when no block has a frontier.
+std::string FrontierTables(const std::vector<RunRecord>& records);
+
 // "## Failed runs": every diverged run with its message (time and state at failure);
 // empty when none failed
 std::string FailedRunsTable(const std::vector<RunRecord>& records);

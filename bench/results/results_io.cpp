@@ -11,6 +11,7 @@
 
 #include "bench/engine/config.hpp"
 #include "bench/engine/build_info.hpp"
+#include "bench/engine/frontier.hpp"
 
 namespace seatbench::bench {
 
@@ -344,6 +345,55 @@ Json RunJson(const RunRecord& record, const Json& parameters) {
   return j;
 }
 
+namespace {
+
+Json FigureJson(const PairedFigure& f) {
+  auto number = [](double v) { return std::isfinite(v) ? Json(v) : Json(nullptr); };
+  return {{"mean", number(f.mean)}, {"half_width_95", number(f.half_width)}, {"roads", f.n},
+          {"distinguishable", f.distinguishable}};
+}
+
+Json PointJson(const TradeOffPoint& p) {
+  return {{"stroke_rms_m", p.stroke_rms_m}, {"seat_a_w_m_per_s2", p.a_w_m_per_s2}};
+}
+
+// SPEC §12.4 per block, scenario and layer with a frontier
+Json FrontiersJson(const std::vector<RunRecord>& records) {
+  Json out = Json::array();
+  for (const Frontier& f : ComputeFrontiers(records)) {
+    Json j = {{"block", f.block}, {"scenario", f.scenario}, {"layer", std::string(plant::EnumToString(f.layer))},
+              {"roads", f.roads}, {"best_passive", f.best_passive}, {"curve", Json::array()},
+              {"passive", Json::array()}, {"controllers", Json::array()}};
+    for (const TradeOffPoint& p : f.curve) j["curve"].push_back(PointJson(p));
+    for (const PassiveSetting& s : f.passive) {
+      Json p = PointJson(s.mean);
+      p["controller"] = s.controller;
+      p["voltage_v"] = s.voltage_v;
+      p["seat_vdv_m_per_s1_75"] = s.vdv_m_per_s1_75;
+      p["stroke_max_abs_m"] = s.stroke_peak_m;
+      p["end_stop_impact_count"] = s.impacts;
+      p["on_frontier"] = s.on_frontier;
+      j["passive"].push_back(p);
+    }
+    for (const ControllerVerdict& c : f.controllers) {
+      Json v = PointJson(c.mean);
+      v["controller"] = c.controller;
+      v["seat_vdv_m_per_s1_75"] = c.vdv_m_per_s1_75;
+      v["stroke_max_abs_m"] = c.stroke_peak_m;
+      v["end_stop_impact_count"] = c.impacts;
+      v["a_w_reduction_vs_passive_pct"] = FigureJson(c.reduction_vs_passive_pct);
+      v["a_w_reduction_vs_best_passive_pct"] = FigureJson(c.reduction_vs_best_pct);
+      v["frontier_gain_pct"] = FigureJson(c.frontier_gain_pct);
+      v["frontier_gain_clipped"] = c.clipped;
+      j["controllers"].push_back(v);
+    }
+    out.push_back(j);
+  }
+  return out;
+}
+
+}  // namespace
+
 Json SummaryJson(const Json& parameters, const std::vector<RunRecord>& records) {
   Json j = Header();
   j["kind"] = "matrix";
@@ -362,6 +412,8 @@ Json SummaryJson(const Json& parameters, const std::vector<RunRecord>& records) 
   j["complete"] = missing.empty();
   if (!missing.empty()) j["missing_runs"] = missing;
   j["failed_runs"] = failed;
+  const Json frontiers = FrontiersJson(records);
+  if (!frontiers.empty()) j["frontiers"] = frontiers;
   return j;
 }
 

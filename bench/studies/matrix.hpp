@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "bench/engine/config.hpp"
+#include "bench/engine/preset.hpp"
 #include "bench/engine/metrics.hpp"
 #include "bench/engine/run_record.hpp"
 
@@ -28,7 +29,26 @@ struct MatrixSpec {
   // add passive when missing, as the reference of every reduction; false runs only the
   // listed controllers (no reductions unless passive is among them)
   bool passive_reference = true;
+  // the passive trade-off frontier (SPEC §12.4): with N >= 2, passive also runs at the
+  // constant voltages i·φ_max/(N−1), i = 1 … N−1, labelled passive@<voltage>V (0 V is
+  // passive itself); 0: no frontier
+  int frontier_points = 0;
+  // this block's own parameters over the job's: a preset (name or file), then a parameter
+  // JSON in the --params format. Two blocks with different parameters may not share a
+  // scenario name (results are keyed by scenario, controller and layer).
+  std::string preset;
+  Json parameters = Json::object();
+
+  // the block sets parameters of its own
+  bool HasOwnParameters() const { return !preset.empty() || !parameters.empty(); }
 };
+
+// the job's configuration with the block's preset and parameters applied (the job's own
+// when the block has none); errors name the block's preset or parameter path
+Config BlockConfig(const Config& job, const MatrixSpec& block);
+
+// the labels of the frontier's passive settings beyond 0 V for N points up to φ_max
+std::vector<std::string> FrontierLabels(int points, double phi_max_v);
 
 // the embedded default job: the paper's five controllers on paper_road and hil_sine, mr
 MatrixSpec DefaultMatrix();

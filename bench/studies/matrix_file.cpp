@@ -133,16 +133,31 @@ MatrixSpec ParseBlock(const Json& b, const std::string& path, const Config& conf
                       const std::map<std::string, std::vector<std::string>>& groups,
                       int default_repetitions) {
   RequireObject(b, path);
-  RejectUnknownKeys(b, path, {"name", "controllers", "scenarios", "layers", "repetitions"});
+  RejectUnknownKeys(b, path, {"name", "controllers", "scenarios", "layers", "repetitions", "frontier", "preset",
+                              "parameters"});
   MatrixSpec spec;
   spec.repetitions = default_repetitions;
+  if (b.contains("preset")) {
+    if (!b["preset"].is_string()) ThrowAtPath(JsonPath(path, "preset"), "expected a preset name or file");
+    spec.preset = b["preset"].get<std::string>();
+  }
+  if (b.contains("parameters")) {
+    RequireObject(b["parameters"], JsonPath(path, "parameters"));
+    spec.parameters = b["parameters"];
+  }
+  try {
+    BlockConfig(config, spec);
+  } catch (const std::invalid_argument& e) {
+    ThrowAtPath(path, e.what());
+  }
+  if (b.contains("frontier")) spec.frontier_points = PositiveInt(b["frontier"], JsonPath(path, "frontier"));
   for (const char* key : {"controllers", "scenarios", "layers"}) {
     if (!b.contains(key)) ThrowAtPath(JsonPath(path, key), "required");
   }
   spec.controllers = StringList(b["controllers"], JsonPath(path, "controllers"));
   for (std::size_t i = 0; i < spec.controllers.size(); ++i) {
     try {
-      controllers::FindController(spec.controllers[i]);
+      controllers::FindController(ParseControllerLabel(spec.controllers[i]).law);
     } catch (const std::invalid_argument& e) {
       ThrowAtPath(JsonPath(path, "controllers") + "[" + std::to_string(i) + "]", e.what());
     }
