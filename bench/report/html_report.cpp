@@ -11,6 +11,7 @@
 
 #include "analysis/iso2631.hpp"
 #include "bench/engine/build_info.hpp"
+#include "bench/engine/frontier.hpp"
 #include "bench/report/gnuplot.hpp"
 #include "bench/engine/parallel.hpp"
 #include "bench/report/tables.hpp"
@@ -282,6 +283,7 @@ struct Figure {
 struct FigureGroup {
   std::string heading;
   std::vector<Figure> figures;
+  bool verdict = false;  // shown with the verdict at the top of the page, not under Figures
 };
 
 // fixed colours by controller, in order of first appearance
@@ -493,6 +495,60 @@ PlotJob MakePlotJob(const std::vector<RunPlot>& plots) {
   return job;
 }
 
+std::string FigureHtml(const Figure& f) {
+  return "<figure id=\"" + Escape(f.id) + "\"><img alt=\"" + Escape(f.id) + "\" src=\"" + f.data_uri +
+         "\"><figcaption>" + Escape(f.caption) + "</figcaption></figure>\n";
+}
+
+// per frontier: a_w against stroke RMS, the passive settings joined by the frontier and
+// every controller a labelled point; a red ring marks a point with end-stop impacts
+void AddFrontierFigures(PlotJob& job, const std::vector<Frontier>& frontiers) {
+  if (frontiers.empty()) return;
+  FigureGroup fg{"Against the passive frontier", {}, true};
+  for (std::size_t fi = 0; fi < frontiers.size(); ++fi) {
+    const Frontier& f = frontiers[fi];
+    const std::string stem = "frontier" + std::to_string(fi);
+    std::ostringstream passive, curve, laws;
+    // columns: stroke RMS mm, a_w, impacts per run, label
+    for (const PassiveSetting& p : f.passive) {
+      passive << Num9(1e3 * p.mean.stroke_rms_m) << ' ' << Num9(p.mean.a_w_m_per_s2) << ' ' << Num9(p.impacts) << ' '
+              << Quote(Dec(p.voltage_v, 2) + " V") << '\n';
+    }
+    for (const TradeOffPoint& p : f.curve) curve << Num9(1e3 * p.stroke_rms_m) << ' ' << Num9(p.a_w_m_per_s2) << '\n';
+    for (const ControllerVerdict& c : f.controllers) {
+      laws << Num9(1e3 * c.mean.stroke_rms_m) << ' ' << Num9(c.mean.a_w_m_per_s2) << ' ' << Num9(c.impacts) << ' '
+           << Quote(c.controller) << '\n';
+    }
+    job.files[stem + "_passive.dat"] = passive.str();
+    job.files[stem + "_curve.dat"] = curve.str();
+    job.files[stem + "_laws.dat"] = laws.str();
+    const std::string file = stem + ".png";
+    BeginFigure(job, file, 1100, 560);
+    const std::string where = f.scenario + ", layer " + LayerText(f.layer);
+    job.script << "set title " << Quote("Comfort against working space — " + where) << "\n"
+               << "set xlabel 'stroke RMS (mm)'\nset ylabel 'seat a_w (m/s²)'\nset key inside right top\n"
+               << "set offsets graph 0.05, graph 0.12, graph 0.05, graph 0.05\n"
+               << "plot " << Quote(stem + "_curve.dat") << " using 1:2 with lines lw 2 lc rgb 'black' title 'passive frontier', "
+               << Quote(stem + "_passive.dat") << " using 1:2 with points pt 6 ps 1.4 lc rgb 'black' title 'passive 0…φ_max', "
+               << Quote(stem + "_passive.dat") << " using 1:2:4 with labels offset 0,-1 font 'sans,8' tc rgb '#555555' notitle, "
+               << Quote(stem + "_laws.dat") << " using 1:2 with points pt 7 ps 1.4 lc rgb '#1f77b4' title 'controllers', "
+               << Quote(stem + "_laws.dat") << " using 1:2:4 with labels left offset 0.8,0.4 font 'sans,8' notitle, "
+               << Quote(stem + "_passive.dat") << " using 1:($3>0?$2:1/0) with points pt 6 ps 2.6 lc rgb '#d62728' "
+               << "title 'end-stop impacts', " << Quote(stem + "_laws.dat")
+               << " using 1:($3>0?$2:1/0) with points pt 6 ps 2.6 lc rgb '#d62728' notitle\n";
+    fg.figures.push_back({"frontier-" + f.scenario + "-" + LayerText(f.layer),
+                          "Seat a_w against stroke RMS, means over " + std::to_string(f.roads) +
+                              (f.roads == 1 ? " road" : " roads") +
+                              ": passive at constant voltages (open circles, the frontier through the "
+                              "non-dominated ones) and each controller (filled). Below the line: better "
+                              "comfort than any passive setting using no more travel. Best passive: " +
+                              f.best_passive + ".",
+                          file,
+                          {}});
+  }
+  job.groups.insert(job.groups.begin(), std::move(fg));
+}
+
 // draws the job with up to `jobs` gnuplot processes at once: each figure starts from
 // `reset`, so the figures split into contiguous parts, each with the data files its part
 // of the script names (moved, not copied, where only one part names a file); the images
@@ -609,6 +665,8 @@ HtmlReport RenderHtmlReport(const Config& config, const std::vector<RunRecord>& 
                             const std::vector<RunPlot>& plots, const ReportOptions& options) {
   HtmlReport report;
   PlotJob job = MakePlotJob(InRecordOrder(plots, records));
+  AddFrontierFigures(job, ComputeFrontiers(records));
+  const std::string verdict = FrontierTables(records);
   if (job.outputs.empty()) {
     report.note = "No figures: the job kept no time series to plot.";
   } else {
@@ -631,7 +689,8 @@ HtmlReport RenderHtmlReport(const Config& config, const std::vector<RunRecord>& 
   std::ostringstream h;
   h << "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n<title>" << Escape(options.title)
     << "</title>\n<style>\n" << kStyle << "\n</style>\n</head>\n<body>\n<h1>" << Escape(options.title) << "</h1>\n";
-  h << "<nav><a href=\"#summary\">Job</a><a href=\"#comfort\">Comfort</a><a href=\"#figures\">Figures</a>";
+  h << "<nav><a href=\"#summary\">Job</a>" << (verdict.empty() ? "" : "<a href=\"#verdict\">Verdict</a>")
+    << "<a href=\"#comfort\">Comfort</a><a href=\"#figures\">Figures</a>";
   for (const ReportSection& s : options.sections) h << "<a href=\"#" << Escape(s.id) << "\">" << Escape(s.title) << "</a>";
   h << "<a href=\"#definitions\">Definitions</a></nav>\n";
 
@@ -641,6 +700,16 @@ HtmlReport RenderHtmlReport(const Config& config, const std::vector<RunRecord>& 
   }
   h << "</table>\n</section>\n";
 
+  // the verdict against the passive frontier first: its tables and figures
+  if (!verdict.empty()) {
+    h << "<section id=\"verdict\">\n" << MarkdownToHtml(verdict, 0);
+    for (const FigureGroup& fg : job.groups) {
+      if (!fg.verdict || !report.has_figures) continue;
+      for (const Figure& f : fg.figures) h << FigureHtml(f);
+    }
+    h << "</section>\n";
+  }
+
   h << "<section id=\"comfort\">\n<h2>Comfort, road holding and actuation</h2>\n"
     << MarkdownToHtml(ComfortTables(records, config.analysis), 1) << "</section>\n";
 
@@ -649,11 +718,9 @@ HtmlReport RenderHtmlReport(const Config& config, const std::vector<RunRecord>& 
   if (report.has_figures) {
     h << "<p>Drawn by gnuplot from the first repetition of each scenario and layer.</p>\n";
     for (const FigureGroup& fg : job.groups) {
+      if (fg.verdict) continue;
       h << "<h3>" << Escape(fg.heading) << "</h3>\n";
-      for (const Figure& f : fg.figures) {
-        h << "<figure id=\"" << Escape(f.id) << "\"><img alt=\"" << Escape(f.id) << "\" src=\"" << f.data_uri
-          << "\"><figcaption>" << Escape(f.caption) << "</figcaption></figure>\n";
-      }
+      for (const Figure& f : fg.figures) h << FigureHtml(f);
     }
   }
   h << "</section>\n";

@@ -192,3 +192,55 @@ TEST_CASE("bad matrix files name the file and the JSON path", "[matrix-file][bad
   CHECK_THAT(ErrorOf(R"({"controllers": ["smc"], "scenarios": ["paper_road"], "layers": ["mr"], "repetitions": 0})"),
              Contains("$.repetitions"));
 }
+
+TEST_CASE("a block with its own parameters and a passive frontier", "[matrix-file][frontier]") {
+  Config config;
+  const MatrixDefinition m = ParseMatrix(Json::parse(R"({
+    "duration_s": 2, "settle_s": 0.5,
+    "scenarios": {"stops_sine": {"generator": "sine"}},
+    "blocks": [
+      {"name": "paper", "controllers": ["passive", "smc"], "scenarios": ["hil_sine"], "layers": ["mr"]},
+      {"name": "stops", "frontier": 3, "parameters": {"end_stops": {"enabled": true, "free_stroke_m": 0.001}},
+       "controllers": ["passive", "skyhook_continuous"], "scenarios": ["stops_sine"], "layers": ["mr"]}]})"),
+                                         "m.json", config);
+  REQUIRE(m.blocks.size() == 2);
+  CHECK(m.blocks[1].frontier_points == 3);
+  CHECK(m.blocks[1].HasOwnParameters());
+  CHECK_FALSE(m.blocks[0].HasOwnParameters());
+  // the job's configuration is untouched; the block's has the stops
+  CHECK_FALSE(config.spec.end_stops.enabled);
+  CHECK(BlockConfig(config, m.blocks[1]).spec.end_stops.enabled);
+  const auto records = RunMatrixDefinition(config, m, false);
+  std::vector<std::string> stops_controllers;
+  for (const RunRecord& r : records) {
+    const bool stops = r.metrics.contains("end_stop_impact_count");
+    CHECK(stops == (r.scenario == "stops_sine"));
+    if (r.scenario == "stops_sine") stops_controllers.push_back(r.controller);
+  }
+  // passive, its two other voltages right after it (φ_max = 2.5 V), then the law
+  CHECK(stops_controllers == std::vector<std::string>{"passive", "passive@1.25V", "passive@2.5V", "skyhook_continuous"});
+}
+
+TEST_CASE("block parameters, presets and frontiers are checked with their path", "[matrix-file][frontier]") {
+  const std::string head = R"({"duration_s": 2, "blocks": [{"controllers": ["passive"], "scenarios": ["hil_sine"], "layers": ["mr"], )";
+  CHECK_THAT(ErrorOf(head + R"("preset": "nonesuch"}]})"), Contains("$.blocks[0]") && Contains("nonesuch"));
+  CHECK_THAT(ErrorOf(head + R"("parameters": {"plant": {"m_s_kg": -1}}}]})"),
+             Contains("$.blocks[0]") && Contains("m_s_kg"));
+  CHECK_THAT(ErrorOf(head + R"("parameters": {"plantt": {}}}]})"), Contains("plantt"));
+  CHECK_THAT(ErrorOf(head + R"("frontier": 0}]})"), Contains("$.blocks[0].frontier"));
+  CHECK_THAT(ErrorOf(R"({"blocks": [{"controllers": ["passive@xV"], "scenarios": ["hil_sine"], "layers": ["mr"]}]})"),
+             Contains("$.blocks[0].controllers[0]") && Contains("passive@xV"));
+  // a frontier of one point, and one scenario under two parameter sets, are refused before any run
+  Config config;
+  MatrixSpec one;
+  one.controllers = {"passive"};
+  one.scenarios = {"hil_sine"};
+  one.layers = {seatbench::controllers::ActuationLayer::kMr};
+  one.frontier_points = 1;
+  CHECK_THROWS_WITH(CountRuns(config, one), Contains("frontier"));
+  MatrixSpec a = one, b = one;
+  a.frontier_points = b.frontier_points = 0;
+  b.parameters = Json{{"end_stops", {{"enabled", true}}}};
+  config.spec.sim.duration_s = 2.0;
+  CHECK_THROWS_WITH(RunBlocks(config, {a, b}), Contains("hil_sine") && Contains("different parameters"));
+}
