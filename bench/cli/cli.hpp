@@ -54,9 +54,11 @@ Json JobParameters(const JobOptions& o, const Config& config, const MatrixSpec& 
 
 // writes the results folder (summary, one JSON per run, optional series, `extra` files)
 // and returns the number of diverged runs; missing runs (an interrupted job) are listed
-// in the summary only
+// in the summary only. The runs of a block in `blocks` that sets its own parameters are
+// described with them (and the summary lists those blocks under "blocks").
 int WriteJob(const JobOptions& o, const Config& config, const MatrixSpec& matrix,
-             const std::vector<RunRecord>& records, const std::map<std::string, std::string>& extra);
+             const std::vector<RunRecord>& records, const std::map<std::string, std::string>& extra,
+             const std::vector<MatrixSpec>& blocks = {});
 
 CliCommand AddRunCommand(CLI::App& app);
 CliCommand AddReproduceCommand(CLI::App& app);

@@ -84,7 +84,7 @@ CliCommand AddRunCommand(CLI::App& app) {
             if (shard) st->job.shard = ShardJson(config, matrix, *shard, records);
             const auto missing = std::count_if(records.begin(), records.end(), [](const RunRecord& r) { return r.missing; });
             if (missing > 0) {
-              WriteJob(st->job, config, Flatten(matrix), records, resumed.series_files);
+              WriteJob(st->job, config, Flatten(matrix), records, resumed.series_files, matrix.blocks);
               std::cerr << "interrupted (signal " << signal.load() << "): " << missing << " of " << records.size()
                         << " runs not run; finish them with the same command and --resume " << st->job.out_dir << "\n";
               return 128 + signal.load();
@@ -94,7 +94,7 @@ CliCommand AddRunCommand(CLI::App& app) {
             std::cout << report.text;
             std::map<std::string, std::string> files = resumed.series_files;
             files.merge(report.files);
-            return WriteJob(st->job, config, Flatten(matrix), records, files) > 0
+            return WriteJob(st->job, config, Flatten(matrix), records, files, matrix.blocks) > 0
                        ? 1
                        : 0;
           }};

@@ -37,7 +37,7 @@ bool ReadPoint(const RunRecord& r, RunPoint* p) {
 
 double Percent(double reference, double value) { return 100.0 * (reference - value) / reference; }
 
-// the runs of one law on one (block, scenario, layer), by repetition
+// the runs of one law on one (scenario, layer), by repetition
 using ByRoad = std::map<int, RunPoint>;
 
 // means over the given roads
@@ -120,13 +120,13 @@ bool PassiveVoltage(const std::string& controller, double* voltage_v) {
 }
 
 std::vector<Frontier> ComputeFrontiers(const std::vector<RunRecord>& records) {
-  // (block, scenario, layer) in record order, and per law the runs by road
-  using Key = std::tuple<int, std::string, controllers::ActuationLayer>;
+  // (scenario, layer) in record order, and per law the runs by road
+  using Key = std::pair<std::string, controllers::ActuationLayer>;
   std::vector<Key> order;
   std::map<Key, std::vector<std::string>> laws;  // in record order
   std::map<Key, std::map<std::string, ByRoad>> runs;
   for (const RunRecord& r : records) {
-    const Key key{r.block, r.scenario, r.layer};
+    const Key key{r.scenario, r.layer};
     if (!runs.contains(key)) order.push_back(key);
     auto& by_law = runs[key];
     if (!by_law.contains(r.controller)) laws[key].push_back(r.controller);
@@ -138,7 +138,7 @@ std::vector<Frontier> ComputeFrontiers(const std::vector<RunRecord>& records) {
   std::vector<Frontier> out;
   for (const Key& key : order) {
     Frontier f;
-    std::tie(f.block, f.scenario, f.layer) = key;
+    std::tie(f.scenario, f.layer) = key;
     const auto& by_law = runs.at(key);
     std::vector<std::pair<double, std::string>> settings;
     for (const std::string& law : laws.at(key)) {

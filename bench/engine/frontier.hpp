@@ -1,6 +1,6 @@
 #pragma once
-// The passive trade-off frontier and the frontier gain (SPEC §12.4). Per block, scenario
-// and layer: passive at constant voltages (passive = 0 V, passive@<v>V the others) maps
+// The passive trade-off frontier and the frontier gain (SPEC §12.4). Per scenario and
+// layer (a scenario runs under one set of parameters in a job, MatrixSpec): passive at constant voltages (passive = 0 V, passive@<v>V the others) maps
 // comfort J (seat a_w) against working space W (stroke RMS). The frontier J_f(W) is the
 // piecewise-linear curve through the non-dominated passive points (W ascending, J
 // descending). For a controller at (J, W):
@@ -64,7 +64,6 @@ struct ControllerVerdict {
 };
 
 struct Frontier {
-  int block = 0;
   std::string scenario;
   controllers::ActuationLayer layer = controllers::ActuationLayer::kMr;
   int roads = 0;  // repetitions with every passive setting present
@@ -74,8 +73,8 @@ struct Frontier {
   std::vector<ControllerVerdict> controllers;  // every non-passive controller, in record order
 };
 
-// a frontier per (block, scenario, layer) with at least two passive settings, in record
-// order; runs that failed or are missing leave their road out of the paired figures
+// a frontier per (scenario, layer) with at least two passive settings, in record order
+// (the runs of every block on it together); runs that failed or are missing leave their road out of the paired figures
 std::vector<Frontier> ComputeFrontiers(const std::vector<RunRecord>& records);
 
 // the voltage of a passive label (passive: 0; passive@1.25V: 1.25); false for other laws

@@ -38,6 +38,10 @@ void MarkComplete(Json& doc) {
   if (doc.value("kind", "") == "matrix" && !doc.contains("complete")) doc["complete"] = true;
 }
 
+// 1.2 → 1.3: a matrix may carry "frontiers" (the passive trade-off frontier, derived from
+// its runs) and "blocks" (the parameters of blocks that set their own); both optional
+void NothingToAdd(Json&) {}
+
 const Json& Required(const Json& j, const std::string& key, const std::string& path) {
   const auto it = j.find(key);
   if (it == j.end()) ThrowAtPath(path, "missing key \"" + key + "\"");
@@ -172,6 +176,7 @@ const std::vector<Migration>& SchemaMigrations() {
   static const std::vector<Migration> kMigrations{
       {0, AddBuildHost, "1.0 -> 1.1: build.host (\"unknown\" for 1.0 files); runs[].timing optional"},
       {1, MarkComplete, "1.1 -> 1.2: complete (true for 1.1 files), missing_runs, failed_runs; runs[].failure"},
+      {2, NothingToAdd, "1.2 -> 1.3: optional frontiers (derived from the runs) and blocks (their own parameters)"},
   };
   return kMigrations;
 }
@@ -234,7 +239,7 @@ ResultsDoc ParseResults(const Json& raw, const std::string& source) {
     out.kind = RequiredString(doc, "kind", "$");
     if (out.kind == "matrix") {
       RejectUnknownKeys(doc, "$", {"schema_version", "build", "kind", "parameters", "runs", "shard",
-                                   "complete", "missing_runs", "failed_runs"});
+                                   "complete", "missing_runs", "failed_runs", "frontiers", "blocks"});
       const Json& complete = Required(doc, "complete", "$");
       if (!complete.is_boolean()) ThrowAtPath("$.complete", "expected true or false, got " + controllers::ValueText(complete));
       out.complete = complete.get<bool>();
@@ -357,11 +362,12 @@ Json PointJson(const TradeOffPoint& p) {
   return {{"stroke_rms_m", p.stroke_rms_m}, {"seat_a_w_m_per_s2", p.a_w_m_per_s2}};
 }
 
-// SPEC §12.4 per block, scenario and layer with a frontier
+// SPEC §12.4 per scenario and layer with a frontier (derived from the runs: a reader
+// recomputes it, it is not read back)
 Json FrontiersJson(const std::vector<RunRecord>& records) {
   Json out = Json::array();
   for (const Frontier& f : ComputeFrontiers(records)) {
-    Json j = {{"block", f.block}, {"scenario", f.scenario}, {"layer", std::string(plant::EnumToString(f.layer))},
+    Json j = {{"scenario", f.scenario}, {"layer", std::string(plant::EnumToString(f.layer))},
               {"roads", f.roads}, {"best_passive", f.best_passive}, {"curve", Json::array()},
               {"passive", Json::array()}, {"controllers", Json::array()}};
     for (const TradeOffPoint& p : f.curve) j["curve"].push_back(PointJson(p));

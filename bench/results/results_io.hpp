@@ -19,7 +19,7 @@ using Json = controllers::Json;
 // results schema (README "Results schema"); a new key is a minor bump with a migration
 // in bench/results/results_io.cpp, a changed meaning a major bump
 inline constexpr int kSchemaVersionMajor = 1;
-inline constexpr int kSchemaVersionMinor = 2;
+inline constexpr int kSchemaVersionMinor = 3;
 
 // "paper_road__smc__mr__rep0": the name of its files in runs/ and series/
 std::string RunFileStem(const RunRecord& record);
