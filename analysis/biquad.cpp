@@ -7,6 +7,29 @@
 
 namespace seatbench::analysis {
 
+std::vector<AnalogBiquad> ButterworthSections(int order, double corner_hz, FilterType type) {
+  if (order < 1 || !std::isfinite(corner_hz) || !(corner_hz > 0.0)) {
+    std::ostringstream msg;
+    msg << "ButterworthSections: order = " << order << " must be >= 1 and corner_hz = " << corner_hz
+        << " finite and > 0";
+    throw std::invalid_argument(msg.str());
+  }
+  const double w_c = 2.0 * std::numbers::pi * corner_hz;
+  const bool high_pass = type == FilterType::kHighPass;
+  std::vector<AnalogBiquad> sections;
+  for (int k = 0; k < order / 2; ++k) {
+    const double angle = std::numbers::pi * (2 * k + 1 + order % 2) / (2.0 * order);
+    const double d1 = 2.0 * std::cos(angle) * w_c;  // w_c / Q
+    sections.push_back(high_pass ? AnalogBiquad{1.0, 0.0, 0.0, 1.0, d1, w_c * w_c}
+                                 : AnalogBiquad{0.0, 0.0, w_c * w_c, 1.0, d1, w_c * w_c});
+  }
+  if (order % 2 == 1) {
+    sections.push_back(high_pass ? AnalogBiquad{0.0, 1.0, 0.0, 0.0, 1.0, w_c}
+                                 : AnalogBiquad{0.0, 0.0, w_c, 0.0, 1.0, w_c});
+  }
+  return sections;
+}
+
 std::complex<double> AnalogBiquadResponse(const AnalogBiquad& h, double f_hz) {
   const std::complex<double> s(0.0, 2.0 * std::numbers::pi * f_hz);
   return (h.n2 * s * s + h.n1 * s + h.n0) / (h.d2 * s * s + h.d1 * s + h.d0);
@@ -25,6 +48,11 @@ Biquad BilinearTransform(const AnalogBiquad& h, double sample_rate_hz, double wa
     throw std::invalid_argument(msg.str());
   }
   const double k = 2.0 * std::numbers::pi * warp_hz / std::tan(std::numbers::pi * warp_hz / sample_rate_hz);
+  if (h.n2 == 0.0 && h.d2 == 0.0) {
+    // first order: s = k (1 - z^-1) / (1 + z^-1), multiplied through by (1 + z^-1)
+    const double e0 = h.d1 * k + h.d0;
+    return Biquad{(h.n1 * k + h.n0) / e0, (h.n0 - h.n1 * k) / e0, 0.0, (h.d0 - h.d1 * k) / e0, 0.0};
+  }
   const double k2 = k * k;
   // substitute s = k (1 - z^-1) / (1 + z^-1) and multiply through by (1 + z^-1)^2
   const double c0 = h.n2 * k2 + h.n1 * k + h.n0;

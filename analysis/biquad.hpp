@@ -1,7 +1,7 @@
 #pragma once
-// Second-order sections: analogue prototypes, the bilinear transform with
-// pre-warping, and a cascade filter. Shared by the ISO 2631-1 weightings and the
-// chattering index.
+// Second-order sections: analogue prototypes, Butterworth designs, the bilinear
+// transform with pre-warping, and a cascade filter. Shared by the ISO 2631-1
+// weightings, the chattering index and the ISO 7096 seat-test inputs.
 #include <complex>
 #include <span>
 #include <vector>
@@ -27,6 +27,18 @@ struct Biquad {
   double a2 = 0.0;
 };
 
+/// Pass band of a Butterworth design.
+enum class FilterType { kLowPass, kHighPass };
+
+/// Analogue Butterworth filter of `order` n ≥ 1 with its −3 dB corner at corner_hz, as
+/// sections of unit pass-band gain whose product has |H(j2πf)|² = 1/(1 + (f/f_c)^{±2n}).
+/// Poles at angles φ_k = π(2k + 1 + n mod 2)/(2n), k = 0 … ⌊n/2⌋ − 1, from the negative
+/// real axis give the second-order sections, Q_k = 1/(2 cos φ_k) (in order: n = 2: 0.7071;
+/// n = 4: 0.541, 1.307; n = 8: 0.510, 0.601, 0.900, 2.563); an odd order adds one first-order section
+/// (n2 = d2 = 0) last. Throws std::invalid_argument unless order ≥ 1 and corner_hz is
+/// finite and positive.
+std::vector<AnalogBiquad> ButterworthSections(int order, double corner_hz, FilterType type);
+
 /// Response of an analogue section at s = j·2π·f.
 std::complex<double> AnalogBiquadResponse(const AnalogBiquad& h, double f_hz);
 
@@ -36,6 +48,8 @@ std::complex<double> BiquadResponse(const Biquad& h, double f_hz, double sample_
 /// Bilinear transform s = K·(1 − z⁻¹)/(1 + z⁻¹) with K = 2π·f_w / tan(π·f_w/fs): the
 /// digital response equals the analogue one exactly at the warping frequency f_w
 /// (pre-warping), and the analogue frequency axis 0…∞ maps onto 0…fs/2.
+/// A first-order section (n2 = d2 = 0) gives a first-order digital one (b2 = a2 = 0):
+/// the common factor 1 + z⁻¹ is divided out rather than left as a pole at z = −1.
 /// Throws std::invalid_argument unless fs > 0 and 0 < f_w < fs/2.
 Biquad BilinearTransform(const AnalogBiquad& h, double sample_rate_hz, double warp_hz);
 

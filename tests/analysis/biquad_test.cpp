@@ -6,6 +6,7 @@
 #include <complex>
 #include <numbers>
 #include <stdexcept>
+#include <vector>
 
 #include "tests/analysis/test_signals.hpp"
 
@@ -15,9 +16,64 @@ namespace {
 using Catch::Matchers::WithinAbs;
 using Catch::Matchers::WithinRel;
 
+// the 2-pole Butterworth low-pass, one section
 AnalogBiquad ButterworthLowPass(double f_c_hz) {
-  const double w_c = 2.0 * std::numbers::pi * f_c_hz;
-  return AnalogBiquad{0.0, 0.0, w_c * w_c, 1.0, std::numbers::sqrt2 * w_c, w_c * w_c};
+  return ButterworthSections(2, f_c_hz, FilterType::kLowPass).front();
+}
+
+std::complex<double> CascadeResponse(const std::vector<AnalogBiquad>& sections, double f_hz) {
+  std::complex<double> h(1.0, 0.0);
+  for (const AnalogBiquad& s : sections) h *= AnalogBiquadResponse(s, f_hz);
+  return h;
+}
+
+TEST_CASE("Butterworth sections have the maximally flat magnitude 1/(1 + (f/fc)^2n)",
+          "[analysis][biquad]") {
+  const int order = GENERATE(1, 2, 3, 4, 5, 8);
+  const double f_c_hz = 3.5;
+  const auto low = ButterworthSections(order, f_c_hz, FilterType::kLowPass);
+  const auto high = ButterworthSections(order, f_c_hz, FilterType::kHighPass);
+  CHECK(low.size() == static_cast<std::size_t>((order + 1) / 2));
+  for (const double f_hz : {0.1, 1.0, 3.5, 5.0, 40.0}) {
+    const double ratio_2n = std::pow(f_hz / f_c_hz, 2.0 * order);
+    CHECK_THAT(std::norm(CascadeResponse(low, f_hz)), WithinRel(1.0 / (1.0 + ratio_2n), 1e-12));
+    CHECK_THAT(std::norm(CascadeResponse(high, f_hz)), WithinRel(ratio_2n / (1.0 + ratio_2n), 1e-12));
+  }
+}
+
+TEST_CASE("Butterworth Q values are those of the pole angles", "[analysis][biquad]") {
+  // SPEC §12.3: 2-pole 0.7071; 4-pole 0.541, 1.306; 8-pole 0.510, 0.601, 0.900, 2.563
+  const auto q_values = [](int order) {
+    std::vector<double> q;
+    for (const AnalogBiquad& s : ButterworthSections(order, 1.0, FilterType::kLowPass)) {
+      q.push_back(std::sqrt(s.d0 * s.d2) / s.d1);
+    }
+    return q;
+  };
+  CHECK_THAT(q_values(2).at(0), WithinAbs(0.7071, 5e-5));
+  const std::vector<double> q4 = q_values(4);
+  CHECK_THAT(q4.at(0), WithinAbs(0.541, 5e-4));
+  CHECK_THAT(q4.at(1), WithinAbs(1.306, 1e-3));
+  const std::vector<double> q8 = q_values(8);
+  CHECK_THAT(q8.at(0), WithinAbs(0.510, 5e-4));
+  CHECK_THAT(q8.at(1), WithinAbs(0.601, 5e-4));
+  CHECK_THAT(q8.at(2), WithinAbs(0.900, 5e-4));
+  CHECK_THAT(q8.at(3), WithinAbs(2.563, 5e-4));
+  CHECK_THROWS_AS(ButterworthSections(0, 1.0, FilterType::kLowPass), std::invalid_argument);
+  CHECK_THROWS_AS(ButterworthSections(2, 0.0, FilterType::kHighPass), std::invalid_argument);
+}
+
+TEST_CASE("a first-order section stays first order under the bilinear transform", "[analysis][biquad]") {
+  const double fs_hz = 1000.0;
+  const auto type = GENERATE(FilterType::kLowPass, FilterType::kHighPass);
+  const AnalogBiquad analogue = ButterworthSections(1, 3.5, type).front();
+  const Biquad digital = BilinearTransform(analogue, fs_hz, 3.5);
+  CHECK(digital.b2 == 0.0);
+  CHECK(digital.a2 == 0.0);
+  const std::complex<double> h_a = AnalogBiquadResponse(analogue, 3.5);
+  const std::complex<double> h_d = BiquadResponse(digital, 3.5, fs_hz);
+  CHECK_THAT(h_d.real(), WithinAbs(h_a.real(), 1e-12));
+  CHECK_THAT(h_d.imag(), WithinAbs(h_a.imag(), 1e-12));
 }
 
 TEST_CASE("bilinear transform matches the analogue response at the warping frequency", "[analysis][biquad]") {
