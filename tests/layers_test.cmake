@@ -13,7 +13,7 @@ set(layer_folders plant damper controllers scenarios analysis
 set(allowed_plant "")
 set(allowed_damper plant)
 set(allowed_controllers plant damper)
-set(allowed_scenarios plant damper)
+set(allowed_scenarios plant damper analysis)
 set(allowed_analysis "")
 set(allowed_bench/engine plant damper controllers scenarios analysis)
 set(allowed_bench/report ${allowed_bench/engine} bench/engine)

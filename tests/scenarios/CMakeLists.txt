@@ -3,5 +3,6 @@ seatbench_test_suite(scenarios
     rng_test.cpp
     road_test.cpp
     iso_road_test.cpp
+    iso7096_test.cpp
     road_csv_test.cpp
   LIBS seatbench::scenarios)
