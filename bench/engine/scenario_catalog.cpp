@@ -3,6 +3,9 @@
 #include <array>
 #include <optional>
 #include <stdexcept>
+#include <string>
+
+#include "scenarios/iso7096.hpp"
 
 namespace seatbench::bench {
 
@@ -72,6 +75,9 @@ const std::array kGenerators{
                    Deterministic<ChirpParams, GenerateChirpRoad>, Describe<ChirpParams>},
     GeneratorEntry{"csv", "a measured profile: time_s,z0_m or distance_m,z0_m with a speed", false,
                    Csv, Describe<CsvRoadParams>},
+    GeneratorEntry{"iso7096",
+                   "ISO 7096 seat-rig platform acceleration EM1-EM9 (base platform, HVLab values)",
+                   true, Seeded<Iso7096Params, GenerateIso7096Platform>, Describe<Iso7096Params>},
     GeneratorEntry{"iso_filtered", "ISO 8608 class A-H, filtered white noise with a low cut-off",
                    true, Seeded<IsoRoadParams, GenerateIsoRoadFilteredNoise>, Describe<IsoRoadParams>},
     GeneratorEntry{"iso_harmonic", "ISO 8608 class A-H, harmonic superposition 0.011-2.83 cycle/m",
@@ -101,12 +107,21 @@ const GeneratorEntry& FindGenerator(std::string_view name) {
 }
 
 std::vector<ScenarioDef> BuiltinScenarios() {
-  return {
+  std::vector<ScenarioDef> out{
       ScenarioDef{"hil_sine", "sine", Json::object(),
                   "the HIL bench input 0.03 sin(4 pi t) m as a plain road (Paper)", ""},
       ScenarioDef{"paper_road", "paper_ou", Json::object(),
                   "random road, G_q 3.2e-5 m^3, 20 m/s, q = 1 (Paper)", ""},
   };
+  // ISO 7096 seat-rig inputs em1 ... em9, after the paper's scenarios
+  for (const auto& entry : plant::EnumNames<EmClass>::kTable) {
+    const std::string class_name(entry.second);  // "EM1"
+    out.push_back(ScenarioDef{"em" + class_name.substr(2), "iso7096", Json{{"em_class", class_name}},
+                              "ISO 7096 " + class_name +
+                                  " seat-rig platform input (Assumed, HVLab values)",
+                              ""});
+  }
+  return out;
 }
 
 scenarios::RoadProfile MakeRoad(const ScenarioDef& def, double duration_s, double dt_s,

@@ -38,7 +38,8 @@ struct ScenarioDef {
   std::string params_path;
 };
 
-// the built-in scenarios: paper_road (SPEC §7.1) and hil_sine (SPEC §7.3)
+// the built-in scenarios: hil_sine (SPEC §7.3), paper_road (SPEC §7.1), then the ISO 7096
+// seat-rig inputs em1 ... em9 (SPEC §12.3)
 std::vector<ScenarioDef> BuiltinScenarios();
 
 // the road of one scenario instance (validates; throws std::invalid_argument)
