@@ -35,6 +35,12 @@ std::complex<double> AnalogBiquadResponse(const AnalogBiquad& h, double f_hz) {
   return (h.n2 * s * s + h.n1 * s + h.n0) / (h.d2 * s * s + h.d1 * s + h.d0);
 }
 
+std::complex<double> AnalogCascadeResponse(std::span<const AnalogBiquad> sections, double f_hz) {
+  std::complex<double> h(1.0, 0.0);
+  for (const AnalogBiquad& s : sections) h *= AnalogBiquadResponse(s, f_hz);
+  return h;
+}
+
 std::complex<double> BiquadResponse(const Biquad& h, double f_hz, double sample_rate_hz) {
   const std::complex<double> z_inv = std::polar(1.0, -2.0 * std::numbers::pi * f_hz / sample_rate_hz);
   return (h.b0 + h.b1 * z_inv + h.b2 * z_inv * z_inv) / (1.0 + h.a1 * z_inv + h.a2 * z_inv * z_inv);

@@ -34,13 +34,16 @@ enum class FilterType { kLowPass, kHighPass };
 /// sections of unit pass-band gain whose product has |H(j2πf)|² = 1/(1 + (f/f_c)^{±2n}).
 /// Poles at angles φ_k = π(2k + 1 + n mod 2)/(2n), k = 0 … ⌊n/2⌋ − 1, from the negative
 /// real axis give the second-order sections, Q_k = 1/(2 cos φ_k) (in order: n = 2: 0.7071;
-/// n = 4: 0.541, 1.307; n = 8: 0.510, 0.601, 0.900, 2.563); an odd order adds one first-order section
-/// (n2 = d2 = 0) last. Throws std::invalid_argument unless order ≥ 1 and corner_hz is
+/// n = 4: 0.541, 1.307; n = 8: 0.510, 0.601, 0.900, 2.563); an odd order adds one
+/// first-order section (n2 = d2 = 0) last. Throws std::invalid_argument unless order ≥ 1 and corner_hz is
 /// finite and positive.
 std::vector<AnalogBiquad> ButterworthSections(int order, double corner_hz, FilterType type);
 
 /// Response of an analogue section at s = j·2π·f.
 std::complex<double> AnalogBiquadResponse(const AnalogBiquad& h, double f_hz);
+
+/// Response of a cascade of analogue sections at s = j·2π·f: the product of theirs (1 if empty).
+std::complex<double> AnalogCascadeResponse(std::span<const AnalogBiquad> sections, double f_hz);
 
 /// Response of a digital section at z = exp(j·2π·f/fs).
 std::complex<double> BiquadResponse(const Biquad& h, double f_hz, double sample_rate_hz);

@@ -36,13 +36,6 @@ constexpr double kEmGridLowHz = 1e-2;
 constexpr double kEmGridHighHz = 2e3;
 constexpr int kEmGridIntervals = 20000;  // even
 
-std::complex<double> EmCascadeResponse(const std::vector<analysis::AnalogBiquad>& sections,
-                                       double f_hz) {
-  std::complex<double> h(1.0, 0.0);
-  for (const analysis::AnalogBiquad& s : sections) h *= analysis::AnalogBiquadResponse(s, f_hz);
-  return h;
-}
-
 // appends the bilinear transform of a Butterworth filter, pre-warped at its corner
 void AppendDigitalButterworth(std::vector<analysis::Biquad>& out, int order, double corner_hz,
                               analysis::FilterType type, double sample_rate_hz) {
@@ -139,7 +132,8 @@ std::vector<analysis::Biquad> Iso7096DigitalBandPass(EmClass em_class, double dt
 double Iso7096TargetPsd(const Iso7096Params& params, double f_hz) {
   params.Validate();
   const EmClassSpec& spec = GetEmClassSpec(params.em_class);
-  return std::norm(EmCascadeResponse(Iso7096ShapingSections(params.em_class), f_hz)) *
+  const std::vector<analysis::AnalogBiquad> shaping = Iso7096ShapingSections(params.em_class);
+  return std::norm(analysis::AnalogCascadeResponse(shaping, f_hz)) *
          spec.plateau_m2_per_s4_per_hz * params.rms_scale * params.rms_scale;
 }
 
@@ -155,7 +149,8 @@ double Iso7096GeneratedPlateau(const Iso7096Params& params) {
     const double f_hz = std::exp(log_low + step * i);
     const double weight = (i == 0 || i == kEmGridIntervals) ? 1.0 : (i % 2 == 1 ? 4.0 : 2.0);
     sum += weight * f_hz *
-           std::norm(EmCascadeResponse(shaping, f_hz) * EmCascadeResponse(band, f_hz));
+           std::norm(analysis::AnalogCascadeResponse(shaping, f_hz) *
+                     analysis::AnalogCascadeResponse(band, f_hz));
   }
   const double band_integral_hz = sum * step / 3.0;
   const double rms_m_per_s2 = params.rms_scale * GetEmClassSpec(params.em_class).rms_m_per_s2;

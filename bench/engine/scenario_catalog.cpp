@@ -116,10 +116,10 @@ std::vector<ScenarioDef> BuiltinScenarios() {
   // ISO 7096 seat-rig inputs em1 ... em9, after the paper's scenarios
   for (const auto& entry : plant::EnumNames<EmClass>::kTable) {
     const std::string class_name(entry.second);  // "EM1"
-    out.push_back(ScenarioDef{"em" + class_name.substr(2), "iso7096", Json{{"em_class", class_name}},
-                              "ISO 7096 " + class_name +
-                                  " seat-rig platform input (Assumed, HVLab values)",
-                              ""});
+    const std::string description =
+        "ISO 7096 " + class_name + " seat-rig platform input (Assumed, HVLab values)";
+    out.push_back(ScenarioDef{"em" + class_name.substr(2), "iso7096",
+                              Json{{"em_class", class_name}}, description, ""});
   }
   return out;
 }

@@ -21,12 +21,6 @@ AnalogBiquad ButterworthLowPass(double f_c_hz) {
   return ButterworthSections(2, f_c_hz, FilterType::kLowPass).front();
 }
 
-std::complex<double> CascadeResponse(const std::vector<AnalogBiquad>& sections, double f_hz) {
-  std::complex<double> h(1.0, 0.0);
-  for (const AnalogBiquad& s : sections) h *= AnalogBiquadResponse(s, f_hz);
-  return h;
-}
-
 TEST_CASE("Butterworth sections have the maximally flat magnitude 1/(1 + (f/fc)^2n)",
           "[analysis][biquad]") {
   const int order = GENERATE(1, 2, 3, 4, 5, 8);
@@ -36,8 +30,8 @@ TEST_CASE("Butterworth sections have the maximally flat magnitude 1/(1 + (f/fc)^
   CHECK(low.size() == static_cast<std::size_t>((order + 1) / 2));
   for (const double f_hz : {0.1, 1.0, 3.5, 5.0, 40.0}) {
     const double ratio_2n = std::pow(f_hz / f_c_hz, 2.0 * order);
-    CHECK_THAT(std::norm(CascadeResponse(low, f_hz)), WithinRel(1.0 / (1.0 + ratio_2n), 1e-12));
-    CHECK_THAT(std::norm(CascadeResponse(high, f_hz)), WithinRel(ratio_2n / (1.0 + ratio_2n), 1e-12));
+    CHECK_THAT(std::norm(AnalogCascadeResponse(low, f_hz)), WithinRel(1.0 / (1.0 + ratio_2n), 1e-12));
+    CHECK_THAT(std::norm(AnalogCascadeResponse(high, f_hz)), WithinRel(ratio_2n / (1.0 + ratio_2n), 1e-12));
   }
 }
 

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "analysis/biquad.hpp"
+#include "analysis/statistics.hpp"
 #include "analysis/welch_psd.hpp"
 
 namespace seatbench::scenarios {
@@ -43,25 +44,12 @@ std::vector<EmClass> AllEmClasses() {
   return out;
 }
 
-double RmsOf(std::span<const double> x) {
-  double sum = 0.0;
-  for (const double v : x) sum += v * v;
-  return std::sqrt(sum / static_cast<double>(x.size()));
-}
-
 // trapezoidal integral from 0 (the platform starts at rest), as the plant's RK4 does over a
 // linearly interpolated a_p
 std::vector<double> IntegrateFromRest(std::span<const double> x, double dt_s) {
   std::vector<double> out(x.size(), 0.0);
   for (std::size_t k = 1; k < x.size(); ++k) out[k] = out[k - 1] + 0.5 * dt_s * (x[k - 1] + x[k]);
   return out;
-}
-
-std::complex<double> AnalogResponse(const std::vector<analysis::AnalogBiquad>& sections,
-                                    double f_hz) {
-  std::complex<double> h(1.0, 0.0);
-  for (const analysis::AnalogBiquad& s : sections) h *= analysis::AnalogBiquadResponse(s, f_hz);
-  return h;
 }
 
 // expected relative scatter of a band rms measured over t_s seconds: for a Gaussian process
@@ -73,7 +61,8 @@ double ExpectedRmsScatter(const Iso7096Params& params, double t_s) {
   double sum_sq = 0.0;
   const double df_hz = 1e-3;
   for (double f_hz = df_hz; f_hz < 60.0; f_hz += df_hz) {
-    const double p = Iso7096TargetPsd(params, f_hz) * std::norm(AnalogResponse(band, f_hz));
+    const double p =
+        Iso7096TargetPsd(params, f_hz) * std::norm(analysis::AnalogCascadeResponse(band, f_hz));
     sum += p * df_hz;
     sum_sq += p * p * df_hz;
   }
@@ -157,7 +146,7 @@ TEST_CASE("an EM platform input has its class's PSD and band rms and a stationar
   // rms through the 8-pole band-pass, applied digitally from rest over the whole record
   const std::vector<double> band_passed =
       analysis::FilterCascade(Iso7096DigitalBandPass(em_class, kRecordDtS), a_p);
-  const double band_rms = RmsOf(std::span<const double>(band_passed).subspan(settle));
+  const double band_rms = analysis::Rms(std::span<const double>(band_passed).subspan(settle));
   const double scatter = ExpectedRmsScatter(params, record_s);
   INFO("expected rms scatter " << 100.0 * scatter << " %");
   REQUIRE(3.0 * scatter < 0.02);  // the record is long enough for a 2 % check
@@ -167,8 +156,8 @@ TEST_CASE("an EM platform input has its class's PSD and band rms and a stationar
   const std::vector<double> displacement_m =
       IntegrateFromRest(IntegrateFromRest(a_p, kRecordDtS), kRecordDtS);
   const std::span<const double> x(displacement_m);
-  const double first_half_rms = RmsOf(x.first(x.size() / 2));
-  const double second_half_rms = RmsOf(x.subspan(x.size() / 2));
+  const double first_half_rms = analysis::Rms(x.first(x.size() / 2));
+  const double second_half_rms = analysis::Rms(x.subspan(x.size() / 2));
   const double half_ratio = second_half_rms / first_half_rms;
   INFO("displacement rms " << first_half_rms << " m, then " << second_half_rms << " m");
   CHECK(half_ratio > 0.5);
