@@ -21,6 +21,7 @@ struct RunPoint {
   double vdv = 0.0;
   double peak = 0.0;
   double impacts = 0.0;
+  double seat = 0.0;
 };
 bool ReadPoint(const RunRecord& r, RunPoint* p) {
   if (r.missing || r.status != RunStatus::kOk) return false;
@@ -32,6 +33,7 @@ bool ReadPoint(const RunRecord& r, RunPoint* p) {
   p->vdv = get("seat_vdv_m_per_s1_75", kNoValue);
   p->peak = get("stroke_max_abs_m", kNoValue);
   p->impacts = get("end_stop_impact_count", 0.0);
+  p->seat = get("seat_seat_pct", kNoValue);
   return std::isfinite(p->w_j.stroke_rms_m) && std::isfinite(p->w_j.a_w_m_per_s2) && p->w_j.a_w_m_per_s2 > 0.0;
 }
 
@@ -51,6 +53,7 @@ RunPoint MeanOver(const ByRoad& runs, const std::vector<int>& roads) {
     m.vdv += p.vdv;
     m.peak += p.peak;
     m.impacts += p.impacts;
+    m.seat += p.seat;
   }
   const double n = static_cast<double>(roads.size());
   m.w_j.stroke_rms_m /= n;
@@ -58,6 +61,7 @@ RunPoint MeanOver(const ByRoad& runs, const std::vector<int>& roads) {
   m.vdv /= n;
   m.peak /= n;
   m.impacts /= n;
+  m.seat /= n;
   return m;
 }
 
@@ -160,7 +164,7 @@ std::vector<Frontier> ComputeFrontiers(const std::vector<RunRecord>& records) {
     std::vector<TradeOffPoint> means;
     for (const auto& [v, law] : settings) {
       const RunPoint m = MeanOver(by_law.at(law), roads);
-      f.passive.push_back({law, v, m.w_j, m.vdv, m.peak, m.impacts, false});
+      f.passive.push_back({law, v, m.w_j, m.vdv, m.peak, m.impacts, m.seat, false});
       means.push_back(m.w_j);
     }
     f.curve = FrontierCurve(means);
@@ -213,6 +217,7 @@ std::vector<Frontier> ComputeFrontiers(const std::vector<RunRecord>& records) {
       c.vdv_m_per_s1_75 = m.vdv;
       c.stroke_peak_m = m.peak;
       c.impacts = m.impacts;
+      c.seat_pct = m.seat;
       c.reduction_vs_passive_pct = MakePairedFigure(vs_passive);
       c.reduction_vs_best_pct = MakePairedFigure(vs_best);
       c.frontier_gain_pct = MakePairedFigure(gain);

@@ -48,6 +48,7 @@ struct PassiveSetting {
   double vdv_m_per_s1_75 = 0.0;
   double stroke_peak_m = 0.0;
   double impacts = 0.0;  // end-stop impacts per run (0 without end stops)
+  double seat_pct = 0.0;  // SEAT, a_w(seat)/a_w(body or platform) in %
   bool on_frontier = false;  // on the frontier of the means
 };
 
@@ -57,6 +58,7 @@ struct ControllerVerdict {
   double vdv_m_per_s1_75 = 0.0;
   double stroke_peak_m = 0.0;
   double impacts = 0.0;
+  double seat_pct = 0.0;
   PairedFigure reduction_vs_passive_pct;  // a_w against 0 V passive
   PairedFigure reduction_vs_best_pct;     // a_w against the best passive setting
   PairedFigure frontier_gain_pct;

@@ -136,4 +136,11 @@ Json DescribeScenario(const ScenarioDef& def) {
 
 bool IsRandom(const ScenarioDef& def) { return FindGenerator(def.generator).random; }
 
+std::optional<double> SeatLimitPct(const ScenarioDef& def) {
+  if (def.generator != "iso7096") return std::nullopt;
+  const auto limit = scenarios::EmSeatLimit(ReadParams<scenarios::Iso7096Params>(def.params, ParamsPath(def)).em_class);
+  if (!limit) return std::nullopt;
+  return 100.0 * *limit;
+}
+
 }  // namespace seatbench::bench

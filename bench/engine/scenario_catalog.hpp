@@ -2,6 +2,7 @@
 // Named scenarios: a road generator with its parameters. Generators come from
 // scenarios/; this table gives them names, JSON parameters and seeds.
 #include <cstdint>
+#include <optional>
 #include <span>
 #include <string>
 #include <vector>
@@ -50,5 +51,9 @@ scenarios::RoadProfile MakeRoad(const ScenarioDef& def, double duration_s, doubl
 Json DescribeScenario(const ScenarioDef& def);
 
 bool IsRandom(const ScenarioDef& def);
+
+// the SEAT limit (%) a seat must meet on this input, where one is given (ISO 7096 EM6:
+// 70 %, SPEC §12.3); none for other scenarios
+std::optional<double> SeatLimitPct(const ScenarioDef& def);
 
 }  // namespace seatbench::bench

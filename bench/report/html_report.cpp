@@ -500,6 +500,9 @@ std::string FigureHtml(const Figure& f) {
          "\"><figcaption>" + Escape(f.caption) + "</figcaption></figure>\n";
 }
 
+// a string column of a gnuplot data file (double quotes; controller names have none)
+std::string DataLabel(const std::string& text) { return "\"" + text + "\""; }
+
 // per frontier: a_w against stroke RMS, the passive settings joined by the frontier and
 // every controller a labelled point; a red ring marks a point with end-stop impacts
 void AddFrontierFigures(PlotJob& job, const std::vector<Frontier>& frontiers) {
@@ -512,12 +515,12 @@ void AddFrontierFigures(PlotJob& job, const std::vector<Frontier>& frontiers) {
     // columns: stroke RMS mm, a_w, impacts per run, label
     for (const PassiveSetting& p : f.passive) {
       passive << Num9(1e3 * p.mean.stroke_rms_m) << ' ' << Num9(p.mean.a_w_m_per_s2) << ' ' << Num9(p.impacts) << ' '
-              << Quote(Dec(p.voltage_v, 2) + " V") << '\n';
+              << DataLabel(Dec(p.voltage_v, 2) + " V") << '\n';
     }
     for (const TradeOffPoint& p : f.curve) curve << Num9(1e3 * p.stroke_rms_m) << ' ' << Num9(p.a_w_m_per_s2) << '\n';
     for (const ControllerVerdict& c : f.controllers) {
       laws << Num9(1e3 * c.mean.stroke_rms_m) << ' ' << Num9(c.mean.a_w_m_per_s2) << ' ' << Num9(c.impacts) << ' '
-           << Quote(c.controller) << '\n';
+           << DataLabel(c.controller) << '\n';
     }
     job.files[stem + "_passive.dat"] = passive.str();
     job.files[stem + "_curve.dat"] = curve.str();
@@ -666,7 +669,7 @@ HtmlReport RenderHtmlReport(const Config& config, const std::vector<RunRecord>& 
   HtmlReport report;
   PlotJob job = MakePlotJob(InRecordOrder(plots, records));
   AddFrontierFigures(job, ComputeFrontiers(records));
-  const std::string verdict = FrontierTables(records);
+  const std::string verdict = FrontierTables(records, config);
   if (job.outputs.empty()) {
     report.note = "No figures: the job kept no time series to plot.";
   } else {
@@ -773,7 +776,7 @@ std::string JobHtmlReport(const Config& config, const std::vector<RunRecord>& re
 MatrixReport MakeMatrixReport(const Config& config, const std::vector<RunRecord>& records,
                               const std::vector<RunPlot>& plots, const std::string& title, int jobs) {
   // the verdict against the passive frontier first
-  const std::string tables = FrontierTables(records) + MatrixSummaryTable(records) + PaperTables(records) +
+  const std::string tables = FrontierTables(records, config) + MatrixSummaryTable(records) + PaperTables(records) +
                              HilTables(records) + FailedRunsTable(records);
   const std::string comfort = ComfortTables(records, config.analysis);
   MatrixReport out;

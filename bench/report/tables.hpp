@@ -39,8 +39,9 @@ std::string HilTables(const std::vector<RunRecord>& records);
 // frontier, every controller's a_w and working space, its a_w reduction against 0 V
 // passive and the best passive setting, and its frontier gain, each the mean over roads
 // ± the 95 % half-width (paired by road; * where the interval excludes zero), best gain
-// first; then the passive settings. Empty when no block has a frontier.
-std::string FrontierTables(const std::vector<RunRecord>& records);
+// first; then the passive settings. SEAT beside a_w, with the input's SEAT limit where it
+// has one (`config` names the scenarios). Empty when no block has a frontier.
+std::string FrontierTables(const std::vector<RunRecord>& records, const Config& config);
 
 // "## Failed runs": every diverged run with its message (time and state at failure);
 // empty when none failed
