@@ -117,20 +117,8 @@ int WriteJob(const JobOptions& o, const Config& config, const MatrixSpec& matrix
   Json summary = SummaryJson(parameters, records);
   if (!o.shard.is_null()) summary["shard"] = o.shard;
   // blocks with parameters of their own: their runs are described with them
-  std::map<int, Json> own;
-  for (std::size_t b = 0; b < blocks.size(); ++b) {
-    if (!blocks[b].HasOwnParameters()) continue;
-    std::vector<std::string> controllers;
-    for (const RunRecord& r : records) {
-      if (r.block == static_cast<int>(b) && std::find(controllers.begin(), controllers.end(), r.controller) == controllers.end()) {
-        controllers.push_back(r.controller);
-      }
-    }
-    own[static_cast<int>(b)] = DescribeConfig(BlockConfig(config, blocks[b]), controllers, blocks[b].scenarios);
-    summary["blocks"].push_back({{"block", b}, {"preset", blocks[b].preset}, {"parameters", blocks[b].parameters},
-                                 {"scenarios", blocks[b].scenarios}});
-  }
-  files["summary.json"] = summary.dump(2) + "\n";
+  const std::map<int, Json> own = OwnBlockParameters(config, blocks, records);
+  AddOwnBlocks(summary, blocks);
   // one JSON (and CSV) per run, formatted on o.jobs threads
   std::vector<std::string> run_json(records.size()), series_csv(records.size());
   ParallelFor(records.size(), o.jobs, [&](std::size_t i) {

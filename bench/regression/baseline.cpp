@@ -65,7 +65,8 @@ BaselineRun RunBaseline(const ProgressFn& progress) {
       }
       out.diverged += r.status == RunStatus::kOk ? 0 : 1;
     }
-    const Json summary = SummaryJson(DescribeConfig(config, controllers, scenarios), records);
+    Json summary = SummaryJson(DescribeConfig(config, controllers, scenarios), records);
+    AddOwnBlocks(summary, job.parts);
     const std::string dir = job.name + "/";
     out.files[dir + "summary.json"] = summary.dump(2) + "\n";
     out.files[dir + "tables.md"] = "# seatbench baseline: " + job.name + "\n\n" + PaperTables(records);

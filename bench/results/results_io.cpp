@@ -1,5 +1,6 @@
 #include "bench/results/results_io.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -421,6 +422,31 @@ Json SummaryJson(const Json& parameters, const std::vector<RunRecord>& records) 
   const Json frontiers = FrontiersJson(records);
   if (!frontiers.empty()) j["frontiers"] = frontiers;
   return j;
+}
+
+std::map<int, Json> OwnBlockParameters(const Config& job, const std::vector<MatrixSpec>& blocks,
+                                       const std::vector<RunRecord>& records) {
+  std::map<int, Json> own;
+  for (std::size_t b = 0; b < blocks.size(); ++b) {
+    if (!blocks[b].HasOwnParameters()) continue;
+    std::vector<std::string> controllers;
+    for (const RunRecord& r : records) {
+      if (r.block == static_cast<int>(b) &&
+          std::find(controllers.begin(), controllers.end(), r.controller) == controllers.end()) {
+        controllers.push_back(r.controller);
+      }
+    }
+    own[static_cast<int>(b)] = DescribeConfig(BlockConfig(job, blocks[b]), controllers, blocks[b].scenarios);
+  }
+  return own;
+}
+
+void AddOwnBlocks(Json& summary, const std::vector<MatrixSpec>& blocks) {
+  for (std::size_t b = 0; b < blocks.size(); ++b) {
+    if (!blocks[b].HasOwnParameters()) continue;
+    summary["blocks"].push_back({{"block", b}, {"preset", blocks[b].preset}, {"parameters", blocks[b].parameters},
+                                 {"scenarios", blocks[b].scenarios}});
+  }
 }
 
 std::string SeriesCsv(const Series& s) {

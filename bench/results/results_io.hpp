@@ -10,6 +10,7 @@
 
 #include "bench/engine/metrics.hpp"
 #include "bench/engine/run_record.hpp"
+#include "bench/studies/matrix.hpp"
 #include "controllers/param_json.hpp"
 
 namespace seatbench::bench {
@@ -30,6 +31,15 @@ Json RunJson(const RunRecord& record, const Json& parameters);
 // the whole matrix: schema, build, parameters, every run's metrics; "complete" (false
 // when runs are missing, listed in "missing_runs") and "failed_runs" (the diverged ones)
 Json SummaryJson(const Json& parameters, const std::vector<RunRecord>& records);
+
+// the blocks that set parameters of their own (MatrixSpec::HasOwnParameters): each one's
+// resolved parameters described like the job's (DescribeConfig over its controllers and
+// scenarios), by block index, for its runs' JSON
+std::map<int, Json> OwnBlockParameters(const Config& job, const std::vector<MatrixSpec>& blocks,
+                                       const std::vector<RunRecord>& records);
+// summary.json's "blocks": each such block's index, preset, parameters and scenarios
+// (nothing is added when no block has its own)
+void AddOwnBlocks(Json& summary, const std::vector<MatrixSpec>& blocks);
 
 // one CSV of a run's series (time, road, states, reference, errors, forces, voltage)
 std::string SeriesCsv(const Series& series);
