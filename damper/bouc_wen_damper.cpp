@@ -1,5 +1,8 @@
 #include "damper/bouc_wen_damper.hpp"
 
+#include <algorithm>
+#include <cmath>
+
 namespace seatbench::damper {
 
 void BoucWenParams::Validate() const {
@@ -7,6 +10,9 @@ void BoucWenParams::Validate() const {
   plant::ValidateFields(copy, "bouc_wen.");
 }
 
-BoucWenDamper::BoucWenDamper(const BoucWenParams& params) : p_(params) { p_.Validate(); }
+BoucWenDamper::BoucWenDamper(const BoucWenParams& params) : p_(params) {
+  p_.Validate();
+  z_sat_ = std::pow(p_.a / std::max(p_.gamma_per_m2 + p_.beta_per_m2, 1e-300), 1.0 / p_.n);
+}
 
 }  // namespace seatbench::damper

@@ -98,6 +98,44 @@ class BoucWenDamper {
     return ForceAt(s, s[2], x_m, xd_m_per_s);
   }
 
+  // |z| stays below (A/(γ+β))^(1/n) once inside (the hysteresis loop's saturation)
+  double SaturationZ() const noexcept { return z_sat_; }
+
+  // a bound of the fastest rate (1/s) of the internal state at s, stroke x and ẋ: the
+  // hysteretic decay n(γ+β)|ẋ−ẏ||z|^(n−1) plus the coupling through ẏ, (A + (γ+β)|z|^n)·α/(c0+c1),
+  // plus k0/(c0+c1), with |z| taken at least at SaturationZ(); and the filter rate η
+  double FastestRate(const State& s, double x_m, double xd_m_per_s) const noexcept {
+    const double u = std::max(s[2], 0.0);
+    const double rel = std::abs(xd_m_per_s - InternalVelocity(s, u, x_m, xd_m_per_s));
+    const double zb = std::max(std::abs(s[0]), SaturationZ());
+    const double zn1 = p_.n == 2.0 ? zb : std::pow(zb, p_.n - 1.0);
+    const double gb = p_.gamma_per_m2 + p_.beta_per_m2;
+    const double c = Damping(u);
+    const double hysteretic = p_.n * gb * rel * zn1 + (p_.a + gb * zn1 * zb) * Alpha(u) / c + p_.k0_n_per_m / c;
+    return std::max(hysteretic, p_.eta_per_s);
+  }
+
+  // the model at rest (z = 0, pre-yield) linearised at field state u, in the variables
+  // [x, ẋ, z, y]: d[z, y]/dt = rates · v and F = force · v (F without the preload −k1·x0)
+  struct Linear {
+    Eigen::Matrix<double, 2, 4> rates;
+    Eigen::Matrix<double, 1, 4> force;
+  };
+  Linear LinearAtRest(double u_v) const noexcept {
+    const double c = Damping(u_v);
+    const double c0 = p_.c0a_n_s_per_m + p_.c0b_n_s_per_m_v * u_v;
+    const double c1 = p_.c1a_n_s_per_m + p_.c1b_n_s_per_m_v * u_v;
+    Eigen::Matrix<double, 1, 4> ydot;
+    ydot << p_.k0_n_per_m / c, c0 / c, Alpha(u_v) / c, -p_.k0_n_per_m / c;
+    Linear l;
+    l.rates.row(0) = -p_.a * ydot;
+    l.rates(0, 1) += p_.a;
+    l.rates.row(1) = ydot;
+    l.force = c1 * ydot;
+    l.force(0) += p_.k1_n_per_m;
+    return l;
+  }
+
   // min and max of the force over the field state u ∈ [0, φ_max] with z, y held
   ForceRange ForceRangeAt(const State& s, double x_m, double xd_m_per_s) const noexcept {
     return ForceRangeOver([&](double u) { return ForceAt(s, u, x_m, xd_m_per_s); }, p_.phi_max_v);
@@ -121,11 +159,15 @@ class BoucWenDamper {
   }
 
  private:
+  double Alpha(double u) const noexcept { return p_.alpha_a_n_per_m + p_.alpha_b_n_per_m_v * u; }
+  // c0 + c1
+  double Damping(double u) const noexcept {
+    return p_.c0a_n_s_per_m + p_.c1a_n_s_per_m + (p_.c0b_n_s_per_m_v + p_.c1b_n_s_per_m_v) * u;
+  }
   double InternalVelocity(const State& s, double u, double x, double xd) const noexcept {
     const double c0 = p_.c0a_n_s_per_m + p_.c0b_n_s_per_m_v * u;
     const double c1 = p_.c1a_n_s_per_m + p_.c1b_n_s_per_m_v * u;
-    const double alpha = p_.alpha_a_n_per_m + p_.alpha_b_n_per_m_v * u;
-    return (alpha * s[0] + c0 * xd + p_.k0_n_per_m * (x - s[1])) / (c0 + c1);
+    return (Alpha(u) * s[0] + c0 * xd + p_.k0_n_per_m * (x - s[1])) / (c0 + c1);
   }
   double ForceAt(const State& s, double u, double x, double xd) const noexcept {
     const double c1 = p_.c1a_n_s_per_m + p_.c1b_n_s_per_m_v * u;
@@ -133,6 +175,7 @@ class BoucWenDamper {
   }
 
   BoucWenParams p_;
+  double z_sat_;
 };
 
 }  // namespace seatbench::damper

@@ -20,9 +20,7 @@ void Require(bool ok, std::string_view what, double value, std::string_view allo
   }
 }
 
-struct Kinematics {
-  double x, xd, xdd;
-};
+using Kinematics = StrokeKinematics;
 
 // the displacement as a sum of sines: Σ a_i sin(ω_i t + ϕ_i)
 struct MultiSine {
@@ -39,21 +37,6 @@ struct MultiSine {
     return k;
   }
 };
-
-// x and ẋ at tau ∈ [0, h] of the quintic that matches x, ẋ, ẍ at both ends
-std::pair<double, double> QuinticHermite(const Kinematics& a, const Kinematics& b, double h,
-                                         double tau) {
-  const double s = tau / h, s2 = s * s, s3 = s2 * s, s4 = s3 * s, s5 = s4 * s;
-  const double x = a.x * (1 - 10 * s3 + 15 * s4 - 6 * s5) + h * a.xd * (s - 6 * s3 + 8 * s4 - 3 * s5) +
-                   h * h * a.xdd * 0.5 * (s2 - 3 * s3 + 3 * s4 - s5) +
-                   h * h * b.xdd * 0.5 * (s3 - 2 * s4 + s5) + h * b.xd * (-4 * s3 + 7 * s4 - 3 * s5) +
-                   b.x * (10 * s3 - 15 * s4 + 6 * s5);
-  const double dx = a.x * (-30 * s2 + 60 * s3 - 30 * s4) + h * a.xd * (1 - 18 * s2 + 32 * s3 - 15 * s4) +
-                    h * h * a.xdd * 0.5 * (2 * s - 9 * s2 + 12 * s3 - 5 * s4) +
-                    h * h * b.xdd * 0.5 * (3 * s2 - 8 * s3 + 5 * s4) +
-                    h * b.xd * (-12 * s2 + 28 * s3 - 15 * s4) + b.x * (30 * s2 - 60 * s3 + 30 * s4);
-  return {x, dx / h};
-}
 
 MultiSine MakeExcitation(const SynthExcitation& e, const RandomSource& random) {
   MultiSine m;
@@ -85,15 +68,18 @@ MultiSine MakeExcitation(const SynthExcitation& e, const RandomSource& random) {
 
 }  // namespace
 
-std::string_view ModelName(const DamperModelParams& model) {
-  switch (model.index()) {
-    case 0:
-      return "tanh";
-    case 1:
-      return "bouc_wen";
-    default:
-      return "bingham";
-  }
+std::pair<double, double> QuinticHermite(const StrokeKinematics& a, const StrokeKinematics& b, double h,
+                                         double tau) {
+  const double s = tau / h, s2 = s * s, s3 = s2 * s, s4 = s3 * s, s5 = s4 * s;
+  const double x = a.x * (1 - 10 * s3 + 15 * s4 - 6 * s5) + h * a.xd * (s - 6 * s3 + 8 * s4 - 3 * s5) +
+                   h * h * a.xdd * 0.5 * (s2 - 3 * s3 + 3 * s4 - s5) +
+                   h * h * b.xdd * 0.5 * (s3 - 2 * s4 + s5) + h * b.xd * (-4 * s3 + 7 * s4 - 3 * s5) +
+                   b.x * (10 * s3 - 15 * s4 + 6 * s5);
+  const double dx = a.x * (-30 * s2 + 60 * s3 - 30 * s4) + h * a.xd * (1 - 18 * s2 + 32 * s3 - 15 * s4) +
+                    h * h * a.xdd * 0.5 * (2 * s - 9 * s2 + 12 * s3 - 5 * s4) +
+                    h * h * b.xdd * 0.5 * (3 * s2 - 8 * s3 + 5 * s4) +
+                    h * b.xd * (-12 * s2 + 28 * s3 - 15 * s4) + b.x * (30 * s2 - 60 * s3 + 30 * s4);
+  return {x, dx / h};
 }
 
 void SynthExcitation::Validate() const {

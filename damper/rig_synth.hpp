@@ -4,13 +4,10 @@
 // a voltage schedule; sensor noise is added to the measured force and displacement. The
 // excitation is analytic in time, so the exact velocity and acceleration are known.
 #include <functional>
-#include <string_view>
-#include <variant>
+#include <utility>
 #include <vector>
 
-#include "damper/bingham_damper.hpp"
-#include "damper/bouc_wen_damper.hpp"
-#include "damper/mr_damper_params.hpp"
+#include "damper/damper_model_params.hpp"
 #include "damper/pso.hpp"
 #include "damper/rig_data.hpp"
 
@@ -28,10 +25,15 @@ RandomSource RandomSourceOf(Rng& rng) {
   return {[&rng] { return rng.Uniform01(); }, [&rng] { return rng.StandardNormal(); }};
 }
 
-// one of the forward models, with its parameters
-using DamperModelParams = std::variant<MrDamperParams, BoucWenParams, BinghamParams>;
-// "tanh", "bouc_wen", "bingham"
-std::string_view ModelName(const DamperModelParams& model);
+// the stroke at one instant
+struct StrokeKinematics {
+  double x, xd, xdd;  // m, m/s, m/s²
+};
+
+// x and ẋ at tau ∈ [0, h] of the quintic that matches x, ẋ, ẍ at both ends (how the standalone
+// Bouc–Wen integration sees a sampled stroke between its samples)
+std::pair<double, double> QuinticHermite(const StrokeKinematics& a, const StrokeKinematics& b, double h,
+                                         double tau);
 
 enum class ExcitationKind { kSine, kRandom };
 enum class VoltageKind { kConstant, kSteps, kRandom };

@@ -87,8 +87,11 @@ bool Rk4Stable(std::complex<double> hl) {
 
 }  // namespace
 
-double MaxStableRk4Step(const Eigen::Matrix<double, 6, 6>& a) {
-  const Eigen::EigenSolver<Eigen::Matrix<double, 6, 6>> solver(a, false);
+namespace {
+
+template <class Matrix>
+double MaxStableRk4StepOf(const Matrix& a) {
+  const Eigen::EigenSolver<Matrix> solver(a, false);
   const auto& eig = solver.eigenvalues();
   double max_abs = 0.0;
   for (int i = 0; i < eig.size(); ++i) max_abs = std::max(max_abs, std::abs(eig[i]));
@@ -104,5 +107,11 @@ double MaxStableRk4Step(const Eigen::Matrix<double, 6, 6>& a) {
   }
   return lo;
 }
+
+}  // namespace
+
+double MaxStableRk4Step(const Eigen::Matrix<double, 6, 6>& a) { return MaxStableRk4StepOf(a); }
+
+double MaxStableRk4StepExtended(const Eigen::MatrixXd& a) { return MaxStableRk4StepOf(a); }
 
 }  // namespace seatbench::plant

@@ -105,5 +105,7 @@ class QuarterSeatModel {
 // largest RK4 step that keeps every eigenvalue of `a` inside RK4's stability region
 // (checked on the exact region |1 + hλ + (hλ)²/2 + (hλ)³/6 + (hλ)⁴/24| ≤ 1)
 double MaxStableRk4Step(const Eigen::Matrix<double, 6, 6>& a);
+// the same for a plant with extra states (a damper's internal state), any size
+double MaxStableRk4StepExtended(const Eigen::MatrixXd& a);
 
 }  // namespace seatbench::plant
