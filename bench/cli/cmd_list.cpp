@@ -4,6 +4,7 @@
 #include <sstream>
 
 #include "bench/cli/cli.hpp"
+#include "bench/engine/damper_model.hpp"
 #include "bench/engine/preset.hpp"
 #include "controllers/registry.hpp"
 
@@ -49,6 +50,17 @@ std::string ListText(const std::string& what, const Config& config) {
       out << FieldLines(described["scenarios"][s.name]["params"]);
     }
   }
+  if (what == "dampers" || what == "all") {
+    out << "damper models (registry; the damper the seat feels is the section \"plant_damper\": "
+           "{\"model\": NAME, \"params\": {...}}, by default the model damper \"damper\" (tanh)):\n";
+    for (const auto& e : DamperRegistry()) {
+      const bool in_plant = config.spec.plant_damper && damper::ModelName(*config.spec.plant_damper) == e.name;
+      out << "  " << e.name << (in_plant ? " (the plant damper)" : "") << " — " << e.description << "\n";
+      Json fields = in_plant ? described["plant_damper"] : e.describe(e.parse(Json::object(), "$", {}));
+      fields.erase("model");
+      out << FieldLines(fields);
+    }
+  }
   if (what == "layers" || what == "all") {
     out << "actuation layers: " << plant::EnumChoices<sc::ActuationLayer>() << "\n"
         << "  ideal_active      desired force applied as is (theory check)\n"
@@ -75,10 +87,10 @@ CliCommand AddListCommand(CLI::App& app) {
     std::string preset, params_file;
   };
   auto st = std::make_shared<State>();
-  CLI::App* list = app.add_subcommand("list", "List controllers, scenarios, layers and parameters "
+  CLI::App* list = app.add_subcommand("list", "List controllers, scenarios, damper models, layers and parameters "
                                               "with their defaults, units and provenance.");
-  list->add_option("what", st->what, "controllers | scenarios | layers | parameters | all")
-      ->check(CLI::IsMember({"controllers", "scenarios", "layers", "parameters", "all"}))
+  list->add_option("what", st->what, "controllers | scenarios | dampers | layers | parameters | all")
+      ->check(CLI::IsMember({"controllers", "scenarios", "dampers", "layers", "parameters", "all"}))
       ->capture_default_str();
   list->add_option("--preset", st->preset, "show the values of this preset (" + PresetNames() + ", or a .json file)");
   list->add_option("--params", st->params_file, "show the values of this parameter file (after --preset)")

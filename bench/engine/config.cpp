@@ -6,6 +6,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "bench/engine/damper_model.hpp"
 #include "controllers/registry.hpp"
 
 namespace seatbench::bench {
@@ -38,6 +39,11 @@ std::vector<std::string> ParameterPaths(const Json& j) {
   if (!j.is_object()) return paths;
   for (const auto& section : j.items()) {
     if (section.key() == "seed" || !section.value().is_object()) continue;
+    if (section.key() == "plant_damper") {
+      const auto damper_paths = DamperSectionPaths(section.value(), section.key());
+      paths.insert(paths.end(), damper_paths.begin(), damper_paths.end());
+      continue;
+    }
     // controllers and scenarios hold one object of fields per name
     const bool named = section.key() == "controllers" || section.key() == "scenarios";
     for (const auto& item : section.value().items()) {
@@ -57,8 +63,8 @@ Config ParseConfig(const Json& j, Config base, const ParamOrigin& origin, const 
   controllers::RequireObject(j, root);
   controllers::RejectUnknownKeys(
       j, root,
-      {"plant", "end_stops", "reference", "damper", "actuation", "hil", "simulation", "controllers",
-       "scenarios", "analysis", "seed"});
+      {"plant", "end_stops", "reference", "damper", "plant_damper", "actuation", "hil", "simulation",
+       "controllers", "scenarios", "analysis", "seed"});
   if (j.contains("plant")) base.spec.plant = ReadParams(j["plant"], JsonPath(root, "plant"), base.spec.plant);
   if (j.contains("end_stops")) {
     base.spec.end_stops = ReadParams(j["end_stops"], JsonPath(root, "end_stops"), base.spec.end_stops);
@@ -67,6 +73,10 @@ Config ParseConfig(const Json& j, Config base, const ParamOrigin& origin, const 
     base.spec.reference = ReadParams(j["reference"], JsonPath(root, "reference"), base.spec.reference);
   }
   if (j.contains("damper")) base.spec.damper = ReadParams(j["damper"], JsonPath(root, "damper"), base.spec.damper);
+  if (j.contains("plant_damper")) {
+    base.spec.plant_damper =
+        ParseDamperSection(j["plant_damper"], JsonPath(root, "plant_damper"), base.spec.PlantDamper());
+  }
   if (j.contains("actuation")) {
     base.spec.actuation = ReadParams(j["actuation"], JsonPath(root, "actuation"), base.spec.actuation);
   }
@@ -177,6 +187,8 @@ Json DescribeConfig(const Config& config, const std::vector<std::string>& contro
   out["end_stops"] = WriteParamsWithProvenance(config.spec.end_stops);
   out["reference"] = WriteParamsWithProvenance(config.spec.reference);
   out["damper"] = WriteParamsWithProvenance(config.spec.damper);
+  // only when it is not the model damper, so that the records of such jobs stay as they were
+  if (config.spec.plant_damper) out["plant_damper"] = DescribeDamperSection(*config.spec.plant_damper);
   out["actuation"] = WriteParamsWithProvenance(config.spec.actuation);
   out["hil"] = WriteParamsWithProvenance(config.spec.hil);
   out["simulation"] = WriteParamsWithProvenance(config.spec.sim);

@@ -2,7 +2,7 @@
 // The resolved configuration of a seatbench job: embedded defaults (SPEC §10),
 // optionally overridden by a JSON parameter file read strictly:
 //   { "plant": {...}, "end_stops": {...}, "reference": {...}, "damper": {...},
-//     "actuation": {...}, "hil": {...},
+//     "plant_damper": {"model": "bouc_wen", "params": {...}}, "actuation": {...}, "hil": {...},
 //     "simulation": {...}, "controllers": { "<name>": {...} },
 //     "scenarios": { "<name>": {...} }, "analysis": {...}, "seed": 1 }
 #include <cstdint>

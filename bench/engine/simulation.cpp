@@ -5,6 +5,8 @@
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
+#include <type_traits>
+#include <variant>
 
 #include "damper/mr_tanh_damper.hpp"
 #include "plant/reference_model.hpp"
@@ -73,21 +75,59 @@ double StiffestStableStep(const plant::PlantParams& plant, const damper::MrDampe
   return limit;
 }
 
+double StiffestStableStep(const plant::PlantParams& plant, const damper::DamperModelParams& damper,
+                          const plant::EndStopParams& end_stops) {
+  if (const auto* tanh = std::get_if<damper::MrDamperParams>(&damper)) {
+    return StiffestStableStep(plant, *tanh, end_stops);
+  }
+  const plant::QuarterSeatModel model(plant);
+  const double stop_k = end_stops.enabled ? plant::EndStopStiffness(end_stops, 0.5 * end_stops.free_stroke_m) : 0.0;
+  const double stop_c = end_stops.enabled ? end_stops.c_n_s_per_m : 0.0;
+  if (const auto* b = std::get_if<damper::BinghamParams>(&damper)) {
+    const double c = std::max({0.0, b->c00_n_s_per_m, b->c00_n_s_per_m + b->c01_n_s_per_m_v * b->phi_max_v});
+    return plant::MaxStableRk4Step(model.ALinearDamper(stop_k, c + stop_c));
+  }
+  // Bouc–Wen: [plant, z, y] with F = force·[x, ẋ, z, y] on the stroke, and the filter's −η
+  const damper::BoucWenDamper bw(std::get<damper::BoucWenParams>(damper));
+  Eigen::Matrix<double, 6, 4> to_xv = Eigen::Matrix<double, 6, 4>::Zero();  // plant state → [x, ẋ, z, y]
+  to_xv(plant::kZs, 0) = 1.0;
+  to_xv(plant::kZv, 0) = -1.0;
+  to_xv(plant::kVs, 1) = 1.0;
+  to_xv(plant::kVv, 1) = -1.0;
+  const Eigen::Matrix<double, 6, 1> per_newton = model.B().col(0);  // the state's rate per N of F_d
+  double limit = plant::kInf;
+  constexpr int kSamples = 10;
+  for (int i = 0; i <= kSamples; ++i) {
+    const auto lin = bw.LinearAtRest(bw.params().phi_max_v * i / kSamples);
+    Eigen::MatrixXd a = Eigen::MatrixXd::Zero(9, 9);
+    a.topLeftCorner<6, 6>() = model.ALinearDamper(lin.force(0) + stop_k, lin.force(1) + stop_c);
+    a.block<6, 2>(0, 6) = per_newton * lin.force.tail<2>();
+    a.block<2, 6>(6, 0) = lin.rates.leftCols<2>() * to_xv.leftCols<2>().transpose();
+    a.block<2, 2>(6, 6) = lin.rates.rightCols<2>();
+    a(8, 8) = -bw.params().eta_per_s;
+    limit = std::min(limit, plant::MaxStableRk4StepExtended(a));
+  }
+  return limit;
+}
+
 void RunSpec::Validate() const {
   plant.Validate();
   end_stops.Validate();
   reference.Validate();
   damper.Validate();
+  if (plant_damper) std::visit([](const auto& p) { p.Validate(); }, *plant_damper);
   actuation.Validate();
   hil.Validate();
   sim.Validate();
-  const double limit = StiffestStableStep(plant, damper, end_stops);
+  const double limit = StiffestStableStep(plant, PlantDamper(), end_stops);
   // keep a margin: the pre-yield slope is a linearisation
   if (sim.dt_plant_s > 0.5 * limit) {
     std::ostringstream out;
     out << "simulation.dt_plant_s = " << sim.dt_plant_s
         << " s is too large for the stiffest mode (RK4 is stable up to " << limit
-        << " s with the damper's pre-yield slope" << (end_stops.enabled ? " and the end stops" : "")
+        << " s with the " << (plant_damper ? "plant " : "") << "damper's pre-yield slope"
+        << (plant_damper && plant_damper->index() == 1 ? " and internal state" : "")
+        << (end_stops.enabled ? " and the end stops" : "")
         << "); use dt_plant_s <= " << 0.5 * limit << " s";
     throw std::invalid_argument(out.str());
   }
@@ -131,31 +171,132 @@ using plant::State;
 
 // what the plant sees of the actuation at one integration stage, and what it does to
 // any extra states. Two paths share the one loop below:
-//   DirectPath — ideal_active, ideal_semiactive, mr: the actuation acts on the stroke;
+//   DirectPath — ideal_active, ideal_semiactive, mr: the actuation acts on the stroke, a
+//                voltage through the plant damper (which may carry internal states);
 //   HilPath    — the emulated bench: a cylinder (2 extra states) follows the stroke and
 //                drives a separate damper whose force is measured and fed back.
+// Each path also says into how many equal parts a plant step is split (Subdivisions: 1
+// unless a stiff damper state needs more) and sets its extra states at t = 0 (Initialize).
+
+// the plant damper on the direct path at the held voltage: tanh (eq. 7, fluid inertia in the
+// mass matrix) and Bingham without state; Bouc–Wen with its state (z, y, u) in x[6..8]
+class TanhPlantDamper {
+ public:
+  static constexpr int kStates = 0;
+  explicit TanhPlantDamper(const damper::MrDamperParams& p) : damper_(p) {}
+  void Hold(double phi_v, double xdd_prev) noexcept {
+    coeffs_ = damper_.At(phi_v);
+    accel_sign_ = damper::MrTanhDamper::Sign(xdd_prev);
+  }
+  double InertiaKg() const noexcept { return coeffs_.m_f_kg; }
+  template <class X>
+  double Force(const X&, double x_m, double xd_m_per_s) const noexcept {
+    return damper_.ForceWithoutInertia(coeffs_, x_m, xd_m_per_s, accel_sign_);
+  }
+
+ private:
+  damper::MrTanhDamper damper_;
+  damper::TanhCoefficients coeffs_{};
+  double accel_sign_ = 0.0;
+};
+
+class BinghamPlantDamper {
+ public:
+  static constexpr int kStates = 0;
+  explicit BinghamPlantDamper(const damper::BinghamParams& p) : damper_(p) {}
+  void Hold(double phi_v, double) noexcept { phi_v_ = phi_v; }
+  double InertiaKg() const noexcept { return 0.0; }
+  template <class X>
+  double Force(const X&, double, double xd_m_per_s) const noexcept { return damper_.Force(phi_v_, xd_m_per_s); }
+
+ private:
+  damper::BinghamDamper damper_;
+  double phi_v_ = 0.0;
+};
+
+class BoucWenPlantDamper {
+ public:
+  static constexpr int kStates = 3;
+  using S = damper::BoucWenDamper::State;
+  explicit BoucWenPlantDamper(const damper::BoucWenParams& p) : damper_(p) {}
+  void Hold(double phi_v, double) noexcept { phi_v_ = phi_v; }
+  double InertiaKg() const noexcept { return 0.0; }
+  template <class X>
+  double Force(const X& x, double x_m, double xd_m_per_s) const noexcept {
+    return damper_.Force(x.template tail<3>(), x_m, xd_m_per_s);
+  }
+  // the filter follows the held command voltage
+  template <class X>
+  S StateDerivative(const X& x, double x_m, double xd_m_per_s) const noexcept {
+    return damper_.Derivative(x.template tail<3>(), x_m, xd_m_per_s, phi_v_);
+  }
+  // at rest, the filter at 0 V
+  S RestState(double x_m) const noexcept { return damper_.RestState(x_m, 0.0); }
+  // parts of a plant step dt that keep h·λ ≤ 1 for the state's fastest rate λ (RK4 is stable
+  // to h·λ ≈ 2.79 on the real axis: the margin covers the rate growing within the step)
+  template <class X>
+  int Subdivisions(const X& x, double x_m, double xd_m_per_s, double dt) const noexcept {
+    const double parts = std::ceil(dt * damper_.FastestRate(x.template tail<3>(), x_m, xd_m_per_s));
+    return parts > 1.0 ? static_cast<int>(std::min(parts, 1e4)) : 1;
+  }
+
+ private:
+  damper::BoucWenDamper damper_;
+  double phi_v_ = 0.0;
+};
+
+template <class PlantDamper>
 class DirectPath {
  public:
-  static constexpr int kExtra = 0;
-  using X = Eigen::Matrix<double, 6, 1>;
+  static constexpr int kExtra = PlantDamper::kStates;
+  using X = Eigen::Matrix<double, 6 + kExtra, 1>;
 
-  DirectPath(const controllers::Actuator& actuator) : actuator_(actuator) {}
+  DirectPath(const controllers::Actuator& actuator, const PlantDamper& plant_damper)
+      : actuator_(actuator), damper_(plant_damper) {}
+
+  void Initialize(X& x) const noexcept {
+    if constexpr (kExtra > 0) x.template tail<kExtra>() = damper_.RestState(plant::Stroke(x.template head<6>()));
+  }
 
   // at a control sample: hold the actuation for the coming period
   void Sample(const plant::QuarterSeatModel& model, const controllers::Actuation& act, const X&,
               double xdd_prev) noexcept {
     act_ = act;
-    coeffs_ = actuator_.damper().At(act.voltage_v);
-    accel_sign_ = damper::MrTanhDamper::Sign(xdd_prev);
-    mass_inverse_ = model.InverseMass(act.drives_damper ? coeffs_.m_f_kg : 0.0);
+    damper_.Hold(act.voltage_v, xdd_prev);
+    mass_inverse_ = model.InverseMass(act.drives_damper ? damper_.InertiaKg() : 0.0);
   }
 
   AppliedForces Forces(const X& x, double /*t_in_period*/) const noexcept {
-    return actuator_.StrokeForces(act_, coeffs_, plant::Stroke(x), plant::StrokeRate(x), accel_sign_);
+    const State z = x.template head<6>();
+    // the ideal layers' force commands act without the damper
+    if (!act_.drives_damper) return actuator_.StrokeForces(act_, {}, plant::Stroke(z), plant::StrokeRate(z), 0.0);
+    return AppliedForces{damper_.Force(x, plant::Stroke(z), plant::StrokeRate(z)), damper_.InertiaKg(), 0.0};
   }
 
   X Derivative(const plant::QuarterSeatModel& model, const X& x, double z0, double t) const noexcept {
-    return model.Derivative(x, z0, Forces(x, t), mass_inverse_);
+    if constexpr (kExtra == 0) {
+      return model.Derivative(x, z0, Forces(x, t), mass_inverse_);
+    } else {
+      X d;
+      d.template head<6>() = model.Derivative(x.template head<6>(), z0, Forces(x, t), mass_inverse_);
+      // without the damper in the loop its state holds
+      if (act_.drives_damper) {
+        d.template tail<kExtra>() =
+            damper_.StateDerivative(x, plant::Stroke(x.template head<6>()), plant::StrokeRate(x.template head<6>()));
+      } else {
+        d.template tail<kExtra>().setZero();
+      }
+      return d;
+    }
+  }
+
+  int Subdivisions(const X& x, double dt) const noexcept {
+    if constexpr (kExtra == 0) {
+      return 1;
+    } else {
+      if (!act_.drives_damper) return 1;
+      return damper_.Subdivisions(x, plant::Stroke(x.template head<6>()), plant::StrokeRate(x.template head<6>()), dt);
+    }
   }
 
   void EndPeriod() noexcept {}
@@ -167,8 +308,7 @@ class DirectPath {
  private:
   const controllers::Actuator& actuator_;
   controllers::Actuation act_;
-  damper::TanhCoefficients coeffs_{};
-  double accel_sign_ = 0.0;
+  PlantDamper damper_;
   plant::QuarterSeatModel::MassInverse mass_inverse_{};
 };
 
@@ -215,6 +355,9 @@ class HilPath {
     }
     return d;
   }
+
+  void Initialize(X&) const noexcept {}
+  int Subdivisions(const X&, double) const noexcept { return 1; }
 
   void EndPeriod() noexcept {
     phi_start_ = scenarios::LaggedVoltage(p_.current_lag_s, phi_start_, phi_applied_, dt_ctrl_s_);
@@ -291,6 +434,7 @@ RunOutput Loop(const RunSpec& spec, controllers::Controller& controller,
   X x = X::Zero();
   x[plant::kZs] = sim.initial_seat_disp_m;
   x[plant::kVs] = sim.initial_seat_vel_m_per_s;
+  path.Initialize(x);
   State zr = State::Zero();
   double e1 = 0.0;
   double xdd_prev = 0.0;
@@ -361,9 +505,16 @@ RunOutput Loop(const RunSpec& spec, controllers::Controller& controller,
       const double za = road.z0_m[i0 + j];
       const double zb = road.z0_m[i0 + j + 1];
       const double t_step = j * dt;
-      const X x_next = plant::Rk4Step<6 + Path::kExtra>(x, dt, [&](const X& st, double tau) {
-        return path.Derivative(model, st, za + (zb - za) * (tau / dt), t_step + tau);
-      });
+      // a stiff damper state may split the step into equal parts
+      const int parts = path.Subdivisions(x, dt);
+      const double h = dt / parts;
+      X x_next = x;
+      for (int r = 0; r < parts; ++r) {
+        const double t_part = r * h;
+        x_next = plant::Rk4Step<6 + Path::kExtra>(x_next, h, [&](const X& st, double tau) {
+          return path.Derivative(model, st, za + (zb - za) * ((t_part + tau) / dt), t_step + t_part + tau);
+        });
+      }
       const State zr_next = reference_step.Step(zr, za, zb, obs.c_sh_n_s_per_m);
       // e1 by the trapezoidal rule at the plant step
       e1 += 0.5 * dt * ((x[plant::kZs] - zr[plant::kZs]) + (x_next[plant::kZs] - zr_next[plant::kZs]));
@@ -421,8 +572,17 @@ RunOutput Simulate(const RunSpec& spec, controllers::Controller& controller,
     HilPath path(spec, sim.dt_ctrl_s);
     return Loop(spec, controller, road, actuator, path, log);
   }
-  DirectPath path(actuator);
-  return Loop(spec, controller, road, actuator, path, log);
+  // the plant damper; without one, the model damper
+  return std::visit(
+      [&](const auto& params) {
+        using P = std::decay_t<decltype(params)>;
+        using D = std::conditional_t<std::is_same_v<P, damper::BoucWenParams>, BoucWenPlantDamper,
+                                     std::conditional_t<std::is_same_v<P, damper::BinghamParams>,
+                                                        BinghamPlantDamper, TanhPlantDamper>>;
+        DirectPath<D> path(actuator, D(params));
+        return Loop(spec, controller, road, actuator, path, log);
+      },
+      spec.PlantDamper());
 }
 
 }  // namespace seatbench::bench

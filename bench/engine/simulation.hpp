@@ -4,12 +4,13 @@
 // actuation path. Signals are logged at the controller rate (SPEC §1).
 #include <array>
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "controllers/actuation.hpp"
 #include "controllers/controller.hpp"
-#include "damper/mr_damper_params.hpp"
+#include "damper/damper_model_params.hpp"
 #include "plant/end_stop.hpp"
 #include "plant/plant_params.hpp"
 #include "scenarios/hil_bench.hpp"
@@ -57,16 +58,21 @@ struct RunSpec {
   plant::PlantParams plant;
   plant::EndStopParams end_stops;  // travel limits of the plant's stroke (off: none)
   plant::ReferenceParams reference;
-  damper::MrDamperParams damper;
+  damper::MrDamperParams damper;  // the model damper: what the laws, gate and inverse model assume
+  // the damper the seat feels (SPEC §12.5); unset: the model damper. The hil layer's bench
+  // damper stays the (mismatched) model damper.
+  std::optional<damper::DamperModelParams> plant_damper;
   controllers::ActuationParams actuation;
   scenarios::HilParams hil;  // used by the hil layer
   SimulationParams sim;
   std::uint64_t hil_damper_seed = 1;  // the bench damper's coefficient mismatch
   std::uint64_t sensor_seed = 1;      // the bench force sensor's noise
 
-  // every part's Validate(), plus the RK4 stability of dt_plant for the stiffest
-  // mode (the damper's pre-yield slope c_po + f_y·λ2 over [0, φ_max], and the end
-  // stops' stiffness and damping half a free stroke deep when they are on)
+  // the plant damper, or the model damper when none is set
+  damper::DamperModelParams PlantDamper() const { return plant_damper ? *plant_damper : damper; }
+
+  // every part's Validate(), plus the RK4 stability of dt_plant for the stiffest mode of
+  // the plant with its plant damper (StiffestStableStep)
   void Validate() const;
 };
 
@@ -74,6 +80,13 @@ struct RunSpec {
 // stiffest (pre-yield) slope over the voltage range, plus the end stops (when on) half a
 // free stroke into a stop
 double StiffestStableStep(const plant::PlantParams& plant, const damper::MrDamperParams& damper,
+                          const plant::EndStopParams& end_stops = {});
+// the same for any plant damper: tanh as above; Bingham with its viscous slope at the stiffer
+// end of [0, φ_max]; Bouc–Wen with its internal state (z, y) linearised at rest (pre-yield,
+// z = 0) coupled to the plant at voltages over [0, φ_max], and its filter rate η. Bouc–Wen's
+// hysteretic rate n(γ+β)|ẋ−ẏ||z|^(n−1) grows with the stroke rate, unbounded a priori: the
+// run keeps it stable by splitting a plant step where it is high (BoucWenDamper::FastestRate)
+double StiffestStableStep(const plant::PlantParams& plant, const damper::DamperModelParams& damper,
                           const plant::EndStopParams& end_stops = {});
 
 // signals at the controller rate, sample k at t = k·dt_ctrl
