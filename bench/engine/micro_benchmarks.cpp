@@ -13,6 +13,7 @@
 #include "analysis/iso2631.hpp"
 #include "analysis/welch_psd.hpp"
 #include "bench/engine/config.hpp"
+#include "bench/engine/preset.hpp"
 #include "bench/engine/scenario_catalog.hpp"
 #include "bench/engine/simulation.hpp"
 #include "controllers/actuation.hpp"
@@ -257,14 +258,12 @@ void BM_IsoWkWeighting(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(a.size()));
 }
 
-// one full 50 s paper-road run (mr layer); the road is generated once, outside the loop
-void BM_PaperRoadRun(benchmark::State& state, const std::string& name) {
-  const bench::Config& config = DefaultConfig();
-  bench::RunSpec spec = config.spec;
+// 50 s paper-road runs (mr layer) of one spec; the road is generated once, outside the loop
+void TimeRuns(benchmark::State& state, bench::RunSpec spec, const std::string& name) {
   spec.actuation.layer = controllers::ActuationLayer::kMr;
   spec.sim.duration_s = 50.0;
   const scenarios::RoadProfile road = PaperRoad(spec.sim.duration_s);
-  auto controller = config.MakeController(name);
+  auto controller = DefaultConfig().MakeController(name);
   double realtime = 0.0;
   for (auto _ : state) {
     bench::RunOutput out = bench::Simulate(spec, *controller, road);
@@ -272,6 +271,23 @@ void BM_PaperRoadRun(benchmark::State& state, const std::string& name) {
     realtime = out.timing.realtime_factor;
   }
   state.counters["realtime_factor"] = realtime;
+}
+
+// one full 50 s paper-road run (mr layer)
+void BM_PaperRoadRun(benchmark::State& state, const std::string& name) {
+  TimeRuns(state, DefaultConfig().spec, name);
+}
+
+// the same run with a chosen plant damper (the model damper stays Table 1's tanh): tanh =
+// today's run; bouc_wen (Spencer 1997's prototype set, the stiffer state) and the seat preset's
+// Bouc–Wen, whose internal states ride in the plant's RK4
+void BM_PlantDamperRun(benchmark::State& state, const std::string& plant_damper, const std::string& name) {
+  bench::RunSpec spec = DefaultConfig().spec;
+  if (plant_damper == "bouc_wen") spec.plant_damper = damper::BoucWenParams{};
+  if (plant_damper == "seat_bouc_wen") {
+    spec.plant_damper = bench::ApplyPreset(bench::FindPreset("seat"), bench::Config{}).spec.plant_damper;
+  }
+  TimeRuns(state, spec, name);
 }
 
 void RegisterAll() {
@@ -298,6 +314,15 @@ void RegisterAll() {
     benchmark::RegisterBenchmark(("run_paper_road_50s_mr/" + name).c_str(), BM_PaperRoadRun, name)
         ->Unit(benchmark::kMillisecond)
         ->UseRealTime();
+  }
+  for (const char* plant_damper : {"tanh", "bouc_wen", "seat_bouc_wen"}) {
+    for (const char* name : {"passive", "skyhook_onoff"}) {
+      benchmark::RegisterBenchmark(
+          (std::string("run_paper_road_50s_plant_damper/") + plant_damper + "/" + name).c_str(),
+          BM_PlantDamperRun, plant_damper, name)
+          ->Unit(benchmark::kMillisecond)
+          ->UseRealTime();
+    }
   }
 }
 
