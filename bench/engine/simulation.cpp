@@ -8,6 +8,7 @@
 #include <type_traits>
 #include <variant>
 
+#include "bench/engine/plant_damper.hpp"
 #include "damper/mr_tanh_damper.hpp"
 #include "plant/reference_model.hpp"
 #include "plant/rk4.hpp"
@@ -177,73 +178,6 @@ using plant::State;
 //                drives a separate damper whose force is measured and fed back.
 // Each path also says into how many equal parts a plant step is split (Subdivisions: 1
 // unless a stiff damper state needs more) and sets its extra states at t = 0 (Initialize).
-
-// the plant damper on the direct path at the held voltage: tanh (eq. 7, fluid inertia in the
-// mass matrix) and Bingham without state; Bouc–Wen with its state (z, y, u) in x[6..8]
-class TanhPlantDamper {
- public:
-  static constexpr int kStates = 0;
-  explicit TanhPlantDamper(const damper::MrDamperParams& p) : damper_(p) {}
-  void Hold(double phi_v, double xdd_prev) noexcept {
-    coeffs_ = damper_.At(phi_v);
-    accel_sign_ = damper::MrTanhDamper::Sign(xdd_prev);
-  }
-  double InertiaKg() const noexcept { return coeffs_.m_f_kg; }
-  template <class X>
-  double Force(const X&, double x_m, double xd_m_per_s) const noexcept {
-    return damper_.ForceWithoutInertia(coeffs_, x_m, xd_m_per_s, accel_sign_);
-  }
-
- private:
-  damper::MrTanhDamper damper_;
-  damper::TanhCoefficients coeffs_{};
-  double accel_sign_ = 0.0;
-};
-
-class BinghamPlantDamper {
- public:
-  static constexpr int kStates = 0;
-  explicit BinghamPlantDamper(const damper::BinghamParams& p) : damper_(p) {}
-  void Hold(double phi_v, double) noexcept { phi_v_ = phi_v; }
-  double InertiaKg() const noexcept { return 0.0; }
-  template <class X>
-  double Force(const X&, double, double xd_m_per_s) const noexcept { return damper_.Force(phi_v_, xd_m_per_s); }
-
- private:
-  damper::BinghamDamper damper_;
-  double phi_v_ = 0.0;
-};
-
-class BoucWenPlantDamper {
- public:
-  static constexpr int kStates = 3;
-  using S = damper::BoucWenDamper::State;
-  explicit BoucWenPlantDamper(const damper::BoucWenParams& p) : damper_(p) {}
-  void Hold(double phi_v, double) noexcept { phi_v_ = phi_v; }
-  double InertiaKg() const noexcept { return 0.0; }
-  template <class X>
-  double Force(const X& x, double x_m, double xd_m_per_s) const noexcept {
-    return damper_.Force(x.template tail<3>(), x_m, xd_m_per_s);
-  }
-  // the filter follows the held command voltage
-  template <class X>
-  S StateDerivative(const X& x, double x_m, double xd_m_per_s) const noexcept {
-    return damper_.Derivative(x.template tail<3>(), x_m, xd_m_per_s, phi_v_);
-  }
-  // at rest, the filter at 0 V
-  S RestState(double x_m) const noexcept { return damper_.RestState(x_m, 0.0); }
-  // parts of a plant step dt that keep h·λ ≤ 1 for the state's fastest rate λ (RK4 is stable
-  // to h·λ ≈ 2.79 on the real axis: the margin covers the rate growing within the step)
-  template <class X>
-  int Subdivisions(const X& x, double x_m, double xd_m_per_s, double dt) const noexcept {
-    const double parts = std::ceil(dt * damper_.FastestRate(x.template tail<3>(), x_m, xd_m_per_s));
-    return parts > 1.0 ? static_cast<int>(std::min(parts, 1e4)) : 1;
-  }
-
- private:
-  damper::BoucWenDamper damper_;
-  double phi_v_ = 0.0;
-};
 
 template <class PlantDamper>
 class DirectPath {
