@@ -9,112 +9,50 @@
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <cstdint>
-#include <numbers>
 
 #include "plant/quarter_seat_model.hpp"
 #include "plant/rk4.hpp"
 #include "scenarios/road.hpp"
+#include "tests/plant/lyapunov.hpp"
 
 namespace seatbench::plant {
 namespace {
 
-using Catch::Matchers::WithinAbs;
 using Catch::Matchers::WithinRel;
 
-constexpr int kN = 7;  // [Z; z0]
-using AugMatrix = Eigen::Matrix<double, kN, kN>;
-using AugVector = Eigen::Matrix<double, kN, 1>;
-using KronMatrix = Eigen::Matrix<double, kN * kN, kN * kN>;
-
-// Kronecker sum I⊗A + A⊗I acting on column-major vec(P): vec(A P + P Aᵀ) = K vec(P)
-KronMatrix KroneckerSum(const AugMatrix& a) {
-  KronMatrix k = KronMatrix::Zero();
-  for (int i = 0; i < kN; ++i) {
-    for (int j = 0; j < kN; ++j) {
-      for (int m = 0; m < kN; ++m) {
-        k(i + kN * j, m + kN * j) += a(i, m);  // (A P)(i, j) = Σ_m A(i, m) P(m, j)
-        k(i + kN * j, i + kN * m) += a(j, m);  // (P Aᵀ)(i, j) = Σ_m P(i, m) A(j, m)
-      }
-    }
-  }
-  return k;
-}
-
-struct Augmented {
-  AugMatrix a;
-  AugVector g;
-  double q;
-};
-
-Augmented AugmentedSystem(const QuarterSeatModel& model, double c_d,
-                          const scenarios::PaperRoadParams& road) {
-  const double v = road.speed_m_per_s;
-  const double a_road = 2.0 * std::numbers::pi * road.n_low_per_m * v;
-  const double b_road = 2.0 * std::numbers::pi * road.n0_per_m * std::sqrt(road.gq_n0_m3 * v);
-  Augmented s;
-  s.a = AugMatrix::Zero();
-  s.a.topLeftCorner<6, 6>() = model.ALinearDamper(0.0, c_d);
-  s.a.topRightCorner<6, 1>() = model.B().col(1);
-  s.a(6, 6) = -a_road;
-  s.g = AugVector::Zero();
-  s.g[6] = b_road;
-  s.q = road.intensity_q;
-  return s;
-}
-
-// the stationary covariance, from the Kronecker form with a dense LU
-AugMatrix StationaryCovariance(const Augmented& s, const KronMatrix& k) {
-  const AugMatrix w = s.g * s.q * s.g.transpose();
-  const Eigen::Matrix<double, kN * kN, 1> vec_w = Eigen::Map<const Eigen::Matrix<double, kN * kN, 1>>(w.data());
-  const Eigen::Matrix<double, kN * kN, 1> vec_p = k.partialPivLu().solve(-vec_w);
-  const AugMatrix p = Eigen::Map<const AugMatrix>(vec_p.data());
-  return 0.5 * (p + p.transpose());
-}
-
-// ∫₀^∞ R(τ)² dτ for y = c X, R(τ) = c e^{Aτ} P cᵀ: with u = P cᵀ,
-// R(τ)² = (c⊗c) e^{(A⊕A)τ} (u⊗u), so the integral is −(c⊗c) K⁻¹ (u⊗u)
-double SquaredCorrelationIntegral(const AugVector& c, const AugMatrix& p, const KronMatrix& k) {
-  const AugVector u = p * c;
-  Eigen::Matrix<double, kN * kN, 1> cc, uu;
-  for (int i = 0; i < kN; ++i) {
-    for (int j = 0; j < kN; ++j) {
-      cc[i + kN * j] = c[i] * c[j];
-      uu[i + kN * j] = u[i] * u[j];
-    }
-  }
-  return -cc.dot(k.partialPivLu().solve(uu));
-}
+using lyapunov::KroneckerSum;
+using lyapunov::LinearSystem;
+using lyapunov::StationaryCovariance;
+using Eigen::MatrixXd;
+using Eigen::VectorXd;
 
 TEST_CASE("Lyapunov solver: scalar OU road variance", "[plant][covariance]") {
   // the road state alone: P = b² q / (2a) = π q n0² G_q v / f0 (SPEC §7.1)
   const QuarterSeatModel model(PlantParams{});
   const scenarios::PaperRoadParams road;
-  const Augmented s = AugmentedSystem(model, 1000.0, road);
-  const KronMatrix k = KroneckerSum(s.a);
-  const AugMatrix p = StationaryCovariance(s, k);
+  const LinearSystem s = lyapunov::PlantOnPaperRoad(model, 1000.0, road);
+  const MatrixXd k = KroneckerSum(s.a);
+  const MatrixXd p = StationaryCovariance(s, k);
   const double sigma = scenarios::PaperRoadStationaryStd(road);
   CHECK_THAT(std::sqrt(p(6, 6)), WithinRel(sigma, 1e-12));
   CHECK_THAT(sigma, WithinRel(9.56e-3, 1e-3));
   // the residual of the Lyapunov equation itself
-  const AugMatrix res = s.a * p + p * s.a.transpose() + s.g * s.q * s.g.transpose();
-  CHECK(res.cwiseAbs().maxCoeff() <= 1e-12 * (s.a.cwiseAbs() * p.cwiseAbs()).maxCoeff());
+  CHECK(lyapunov::LyapunovResidual(s, p) <= 1e-12);
 }
 
 TEST_CASE("Linear plant RMS matches the Lyapunov covariance", "[plant][covariance]") {
   const QuarterSeatModel model(PlantParams{});
   const double c_d = 1000.0;  // linear dashpot in place of the MR damper
   const scenarios::PaperRoadParams road;
-  const Augmented s = AugmentedSystem(model, c_d, road);
-  const KronMatrix k = KroneckerSum(s.a);
-  const AugMatrix p = StationaryCovariance(s, k);
+  const LinearSystem s = lyapunov::PlantOnPaperRoad(model, c_d, road);
+  const MatrixXd k = KroneckerSum(s.a);
+  const MatrixXd p = StationaryCovariance(s, k);
 
   // outputs: z_s, ż_s and z̈_s = row ż_s of A_aug (z0 does not act on the seat directly)
-  AugVector c_disp = AugVector::Zero();
-  c_disp[kZs] = 1.0;
-  AugVector c_vel = AugVector::Zero();
-  c_vel[kVs] = 1.0;
-  const AugVector c_acc = s.a.row(kVs).transpose();
-  const AugVector outputs[] = {c_disp, c_vel, c_acc};
+  const VectorXd c_disp = VectorXd::Unit(7, kZs);
+  const VectorXd c_vel = VectorXd::Unit(7, kVs);
+  const VectorXd c_acc = s.a.row(kVs).transpose();
+  const VectorXd outputs[] = {c_disp, c_vel, c_acc};
   const char* names[] = {"seat displacement", "seat velocity", "seat acceleration"};
 
   // simulation: RK4 at 1e-3 s (h|λ|max ≈ 0.08), road sampled at the same step and interpolated
@@ -165,7 +103,7 @@ TEST_CASE("Linear plant RMS matches the Lyapunov covariance", "[plant][covarianc
     const double var = outputs[o].dot(p * outputs[o]);
     const double theory = std::sqrt(var);
     const double sim = std::sqrt(sum_sq[o] / static_cast<double>(count));
-    const double std_err = std::sqrt(SquaredCorrelationIntegral(outputs[o], p, k) / record_s) / var;
+    const double std_err = lyapunov::RmsRelativeStandardError(outputs[o], p, k, record_s);
     INFO(names[o] << ": simulated RMS " << sim << ", Lyapunov " << theory << ", ratio "
                   << sim / theory << ", expected statistical error " << 100.0 * std_err << " %");
     CHECK(std_err < 0.005);
