@@ -72,9 +72,15 @@ std::string_view WeightingName(Weighting w) { return w == Weighting::kWk ? "wk" 
 
 WeightingConstants GetWeightingConstants(Weighting w) { return w == Weighting::kWk ? kWkConstants : kWdConstants; }
 
+std::vector<AnalogBiquad> AnalogSections(Weighting w) {
+  std::vector<AnalogBiquad> sections;
+  for (const Factor& f : Factors(w)) sections.push_back(f.h);
+  return sections;
+}
+
 std::complex<double> AnalogResponse(Weighting w, double f_hz) {
   std::complex<double> h = 1.0;
-  for (const Factor& f : Factors(w)) h *= AnalogBiquadResponse(f.h, f_hz);
+  for (const AnalogBiquad& s : AnalogSections(w)) h *= AnalogBiquadResponse(s, f_hz);
   return h;
 }
 

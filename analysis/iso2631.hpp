@@ -9,6 +9,8 @@
 #include <string_view>
 #include <vector>
 
+#include "analysis/biquad.hpp"
+
 namespace seatbench::analysis {
 
 /// ISO 2631-1 Table 3 weightings: Wk (vertical z, seated, health and comfort) and
@@ -40,6 +42,11 @@ struct WeightingConstants {
 /// Wk: f1 0.4, f2 100, f3 = f4 = 12.5, q4 0.63, f5 2.37, q5 0.91, f6 3.35, q6 0.91.
 /// Wd: f1 0.4, f2 100, f3 = f4 = 2.0, q4 0.63, no upward step.
 WeightingConstants GetWeightingConstants(Weighting w);
+
+/// The analogue factors of the weighting in cascade order: high-pass at f1, low-pass at
+/// f2, the a–v transition and (Wk) the upward step, each with d2 = 1. Their product is
+/// AnalogResponse; DigitalResponse is each one bilinear-transformed.
+std::vector<AnalogBiquad> AnalogSections(Weighting w);
 
 /// The analogue weighting H(j·2πf) (product of the band-limiting, transition and step
 /// factors). |Wk| ≈ 0.482 at 1 Hz, 0.967 at 4 Hz, 0.405 at 31.5 Hz.
