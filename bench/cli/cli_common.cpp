@@ -119,6 +119,7 @@ int WriteJob(const JobOptions& o, const Config& config, const MatrixSpec& matrix
   // blocks with parameters of their own: their runs are described with them
   const std::map<int, Json> own = OwnBlockParameters(config, blocks, records);
   AddOwnBlocks(summary, blocks);
+  files["summary.json"] = summary.dump(2) + "\n";
   // one JSON (and CSV) per run, formatted on o.jobs threads
   std::vector<std::string> run_json(records.size()), series_csv(records.size());
   ParallelFor(records.size(), o.jobs, [&](std::size_t i) {
