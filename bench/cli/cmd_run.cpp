@@ -25,10 +25,12 @@ CliCommand AddRunCommand(CLI::App& app) {
   };
   auto st = std::make_shared<State>();
   CLI::App* run = app.add_subcommand(
-      "run", "Run a scenario matrix (default: the embedded matrix — the paper's five controllers "
-             "on the paper road, ISO 8608 B/C/D at 10/20/30 m/s, the HIL sine, a chirp and a bump, "
-             "layer mr, 3 seeds, 50 s; plus paper_hil on the emulated bench), print the tables "
-             "and write summary.json, tables.md and one JSON per run.");
+      "run", "Run a scenario matrix (default: the embedded matrix — the paper's configuration: its five "
+             "controllers and seven baselines on the paper road (3 seeds) and the HIL sine, layer mr, 50 s, "
+             "plus paper_hil on the emulated bench; and a realistic seat (preset seat, end stops) on ISO 7096 "
+             "EM1/3/5/6/8 and ISO 8608 C/D/E roads, 5 seeds x 50 s, judged against the passive frontier), "
+             "print the verdict and the tables and write summary.json, tables.md, report.html and one JSON "
+             "per run.");
   AddJobOptions(*run, st->job, "results/out/run");
   run->add_option("--matrix", st->matrix_file, "scenario matrix file (JSON; see README)")
       ->check(CLI::ExistingFile);

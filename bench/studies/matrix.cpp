@@ -38,6 +38,13 @@ Config BlockConfig(const Config& job, const MatrixSpec& block) {
     c = ParseConfig(block.parameters, std::move(c), {plant::Provenance::kAssumed, "matrix block parameters"},
                     "$.parameters");
   }
+  // a duration given on the command line holds for every block
+  const auto duration = job.origins.find("simulation.duration_s");
+  if (duration != job.origins.end() && duration->second.source.rfind("command line", 0) == 0) {
+    c.spec.sim.duration_s = job.spec.sim.duration_s;
+    c.origins["simulation.duration_s"] = duration->second;
+    c.spec.Validate();
+  }
   return c;
 }
 

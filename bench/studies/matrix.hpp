@@ -44,7 +44,8 @@ struct MatrixSpec {
 };
 
 // the job's configuration with the block's preset and parameters applied (the job's own
-// when the block has none); errors name the block's preset or parameter path
+// when the block has none), except a duration set on the command line (--duration), which
+// holds for every block; errors name the block's preset or parameter path
 Config BlockConfig(const Config& job, const MatrixSpec& block);
 
 // the labels of the frontier's passive settings beyond 0 V for N points up to φ_max

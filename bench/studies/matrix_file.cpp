@@ -258,27 +258,31 @@ const char* DefaultMatrixJson() {
   "repetitions": 3,
   "scenarios": {
     "iso": {"generator": "iso_filtered",
-            "description": "ISO 8608 class and speed grid (filtered white noise)",
-            "sweep": {"iso_class": ["B", "C", "D"], "speed_m_per_s": [10, 20, 30]}},
-    "chirp": {"generator": "chirp", "description": "0.5-20 Hz logarithmic sweep, 10 mm"},
-    "bump": {"generator": "bump", "description": "50 mm x 1 m cosine bump at 5 m/s"},
+            "description": "ISO 8608 class C, D and E roads at 20 m/s (filtered white noise)",
+            "sweep": {"iso_class": ["C", "D", "E"], "speed_m_per_s": [20]}},
     "paper_hil": {"generator": "sine",
                   "description": "the paper's HIL experiment: 0.03 sin(4 pi t) m on the emulated bench"}
   },
   "blocks": [
-    {"name": "roads",
-     "controllers": ["passive", "smc", "fuzzy_smc", "skyhook_backstepping", "backstepping_smc"],
-     "scenarios": ["paper_road", "iso", "hil_sine", "chirp", "bump"],
-     "layers": ["mr"]},
-    {"name": "baselines",
-     "controllers": ["passive", "skyhook_onoff", "skyhook_continuous", "groundhook",
-                     "hybrid_skyhook_groundhook", "add", "sh_add", "lqr_clipped"],
-     "scenarios": ["paper_road", "iso", "hil_sine", "chirp", "bump"],
+    {"name": "paper",
+     "controllers": ["passive", "smc", "fuzzy_smc", "skyhook_backstepping", "backstepping_smc",
+                     "skyhook_onoff", "skyhook_continuous", "groundhook", "hybrid_skyhook_groundhook",
+                     "add", "sh_add", "lqr_clipped"],
+     "scenarios": ["paper_road", "hil_sine"],
      "layers": ["mr"]},
     {"name": "paper_hil",
      "controllers": ["passive", "backstepping_smc"],
      "scenarios": ["paper_hil"],
-     "layers": ["hil"]}
+     "layers": ["hil"]},
+    {"name": "seat",
+     "preset": "seat",
+     "frontier": 11,
+     "repetitions": 5,
+     "controllers": ["passive", "smc", "fuzzy_smc", "skyhook_backstepping", "backstepping_smc",
+                     "skyhook_onoff", "skyhook_continuous", "groundhook", "hybrid_skyhook_groundhook",
+                     "add", "sh_add", "lqr_clipped"],
+     "scenarios": ["em1", "em3", "em5", "em6", "em8", "iso"],
+     "layers": ["mr"]}
   ]
 })json";
 }

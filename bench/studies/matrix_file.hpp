@@ -7,7 +7,8 @@
 //     "scenarios": { "iso": { "generator": "iso_filtered", "params": {...},
 //                             "sweep": { "iso_class": ["B", "C"], "speed_m_per_s": [10, 20] } } },
 //     "blocks": [ { "name": "roads", "controllers": [...], "scenarios": ["paper_road", "iso"],
-//                   "layers": ["mr"], "repetitions": 3 } ]
+//                   "layers": ["mr"], "repetitions": 3,
+//                   "preset": "seat", "parameters": {...}, "frontier": 11 } ]
 //   }
 // Instead of "blocks", the top level may carry one block's keys. A sweep expands a
 // scenario into the cartesian product of its values, named <name>_<value>_<value>
@@ -35,9 +36,12 @@ MatrixDefinition ParseMatrix(const Json& j, const std::string& source, Config& c
 // reads a matrix file (ParseMatrix with the file as source)
 MatrixDefinition LoadMatrixFile(const std::string& path, Config& config);
 
-// the embedded default matrix: the five paper controllers × {paper road, ISO B/C/D at
-// 10/20/30 m/s, HIL sine, chirp, bump} × mr, 3 seeds for random roads, plus paper_hil
-// (passive vs backstepping_smc on the HIL bench)
+// the embedded default matrix: "paper", the paper's configuration (its five laws and the
+// seven baselines × {paper road, 3 seeds; HIL sine} × mr, 50 s); "paper_hil" (passive vs
+// backstepping_smc on the HIL bench); "seat", the realistic seat (preset seat: Bouc–Wen
+// plant damper, identified tanh model damper, end stops) on ISO 7096 EM1, EM3, EM5, EM6,
+// EM8 and ISO 8608 C, D, E roads at 20 m/s, 5 seeds × 50 s, with the passive frontier of
+// 11 voltages. The former road grid is examples/matrices/paper_roads.json.
 MatrixDefinition DefaultMatrixDefinition(Config& config);
 
 // the embedded default matrix document

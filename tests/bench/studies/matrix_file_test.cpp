@@ -32,29 +32,36 @@ bool SameBits(const Metrics& a, const Metrics& b) {
 
 }  // namespace
 
-TEST_CASE("the default matrix has the issue's grid", "[matrix-file]") {
+TEST_CASE("the default matrix: the paper's configuration, its HIL bench, and the realistic seat", "[matrix-file]") {
   Config config;
   const MatrixDefinition m = DefaultMatrixDefinition(config);
   REQUIRE(m.blocks.size() == 3);
-  const MatrixSpec& roads = m.blocks[0];
-  CHECK(roads.controllers.size() == 5);
-  CHECK(roads.repetitions == 3);
-  // paper road, 9 ISO class × speed members, HIL sine, chirp, bump
-  CHECK(roads.scenarios.size() == 13);
-  CHECK(std::find(roads.scenarios.begin(), roads.scenarios.end(), "iso_D_30") != roads.scenarios.end());
-  CHECK(config.Scenario("iso_C_20").params.at("speed_m_per_s") == 20);
+  CHECK(m.block_names == std::vector<std::string>{"paper", "paper_hil", "seat"});
+  // the paper's five laws and the seven baselines on the paper's damper, no travel limit
+  const MatrixSpec& paper = m.blocks[0];
+  CHECK(paper.controllers.size() == 12);
+  CHECK(paper.scenarios == std::vector<std::string>{"paper_road", "hil_sine"});
+  CHECK(paper.repetitions == 3);
+  CHECK_FALSE(paper.HasOwnParameters());
+  CHECK(paper.frontier_points == 0);
+  CHECK(CountRuns(config, paper) == std::size_t{12} * (3 + 1));
+  CHECK(m.blocks[1].layers == std::vector{seatbench::controllers::ActuationLayer::kHil});
+  // the realistic seat: its own preset (end stops, Bouc-Wen plant damper), ISO 7096 and ISO 8608
+  // inputs, 5 seeds, the frontier of 11 passive voltages
+  const MatrixSpec& seat = m.blocks[2];
+  CHECK(seat.preset == "seat");
+  CHECK(seat.frontier_points == 11);
+  CHECK(seat.repetitions == 5);
+  CHECK(seat.controllers == paper.controllers);
+  CHECK(seat.scenarios ==
+        std::vector<std::string>{"em1", "em3", "em5", "em6", "em8", "iso_C_20", "iso_D_20", "iso_E_20"});
+  const Config seat_config = BlockConfig(config, seat);
+  CHECK(seat_config.spec.end_stops.enabled);
+  CHECK(seat_config.spec.plant_damper.has_value());
+  CHECK_FALSE(config.spec.end_stops.enabled);
   CHECK(config.Scenario("iso_C_20").params.at("iso_class") == "C");
-  // random roads run over 3 seeds, the deterministic ones once
-  CHECK(CountRuns(config, roads) == std::size_t{5} * (3 + 9 * 3 + 3));
-  // the extra baselines and passive on the same roads, seeds and layer
-  const MatrixSpec& baselines = m.blocks[1];
-  CHECK(m.block_names[1] == "baselines");
-  CHECK(baselines.controllers.size() == 8);
-  CHECK(baselines.controllers.front() == "passive");
-  CHECK(baselines.scenarios == roads.scenarios);
-  CHECK(baselines.layers == roads.layers);
-  CHECK(baselines.repetitions == roads.repetitions);
-  CHECK(m.blocks[2].layers == std::vector{seatbench::controllers::ActuationLayer::kHil});
+  // 12 laws + 10 passive voltages beyond 0 V, on 8 random inputs × 5 seeds
+  CHECK(CountRuns(config, seat) == std::size_t{22} * 8 * 5);
   CHECK(config.spec.sim.duration_s == 50.0);
 }
 
@@ -145,7 +152,7 @@ TEST_CASE("filters keep the named controllers and scenarios", "[matrix-file]") {
   Config c2;
   MatrixDefinition m2 = DefaultMatrixDefinition(c2);
   CHECK_THROWS_WITH(FilterMatrix(m2, {}, {"moon"}, std::nullopt, std::nullopt),
-                    Contains("moon") && Contains("iso_B_10"));
+                    Contains("moon") && Contains("iso_C_20"));
 }
 
 TEST_CASE("a single-block matrix file runs and counts", "[matrix-file]") {
