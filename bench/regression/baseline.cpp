@@ -23,7 +23,13 @@ const std::vector<BaselineJob>& BaselineJobs() {
     for (const auto& e : controllers::Registry()) {
       if (std::find(paper.begin(), paper.end(), e.name) == paper.end()) others.controllers.emplace_back(e.name);
     }
-    return std::vector<BaselineJob>{{"ci", {mr, active, others}, 10.0, false},
+    // the realistic seat of the default matrix, reduced: two ISO 7096 inputs, a 3-point frontier
+    MatrixSpec seat = mr;
+    seat.preset = "seat";
+    seat.frontier_points = 3;
+    seat.controllers = {"passive", "skyhook_continuous", "backstepping_smc", "lqr_clipped"};
+    seat.scenarios = {"em3", "em6"};
+    return std::vector<BaselineJob>{{"ci", {mr, active, others, seat}, 10.0, false},
                                     {"reproduce", {ReproduceMatrix()}, 20.0, true}};
   }();
   return kJobs;
@@ -37,7 +43,7 @@ constexpr const char* kReadme =
     "checked in CI by `seatbench baseline check` against `results/tolerances.json`.\n"
     "Do not edit by hand: change the code, run `seatbench baseline update`, review the printed\n"
     "changes and commit this folder with the change that caused them.\n\n"
-    "- `ci/` — the CI matrix (bench/baseline.cpp `BaselineJobs()`): summary.json, tables.md\n"
+    "- `ci/` — the CI matrix (bench/regression/baseline.cpp `BaselineJobs()`): summary.json, tables.md\n"
     "- `reproduce/` — `seatbench reproduce --duration 20`: summary.json, reproduce.md\n";
 
 }  // namespace
