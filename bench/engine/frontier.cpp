@@ -153,7 +153,8 @@ std::vector<Frontier> ComputeFrontiers(const std::vector<RunRecord>& records) {
     if (settings.size() < 2 || settings.front().first != 0.0) continue;
     // the roads on which every passive setting ran
     std::vector<int> roads;
-    for (const auto& [rep, p] : by_law.at(settings.front().second)) {
+    for (const auto& run : by_law.at(settings.front().second)) {
+      const int rep = run.first;
       const bool all = std::all_of(settings.begin(), settings.end(),
                                    [&](const auto& s) { return by_law.at(s.second).contains(rep); });
       if (all) roads.push_back(rep);

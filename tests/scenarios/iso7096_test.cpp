@@ -40,6 +40,7 @@ constexpr double kExactRmsTolerance = 1e-3;
 
 std::vector<EmClass> AllEmClasses() {
   std::vector<EmClass> out;
+  out.reserve(std::size(plant::EnumNames<EmClass>::kTable));
   for (const auto& entry : plant::EnumNames<EmClass>::kTable) out.push_back(entry.first);
   return out;
 }

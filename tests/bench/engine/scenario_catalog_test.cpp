@@ -18,8 +18,8 @@ TEST_CASE("the built-in scenarios keep the paper's first, then em1 ... em9", "[s
   REQUIRE(builtin.size() == 11);
   CHECK(builtin[0].name == "hil_sine");
   CHECK(builtin[1].name == "paper_road");
-  for (int i = 1; i <= 9; ++i) {
-    const ScenarioDef& def = builtin[static_cast<std::size_t>(i + 1)];
+  for (std::size_t i = 1; i <= 9; ++i) {
+    const ScenarioDef& def = builtin[i + 1];
     CHECK(def.name == "em" + std::to_string(i));
     CHECK(def.generator == "iso7096");
     CHECK(def.params["em_class"] == "EM" + std::to_string(i));
