@@ -15,53 +15,46 @@ namespace {
 
 constexpr double kNoValue = std::numeric_limits<double>::quiet_NaN();
 
-// the metrics a frontier reads; false when the run has none (failed, missing)
-struct RunPoint {
-  TradeOffPoint w_j;
-  double vdv = 0.0;
-  double peak = 0.0;
-  double impacts = 0.0;
-  double seat = 0.0;
-};
-bool ReadPoint(const RunRecord& r, RunPoint* p) {
+// one run's point (the metrics a frontier reads); false when the run has none (failed, missing)
+bool ReadPoint(const RunRecord& r, OperatingPoint* p) {
   if (r.missing || r.status != RunStatus::kOk) return false;
   const auto get = [&](const char* key, double fallback) {
     const auto it = r.metrics.find(key);
     return it == r.metrics.end() ? fallback : it->second;
   };
-  p->w_j = {get("stroke_rms_m", kNoValue), get("seat_a_w_m_per_s2", kNoValue)};
-  p->vdv = get("seat_vdv_m_per_s1_75", kNoValue);
-  p->peak = get("stroke_max_abs_m", kNoValue);
+  p->mean = {get("stroke_rms_m", kNoValue), get("seat_a_w_m_per_s2", kNoValue)};
+  p->vdv_m_per_s1_75 = get("seat_vdv_m_per_s1_75", kNoValue);
+  p->stroke_peak_m = get("stroke_max_abs_m", kNoValue);
   p->impacts = get("end_stop_impact_count", 0.0);
-  p->seat = get("seat_seat_pct", kNoValue);
-  return std::isfinite(p->w_j.stroke_rms_m) && std::isfinite(p->w_j.a_w_m_per_s2) && p->w_j.a_w_m_per_s2 > 0.0;
+  p->seat_pct = get("seat_seat_pct", kNoValue);
+  return std::isfinite(p->mean.stroke_rms_m) && std::isfinite(p->mean.a_w_m_per_s2) && p->mean.a_w_m_per_s2 > 0.0;
 }
 
 double Percent(double reference, double value) { return 100.0 * (reference - value) / reference; }
 
 // the runs of one law on one (scenario, layer), by repetition
-using ByRoad = std::map<int, RunPoint>;
+using ByRoad = std::map<int, OperatingPoint>;
 
-// means over the given roads
-RunPoint MeanOver(const ByRoad& runs, const std::vector<int>& roads) {
-  RunPoint m;
-  m.w_j = {0.0, 0.0};
+// the means over the given roads of one law's runs
+OperatingPoint MeanOver(const std::string& law, const ByRoad& runs, const std::vector<int>& roads) {
+  OperatingPoint m;
+  m.controller = law;
   for (int r : roads) {
-    const RunPoint& p = runs.at(r);
-    m.w_j.stroke_rms_m += p.w_j.stroke_rms_m;
-    m.w_j.a_w_m_per_s2 += p.w_j.a_w_m_per_s2;
-    m.vdv += p.vdv;
-    m.peak += p.peak;
+    const OperatingPoint& p = runs.at(r);
+    m.mean.stroke_rms_m += p.mean.stroke_rms_m;
+    m.mean.a_w_m_per_s2 += p.mean.a_w_m_per_s2;
+    m.vdv_m_per_s1_75 += p.vdv_m_per_s1_75;
+    m.stroke_peak_m += p.stroke_peak_m;
     m.impacts += p.impacts;
-    m.seat += p.seat;
+    m.seat_pct += p.seat_pct;
   }
   const double n = static_cast<double>(roads.size());
-  m.w_j.stroke_rms_m /= n;
-  m.w_j.a_w_m_per_s2 /= n;
-  m.vdv /= n;
-  m.peak /= n;
+  m.mean.stroke_rms_m /= n;
+  m.mean.a_w_m_per_s2 /= n;
+  m.vdv_m_per_s1_75 /= n;
+  m.stroke_peak_m /= n;
   m.impacts /= n;
-  m.seat /= n;
+  m.seat_pct /= n;
   return m;
 }
 
@@ -134,7 +127,7 @@ std::vector<Frontier> ComputeFrontiers(const std::vector<RunRecord>& records) {
     if (!runs.contains(key)) order.push_back(key);
     auto& by_law = runs[key];
     if (!by_law.contains(r.controller)) laws[key].push_back(r.controller);
-    RunPoint p;
+    OperatingPoint p;
     auto& by_road = by_law[r.controller];
     if (ReadPoint(r, &p)) by_road[r.repetition] = p;
   }
@@ -164,9 +157,11 @@ std::vector<Frontier> ComputeFrontiers(const std::vector<RunRecord>& records) {
 
     std::vector<TradeOffPoint> means;
     for (const auto& [v, law] : settings) {
-      const RunPoint m = MeanOver(by_law.at(law), roads);
-      f.passive.push_back({law, v, m.w_j, m.vdv, m.peak, m.impacts, m.seat, false});
-      means.push_back(m.w_j);
+      PassiveSetting setting;
+      static_cast<OperatingPoint&>(setting) = MeanOver(law, by_law.at(law), roads);
+      setting.voltage_v = v;
+      means.push_back(setting.mean);
+      f.passive.push_back(std::move(setting));
     }
     f.curve = FrontierCurve(means);
     for (PassiveSetting& s : f.passive) {
@@ -188,7 +183,7 @@ std::vector<Frontier> ComputeFrontiers(const std::vector<RunRecord>& records) {
     std::map<int, std::vector<TradeOffPoint>> road_curve;
     for (int rep : roads) {
       std::vector<TradeOffPoint> pts;
-      for (const auto& s : settings) pts.push_back(by_law.at(s.second).at(rep).w_j);
+      for (const auto& s : settings) pts.push_back(by_law.at(s.second).at(rep).mean);
       road_curve[rep] = FrontierCurve(pts);
     }
     const ByRoad& zero = by_law.at(settings.front().second);
@@ -196,29 +191,25 @@ std::vector<Frontier> ComputeFrontiers(const std::vector<RunRecord>& records) {
     for (const std::string& law : laws.at(key)) {
       double v = 0.0;
       if (PassiveVoltage(law, &v)) continue;
-      ControllerVerdict c;
-      c.controller = law;
       const ByRoad& mine = by_law.at(law);
       std::vector<int> used;
       std::vector<double> vs_passive, vs_best, gain;
+      bool clipped_any = false;
       for (int rep : roads) {
         const auto it = mine.find(rep);
         if (it == mine.end()) continue;
-        const TradeOffPoint& p = it->second.w_j;
+        const TradeOffPoint& p = it->second.mean;
         used.push_back(rep);
-        vs_passive.push_back(Percent(zero.at(rep).w_j.a_w_m_per_s2, p.a_w_m_per_s2));
-        vs_best.push_back(Percent(best_runs.at(rep).w_j.a_w_m_per_s2, p.a_w_m_per_s2));
+        vs_passive.push_back(Percent(zero.at(rep).mean.a_w_m_per_s2, p.a_w_m_per_s2));
+        vs_best.push_back(Percent(best_runs.at(rep).mean.a_w_m_per_s2, p.a_w_m_per_s2));
         bool clipped = false;
         gain.push_back(Percent(FrontierValue(road_curve.at(rep), p.stroke_rms_m, &clipped), p.a_w_m_per_s2));
-        c.clipped = c.clipped || clipped;
+        clipped_any = clipped_any || clipped;
       }
       if (used.empty()) continue;
-      const RunPoint m = MeanOver(mine, used);
-      c.mean = m.w_j;
-      c.vdv_m_per_s1_75 = m.vdv;
-      c.stroke_peak_m = m.peak;
-      c.impacts = m.impacts;
-      c.seat_pct = m.seat;
+      ControllerVerdict c;
+      static_cast<OperatingPoint&>(c) = MeanOver(law, mine, used);
+      c.clipped = clipped_any;
       c.reduction_vs_passive_pct = MakePairedFigure(vs_passive);
       c.reduction_vs_best_pct = MakePairedFigure(vs_best);
       c.frontier_gain_pct = MakePairedFigure(gain);

@@ -40,25 +40,22 @@ std::vector<TradeOffPoint> FrontierCurve(std::vector<TradeOffPoint> points);
 // and *clipped says so
 double FrontierValue(const std::vector<TradeOffPoint>& curve, double stroke_rms_m, bool* clipped = nullptr);
 
-// a passive setting, means over roads
-struct PassiveSetting {
-  std::string controller;  // passive or passive@<v>V
-  double voltage_v = 0.0;
-  TradeOffPoint mean;
-  double vdv_m_per_s1_75 = 0.0;
-  double stroke_peak_m = 0.0;
-  double impacts = 0.0;  // end-stop impacts per run (0 without end stops)
-  double seat_pct = 0.0;  // SEAT, a_w(seat)/a_w(body or platform) in %
-  bool on_frontier = false;  // on the frontier of the means
-};
-
-struct ControllerVerdict {
+// a passive setting or a law on one frontier, means over the roads
+struct OperatingPoint {
   std::string controller;
   TradeOffPoint mean;
   double vdv_m_per_s1_75 = 0.0;
   double stroke_peak_m = 0.0;
-  double impacts = 0.0;
-  double seat_pct = 0.0;
+  double impacts = 0.0;   // end-stop impacts per run (0 without end stops)
+  double seat_pct = 0.0;  // SEAT, a_w(seat)/a_w(body or platform) in %
+};
+
+struct PassiveSetting : OperatingPoint {
+  double voltage_v = 0.0;
+  bool on_frontier = false;  // on the frontier of the means
+};
+
+struct ControllerVerdict : OperatingPoint {
   PairedFigure reduction_vs_passive_pct;  // a_w against 0 V passive
   PairedFigure reduction_vs_best_pct;     // a_w against the best passive setting
   PairedFigure frontier_gain_pct;

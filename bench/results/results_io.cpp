@@ -363,6 +363,16 @@ Json PointJson(const TradeOffPoint& p) {
   return {{"stroke_rms_m", p.stroke_rms_m}, {"seat_a_w_m_per_s2", p.a_w_m_per_s2}};
 }
 
+Json OperatingPointJson(const OperatingPoint& o) {
+  Json j = PointJson(o.mean);
+  j["controller"] = o.controller;
+  j["seat_vdv_m_per_s1_75"] = o.vdv_m_per_s1_75;
+  j["stroke_max_abs_m"] = o.stroke_peak_m;
+  j["end_stop_impact_count"] = o.impacts;
+  j["seat_seat_pct"] = o.seat_pct;
+  return j;
+}
+
 // SPEC §12.4 per scenario and layer with a frontier (derived from the runs: a reader
 // recomputes it, it is not read back)
 Json FrontiersJson(const std::vector<RunRecord>& records) {
@@ -373,21 +383,13 @@ Json FrontiersJson(const std::vector<RunRecord>& records) {
               {"passive", Json::array()}, {"controllers", Json::array()}};
     for (const TradeOffPoint& p : f.curve) j["curve"].push_back(PointJson(p));
     for (const PassiveSetting& s : f.passive) {
-      Json p = PointJson(s.mean);
-      p["controller"] = s.controller;
+      Json p = OperatingPointJson(s);
       p["voltage_v"] = s.voltage_v;
-      p["seat_vdv_m_per_s1_75"] = s.vdv_m_per_s1_75;
-      p["stroke_max_abs_m"] = s.stroke_peak_m;
-      p["end_stop_impact_count"] = s.impacts;
       p["on_frontier"] = s.on_frontier;
       j["passive"].push_back(p);
     }
     for (const ControllerVerdict& c : f.controllers) {
-      Json v = PointJson(c.mean);
-      v["controller"] = c.controller;
-      v["seat_vdv_m_per_s1_75"] = c.vdv_m_per_s1_75;
-      v["stroke_max_abs_m"] = c.stroke_peak_m;
-      v["end_stop_impact_count"] = c.impacts;
+      Json v = OperatingPointJson(c);
       v["a_w_reduction_vs_passive_pct"] = FigureJson(c.reduction_vs_passive_pct);
       v["a_w_reduction_vs_best_passive_pct"] = FigureJson(c.reduction_vs_best_pct);
       v["frontier_gain_pct"] = FigureJson(c.frontier_gain_pct);
