@@ -55,6 +55,8 @@ void AddJobOptions(CLI::App& cmd, JobOptions& o, const std::string& default_out)
 }
 
 Config LoadJobConfig(const JobOptions& o, Config base) {
+  // refuse a folder of the user's before the job runs, not after
+  if (!o.out_dir.empty()) CheckResultsDirReplaceable(o.out_dir);
   Config config = o.preset.empty() ? std::move(base) : ApplyPreset(FindPreset(o.preset), std::move(base));
   if (!o.params_file.empty()) config = LoadConfigFile(o.params_file, std::move(config));
   if (o.seed) config.seed = *o.seed;

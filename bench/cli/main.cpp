@@ -1,11 +1,34 @@
 // seatbench: benchmark and controller-comparison harness for semi-active seat
 // suspension with an MR damper.
+#include <algorithm>
 #include <iostream>
+#include <string>
+#include <vector>
 
 #include "bench/engine/build_info.hpp"
 #include "bench/cli/cli.hpp"
 
 namespace sb = seatbench::bench;
+
+namespace {
+
+// Levenshtein distance, for the nearest command to a misspelt one
+std::size_t EditDistance(const std::string& a, const std::string& b) {
+  std::vector<std::size_t> row(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    std::size_t diagonal = row[0];
+    row[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const std::size_t up = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] == b[j - 1] ? 0 : 1)});
+      diagonal = up;
+    }
+  }
+  return row[b.size()];
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{
@@ -33,6 +56,32 @@ int main(int argc, char** argv) {
       sb::AddRobustCommand(app),
   };
 
+  // a first word that is no command: name it and the nearest one (CLI11 would only say that a
+  // command is required)
+  if (argc > 1 && argv[1][0] != '-') {
+    const std::string word = argv[1];
+    std::string known, nearest;
+    std::size_t best = std::string::npos;
+    for (const auto& c : commands) {
+      const std::string name = c.app->get_name();
+      if (name == word) {
+        best = 0;
+        break;
+      }
+      known += (known.empty() ? "" : ", ") + name;
+      const std::size_t d = EditDistance(word, name);
+      if (d < best) {
+        best = d;
+        nearest = name;
+      }
+    }
+    if (best != 0) {
+      std::cerr << "error: unknown command '" << word << "'"
+                << (best <= 2 ? "; did you mean '" + nearest + "'?" : std::string(".")) << " Commands: " << known
+                << " (seatbench --help)\n";
+      return 2;
+    }
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -87,7 +87,27 @@ void WriteFileAtomic(const std::string& path, const std::string& content) {
   });
 }
 
+void CheckResultsDirReplaceable(const std::string& dir) {
+  const fs::path target = fs::absolute(dir);
+  std::error_code ec;
+  if (!fs::exists(target, ec)) return;
+  if (!fs::is_directory(target, ec)) {
+    throw std::invalid_argument(dir + ": exists and is not a folder; choose a results folder that does not exist");
+  }
+  if (fs::is_empty(target, ec) || fs::exists(target / kResultsMarker, ec) || fs::exists(target / "summary.json", ec)) {
+    return;
+  }
+  // a baseline of an earlier version: one summary.json per job folder
+  for (const auto& entry : fs::directory_iterator(target, ec)) {
+    if (entry.is_directory(ec) && fs::exists(entry.path() / "summary.json", ec)) return;
+  }
+  throw std::invalid_argument(dir + ": the folder exists and holds files seatbench did not write (it has neither " +
+                              kResultsMarker + " nor a summary.json); the results would replace it and delete them. "
+                              "Choose a new folder with --out, or move the files away first");
+}
+
 void WriteResultsDir(const std::string& dir, const std::map<std::string, std::string>& files) {
+  CheckResultsDirReplaceable(dir);
   const fs::path target = fs::absolute(dir);
   const fs::path tmp = HiddenSibling(target, "tmp");
   WithTemporary(tmp, dir + ": cannot write the results folder", [&] {
@@ -99,6 +119,9 @@ void WriteResultsDir(const std::string& dir, const std::map<std::string, std::st
       fs::create_directories(path.parent_path());
       WriteBytes(path, content, (fs::path(dir) / name).string());
     }
+    WriteBytes(tmp / kResultsMarker,
+               "written by seatbench: the next job writing here replaces this folder as a whole\n",
+               (fs::path(dir) / kResultsMarker).string());
     Replace(tmp, target);
     fs::remove_all(tmp);  // the replaced folder, if any
   });

@@ -13,9 +13,19 @@ namespace seatbench::bench {
 // std::invalid_argument naming the file when it cannot be written
 void WriteFileAtomic(const std::string& path, const std::string& content);
 
-// writes `files` (relative path → content) into `dir` atomically: everything goes to a
-// temporary sibling folder that replaces `dir` only when complete (an older `dir` is
-// swapped out in one step and then removed); on failure nothing is left behind
+// the file every results folder holds, so that a later job knows seatbench wrote the folder
+inline constexpr const char* kResultsMarker = ".seatbench-results";
+
+// throws std::invalid_argument, before anything is written, when `dir` exists and is not a
+// folder seatbench may replace: a file, or a non-empty folder with neither kResultsMarker
+// nor a summary.json in it or in a sub-folder (results and baselines of an earlier version)
+// — replacing it would delete files seatbench did not write
+void CheckResultsDirReplaceable(const std::string& dir);
+
+// writes `files` (relative path → content) and kResultsMarker into `dir` atomically:
+// everything goes to a temporary sibling folder that replaces `dir` only when complete (an
+// older `dir` is swapped out in one step and then removed); on failure nothing is left
+// behind. CheckResultsDirReplaceable first.
 void WriteResultsDir(const std::string& dir, const std::map<std::string, std::string>& files);
 
 }  // namespace seatbench::bench

@@ -54,3 +54,36 @@ TEST_CASE("calibrate's help gives its own defaults and fit.command repeats the s
   CHECK_THAT(command, Contains("--sweep-layers ideal_semiactive") && Contains("--switching sat") &&
                           Contains("--free plant.m_s_kg") && Contains("--duration 1.5"));
 }
+
+TEST_CASE("a results folder of the user's is refused before the job runs, and left as it was", "[cli][output]") {
+  const fs::path dir = Scratch("user_folder");
+  const fs::path mine = dir / "mine";
+  fs::create_directories(mine);
+  WriteFile((mine / "notes.csv").string(), "time_s,z0_m\n0,0\n");
+  const CliResult r = RunCli("run --controllers passive --scenarios hil_sine --duration 2 --out " + mine.string());
+  INFO(r.output);
+  CHECK(r.exit_code == 2);
+  CHECK_THAT(r.output, Contains(mine.string()) && Contains("did not write") && Contains("--out"));
+  CHECK_THAT(r.output, !Contains("[1/"));  // refused before any run
+  CHECK(fs::exists(mine / "notes.csv"));
+  CHECK_FALSE(fs::exists(mine / "summary.json"));
+  // a folder seatbench wrote is replaced by the next job, an empty one is used
+  const fs::path ours = dir / "ours";
+  REQUIRE(RunCli("run --controllers passive --scenarios hil_sine --duration 2 --out " + ours.string()).exit_code == 0);
+  CHECK(fs::exists(ours / ".seatbench-results"));
+  CHECK(RunCli("run --controllers passive --scenarios hil_sine --duration 2 --out " + ours.string()).exit_code == 0);
+  const fs::path empty = dir / "empty";
+  fs::create_directories(empty);
+  CHECK(RunCli("run --controllers passive --scenarios hil_sine --duration 2 --out " + empty.string()).exit_code == 0);
+  CHECK(fs::exists(empty / "summary.json"));
+}
+
+TEST_CASE("a misspelt command is named, with the nearest one", "[cli]") {
+  const CliResult r = RunCli("runn");
+  CHECK(r.exit_code == 2);
+  CHECK_THAT(r.output, Contains("unknown command 'runn'") && Contains("did you mean 'run'?") && Contains("reproduce"));
+  const CliResult far = RunCli("xyzzy");
+  CHECK(far.exit_code == 2);
+  CHECK_THAT(far.output, Contains("unknown command 'xyzzy'") && !Contains("did you mean"));
+  CHECK(RunCli("--version").exit_code == 0);
+}
