@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <iomanip>
 #include <fstream>
+#include <set>
 #include <sstream>
 #include <stdexcept>
 
@@ -178,11 +179,34 @@ Json ParseJsonText(const std::string& text, const std::string& source) {
   // no input of seatbench nests deeply; a bound keeps recursive walks (dump, copy) off
   // the end of the stack
   constexpr int kMaxDepth = 64;
-  const auto bounded = [&](int depth, Json::parse_event_t event, Json&) {
-    if (depth >= kMaxDepth && (event == Json::parse_event_t::object_start ||
-                               event == Json::parse_event_t::array_start)) {
+  // the keys seen in each open object or array, so a duplicated key is an error (the parser
+  // would keep the last value without a word)
+  struct Frame {
+    bool object;
+    std::set<std::string> keys;
+    std::string last_key;
+  };
+  std::vector<Frame> open;
+  const auto path = [&] {
+    std::string p = "$";
+    for (std::size_t i = 0; i + 1 < open.size(); ++i) p += open[i].object ? "." + open[i].last_key : "[]";
+    return p;
+  };
+  const auto bounded = [&](int depth, Json::parse_event_t event, Json& parsed) {
+    using E = Json::parse_event_t;
+    if (depth >= kMaxDepth && (event == E::object_start || event == E::array_start)) {
       throw std::invalid_argument(source + ": not valid JSON: nested deeper than " +
                                   std::to_string(kMaxDepth) + " levels");
+    }
+    if (event == E::object_start || event == E::array_start) open.push_back({event == E::object_start, {}, {}});
+    if ((event == E::object_end || event == E::array_end) && !open.empty()) open.pop_back();
+    if (event == E::key && !open.empty()) {
+      Frame& f = open.back();
+      f.last_key = parsed.get<std::string>();
+      if (!f.keys.insert(f.last_key).second) {
+        throw std::invalid_argument(source + ": " + path() + ": the key \"" + f.last_key +
+                                    "\" appears twice in one object; keep one (JSON would silently use the last)");
+      }
     }
     return true;
   };

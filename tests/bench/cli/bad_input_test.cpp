@@ -128,6 +128,8 @@ TEST_CASE("bad input: exit 2, a message naming where and what, nothing written",
        params + file("bomb.json", R"({"plant": {"m_s_kg": )" + std::string(100'000, '[') +
                                       std::string(100'000, ']') + "}}"),
        {"bomb.json", "nested deeper than"}},
+      {"--params", "a key given twice", params + file("twice.json", R"({"plant": {"m_s_kg": 80, "m_s_kg": 90}})"),
+       {"twice.json", "$.plant", "\"m_s_kg\" appears twice"}},
       {"--params", "a folder", params + dir.string(), {"--params", dir.string(), "directory"}},
       {"--params", "missing file", params + (dir / "missing.json").string(), {"--params", "missing.json"}},
 
