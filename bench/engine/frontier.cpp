@@ -156,6 +156,8 @@ std::vector<Frontier> ComputeFrontiers(const std::vector<RunRecord>& records) {
     if (roads.empty()) continue;
 
     std::vector<TradeOffPoint> means;
+    means.reserve(settings.size());
+    f.passive.reserve(settings.size());
     for (const auto& [v, law] : settings) {
       PassiveSetting setting;
       static_cast<OperatingPoint&>(setting) = MeanOver(law, by_law.at(law), roads);
@@ -183,6 +185,7 @@ std::vector<Frontier> ComputeFrontiers(const std::vector<RunRecord>& records) {
     std::map<int, std::vector<TradeOffPoint>> road_curve;
     for (int rep : roads) {
       std::vector<TradeOffPoint> pts;
+      pts.reserve(settings.size());
       for (const auto& s : settings) pts.push_back(by_law.at(s.second).at(rep).mean);
       road_curve[rep] = FrontierCurve(pts);
     }
