@@ -86,9 +86,17 @@ void AddStudyOptions(CLI::App& cmd, StudyOptions& o, const std::string& default_
 // file and the command-line overrides
 Config LoadStudyConfig(const StudyOptions& o);
 
+// a default path of the repository (results/tolerances.json, results/baseline): as given when
+// it exists from the working folder, else the same path in the repository the binary was built
+// from (kSourceDir), so that the commands work from any folder
+std::string RepositoryPath(const std::string& relative);
+
+inline constexpr const char* kDefaultTolerancesFile = "results/tolerances.json";
+inline constexpr const char* kDefaultBaselineDir = "results/baseline";
+
 // output options shared by the commands that compare results (compare, baseline)
 struct ComparisonOptions {
-  std::string tolerances_file = "results/tolerances.json";
+  std::string tolerances_file = kDefaultTolerancesFile;
   bool exact = false;
   bool json = false;
   std::string markdown_file;

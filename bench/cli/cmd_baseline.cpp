@@ -32,7 +32,7 @@ BaselineRun RunJobsOrThrow(bool quiet) {
 CliCommand AddBaselineCommand(CLI::App& app) {
   struct State {
     std::string out_dir;
-    std::string baseline_dir = "results/baseline";
+    std::string baseline_dir = kDefaultBaselineDir;
     ComparisonOptions options;
     bool quiet = false;
   };
@@ -65,6 +65,8 @@ CliCommand AddBaselineCommand(CLI::App& app) {
   for (CLI::App* sub : {run, update, check}) sub->add_flag("--quiet", st->quiet, "no progress lines");
 
   return {cmd, [st, run, update]() -> int {
+            // the repository's baseline when run from another folder
+            if (st->baseline_dir == kDefaultBaselineDir) st->baseline_dir = RepositoryPath(st->baseline_dir);
             if (run->parsed()) {
               const BaselineRun r = RunJobsOrThrow(st->quiet);
               WriteResultsDir(st->out_dir, r.files);

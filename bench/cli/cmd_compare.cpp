@@ -1,10 +1,12 @@
 // seatbench compare: regression comparison of two result sets against per-metric
 // tolerances. Exit 0 within tolerance, 1 on a regression, 2 on unusable input.
+#include <filesystem>
 #include <iostream>
 #include <memory>
 
 #include "bench/results/atomic_output.hpp"
 #include "bench/cli/cli.hpp"
+#include "bench/engine/build_info.hpp"
 #include "bench/regression/compare.hpp"
 
 namespace seatbench::bench {
@@ -18,8 +20,17 @@ void AddComparisonOptions(CLI::App& cmd, ComparisonOptions& o) {
   cmd.add_option("--markdown", o.markdown_file, "also write a Markdown summary (pull-request comment)");
 }
 
+std::string RepositoryPath(const std::string& relative) {
+  std::error_code ec;
+  if (std::filesystem::exists(relative, ec)) return relative;
+  const std::filesystem::path in_repository = std::filesystem::path(kSourceDir) / relative;
+  return std::filesystem::exists(in_repository, ec) ? in_repository.string() : relative;
+}
+
 Tolerances LoadComparisonTolerances(const ComparisonOptions& o) {
-  return o.exact ? ExactTolerances() : LoadTolerancesFile(o.tolerances_file);
+  if (o.exact) return ExactTolerances();
+  return LoadTolerancesFile(o.tolerances_file == kDefaultTolerancesFile ? RepositoryPath(o.tolerances_file)
+                                                                        : o.tolerances_file);
 }
 
 int ReportComparison(const Comparison& c, const ComparisonOptions& o) {
@@ -52,9 +63,10 @@ CliCommand AddCompareCommand(CLI::App& app) {
   cmd->add_option("CURRENT", st->current, "results to check")->required();
   AddComparisonOptions(*cmd, st->options);
   return {cmd, [st] {
-            const Tolerances tolerances = LoadComparisonTolerances(st->options);
+            // the folders first: a missing one is the likelier mistake
             const ResultSet baseline = LoadResultSet(st->baseline);
             const ResultSet current = LoadResultSet(st->current);
+            const Tolerances tolerances = LoadComparisonTolerances(st->options);
             return ReportComparison(Compare(baseline, current, tolerances), st->options);
           }};
 }

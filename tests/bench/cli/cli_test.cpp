@@ -87,3 +87,18 @@ TEST_CASE("a misspelt command is named, with the nearest one", "[cli]") {
   CHECK_THAT(far.output, Contains("unknown command 'xyzzy'") && !Contains("did you mean"));
   CHECK(RunCli("--version").exit_code == 0);
 }
+
+TEST_CASE("compare finds the repository's tolerances from any folder, and names a missing folder first", "[cli]") {
+  const fs::path dir = Scratch("elsewhere");
+  const fs::path baseline = fs::path(SEATBENCH_TEST_DATA_DIR).parent_path().parent_path() / "results" / "baseline";
+  const fs::path before = fs::current_path();
+  fs::current_path(dir);  // no results/tolerances.json here
+  const CliResult same = RunCli("compare " + baseline.string() + " " + baseline.string());
+  const CliResult missing = RunCli("compare " + (dir / "nothing").string() + " " + baseline.string());
+  fs::current_path(before);
+  INFO(same.output);
+  CHECK(same.exit_code == 0);
+  CHECK_THAT(same.output, Contains("within tolerance"));
+  CHECK(missing.exit_code == 2);
+  CHECK_THAT(missing.output, Contains("nothing") && !Contains("tolerances.json"));
+}
