@@ -74,8 +74,11 @@ TEST_CASE("bad input: exit 2, a message naming where and what, nothing written",
     return "damper synth --duration 0.1 --model " + model + " --out " + out + " --model-params " +
            file(name, text);
   };
+  // the committed baseline, from whatever folder CTest runs in
+  const std::string baseline =
+      (fs::path(SEATBENCH_TEST_DATA_DIR).parent_path().parent_path() / "results" / "baseline").string();
   const auto tolerances = [&](const std::string& name, const std::string& text) {
-    return "compare results/baseline results/baseline --markdown " + out + " --tolerances " + file(name, text);
+    return "compare " + baseline + " " + baseline + " --markdown " + out + " --tolerances " + file(name, text);
   };
   const std::string huge = (dir / "huge.json").string();
   const std::string big_garbage = Repeat("garbage ", 50'000'000);
