@@ -9,6 +9,7 @@
 #include <numeric>
 #include <sstream>
 #include <stdexcept>
+#include <tuple>
 
 namespace seatbench::damper {
 
@@ -26,10 +27,73 @@ E ParseUnit(std::string_view text, std::string_view quantity) {
   return unit;
 }
 
-double Median(std::vector<double> v) {
-  const auto mid = v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2);
-  std::nth_element(v.begin(), mid, v.end());
-  return *mid;
+// the value at `fraction` of the sorted v (not empty), linear between order statistics
+double Percentile(std::vector<double> v, double fraction) {
+  const double position = fraction * static_cast<double>(v.size() - 1);
+  const auto k = static_cast<std::size_t>(position);
+  const auto kth = v.begin() + static_cast<std::ptrdiff_t>(k);
+  std::nth_element(v.begin(), kth, v.end());
+  if (k + 1 == v.size()) return *kth;
+  const double next = *std::min_element(kth + 1, v.end());
+  return *kth + (position - static_cast<double>(k)) * (next - *kth);
+}
+
+// sample index ranges [starts[s], starts[s + 1]) split where a step exceeds max_step_s
+std::vector<std::size_t> SegmentStarts(const std::vector<double>& t, double max_step_s) {
+  std::vector<std::size_t> starts{0};
+  for (std::size_t i = 1; i < t.size(); ++i) {
+    if (t[i] - t[i - 1] > max_step_s) starts.push_back(i);
+  }
+  starts.push_back(t.size());
+  return starts;
+}
+
+// a segment's uniform step (t_last − t_first)/(n − 1), for n ≥ 2
+double SegmentStep(const std::vector<double>& t, std::size_t begin, std::size_t end) {
+  return (t[end - 1] - t[begin]) / static_cast<double>(end - begin - 1);
+}
+
+// the first sample more than half a step off its segment's grid, if any
+struct OffGrid {
+  std::size_t index = 0, begin = 0, end = 0;
+  double step_s = 0.0;
+};
+
+// the segments, nominal rate, steps and jitter of strictly increasing times t (≥ 2 samples)
+std::vector<std::size_t> AnalyseTiming(const std::vector<double>& t, RigImportReport& report,
+                                       std::optional<OffGrid>& off_grid) {
+  std::vector<double> steps(t.size() - 1);
+  for (std::size_t i = 1; i < t.size(); ++i) steps[i - 1] = t[i] - t[i - 1];
+  // the gap threshold from the median step, then from the pooled step it gives
+  double step_s = Percentile(steps, 0.5);
+  std::vector<std::size_t> starts;
+  for (int pass = 0; pass < 2; ++pass) {
+    starts = SegmentStarts(t, 1.5 * step_s);
+    double span = 0.0, count = 0.0;
+    for (std::size_t s = 0; s + 1 < starts.size(); ++s) {
+      span += t[starts[s + 1] - 1] - t[starts[s]];
+      count += static_cast<double>(starts[s + 1] - starts[s] - 1);
+    }
+    step_s = span / count;  // count > 0: the shortest step is below either threshold
+  }
+  report.sample_rate_hz = 1.0 / step_s;
+  report.time_step_min_s = report.time_step_max_s = step_s;
+  report.time_jitter_max_s = 0.0;
+  off_grid.reset();
+  for (std::size_t s = 0; s + 1 < starts.size(); ++s) {
+    const std::size_t begin = starts[s], end = starts[s + 1];
+    if (end - begin < 2) continue;
+    const double dt = SegmentStep(t, begin, end);
+    for (std::size_t i = begin + 1; i < end; ++i) {
+      report.time_step_min_s = std::min(report.time_step_min_s, steps[i - 1]);
+      report.time_step_max_s = std::max(report.time_step_max_s, steps[i - 1]);
+      const double deviation =
+          std::abs(t[i] - (t[begin] + static_cast<double>(i - begin) * dt));
+      report.time_jitter_max_s = std::max(report.time_jitter_max_s, deviation);
+      if (deviation > 0.5 * dt && !off_grid) off_grid = OffGrid{i, begin, end, dt};
+    }
+  }
+  return starts;
 }
 
 }  // namespace
@@ -202,58 +266,89 @@ RigSeries ReadRigCsv(std::istream& file, const std::string& path, const RigCsvOp
     throw std::invalid_argument(path + ": needs at least three usable data rows, found " +
                                 std::to_string(raw.size()));
   }
-  std::vector<double> steps(raw.size() - 1);
-  for (std::size_t i = 1; i < raw.size(); ++i) steps[i - 1] = raw.t_s[i] - raw.t_s[i - 1];
-  const double median_dt = Median(steps);
-  report.sample_rate_hz = 1.0 / median_dt;
+  std::optional<OffGrid> off_grid;
+  const std::vector<std::size_t> starts = AnalyseTiming(raw.t_s, report, off_grid);
   const auto [vmin, vmax] = std::minmax_element(raw.phi_v.begin(), raw.phi_v.end());
   report.voltage_min_v = *vmin;
   report.voltage_max_v = *vmax;
+  report.voltage_p999_v = CommandPercentile(raw, kRobustCommandFraction);
+  report.negative_voltage_samples = static_cast<std::size_t>(
+      std::count_if(raw.phi_v.begin(), raw.phi_v.end(), [](double v) { return v < 0.0; }));
   report.constant_voltage = *vmax - *vmin <= o.voltage_tolerance_v;
-  report.velocity_source = has_vel ? "column '" + requests[kVel].name + "'" : "savitzky_golay";
-  report.acceleration_source = has_acc ? "column '" + requests[kAcc].name + "'" : "savitzky_golay";
-  if (has_vel && has_acc) return raw;
+  report.velocity_source = has_vel ? "column '" + requests[kVel].name + "'" : kSavitzkyGolaySource;
+  report.acceleration_source =
+      has_acc ? "column '" + requests[kAcc].name + "'" : kSavitzkyGolaySource;
+  report.clipped_runs = FindClippedRuns(raw, o.clipped_min_run);
 
-  // Savitzky–Golay per contiguous segment; a gap (skipped rows, a pause) starts a new one
-  const int window = o.savitzky_golay.ResolveWindow(median_dt);
-  const int order = o.savitzky_golay.order;
-  report.sg_window = window;
-  report.sg_order = order;
-  report.sg_window_s = window * median_dt;
-  report.sg_velocity_band_hz =
-      SavitzkyGolayAccurateBandHz(SavitzkyGolayWeights(window, order, 1, median_dt), 1, median_dt);
-  report.sg_acceleration_band_hz =
-      SavitzkyGolayAccurateBandHz(SavitzkyGolayWeights(window, order, 2, median_dt), 2, median_dt);
-  std::vector<std::size_t> starts{0};
-  for (std::size_t i = 1; i < raw.size(); ++i) {
-    const double dt = steps[i - 1];
-    if (dt > 1.5 * median_dt) {
-      starts.push_back(i);
-    } else if (std::abs(dt - median_dt) > 0.1 * median_dt) {
-      std::ostringstream out;
-      out << CsvWhere(path, raw.line[i]) << ": time step " << dt
-          << " s differs from the median step " << median_dt
-          << " s by more than 10 %; the Savitzky-Golay differentiator needs uniform sampling "
-             "(give velocity and acceleration columns, or resample the file)";
-      throw std::invalid_argument(out.str());
+  // the kept stretches: the timing segments, split around excluded clipped runs
+  std::vector<bool> excluded(raw.size(), false);
+  if (o.exclude_clipped) {
+    for (const ClippedRun& run : report.clipped_runs) {
+      if (run.samples == raw.size()) continue;  // a dead channel: nothing would be left
+      std::fill_n(excluded.begin() + static_cast<std::ptrdiff_t>(run.first_index), run.samples,
+                  true);
     }
   }
-  starts.push_back(raw.size());
-  report.segments = starts.size() - 1;
+  report.excluded_clipped_samples =
+      static_cast<std::size_t>(std::count(excluded.begin(), excluded.end(), true));
+  std::vector<std::pair<std::size_t, std::size_t>> stretches;
+  for (std::size_t s = 0; s + 1 < starts.size(); ++s) {
+    for (std::size_t i = starts[s]; i < starts[s + 1];) {
+      const std::size_t begin = i;
+      while (i < starts[s + 1] && !excluded[i]) ++i;
+      if (i > begin) stretches.emplace_back(begin, i);
+      while (i < starts[s + 1] && excluded[i]) ++i;
+    }
+  }
+  report.segments = stretches.size();
+
+  // Savitzky–Golay per stretch, on its segment's uniform grid
+  const bool derive = !(has_vel && has_acc);
+  int window = 0;
+  if (derive) {
+    if (off_grid) {
+      const std::size_t i = off_grid->index, begin = off_grid->begin;
+      const double grid_t = raw.t_s[begin] + static_cast<double>(i - begin) * off_grid->step_s;
+      std::ostringstream out;
+      out << CsvWhere(path, raw.line[i]) << ": time " << raw.t_s[i] << " s is "
+          << std::round(100.0 * std::abs(raw.t_s[i] - grid_t) / off_grid->step_s) / 100.0
+          << " steps off the uniform grid of its segment (lines " << raw.line[begin] << " to "
+          << raw.line[off_grid->end - 1] << ", step " << off_grid->step_s
+          << " s; the step to this line is " << raw.t_s[i] - raw.t_s[i - 1]
+          << " s); the Savitzky-Golay differentiator needs every sample within half a step of "
+             "the grid, which rounded time stamps meet and a drifting or changing clock does "
+             "not: give velocity and acceleration columns, or resample the file to a uniform "
+             "time base";
+      throw std::invalid_argument(out.str());
+    }
+    const double step_s = 1.0 / report.sample_rate_hz;
+    window = o.savitzky_golay.ResolveWindow(step_s);
+    const int order = o.savitzky_golay.order;
+    report.sg_window = window;
+    report.sg_order = order;
+    report.sg_window_s = window * step_s;
+    report.sg_velocity_band_hz =
+        SavitzkyGolayAccurateBandHz(SavitzkyGolayWeights(window, order, 1, step_s), 1, step_s);
+    report.sg_acceleration_band_hz =
+        SavitzkyGolayAccurateBandHz(SavitzkyGolayWeights(window, order, 2, step_s), 2, step_s);
+  }
 
   RigSeries series;
   series.source = path;
   series.report = report;
   series.Reserve(raw.size());
   const auto w = static_cast<std::size_t>(window);
-  for (std::size_t s = 0; s + 1 < starts.size(); ++s) {
-    const std::size_t begin = starts[s];
-    const std::size_t end = starts[s + 1];
+  for (const auto& [begin, end] : stretches) {
+    if (!derive) {
+      for (std::size_t i = begin; i < end; ++i) series.Append(raw, i);
+      continue;
+    }
     if (end - begin < w) continue;
-    const double dt = (raw.t_s[end - 1] - raw.t_s[begin]) / static_cast<double>(end - begin - 1);
+    const auto segment = std::upper_bound(starts.begin(), starts.end(), begin) - 1;
+    const double dt = SegmentStep(raw.t_s, *segment, *(segment + 1));
     const std::vector<double> x(raw.x_m.begin() + static_cast<std::ptrdiff_t>(begin),
                                 raw.x_m.begin() + static_cast<std::ptrdiff_t>(end));
-    const SmoothedKinematics k = SavitzkyGolayKinematics(x, dt, window, order);
+    const SmoothedKinematics k = SavitzkyGolayKinematics(x, dt, window, report.sg_order);
     for (std::size_t j = 0; j < k.xd.size(); ++j) {
       const std::size_t i = begin + k.first + j;
       series.Append(raw, i);
@@ -261,12 +356,70 @@ RigSeries ReadRigCsv(std::istream& file, const std::string& path, const RigCsvOp
       if (!has_acc) series.xdd_m_per_s2.back() = k.xdd[j];
     }
   }
-  series.report.dropped_samples = raw.size() - series.size();
+  series.report.dropped_samples = raw.size() - report.excluded_clipped_samples - series.size();
   if (series.size() < 3) {
-    throw std::invalid_argument(path + ": no segment is longer than the " +
-                                std::to_string(window) + "-sample Savitzky-Golay window");
+    std::string why = derive ? "no segment is longer than the " + std::to_string(window) +
+                                   "-sample Savitzky-Golay window"
+                             : "fewer than three samples are left";
+    if (report.excluded_clipped_samples > 0) {
+      why += " after excluding " + std::to_string(report.excluded_clipped_samples) +
+             " clipped samples";
+    }
+    throw std::invalid_argument(path + ": " + why);
   }
   return series;
+}
+
+std::vector<ClippedRun> FindClippedRuns(const RigSeries& s, std::size_t min_run) {
+  if (min_run < 2) {
+    throw std::invalid_argument("FindClippedRuns: min_run = " + std::to_string(min_run) +
+                                " must be at least 2");
+  }
+  const auto measured = [](const std::string& source) { return source != kSavitzkyGolaySource; };
+  const std::tuple<const char*, const std::vector<double>*, bool> channels[] = {
+      {"displacement", &s.x_m, true},
+      {"force", &s.force_n, true},
+      {"velocity", &s.xd_m_per_s, measured(s.report.velocity_source)},
+      {"acceleration", &s.xdd_m_per_s2, measured(s.report.acceleration_source)}};
+  const auto line = [&](std::size_t i) { return i < s.line.size() ? s.line[i] : 0; };
+  std::vector<ClippedRun> runs;
+  for (const auto& [name, values, searched] : channels) {
+    const std::vector<double>& x = *values;
+    if (!searched || x.empty()) continue;
+    const auto [lo, hi] = std::minmax_element(x.begin(), x.end());
+    const double tolerance = 1e-3 * (*hi - *lo);
+    for (std::size_t begin = 0; begin < x.size();) {
+      std::size_t end = begin + 1;
+      while (end < x.size() && x[end] == x[begin]) ++end;
+      if (end - begin >= min_run) {
+        ClippedRun& run = runs.emplace_back();
+        run.channel = name;
+        run.value = x[begin];
+        run.clipped = *hi > *lo && (x[begin] >= *hi - tolerance || x[begin] <= *lo + tolerance);
+        run.first_index = begin;
+        run.samples = end - begin;
+        run.first_line = line(begin);
+        run.last_line = line(end - 1);
+      }
+      begin = end;
+    }
+  }
+  return runs;
+}
+
+double CommandPercentile(const std::vector<const RigSeries*>& data, double fraction) {
+  if (!(fraction >= 0.0 && fraction <= 1.0)) {
+    throw std::invalid_argument("CommandPercentile: fraction = " + std::to_string(fraction) +
+                                " must be in [0, 1]");
+  }
+  std::vector<double> phi;
+  for (const RigSeries* s : data) phi.insert(phi.end(), s->phi_v.begin(), s->phi_v.end());
+  if (phi.empty()) throw std::invalid_argument("CommandPercentile: no command samples");
+  return Percentile(std::move(phi), fraction);
+}
+
+double CommandPercentile(const RigSeries& series, double fraction) {
+  return CommandPercentile(std::vector<const RigSeries*>{&series}, fraction);
 }
 
 std::pair<RigSeries, RigSeries> SplitTail(const RigSeries& series, double fraction) {

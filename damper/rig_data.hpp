@@ -4,6 +4,30 @@
 // and velocity_m_per_s / acceleration_m_per_s2 when present). Velocity and acceleration are
 // taken from columns when there are any, else derived from the displacement by a
 // Savitzky–Golay differentiator whose window, order and accurate band are reported.
+//
+// Timing. A time step longer than 1.5 nominal steps is a gap (lost rows, a pause) and starts
+// a new segment. The nominal step is the pooled Σ(t_last − t_first) / Σ(n − 1) over the
+// segments, not the median step, which rounded time stamps bias: the NEES rig file, sampled at
+// 3004.8 Hz, has steps that read 0.3 or 0.4 ms, so its median step says 3333 Hz. The gap
+// threshold is first 1.5 median steps, then once more 1.5 nominal steps. Each segment of
+// n samples has the uniform grid t_first + i·dt, dt = (t_last − t_first)/(n − 1); the jitter
+// is the largest distance of a sample from its segment's grid.
+//
+// Uniform sampling rule (Savitzky–Golay only; velocity and acceleration columns need none):
+// every sample must lie within half a step of its segment's grid, and the segment is then
+// differentiated on that grid. Within half a step each time stamp still names its sample
+// unambiguously, which is what rounded or jittered stamps of a uniformly clocked acquisition
+// look like (the NEES file: 0.27 steps). A clock whose rate drifts or changes runs off the grid
+// and the file is refused, naming the first such line. Time always strictly increases (a row
+// that breaks it is a bad row), so no step is ≤ 0.
+//
+// Held channels (FindClippedRuns). A run of at least clipped_min_run exactly equal
+// consecutive values in a measured channel is reported: "clipped" at the channel's extreme
+// (a saturated sensor or amplifier), "pinned" elsewhere (a stuck or dropped-out channel).
+// exclude_clipped drops the samples of every held run, clipped or pinned (a sensor held at a
+// value it does not reach at its limit is as wrong: a pinned acceleration mid-range), but not a
+// channel that never changes; a removed stretch splits its segment as a gap does, so no
+// derivative is taken across it.
 #include <cstddef>
 #include <iosfwd>
 #include <optional>
@@ -59,6 +83,12 @@ ForceUnit ParseForceUnit(std::string_view text);
 
 // ---- rig files ----
 
+// The default shortest held run. In the NEES rig file (3004.8 Hz, 74068 rows) the longest run
+// of identical consecutive values is 7 samples (acceleration and voltage; force 5, displacement
+// 3): ADC quantisation of a slow signal. 20 keeps a margin of about 3 over that, and is well
+// below the held stretches another NEES test has (force 217 samples, acceleration 406).
+inline constexpr std::size_t kDefaultClippedMinRun = 20;
+
 struct RigCsvOptions {
   std::string time_col = "time_s";
   std::string disp_col = "displacement_m";
@@ -77,10 +107,27 @@ struct RigCsvOptions {
   SavitzkyGolayOptions savitzky_golay;
   // a file whose voltage spans at most this is a constant-voltage file
   double voltage_tolerance_v = 0.02;
+  // the shortest run of identical values reported by FindClippedRuns
+  std::size_t clipped_min_run = kDefaultClippedMinRun;
+  // drop the samples of held runs, clipped or pinned (a channel that never changes is kept)
+  bool exclude_clipped = false;
 };
 
 inline constexpr const char* kDefaultVelocityColumn = "velocity_m_per_s";
 inline constexpr const char* kDefaultAccelerationColumn = "acceleration_m_per_s2";
+// RigImportReport::velocity_source / acceleration_source of a derived quantity
+inline constexpr const char* kSavitzkyGolaySource = "savitzky_golay";
+
+// a run of identical consecutive values in one channel (FindClippedRuns)
+struct ClippedRun {
+  std::string channel;  // "displacement", "force", "velocity" or "acceleration"
+  bool clipped = false;  // at the channel's maximum or minimum; false: pinned elsewhere
+  double value = 0.0;    // the held value, SI units
+  std::size_t first_index = 0;  // index of the first sample in the series searched
+  std::size_t samples = 0;
+  std::size_t first_line = 0;  // file lines of the first and last sample (0 for synthetic data)
+  std::size_t last_line = 0;
+};
 
 // how a file was turned into samples (reported by `seatbench identify`)
 struct RigImportReport {
@@ -95,12 +142,21 @@ struct RigImportReport {
   double sg_window_s = 0.0;
   double sg_velocity_band_hz = 0.0;      // gain within 1 % of the ideal derivative below this
   double sg_acceleration_band_hz = 0.0;
-  std::size_t segments = 1;              // contiguous stretches (a gap starts a new one)
-  std::size_t dropped_samples = 0;       // window edges and segments shorter than the window
-  double sample_rate_hz = 0.0;           // from the median time step
+  std::size_t segments = 1;  // contiguous stretches (a gap or an excluded clipped run starts one)
+  std::size_t dropped_samples = 0;  // window edges and segments shorter than the window
+  double sample_rate_hz = 0.0;      // 1 / the nominal step (pooled over segments, see above)
+  double time_step_min_s = 0.0;     // the shortest and longest step within segments
+  double time_step_max_s = 0.0;
+  double time_jitter_max_s = 0.0;   // the largest distance of a sample from its segment's grid
   double voltage_min_v = 0.0;
   double voltage_max_v = 0.0;
+  double voltage_p999_v = 0.0;      // CommandPercentile(…, kRobustCommandFraction)
+  std::size_t negative_voltage_samples = 0;
   bool constant_voltage = true;
+  // every held run, clipped or pinned, in the file's usable rows (first_index counts those
+  // rows, before any sample is dropped)
+  std::vector<ClippedRun> clipped_runs;
+  std::size_t excluded_clipped_samples = 0;  // dropped by exclude_clipped
 };
 
 // one file's samples in SI units
@@ -121,6 +177,25 @@ struct RigSeries {
 RigSeries ReadRigCsv(const std::string& path, const RigCsvOptions& options);
 // the same from a stream; `source` names it in messages
 RigSeries ReadRigCsv(std::istream& in, const std::string& source, const RigCsvOptions& options);
+
+// The runs of at least min_run (≥ 2) exactly equal consecutive values in displacement, force,
+// and velocity and acceleration unless derived (source kSavitzkyGolaySource: a smoothed
+// derivative repeats only what the displacement does), channel by channel in file order. A run
+// is clipped when its value is within 1e-3 of the channel's range of its maximum or minimum
+// over the series, and pinned otherwise; a channel that never changes is pinned (a dead
+// channel, not a saturated one). The command voltage is not searched: it is the rig's
+// set-point, held on purpose in constant and stepped tests (a stepped test holds its highest
+// level for seconds), and a held command is still the command the damper received.
+std::vector<ClippedRun> FindClippedRuns(const RigSeries& series,
+                                        std::size_t min_run = kDefaultClippedMinRun);
+
+// The fraction of the command samples, pooled over files, at or below the returned voltage
+// (linear between order statistics; fraction in [0, 1]: 0 the minimum, 1 the maximum).
+// A robust φ_max: the 99.9th percentile ignores a spike of fewer than 0.1 % of the samples
+// (the NEES file: a 2.69 V spike over a 2.255 V on-level). Throws for no samples.
+double CommandPercentile(const std::vector<const RigSeries*>& data, double fraction);
+double CommandPercentile(const RigSeries& series, double fraction);
+inline constexpr double kRobustCommandFraction = 0.999;
 
 // the samples before and from the time t_first + (1 − fraction)·span, for a time-contiguous
 // hold-out (fraction in [0, 1))

@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <fstream>
 #include <numbers>
+#include <sstream>
 
 #include "damper/rig_synth.hpp"
 #include "damper/savitzky_golay.hpp"
@@ -214,10 +215,201 @@ TEST_CASE("derived derivatives: edges dropped, a gap starts a new segment", "[da
     const double omega = 2 * std::numbers::pi * 2;
     CHECK_THAT(s.xd_m_per_s[i], WithinAbs(0.01 * omega * std::cos(omega * s.t_s[i]), 2e-5));
   }
-  SECTION("a non-uniform step is refused") {
-    text += "0.2003,0,0,0.5\n";  // a step of 1.3 ms: neither uniform nor a gap
+  CHECK_THAT(s.report.time_step_min_s, WithinRel(dt, 1e-9));  // the gap is not a step
+  CHECK_THAT(s.report.time_step_max_s, WithinRel(dt, 1e-9));
+  CHECK(s.report.time_jitter_max_s < 1e-12);
+  SECTION("a non-uniform stretch is refused") {
+    for (int i = 1; i <= 20; ++i) {
+      text += std::to_string(0.199 + 1.4e-3 * i) + ",0,0,0.5\n";  // steps of 1.4 ms, no gap
+    }
     CHECK_THROWS_WITH(ReadRigCsv(WriteTemp("jitter.csv", text), o),
-                      Contains("uniform sampling") && Contains("line"));
+                      Contains("uniform grid") && Contains("line"));
+  }
+}
+
+// a 2 Hz sine stroke of 10 mm at the times t, with its exact velocity and acceleration, a force
+// of ±1 kN in phase with the stroke and 1 V; sample i is on file line i + 2 of RigCsvText
+RigSeries SineStroke(const std::vector<double>& t) {
+  const double omega = 2 * std::numbers::pi * 2;
+  RigSeries s;
+  for (const double ti : t) {
+    s.t_s.push_back(ti);
+    s.x_m.push_back(0.01 * std::sin(omega * ti));
+    s.xd_m_per_s.push_back(0.01 * omega * std::cos(omega * ti));
+    s.xdd_m_per_s2.push_back(-0.01 * omega * omega * std::sin(omega * ti));
+    s.force_n.push_back(1000 * std::sin(omega * ti));
+    s.phi_v.push_back(1.0);
+  }
+  return s;
+}
+
+std::vector<double> UniformTimes(std::size_t n, double dt) {
+  std::vector<double> t(n);
+  for (std::size_t i = 0; i < n; ++i) t[i] = static_cast<double>(i) * dt;
+  return t;
+}
+
+// the series through its CSV text (with velocity and acceleration columns when with_derivatives)
+RigSeries ReadBack(const RigSeries& s, bool with_derivatives, const RigCsvOptions& o = {}) {
+  std::istringstream in(RigCsvText(s, with_derivatives));
+  return ReadRigCsv(in, "crafted.csv", o);
+}
+
+TEST_CASE("rounded rig time stamps: rate from the duration, jitter reported, derivatives on the grid",
+          "[damper][rig_csv]") {
+  // 3004.8 Hz written to 0.1 ms, as the NEES rig file is: the steps read 0.3 or 0.4 ms, and
+  // their median would say 3333 Hz
+  const double rate = 3004.8;
+  const std::size_t n = 1500;
+  const RigSeries exact = SineStroke(UniformTimes(n, 1.0 / rate));
+  RigSeries rounded = exact;
+  for (double& t : rounded.t_s) t = std::round(t * 1e4) / 1e4;
+  const RigSeries s = ReadBack(rounded, false);
+  CHECK_THAT(s.report.sample_rate_hz, WithinRel(rate, 1e-3));
+  CHECK_THAT(s.report.time_step_min_s, WithinAbs(3e-4, 1e-12));
+  CHECK_THAT(s.report.time_step_max_s, WithinAbs(4e-4, 1e-12));
+  CHECK(s.report.time_jitter_max_s > 0.0);
+  // each stamp is within 0.05 ms of the true grid, and the grid, from two rounded end stamps,
+  // within 0.05 ms of the true one
+  CHECK(s.report.time_jitter_max_s <= 1e-4 + 1e-12);
+  CHECK(s.report.velocity_source == "savitzky_golay");
+  CHECK(s.report.segments == 1);
+  REQUIRE(s.size() == n - static_cast<std::size_t>(s.report.sg_window - 1));
+  // the derivatives are those at the true sample times
+  for (std::size_t j = 0; j < s.size(); ++j) {
+    const std::size_t i = s.line[j] - 2;
+    CHECK_THAT(s.xd_m_per_s[j], WithinAbs(exact.xd_m_per_s[i], 1e-4));
+  }
+}
+
+TEST_CASE("a rig clock that changes rate is refused for Savitzky-Golay, naming the line",
+          "[damper][rig_csv]") {
+  // 100 samples 1 ms apart, then 100 at 1.3 ms (no step is a gap): the segment's grid step is
+  // 229 ms / 199 = 1.1508 ms, and sample 4 (line 6, t = 4 ms) is 0.52 steps off it
+  std::vector<double> t = UniformTimes(100, 1e-3);
+  for (int i = 1; i <= 100; ++i) t.push_back(0.099 + 1.3e-3 * i);
+  const RigSeries s = SineStroke(t);
+  CHECK_THROWS_WITH(ReadBack(s, false), Contains("crafted.csv: line 6:") &&
+                                           Contains("off the uniform grid") &&
+                                           Contains("step 0.00115") && Contains("resample"));
+  // velocity and acceleration columns need no uniform sampling; the jitter is reported
+  const RigSeries columns = ReadBack(s, true);
+  CHECK(columns.size() == 200);
+  CHECK_THAT(columns.report.sample_rate_hz, WithinRel(199 / 0.229, 1e-9));
+  CHECK(columns.report.time_jitter_max_s > 0.5 / columns.report.sample_rate_hz);
+  CHECK_THAT(columns.report.time_step_max_s, WithinRel(1.3e-3, 1e-6));
+}
+
+TEST_CASE("a rig command spike is above the 99.9th percentile, and negative command is counted",
+          "[damper][rig_csv]") {
+  RigSeries s = SineStroke(UniformTimes(2000, 1e-3));
+  for (double& u : s.phi_v) u = 2.255;
+  s.phi_v[1000] = 2.69;  // one sample
+  for (std::size_t i = 10; i < 15; ++i) s.phi_v[i] = -0.43;
+  const RigSeries r = ReadBack(s, true);
+  CHECK(r.report.voltage_max_v == 2.69);
+  CHECK(r.report.voltage_min_v == -0.43);
+  CHECK_THAT(r.report.voltage_p999_v, WithinAbs(2.255, 1e-12));
+  CHECK(r.report.negative_voltage_samples == 5);
+  // the held command (1994 samples at 2.255 V) is not a held channel
+  CHECK(r.report.clipped_runs.empty());
+
+  RigSeries a, b;
+  a.phi_v = {2.0, 1.0};
+  b.phi_v = {4.0, 3.0};
+  CHECK(CommandPercentile({&a, &b}, 0.0) == 1.0);
+  CHECK(CommandPercentile({&a, &b}, 0.5) == 2.5);  // linear between 2 and 3
+  CHECK(CommandPercentile({&a, &b}, 1.0) == 4.0);
+  CHECK(CommandPercentile(b, 0.25) == 3.25);
+  CHECK_THROWS_WITH(CommandPercentile(a, 1.5), Contains("fraction = 1.5"));
+  CHECK_THROWS_WITH(CommandPercentile(RigSeries{}, 0.5), Contains("no command samples"));
+}
+
+TEST_CASE("a clipped force and acceleration tail of a rig file are found, and excluded on request",
+          "[damper][rig_csv]") {
+  RigSeries s = SineStroke(UniformTimes(600, 1e-3));
+  for (std::size_t i = 500; i < 600; ++i) s.force_n[i] = 4545.45;  // the force's maximum
+  for (std::size_t i = 450; i < 600; ++i) s.xdd_m_per_s2[i] = -2.0;  // the acceleration's minimum
+  RigCsvOptions o;
+  const RigSeries all = ReadBack(s, true, o);
+  CHECK(all.size() == 600);
+  REQUIRE(all.report.clipped_runs.size() == 2);
+  const ClippedRun& force = all.report.clipped_runs[0];
+  CHECK(force.channel == "force");
+  CHECK(force.clipped);
+  CHECK(force.value == 4545.45);
+  CHECK(force.samples == 100);
+  CHECK(force.first_index == 500);
+  CHECK(force.first_line == 502);
+  CHECK(force.last_line == 601);
+  const ClippedRun& acc = all.report.clipped_runs[1];
+  CHECK(acc.channel == "acceleration");
+  CHECK(acc.clipped);
+  CHECK(acc.samples == 150);
+  CHECK(acc.first_line == 452);
+  CHECK(all.report.excluded_clipped_samples == 0);
+
+  o.exclude_clipped = true;
+  const RigSeries kept = ReadBack(s, true, o);
+  CHECK(kept.report.excluded_clipped_samples == 150);  // the union of the two runs
+  CHECK(kept.report.dropped_samples == 0);
+  CHECK(kept.report.segments == 1);
+  REQUIRE(kept.size() == 450);
+  CHECK(kept.line.back() == 451);
+  CHECK(kept.report.clipped_runs.size() == 2);  // still reported
+}
+
+TEST_CASE("a clipped stretch excluded from a rig file splits its segment: no derivative across it",
+          "[damper][rig_csv]") {
+  RigSeries s = SineStroke(UniformTimes(400, 1e-3));
+  for (std::size_t i = 200; i < 240; ++i) s.force_n[i] = 1500;  // above the ±1 kN elsewhere
+  RigCsvOptions o;
+  o.savitzky_golay.window = 11;
+  o.exclude_clipped = true;
+  const RigSeries r = ReadBack(s, false, o);
+  CHECK(r.report.segments == 2);
+  CHECK(r.report.excluded_clipped_samples == 40);
+  CHECK(r.report.dropped_samples == 20);  // 5 at each edge of each stretch
+  REQUIRE(r.size() == 400 - 40 - 20);
+  for (std::size_t j = 0; j < r.size(); ++j) {
+    const std::size_t i = r.line[j] - 2;
+    CHECK((i < 195 || i >= 245));  // no window reaches over the removed stretch
+    CHECK_THAT(r.xd_m_per_s[j], WithinAbs(s.xd_m_per_s[i], 2e-5));
+  }
+}
+
+TEST_CASE("a run held in mid-range of a rig channel is pinned: reported, and excluded on request",
+          "[damper][rig_csv]") {
+  RigSeries s = SineStroke(UniformTimes(300, 1e-3));
+  for (std::size_t i = 100; i < 130; ++i) s.force_n[i] = 123.0;
+  for (std::size_t i = 200; i < 219; ++i) s.x_m[i] = 0.001;  // 19: below the default 20
+  RigCsvOptions o;
+  const RigSeries kept = ReadBack(s, true, o);
+  CHECK(kept.size() == 300);
+  o.exclude_clipped = true;
+  const RigSeries r = ReadBack(s, true, o);
+  CHECK(r.size() == 270);
+  CHECK(r.report.excluded_clipped_samples == 30);
+  REQUIRE(r.report.clipped_runs.size() == 1);
+  const ClippedRun& run = r.report.clipped_runs[0];
+  CHECK(run.channel == "force");
+  CHECK_FALSE(run.clipped);
+  CHECK(run.samples == 30);
+  CHECK(run.first_line == 102);
+  CHECK(run.last_line == 131);
+  const std::vector<ClippedRun> shorter = FindClippedRuns(kept, 19);
+  REQUIRE(shorter.size() == 2);
+  CHECK(shorter[0].channel == "displacement");
+  CHECK(shorter[0].samples == 19);
+  CHECK_THROWS_WITH(FindClippedRuns(r, 1), Contains("min_run = 1"));
+
+  SECTION("a channel that never changes is pinned, not clipped") {
+    for (double& f : s.force_n) f = 0.0;
+    const RigSeries dead = ReadBack(s, true, o);
+    CHECK(dead.size() == 300);
+    REQUIRE(dead.report.clipped_runs.size() == 1);
+    CHECK_FALSE(dead.report.clipped_runs[0].clipped);
+    CHECK(dead.report.clipped_runs[0].samples == 300);
   }
 }
 
