@@ -3,7 +3,8 @@
 //   F = f_c(φ) sgn(ẋ) + c_0(φ) ẋ + f0,   f_c = f_c0 + f_c1 φ,   c_0 = c_00 + c_01 φ
 // a Coulomb (yield) force plus viscous damping, no pre-yield and no hysteresis. Defaults
 // (Assumed) match the Table 1 model's yield force f_y and post-yield damping c_po at 0 V and
-// at φ_max = 2.5 V, linear in between.
+// at φ_max = 2.5 V, linear in between. As a plant damper, φ may pass through the command
+// filter u̇ = −η (u − φ) first (SPEC §3.5; η = 0: none).
 #include "damper/force_range.hpp"
 #include "plant/parameter.hpp"
 
@@ -16,6 +17,7 @@ struct BinghamParams {
   double c01_n_s_per_m_v = 1116.25;
   double f0_n = 80.0;
   double phi_max_v = 2.5;
+  double eta_per_s = 0.0;
 
   template <class V>
   void VisitFields(V& v) {
@@ -30,6 +32,9 @@ struct BinghamParams {
       FieldMeta{"N*s/(m*V)", A, -kInf, kInf, false, false, "its voltage slope"});
     v("f0_n", f0_n, FieldMeta{"N", A, -kInf, kInf, false, false, "force offset (preload)"});
     v("phi_max_v", phi_max_v, FieldMeta{"V", A, 0.0, 24.0, true, false, "highest command voltage"});
+    v("eta_per_s", eta_per_s,
+      FieldMeta{"1/s", A, 0.0, kInf, false, false,
+                "first-order command filter rate; 0: no lag (the field follows the command at once)"});
   }
   // range checks plus f_c, c_0 >= 0 at φ_max
   void Validate() const;

@@ -3,7 +3,8 @@
 //   F_d = f0 + k_d x + c_po ẋ + m_f ẍ + f_y tanh((ẋ + λ1 sgn(ẍ)) λ2)
 // with every p ∈ {k_d, c_po, m_f, f_y, λ2} a quadratic in the command voltage φ:
 //   p(φ) = p2 φ² + p1 φ + p0.
-// Table 1 is in kN; the values here are SI (×1000 where kN).
+// Table 1 is in kN; the values here are SI (×1000 where kN). As a plant damper, φ may pass
+// through the command filter u̇ = −η (u − φ) first (SPEC §3.5; η = 0: none, eq. 7 as the paper).
 #include "plant/parameter.hpp"
 
 namespace seatbench::damper {
@@ -31,6 +32,9 @@ struct MrDamperParams {
   double lambda1_m_per_s = 1.6e-5;
   double f0_n = 80.0;
   double phi_max_v = 2.5;
+  // the plant's command filter u̇ = −η (u − φ) (SPEC §3.5); the control model and the inverse
+  // model ignore it (they assume no lag)
+  double eta_per_s = 0.0;
   // the offset force f0 is a preload balanced by the static deflection (SPEC §1)
   bool include_offset_force = false;
 
@@ -61,6 +65,10 @@ struct MrDamperParams {
     v("phi_max_v", phi_max_v,
       FieldMeta{"V", Provenance::kAssumed, 0.0, 24.0, true, false,
                 "highest command voltage (Fig. 7(b))"});
+    v("eta_per_s", eta_per_s,
+      FieldMeta{"1/s", Provenance::kAssumed, 0.0, kInf, false, false,
+                "first-order command filter rate; 0: no lag (the field follows the command at once); "
+                "the control model and its inverse assume no lag"});
     v("include_offset_force", include_offset_force,
       FieldMeta{"", Provenance::kAssumed, 0, 1, false, false,
                 "add f0 to the dynamic force (default: balanced by static deflection)"});

@@ -3,9 +3,10 @@
 // (plant + reference + controller) computes the seat stroke; a servo-hydraulic cylinder
 // with a second-order position loop drives a separate damper instance whose Table 1
 // coefficients differ from the controller's inverse model; the coil current lags the
-// command; the command reaches the bench one controller sample late; a force sensor
-// with noise and ADC quantisation measures the damper force, and the measured force
-// feeds back into the control model. Every element can be switched off.
+// command (then the damper's own command filter acts, when its eta_per_s > 0); the command
+// reaches the bench one controller sample late; a force sensor with noise and ADC
+// quantisation measures the damper force, and the measured force feeds back into the
+// control model. Every element can be switched off.
 #include <cstdint>
 
 #include "damper/mr_tanh_damper.hpp"
@@ -89,6 +90,23 @@ inline double CylinderAcceleration(const HilParams& p, double x_ref_m, double x_
 inline double LaggedVoltage(double lag_s, double phi_start_v, double phi_cmd_v, double t_s) noexcept {
   if (lag_s <= 0.0) return phi_cmd_v;
   return phi_cmd_v + (phi_start_v - phi_cmd_v) * std::exp(-t_s / lag_s);
+}
+
+// the bench damper's field state u after a time t when the lagged voltage above also passes
+// its command filter u̇ = −η (u − φ_eff) (SPEC §3.5; η = 0: none, u = φ_eff), from u_start:
+//   u = φ_cmd + (u_start − φ_cmd) e^(−ηt) + η (φ_start − φ_cmd) (e^(−t/τ) − e^(−ηt)) / (η − 1/τ)
+// (the last fraction → t e^(−ηt) at η τ = 1; expm1 keeps it accurate near there)
+inline double FilteredVoltage(double eta_per_s, double lag_s, double u_start_v, double phi_start_v,
+                              double phi_cmd_v, double t_s) noexcept {
+  if (eta_per_s <= 0.0) return LaggedVoltage(lag_s, phi_start_v, phi_cmd_v, t_s);
+  const double e_eta = std::exp(-eta_per_s * t_s);
+  double u = phi_cmd_v + (u_start_v - phi_cmd_v) * e_eta;
+  if (lag_s > 0.0) {
+    const double d = eta_per_s - 1.0 / lag_s;
+    const double g = d != 0.0 ? e_eta * std::expm1(d * t_s) / d : t_s * e_eta;
+    u += eta_per_s * (phi_start_v - phi_cmd_v) * g;
+  }
+  return u;
 }
 
 }  // namespace seatbench::scenarios

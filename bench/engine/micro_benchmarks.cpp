@@ -280,9 +280,16 @@ void BM_PaperRoadRun(benchmark::State& state, const std::string& name) {
 
 // the same run with a chosen plant damper (the model damper stays Table 1's tanh): tanh =
 // today's run; bouc_wen (Spencer 1997's prototype set, the stiffer state) and the seat preset's
-// Bouc–Wen, whose internal states ride in the plant's RK4
+// Bouc–Wen, whose internal states ride in the plant's RK4; tanh_eta190 and bingham_eta190: with
+// the command filter's state (η as Spencer's)
 void BM_PlantDamperRun(benchmark::State& state, const std::string& plant_damper, const std::string& name) {
   bench::RunSpec spec = DefaultConfig().spec;
+  if (plant_damper == "tanh_eta190") {
+    damper::MrDamperParams p = spec.damper;
+    p.eta_per_s = 190.0;
+    spec.plant_damper = p;
+  }
+  if (plant_damper == "bingham_eta190") spec.plant_damper = damper::BinghamParams{.eta_per_s = 190.0};
   if (plant_damper == "bouc_wen") spec.plant_damper = damper::BoucWenParams{};
   if (plant_damper == "seat_bouc_wen") {
     spec.plant_damper = bench::ApplyPreset(bench::FindPreset("seat"), bench::Config{}).spec.plant_damper;
@@ -315,7 +322,7 @@ void RegisterAll() {
         ->Unit(benchmark::kMillisecond)
         ->UseRealTime();
   }
-  for (const char* plant_damper : {"tanh", "bouc_wen", "seat_bouc_wen"}) {
+  for (const char* plant_damper : {"tanh", "tanh_eta190", "bingham_eta190", "bouc_wen", "seat_bouc_wen"}) {
     for (const char* name : {"passive", "skyhook_onoff"}) {
       benchmark::RegisterBenchmark(
           (std::string("run_paper_road_50s_plant_damper/") + plant_damper + "/" + name).c_str(),

@@ -13,12 +13,14 @@
 namespace seatbench::bench {
 
 // the plant damper on the direct path at the held voltage: tanh (eq. 7, fluid inertia in the
-// mass matrix) and Bingham without state; Bouc–Wen with its state (z, y, u) in x[6..8]
+// mass matrix) and Bingham without state, or behind their command filter (LaggedPlantDamper);
+// Bouc–Wen with its state (z, y, u) in x[6..8]. Hold takes the state x at the control sample.
 class TanhPlantDamper {
  public:
   static constexpr int kStates = 0;
   explicit TanhPlantDamper(const damper::MrDamperParams& p) : damper_(p) {}
-  void Hold(double phi_v, double xdd_prev) noexcept {
+  template <class X>
+  void Hold(const X&, double phi_v, double xdd_prev) noexcept {
     coeffs_ = damper_.At(phi_v);
     accel_sign_ = damper::MrTanhDamper::Sign(xdd_prev);
   }
@@ -26,6 +28,10 @@ class TanhPlantDamper {
   template <class X>
   double Force(const X&, double x_m, double xd_m_per_s) const noexcept {
     return damper_.ForceWithoutInertia(coeffs_, x_m, xd_m_per_s, accel_sign_);
+  }
+  // the force without inertia at field state u (sgn ẍ of the hold)
+  double ForceAt(double u_v, double x_m, double xd_m_per_s) const noexcept {
+    return damper_.ForceWithoutInertia(damper_.At(u_v), x_m, xd_m_per_s, accel_sign_);
   }
 
  private:
@@ -38,13 +44,52 @@ class BinghamPlantDamper {
  public:
   static constexpr int kStates = 0;
   explicit BinghamPlantDamper(const damper::BinghamParams& p) : damper_(p) {}
-  void Hold(double phi_v, double) noexcept { phi_v_ = phi_v; }
+  template <class X>
+  void Hold(const X&, double phi_v, double) noexcept { phi_v_ = phi_v; }
   double InertiaKg() const noexcept { return 0.0; }
   template <class X>
   double Force(const X&, double, double xd_m_per_s) const noexcept { return damper_.Force(phi_v_, xd_m_per_s); }
+  double ForceAt(double u_v, double, double xd_m_per_s) const noexcept { return damper_.Force(u_v, xd_m_per_s); }
 
  private:
   damper::BinghamDamper damper_;
+  double phi_v_ = 0.0;
+};
+
+// a stateless plant damper (tanh, Bingham) behind the command filter u̇ = −η (u − φ) (SPEC §3.5):
+// the filtered voltage u rides in x[6], driven by the held command; the force takes the
+// coefficients at u. The tanh fluid inertia enters the mass matrix, factored once per control
+// sample: it takes m_f at the u of the sample (the period start), not at u(t).
+template <class Stateless>
+class LaggedPlantDamper {
+ public:
+  static constexpr int kStates = 1;
+  using S = Eigen::Matrix<double, 1, 1>;
+  template <class Params>
+  explicit LaggedPlantDamper(const Params& p) : damper_(p), eta_per_s_(p.eta_per_s) {}
+  template <class X>
+  void Hold(const X& x, double phi_v, double xdd_prev) noexcept {
+    phi_v_ = phi_v;
+    damper_.Hold(x, x[6], xdd_prev);
+  }
+  double InertiaKg() const noexcept { return damper_.InertiaKg(); }
+  template <class X>
+  double Force(const X& x, double x_m, double xd_m_per_s) const noexcept {
+    return damper_.ForceAt(x[6], x_m, xd_m_per_s);
+  }
+  template <class X>
+  S StateDerivative(const X& x, double, double) const noexcept {
+    return S(-eta_per_s_ * (x[6] - phi_v_));
+  }
+  // at rest, the filter at 0 V
+  S RestState(double) const noexcept { return S(0.0); }
+  // the filter is linear: RunSpec::Validate keeps dt·η within RK4's stability, no split needed
+  template <class X>
+  int Subdivisions(const X&, double, double, double) const noexcept { return 1; }
+
+ private:
+  Stateless damper_;
+  double eta_per_s_;
   double phi_v_ = 0.0;
 };
 
@@ -53,7 +98,8 @@ class BoucWenPlantDamper {
   static constexpr int kStates = 3;
   using S = damper::BoucWenDamper::State;
   explicit BoucWenPlantDamper(const damper::BoucWenParams& p) : damper_(p) {}
-  void Hold(double phi_v, double) noexcept { phi_v_ = phi_v; }
+  template <class X>
+  void Hold(const X&, double phi_v, double) noexcept { phi_v_ = phi_v; }
   double InertiaKg() const noexcept { return 0.0; }
   template <class X>
   double Force(const X& x, double x_m, double xd_m_per_s) const noexcept {

@@ -29,6 +29,14 @@ bool IsWholeMultiple(double total, double step) {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
+// the command filter u̇ = −η (u − φ) of a tanh or Bingham plant damper (η = 0: none). At rest
+// its state does not move the plant's linearisation (∂F/∂u = 0 at x = ẋ = 0), so the system is
+// block-triangular and the filter's −η is one more eigenvalue: its own limit
+double CommandFilterStableStep(double eta_per_s) {
+  if (eta_per_s <= 0.0) return plant::kInf;
+  return plant::MaxStableRk4StepExtended(Eigen::MatrixXd::Constant(1, 1, -eta_per_s));
+}
+
 }  // namespace
 
 void SimulationParams::Validate() const {
@@ -73,7 +81,7 @@ double StiffestStableStep(const plant::PlantParams& plant, const damper::MrDampe
     limit = std::min(limit, plant::MaxStableRk4Step(model.ALinearDamper(
                                 std::max(0.0, c.k_d_n_per_m) + stop_k, pre_yield + stop_c)));
   }
-  return limit;
+  return std::min(limit, CommandFilterStableStep(damper.eta_per_s));
 }
 
 double StiffestStableStep(const plant::PlantParams& plant, const damper::DamperModelParams& damper,
@@ -86,7 +94,8 @@ double StiffestStableStep(const plant::PlantParams& plant, const damper::DamperM
   const double stop_c = end_stops.enabled ? end_stops.c_n_s_per_m : 0.0;
   if (const auto* b = std::get_if<damper::BinghamParams>(&damper)) {
     const double c = std::max({0.0, b->c00_n_s_per_m, b->c00_n_s_per_m + b->c01_n_s_per_m_v * b->phi_max_v});
-    return plant::MaxStableRk4Step(model.ALinearDamper(stop_k, c + stop_c));
+    return std::min(plant::MaxStableRk4Step(model.ALinearDamper(stop_k, c + stop_c)),
+                    CommandFilterStableStep(b->eta_per_s));
   }
   // Bouc–Wen: [plant, z, y] with F = force·[x, ẋ, z, y] on the stroke, and the filter's −η
   const damper::BoucWenDamper bw(std::get<damper::BoucWenParams>(damper));
@@ -123,13 +132,19 @@ void RunSpec::Validate() const {
   const double limit = StiffestStableStep(plant, PlantDamper(), end_stops);
   // keep a margin: the pre-yield slope is a linearisation
   if (sim.dt_plant_s > 0.5 * limit) {
+    const char* which = plant_damper ? "plant damper" : "damper";
     std::ostringstream out;
-    out << "simulation.dt_plant_s = " << sim.dt_plant_s
-        << " s is too large for the stiffest mode (RK4 is stable up to " << limit
-        << " s with the " << (plant_damper ? "plant " : "") << "damper's pre-yield slope"
-        << (plant_damper && plant_damper->index() == 1 ? " and internal state" : "")
-        << (end_stops.enabled ? " and the end stops" : "")
-        << "); use dt_plant_s <= " << 0.5 * limit << " s";
+    out << "simulation.dt_plant_s = " << sim.dt_plant_s << " s is too large for the stiffest mode (RK4 is stable up to "
+        << limit << " s with the " << which << "'s ";
+    // tanh and Bingham: the command filter's own limit, when it binds (Bouc–Wen's is in its state)
+    const double eta = std::visit([](const auto& p) { return p.eta_per_s; }, PlantDamper());
+    if (PlantDamper().index() != 1 && CommandFilterStableStep(eta) <= limit) {
+      out << "command filter, eta_per_s = " << eta << " 1/s";
+    } else {
+      out << "pre-yield slope" << (plant_damper && plant_damper->index() == 1 ? " and internal state" : "")
+          << (end_stops.enabled ? " and the end stops" : "");
+    }
+    out << "); use dt_plant_s <= " << 0.5 * limit << " s";
     throw std::invalid_argument(out.str());
   }
 }
@@ -193,10 +208,10 @@ class DirectPath {
   }
 
   // at a control sample: hold the actuation for the coming period
-  void Sample(const plant::QuarterSeatModel& model, const controllers::Actuation& act, const X&,
+  void Sample(const plant::QuarterSeatModel& model, const controllers::Actuation& act, const X& x,
               double xdd_prev) noexcept {
     act_ = act;
-    damper_.Hold(act.voltage_v, xdd_prev);
+    damper_.Hold(x, act.voltage_v, xdd_prev);
     mass_inverse_ = model.InverseMass(act.drives_damper ? damper_.InertiaKg() : 0.0);
   }
 
@@ -294,6 +309,7 @@ class HilPath {
   int Subdivisions(const X&, double) const noexcept { return 1; }
 
   void EndPeriod() noexcept {
+    u_start_ = FieldVoltage(dt_ctrl_s_);
     phi_start_ = scenarios::LaggedVoltage(p_.current_lag_s, phi_start_, phi_applied_, dt_ctrl_s_);
   }
 
@@ -309,11 +325,16 @@ class HilPath {
     double total_n;
   };
 
+  // the bench damper's field state t into the period: the command after the current lag and
+  // the damper's own command filter (η = 0: the lagged command)
+  double FieldVoltage(double t) const noexcept {
+    return scenarios::FilteredVoltage(bench_.params().eta_per_s, p_.current_lag_s, u_start_, phi_start_, phi_applied_, t);
+  }
+
   // the bench damper's force: the cylinder's motion (or the model stroke when the
-  // cylinder is off) at the lagged voltage
+  // cylinder is off) at the field state
   BenchState BenchForce(const X& x, double t) const noexcept {
-    const double phi = scenarios::LaggedVoltage(p_.current_lag_s, phi_start_, phi_applied_, t);
-    const damper::TanhCoefficients c = bench_.At(phi);
+    const damper::TanhCoefficients c = bench_.At(FieldVoltage(t));
     double xc, vc, ac, sign;
     if (p_.cylinder_enabled) {
       xc = x[6];
@@ -337,6 +358,7 @@ class HilPath {
   std::vector<double> delay_line_;
   std::size_t head_ = 0;
   double phi_start_ = 0.0;    // effective voltage at the period start
+  double u_start_ = 0.0;      // the bench damper's filtered voltage at the period start (η > 0)
   double phi_applied_ = 0.0;  // command acting on the bench this period
   double accel_sign_ = 0.0;
   double xdd_prev_ = 0.0;
@@ -506,15 +528,21 @@ RunOutput Simulate(const RunSpec& spec, controllers::Controller& controller,
     HilPath path(spec, sim.dt_ctrl_s);
     return Loop(spec, controller, road, actuator, path, log);
   }
-  // the plant damper; without one, the model damper
+  // the plant damper; without one, the model damper. Tanh and Bingham with η > 0 carry their
+  // command filter's state (η = 0: the stateless policy, no lag)
   return std::visit(
       [&](const auto& params) {
         using P = std::decay_t<decltype(params)>;
-        using D = std::conditional_t<std::is_same_v<P, damper::BoucWenParams>, BoucWenPlantDamper,
-                                     std::conditional_t<std::is_same_v<P, damper::BinghamParams>,
-                                                        BinghamPlantDamper, TanhPlantDamper>>;
-        DirectPath<D> path(actuator, D(params));
-        return Loop(spec, controller, road, actuator, path, log);
+        auto run = [&]<class D>(const D& plant_damper) {
+          DirectPath<D> path(actuator, plant_damper);
+          return Loop(spec, controller, road, actuator, path, log);
+        };
+        if constexpr (std::is_same_v<P, damper::BoucWenParams>) {
+          return run(BoucWenPlantDamper(params));
+        } else {
+          using D = std::conditional_t<std::is_same_v<P, damper::BinghamParams>, BinghamPlantDamper, TanhPlantDamper>;
+          return params.eta_per_s > 0.0 ? run(LaggedPlantDamper<D>(params)) : run(D(params));
+        }
       },
       spec.PlantDamper());
 }

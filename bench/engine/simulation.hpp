@@ -78,11 +78,11 @@ struct RunSpec {
 
 // the largest stable RK4 step for the plant with the damper linearised at its
 // stiffest (pre-yield) slope over the voltage range, plus the end stops (when on) half a
-// free stroke into a stop
+// free stroke into a stop, and the command filter's −η when eta_per_s > 0
 double StiffestStableStep(const plant::PlantParams& plant, const damper::MrDamperParams& damper,
                           const plant::EndStopParams& end_stops = {});
 // the same for any plant damper: tanh as above; Bingham with its viscous slope at the stiffer
-// end of [0, φ_max]; Bouc–Wen with its internal state (z, y) linearised at rest (pre-yield,
+// end of [0, φ_max] and its filter's −η; Bouc–Wen with its internal state (z, y) linearised at rest (pre-yield,
 // z = 0) coupled to the plant at voltages over [0, φ_max], and its filter rate η. Bouc–Wen's
 // hysteretic rate n(γ+β)|ẋ−ẏ||z|^(n−1) grows with the stroke rate, unbounded a priori: the
 // run keeps it stable by splitting a plant step where it is high (BoucWenDamper::FastestRate)

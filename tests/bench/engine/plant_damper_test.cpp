@@ -2,6 +2,7 @@
 // the laws and the inverse model assume. Plant = model is today's run bit for bit; a Bouc–Wen
 // plant damper carries its state (z, y, u) in the plant's RK4 and matches the standalone
 // integration `damper synth` uses; its runs converge in dt_plant; bad sections name their path.
+// Tanh and Bingham with eta_per_s > 0 carry the command filter's state u the same way.
 #include <catch2/catch.hpp>
 #include <algorithm>
 #include <bit>
@@ -247,6 +248,157 @@ TEST_CASE("Validate covers a Bouc-Wen plant damper's state", "[plant_damper][bou
   spec.sim.dt_plant_s = spec.sim.dt_ctrl_s = 0.4 * limit;
   spec.sim.duration_s = 2000 * spec.sim.dt_ctrl_s;
   CHECK_NOTHROW(spec.Validate());
+}
+
+// the command filter u̇ = −η (u − φ) of the tanh and Bingham plant dampers (SPEC §3.5)
+
+damper::DamperModelParams WithEta(damper::DamperModelParams p, double eta_per_s) {
+  std::visit([&](auto& q) { q.eta_per_s = eta_per_s; }, p);
+  return p;
+}
+
+// the force the direct path logs at sample k with the field at u: the stroke at k, sgn ẍ of
+// the hold (the previous sample's ẍ) and, for tanh, m_f(u) ẍ
+double LoggedForceAt(const damper::DamperModelParams& p, const Series& s, std::size_t k, double u) {
+  const double xdd = s.seat_accel_m_per_s2[k] - s.body_accel_m_per_s2[k];
+  if (const auto* b = std::get_if<damper::BinghamParams>(&p)) {
+    return damper::BinghamDamper(*b).Force(u, s.stroke_vel_m_per_s[k]);
+  }
+  const damper::MrTanhDamper tanh(std::get<damper::MrDamperParams>(p));
+  const double xdd_prev = k == 0 ? 0.0 : s.seat_accel_m_per_s2[k - 1] - s.body_accel_m_per_s2[k - 1];
+  const damper::TanhCoefficients c = tanh.At(u);
+  return tanh.ForceWithoutInertia(c, s.stroke_m[k], s.stroke_vel_m_per_s[k], damper::MrTanhDamper::Sign(xdd_prev)) +
+         c.m_f_kg * xdd;
+}
+
+TEST_CASE("a tanh or Bingham plant damper with eta_per_s = 0 has no lag: the force at the held command, bit for bit",
+          "[plant_damper][command_filter]") {
+  const Config c;
+  const damper::DamperModelParams model =
+      GENERATE(damper::DamperModelParams{damper::MrDamperParams{}}, damper::DamperModelParams{damper::BinghamParams{}});
+  INFO(damper::ModelName(model));
+  RunSpec spec = c.spec;
+  spec.sim.duration_s = 3.0;
+  spec.plant_damper = WithEta(model, 0.0);
+  const auto road = MakeRoad(c.Scenario("paper_road"), spec.sim.duration_s, spec.sim.dt_plant_s, 7);
+  const Series s = Run(spec, c, "skyhook_onoff", road).series;
+  std::size_t same = 0;
+  for (std::size_t k = 0; k < s.size(); ++k) {
+    same += std::bit_cast<std::uint64_t>(LoggedForceAt(model, s, k, s.voltage_v[k])) ==
+            std::bit_cast<std::uint64_t>(s.damper_force_n[k]);
+  }
+  CHECK(same == s.size());
+}
+
+TEST_CASE("the command filter: a step in the command reaches the force as 1 - exp(-eta t)",
+          "[plant_damper][command_filter]") {
+  const Config c;
+  const damper::DamperModelParams model =
+      GENERATE(damper::DamperModelParams{damper::MrDamperParams{}}, damper::DamperModelParams{damper::BinghamParams{}});
+  INFO(damper::ModelName(model));
+  constexpr double kEta = 200.0, kPhi = 2.5;
+  RunSpec spec = c.spec;
+  spec.sim.duration_s = 0.05;  // ten time constants
+  spec.sim.settle_s = 0.0;
+  spec.plant_damper = WithEta(model, kEta);
+  const auto road = MakeRoad(c.Scenario("hil_sine"), spec.sim.duration_s, spec.sim.dt_plant_s, 1);
+  // the filter starts at 0 V, the command is kPhi from t = 0
+  const Series s = Run(spec, c, PassiveLabel(kPhi), road).series;
+  REQUIRE(s.size() == 50);
+  // RK4 on u̇ = −η u: per step R(z) = 1 + z + z²/2 + z³/6 + z⁴/24 for e^z, z = −η h, so after n
+  // steps |u − u_exact| ≤ n |R(z) − e^z| φ (|R|, e^z ≤ 1), plus rounding of n ulps
+  const double h = spec.sim.dt_plant_s;
+  const double z = -kEta * h;
+  const double r_err = std::abs(1.0 + z + z * z / 2.0 + z * z * z / 6.0 + z * z * z * z / 24.0 - std::exp(z));
+  const auto steps_per_sample = static_cast<double>(spec.sim.SubSteps());
+  for (std::size_t k = 0; k < s.size(); ++k) {
+    const double t = static_cast<double>(k) * spec.sim.dt_ctrl_s;
+    const double u = kPhi * (1.0 - std::exp(-kEta * t));
+    const double du = static_cast<double>(k) * steps_per_sample * (r_err + 4e-16) * kPhi;
+    // the force's slope in u by a central difference (the curves are quadratic in u at most)
+    const double slope = std::abs(LoggedForceAt(model, s, k, u + 1e-3) - LoggedForceAt(model, s, k, u - 1e-3)) / 2e-3;
+    const double err = std::abs(s.damper_force_n[k] - LoggedForceAt(model, s, k, u));
+    const double tol = 2.0 * slope * du + 1e-12 * std::abs(s.damper_force_n[k]);
+    INFO("t = " << t << " s: F = " << s.damper_force_n[k] << " N, at u_exact " << LoggedForceAt(model, s, k, u)
+                << " N, tolerance " << tol << " N");
+    CHECK(err <= tol);
+  }
+  // the field part of the force (Bingham: affine in u, so exactly u/φ) at t = 1/η, 2/η, 5/η
+  if (std::holds_alternative<damper::BinghamParams>(model)) {
+    for (const std::size_t k : {5u, 10u, 25u}) {
+      const double f0 = LoggedForceAt(model, s, k, 0.0), f1 = LoggedForceAt(model, s, k, kPhi);
+      const double t = static_cast<double>(k) * spec.sim.dt_ctrl_s;
+      CHECK_THAT((s.damper_force_n[k] - f0) / (f1 - f0), WithinRel(1.0 - std::exp(-kEta * t), 1e-9));
+    }
+  }
+}
+
+TEST_CASE("the command filter: a very fast filter approaches the run without one", "[plant_damper][command_filter]") {
+  const Config c;
+  const damper::DamperModelParams model =
+      GENERATE(damper::DamperModelParams{damper::MrDamperParams{}}, damper::DamperModelParams{damper::BinghamParams{}});
+  INFO(damper::ModelName(model));
+  RunSpec spec = c.spec;
+  spec.sim.duration_s = 3.0;
+  const auto road = MakeRoad(c.Scenario("paper_road"), spec.sim.duration_s, spec.sim.dt_plant_s, 7);
+  spec.plant_damper = WithEta(model, 0.0);
+  const Series none = Run(spec, c, "skyhook_onoff", road).series;
+  // the stroke's RMS difference from the run without a filter, relative to its RMS
+  auto difference = [&](const Series& s) {
+    double e2 = 0.0, s2 = 0.0;
+    for (std::size_t k = 0; k < none.size(); ++k) {
+      e2 += std::pow(s.stroke_m[k] - none.stroke_m[k], 2);
+      s2 += std::pow(none.stroke_m[k], 2);
+    }
+    return std::sqrt(e2 / s2);
+  };
+  auto with_eta = [&](double eta) {
+    spec.plant_damper = WithEta(model, eta);
+    return difference(Run(spec, c, "skyhook_onoff", road).series);
+  };
+  // the integrator's own resolution: the run without a filter at dt_plant / 2 on the same road
+  // refined linearly (tanh ~1e-9; Bingham's Coulomb sgn(ẋ) makes its trajectory ~2 % sensitive)
+  scenarios::RoadProfile fine_road{0.5 * spec.sim.dt_plant_s, {}};
+  for (std::size_t i = 0; i + 1 < road.z0_m.size(); ++i) {
+    fine_road.z0_m.push_back(road.z0_m[i]);
+    fine_road.z0_m.push_back(0.5 * (road.z0_m[i] + road.z0_m[i + 1]));
+  }
+  fine_road.z0_m.push_back(road.z0_m.back());
+  RunSpec fine = spec;
+  fine.sim.dt_plant_s = fine_road.dt_s;
+  fine.plant_damper = WithEta(model, 0.0);
+  const double floor = difference(Run(fine, c, "skyhook_onoff", fine_road).series);
+  // the lag withholds about ΔF/η of impulse at each switch: the stroke difference falls as 1/η
+  // down to the integrator's resolution
+  const double e2 = with_eta(1e2), e3 = with_eta(1e3), e4 = with_eta(1e4);
+  INFO("stroke RMS difference / RMS at eta = 1e2, 1e3, 1e4 1/s: " << e2 << ", " << e3 << ", " << e4
+                                                                  << "; at dt_plant / 2 without a filter " << floor);
+  CHECK(e3 < 0.2 * e2);
+  CHECK(e4 < std::max(0.2 * e3, floor));
+  CHECK(e4 < 1e-2);
+}
+
+TEST_CASE("Validate covers the command filter of a tanh or Bingham plant damper", "[plant_damper][command_filter]") {
+  const damper::DamperModelParams model =
+      GENERATE(damper::DamperModelParams{damper::MrDamperParams{}}, damper::DamperModelParams{damper::BinghamParams{}});
+  INFO(damper::ModelName(model));
+  RunSpec spec;  // dt_plant 1e-4 s
+  const double plain = StiffestStableStep(spec.plant, model, spec.end_stops);
+  // RK4 is stable to h η ≈ 2.785 on the real axis: the filter binds above 2.785 / plain
+  CHECK(StiffestStableStep(spec.plant, WithEta(model, 1.0), spec.end_stops) == plain);
+  CHECK_THAT(StiffestStableStep(spec.plant, WithEta(model, 1e5), spec.end_stops), WithinRel(2.785 / 1e5, 1e-3));
+  spec.plant_damper = WithEta(model, 2e4);  // limit 1.39e-4 s, with the margin 7e-5 s
+  CHECK_THROWS_WITH(spec.Validate(), Contains("plant damper's command filter, eta_per_s = 20000 1/s") &&
+                                         Contains("use dt_plant_s <= 6.96"));
+  spec.plant_damper = WithEta(model, 1e4);
+  CHECK_NOTHROW(spec.Validate());
+  // the model damper is the plant damper when none is set
+  if (const auto* tanh = std::get_if<damper::MrDamperParams>(&model)) {
+    spec.plant_damper.reset();
+    spec.damper = *tanh;
+    spec.damper.eta_per_s = 2e4;
+    CHECK_THROWS_WITH(spec.Validate(), Contains("with the damper's command filter"));
+  }
 }
 
 }  // namespace

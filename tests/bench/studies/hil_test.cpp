@@ -1,9 +1,13 @@
 // The emulated HIL bench (SPEC §7.3): with every element off it is the mr layer; with
-// the default elements it is deterministic for a seed and differs across seeds.
+// the default elements it is deterministic for a seed and differs across seeds; the bench
+// damper's command filter (eta_per_s) follows the current lag in closed form.
 #include <catch2/catch.hpp>
+#include <Eigen/Core>
+#include <cmath>
 
 #include "bench/studies/matrix.hpp"
 #include "controllers/registry.hpp"
+#include "plant/rk4.hpp"
 #include "scenarios/hil_bench.hpp"
 
 using namespace seatbench;
@@ -97,4 +101,48 @@ TEST_CASE("the bench damper's mismatch is seeded and bounded", "[hil]") {
   CHECK(a.kd0_n_per_m != c.kd0_n_per_m);
   CHECK(std::abs(a.fy1_n_per_v / nominal.fy1_n_per_v - 1.0) <= 0.1);
   CHECK(scenarios::MismatchedDamper(nominal, 0.0, 5).cpo0_n_s_per_m == nominal.cpo0_n_s_per_m);
+}
+
+TEST_CASE("the bench damper's command filter behind the current lag is the closed form of the cascade", "[hil]") {
+  using scenarios::FilteredVoltage;
+  // η = 0: no filter, the lagged voltage itself
+  CHECK(FilteredVoltage(0.0, 0.01, 0.7, 0.3, 2.0, 0.004) == scenarios::LaggedVoltage(0.01, 0.3, 2.0, 0.004));
+  // no current lag: the filter alone
+  CHECK_THAT(FilteredVoltage(190.0, 0.0, 0.5, 0.0, 2.0, 0.01), WithinRel(2.0 - 1.5 * std::exp(-1.9), 1e-15));
+  // the cascade φ̇_eff = (φ − φ_eff)/τ, u̇ = −η (u − φ_eff) by fine RK4, and at η τ = 1 and near it
+  for (const double eta : {190.0, 100.0, 100.0 * (1.0 + 1e-9), 30.0}) {
+    INFO("eta " << eta);
+    constexpr double kTau = 0.01, kPhi = 2.0, kT = 0.02;
+    Eigen::Vector2d q(0.3, 0.7);  // φ_eff, u at t = 0
+    constexpr int kSteps = 20000;
+    const double h = kT / kSteps;
+    for (int i = 0; i < kSteps; ++i) {
+      q = plant::Rk4Step<2>(q, h, [&](const Eigen::Vector2d& v, double) {
+        return Eigen::Vector2d((kPhi - v[0]) / kTau, -eta * (v[1] - v[0]));
+      });
+    }
+    CHECK_THAT(FilteredVoltage(eta, kTau, 0.7, 0.3, kPhi, kT), WithinRel(q[1], 1e-10));
+  }
+}
+
+TEST_CASE("hil with every element off and a command filter on the damper reproduces the mr layer's filter", "[hil]") {
+  RunSpec spec;
+  spec.hil = scenarios::HilParams::AllOff();
+  spec.damper.eta_per_s = 100.0;
+  for (const char* controller : {"backstepping_smc", "skyhook_onoff"}) {
+    INFO(controller);
+    const RunOutput mr = RunOnce(spec, controllers::ActuationLayer::kMr, controller);
+    const RunOutput hil = RunOnce(spec, controllers::ActuationLayer::kHil, controller);
+    RunSpec no_lag = spec;
+    no_lag.damper.eta_per_s = 0.0;
+    const RunOutput hil_no_lag = RunOnce(no_lag, controllers::ActuationLayer::kHil, controller);
+    const Metrics a = ComputeRunMetrics(mr, spec.sim, spec.damper.phi_max_v, {});
+    const Metrics b = ComputeRunMetrics(hil, spec.sim, spec.damper.phi_max_v, {});
+    const Metrics n = ComputeRunMetrics(hil_no_lag, spec.sim, spec.damper.phi_max_v, {});
+    for (const char* key : {"seat_accel_rms_m_per_s2", "damper_force_rms_n", "stroke_rms_m"}) {
+      INFO(key << ": mr " << a.at(key) << ", hil " << b.at(key) << ", hil without the filter " << n.at(key));
+      CHECK_THAT(b.at(key), WithinRel(a.at(key), 0.005));
+    }
+    CHECK(b.at("damper_force_rms_n") != n.at("damper_force_rms_n"));
+  }
 }
