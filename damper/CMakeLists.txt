@@ -4,6 +4,8 @@ add_library(seatbench_damper STATIC
   bingham_damper.cpp
   bouc_wen_damper.cpp
   identification.cpp
+  least_squares.cpp
+  model_fit.cpp
   pso.cpp
   rig_data.cpp
   rig_synth.cpp

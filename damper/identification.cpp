@@ -5,10 +5,10 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <numbers>
 #include <numeric>
 #include <sstream>
 #include <stdexcept>
-#include <unsupported/Eigen/NonLinearOptimization>
 
 #include "damper/tanh.hpp"
 
@@ -24,22 +24,24 @@ constexpr std::size_t kF0 = 6;
 
 double Sign(double v) { return v > 0.0 ? 1.0 : (v < 0.0 ? -1.0 : 0.0); }
 
-// Eq. 26 over a set of samples. The parameter vector holds each curve's values at K voltage
-// nodes (K = 1: one constant voltage), then λ1 and f0:
-//   θ = [k_d(K), c_po(K), m_f(K), f_y(K), λ2(K), λ1, f0]
-// and a curve at sample i is Σ_j L_j(φ_i) θ_curve,j with the Lagrange basis L of the nodes.
-class TanhProblem {
+// Eq. 26 over a set of samples. The parameter vector holds each curve at K points, then λ1,
+// f0 and, with the command lag, ln η:
+//   θ = [k_d(K), c_po(K), m_f(K), f_y(K), λ2(K), λ1, f0 (, ln η)]
+// K = 1: one constant voltage, the curve values themselves. K ≥ 2: the Bernstein coefficients
+// of the curve's polynomial of degree K − 1 on [0, φ_max], evaluated at t = u/φ_max, u the
+// field's voltage (the command, clamped, through the lag). Bernstein coefficients ≥ 0 make
+// the curve ≥ 0 over the whole range, so the physical bounds hold between the points too.
+class TanhProblem final : public LeastSquaresProblem {
  public:
-  TanhProblem(const std::vector<const RigSeries*>& data, std::vector<double> nodes)
-      : nodes_(std::move(nodes)), k_(static_cast<Eigen::Index>(nodes_.size())) {
-    std::size_t n = 0;
-    for (const RigSeries* s : data) n += s->size();
-    x_.resize(static_cast<Eigen::Index>(n));
-    xd_.resize(x_.size());
-    xdd_.resize(x_.size());
-    sgn_.resize(x_.size());
-    f_.resize(x_.size());
-    Eigen::ArrayXd phi(x_.size());
+  TanhProblem(const std::vector<const RigSeries*>& data, Eigen::Index points, double phi_max_v,
+              bool lag, NegativeCommand negative)
+      : k_(points), phi_max_(phi_max_v), lag_(lag), track_(data, phi_max_v, negative) {
+    const auto n = static_cast<Eigen::Index>(track_.phi.size());
+    x_.resize(n);
+    xd_.resize(n);
+    xdd_.resize(n);
+    sgn_.resize(n);
+    f_.resize(n);
     Eigen::Index i = 0;
     for (const RigSeries* s : data) {
       for (std::size_t j = 0; j < s->size(); ++j, ++i) {
@@ -48,46 +50,69 @@ class TanhProblem {
         xdd_[i] = s->xdd_m_per_s2[j];
         sgn_[i] = Sign(s->xdd_m_per_s2[j]);
         f_[i] = s->force_n[j];
-        phi[i] = s->phi_v[j];
       }
     }
-    if (k_ > 1) {
-      basis_.resize(x_.size(), k_);
-      for (Eigen::Index j = 0; j < k_; ++j) {
-        Eigen::ArrayXd l = Eigen::ArrayXd::Ones(x_.size());
-        for (Eigen::Index m = 0; m < k_; ++m) {
-          if (m != j) l *= (phi - nodes_[m]) / (nodes_[j] - nodes_[m]);
-        }
-        basis_.col(j) = l.matrix();
-      }
-    }
+    if (k_ > 1 && !lag_) basis_ = BasisAt(Eigen::Map<const Eigen::ArrayXd>(track_.phi.data(), n));
   }
 
-  Eigen::Index Nodes() const { return k_; }
-  Eigen::Index Dims() const { return static_cast<Eigen::Index>(kCurves) * k_ + 2; }
-  Eigen::Index Samples() const { return x_.size(); }
+  Eigen::Index Points() const { return k_; }
+  Eigen::Index Dims() const override { return static_cast<Eigen::Index>(kCurves) * k_ + (lag_ ? 3 : 2); }
+  Eigen::Index Samples() const override { return x_.size(); }
   Eigen::Index Lambda1Index() const { return static_cast<Eigen::Index>(kCurves) * k_; }
   Eigen::Index F0Index() const { return Lambda1Index() + 1; }
-  // index in θ of TanhVoltageParams field `param` at node `node`
-  Eigen::Index Index(std::size_t param, Eigen::Index node) const {
+  Eigen::Index EtaIndex() const { return F0Index() + 1; }  // with the lag
+  // the voltage a point stands for (the Bernstein coefficient's abscissa)
+  double PointVoltage(Eigen::Index j) const {
+    return k_ > 1 ? phi_max_ * static_cast<double>(j) / static_cast<double>(k_ - 1) : 0.0;
+  }
+  // index in θ of TanhVoltageParams field `param` at point `j`
+  Eigen::Index Index(std::size_t param, Eigen::Index j) const {
     if (param == kLambda1) return Lambda1Index();
     if (param == kF0) return F0Index();
     const auto curve = static_cast<Eigen::Index>(
         std::find(kCurveParam.begin(), kCurveParam.end(), param) - kCurveParam.begin());
-    return curve * k_ + node;
+    return curve * k_ + j;
+  }
+  std::string ParamName(Eigen::Index index) const override {
+    if (lag_ && index == EtaIndex()) return "eta";
+    for (std::size_t p = 0; p < TanhVoltageParams::kCount; ++p) {
+      for (Eigen::Index j = 0; j < k_; ++j) {
+        if (Index(p, j) != index) continue;
+        std::string name(TanhVoltageParams::kNames[p]);
+        if (k_ > 1 && p != kLambda1 && p != kF0) {
+          char buf[32];
+          std::snprintf(buf, sizeof buf, "@%.3g V", PointVoltage(j));
+          name += buf;
+        }
+        return name;
+      }
+    }
+    return "?";
   }
 
-  // eq. 26 (the PSO objective): one allocation-free pass over the samples
-  double Sse(const Eigen::VectorXd& th) const {
+  // eq. 26 (the PSO objective): one pass over the samples
+  double Sse(const Eigen::VectorXd& th) const override {
     const double lambda1 = th[Lambda1Index()];
     const double f0 = th[F0Index()];
+    std::vector<double> u;
+    if (lag_) u = track_.Filtered(std::exp(th[EtaIndex()]));
     std::array<double, kCurves> c{};
     for (std::size_t j = 0; j < kCurves; ++j) c[j] = th[static_cast<Eigen::Index>(j) * k_];
+    std::array<double, 3> b{};
     double sse = 0.0;
     for (Eigen::Index i = 0; i < Samples(); ++i) {
       if (k_ > 1) {
+        if (lag_) {
+          Bernstein(u[static_cast<std::size_t>(i)] / phi_max_, b);
+        } else {
+          for (Eigen::Index m = 0; m < k_; ++m) b[static_cast<std::size_t>(m)] = basis_(i, m);
+        }
         for (std::size_t j = 0; j < kCurves; ++j) {
-          c[j] = basis_.row(i).dot(th.segment(static_cast<Eigen::Index>(j) * k_, k_));
+          double v = 0.0;
+          for (Eigen::Index m = 0; m < k_; ++m) {
+            v += b[static_cast<std::size_t>(m)] * th[static_cast<Eigen::Index>(j) * k_ + m];
+          }
+          c[j] = v;
         }
       }
       const double model = f0 + c[0] * x_[i] + c[1] * xd_[i] + c[2] * xdd_[i] +
@@ -98,17 +123,18 @@ class TanhProblem {
   }
 
   // residuals model − measured
-  void Residuals(const Eigen::VectorXd& th, Eigen::VectorXd& r) const {
-    Eigen::ArrayXd u, t;
-    r = (Model(th, u, t) - f_).matrix();
+  void Residuals(const Eigen::VectorXd& th, Eigen::VectorXd& r) const override {
+    Eigen::ArrayXd t;
+    r = (Model(th, Basis(th), t) - f_).matrix();
   }
 
-  // ∂(model − measured)/∂θ
-  void Jacobian(const Eigen::VectorXd& th, Eigen::MatrixXd& jac) const {
-    Eigen::ArrayXd u, t;
-    Model(th, u, t);
-    const Eigen::ArrayXd fy = Curve(th, 3);
-    const Eigen::ArrayXd lambda2 = Curve(th, 4);
+  // ∂(model − measured)/∂θ: analytic but for ln η (central differences)
+  void Jacobian(const Eigen::VectorXd& th, Eigen::MatrixXd& jac) const override {
+    const Eigen::MatrixXd basis = Basis(th);
+    Eigen::ArrayXd t;
+    Model(th, basis, t);
+    const Eigen::ArrayXd fy = Curve(th, basis, 3);
+    const Eigen::ArrayXd lambda2 = Curve(th, basis, 4);
     const double lambda1 = th[Lambda1Index()];
     const Eigen::ArrayXd sech2 = 1.0 - t.square();
     const std::array<Eigen::ArrayXd, kCurves> partial{
@@ -120,239 +146,68 @@ class TanhProblem {
         if (k_ == 1) {
           jac.col(col) = partial[c].matrix();
         } else {
-          jac.col(col) = (partial[c] * basis_.col(j).array()).matrix();
+          jac.col(col) = (partial[c] * basis.col(j).array()).matrix();
         }
       }
     }
     jac.col(Lambda1Index()) = (fy * sech2 * lambda2 * sgn_).matrix();
     jac.col(F0Index()).setOnes();
+    if (lag_) {
+      constexpr double h = 1e-5;
+      Eigen::VectorXd plus = th, minus = th;
+      plus[EtaIndex()] += h;
+      minus[EtaIndex()] -= h;
+      Eigen::VectorXd rp, rm;
+      Residuals(plus, rp);
+      Residuals(minus, rm);
+      jac.col(EtaIndex()) = (rp - rm) / (2.0 * h);
+    }
   }
-
-  const Eigen::ArrayXd& x() const { return x_; }
-  const Eigen::ArrayXd& xd() const { return xd_; }
-  const Eigen::ArrayXd& xdd() const { return xdd_; }
-  const Eigen::ArrayXd& f() const { return f_; }
 
  private:
-  Eigen::ArrayXd Curve(const Eigen::VectorXd& th, Eigen::Index c) const {
-    if (k_ == 1) return Eigen::ArrayXd::Constant(Samples(), th[c]);
-    return (basis_ * th.segment(c * k_, k_)).array();
+  void Bernstein(double t, std::array<double, 3>& b) const {
+    if (k_ == 2) {
+      b = {1.0 - t, t, 0.0};
+    } else {
+      b = {(1.0 - t) * (1.0 - t), 2.0 * t * (1.0 - t), t * t};
+    }
   }
-  // the eq. 7 force; u is the tanh argument and t = tanh(u)
-  Eigen::ArrayXd Model(const Eigen::VectorXd& th, Eigen::ArrayXd& u, Eigen::ArrayXd& t) const {
+  Eigen::MatrixXd BasisAt(const Eigen::ArrayXd& u) const {
+    Eigen::MatrixXd basis(u.size(), k_);
+    std::array<double, 3> b{};
+    for (Eigen::Index i = 0; i < u.size(); ++i) {
+      Bernstein(u[i] / phi_max_, b);
+      for (Eigen::Index m = 0; m < k_; ++m) basis(i, m) = b[static_cast<std::size_t>(m)];
+    }
+    return basis;
+  }
+  // the basis at every sample (N × K; empty for K = 1)
+  Eigen::MatrixXd Basis(const Eigen::VectorXd& th) const {
+    if (k_ == 1) return {};
+    if (!lag_) return basis_;
+    const std::vector<double> u = track_.Filtered(std::exp(th[EtaIndex()]));
+    return BasisAt(Eigen::Map<const Eigen::ArrayXd>(u.data(), static_cast<Eigen::Index>(u.size())));
+  }
+  Eigen::ArrayXd Curve(const Eigen::VectorXd& th, const Eigen::MatrixXd& basis, Eigen::Index c) const {
+    if (k_ == 1) return Eigen::ArrayXd::Constant(Samples(), th[c]);
+    return (basis * th.segment(c * k_, k_)).array();
+  }
+  // the eq. 7 force; t = tanh of its argument
+  Eigen::ArrayXd Model(const Eigen::VectorXd& th, const Eigen::MatrixXd& basis, Eigen::ArrayXd& t) const {
     const double lambda1 = th[Lambda1Index()];
     const double f0 = th[F0Index()];
-    if (k_ == 1) {
-      // one voltage: scalar coefficients, no per-sample curves
-      u = (xd_ + lambda1 * sgn_) * th[4];
-      t = u.tanh();
-      return f0 + th[0] * x_ + th[1] * xd_ + th[2] * xdd_ + th[3] * t;
-    }
-    u = (xd_ + lambda1 * sgn_) * Curve(th, 4);
-    t = u.tanh();
-    return f0 + Curve(th, 0) * x_ + Curve(th, 1) * xd_ + Curve(th, 2) * xdd_ + Curve(th, 3) * t;
+    t = ((xd_ + lambda1 * sgn_) * Curve(th, basis, 4)).tanh();
+    return f0 + Curve(th, basis, 0) * x_ + Curve(th, basis, 1) * xd_ + Curve(th, basis, 2) * xdd_ +
+           Curve(th, basis, 3) * t;
   }
 
-  std::vector<double> nodes_;
   Eigen::Index k_;
+  double phi_max_;
+  bool lag_;
+  CommandTrack track_;
   Eigen::ArrayXd x_, xd_, xdd_, sgn_, f_;
   Eigen::MatrixXd basis_;
 };
-
-// Eigen's MINPACK-style LM over the free entries of θ
-struct LmFunctor {
-  using Scalar = double;
-  enum { InputsAtCompileTime = Eigen::Dynamic, ValuesAtCompileTime = Eigen::Dynamic };
-  using InputType = Eigen::VectorXd;
-  using ValueType = Eigen::VectorXd;
-  using JacobianType = Eigen::MatrixXd;
-
-  const TanhProblem& problem;
-  Eigen::VectorXd base;
-  std::vector<Eigen::Index> free;
-
-  Eigen::VectorXd Full(const Eigen::VectorXd& xf) const {
-    Eigen::VectorXd th = base;
-    th(free) = xf;
-    return th;
-  }
-  int inputs() const { return static_cast<int>(free.size()); }
-  int values() const { return static_cast<int>(problem.Samples()); }
-  int operator()(const Eigen::VectorXd& xf, Eigen::VectorXd& fvec) const {
-    problem.Residuals(Full(xf), fvec);
-    return 0;
-  }
-  int df(const Eigen::VectorXd& xf, Eigen::MatrixXd& fjac) const {
-    Eigen::MatrixXd jac;
-    problem.Jacobian(Full(xf), jac);
-    fjac = jac(Eigen::all, free);
-    return 0;
-  }
-};
-
-const char* LmStatusText(Eigen::LevenbergMarquardtSpace::Status s) {
-  using namespace Eigen::LevenbergMarquardtSpace;
-  switch (s) {
-    case RelativeReductionTooSmall:
-      return "converged (relative reduction)";
-    case RelativeErrorTooSmall:
-      return "converged (relative step)";
-    case RelativeErrorAndReductionTooSmall:
-      return "converged (step and reduction)";
-    case CosinusTooSmall:
-      return "converged (gradient orthogonal)";
-    case TooManyFunctionEvaluation:
-      return "stopped at the evaluation limit";
-    case FtolTooSmall:
-    case XtolTooSmall:
-    case GtolTooSmall:
-      return "stopped (tolerance at machine precision)";
-    default:
-      return "failed";
-  }
-}
-
-struct FitOutcome {
-  Eigen::VectorXd theta;
-  Eigen::MatrixXd covariance;  // of θ; 0 rows for fixed or bound parameters, +inf unconstrained
-  FitStats stats;
-};
-
-std::string BoundName(const TanhProblem& problem, Eigen::Index index,
-                      const std::vector<double>& nodes) {
-  for (std::size_t p = 0; p < TanhVoltageParams::kCount; ++p) {
-    for (Eigen::Index j = 0; j < problem.Nodes(); ++j) {
-      if (problem.Index(p, j) != index) continue;
-      std::string name(TanhVoltageParams::kNames[p]);
-      if (problem.Nodes() > 1 && p != kLambda1 && p != kF0) {
-        char buf[32];
-        std::snprintf(buf, sizeof buf, "@%.3g V", nodes[static_cast<std::size_t>(j)]);
-        name += buf;
-      }
-      return name;
-    }
-  }
-  return "?";
-}
-
-// s²(JᵀJ)⁻¹ over the given parameters (columns scaled to unit norm first); a direction
-// with a negligible eigenvalue gives +inf variance to the parameters it involves
-Eigen::MatrixXd Covariance(const TanhProblem& problem, const Eigen::VectorXd& th, double sse,
-                           const std::vector<Eigen::Index>& active) {
-  const Eigen::Index d = problem.Dims();
-  Eigen::MatrixXd cov = Eigen::MatrixXd::Zero(d, d);
-  const auto p = static_cast<Eigen::Index>(active.size());
-  if (p == 0) return cov;
-  Eigen::MatrixXd jac;
-  problem.Jacobian(th, jac);
-  Eigen::MatrixXd ja = jac(Eigen::all, active);
-  Eigen::VectorXd scale = ja.colwise().norm().transpose();
-  for (Eigen::Index i = 0; i < p; ++i) scale[i] = scale[i] > 0.0 ? scale[i] : 1.0;
-  ja = ja * scale.cwiseInverse().asDiagonal();
-  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(ja.transpose() * ja);
-  const Eigen::VectorXd& lambda = eig.eigenvalues();
-  const double dof = static_cast<double>(std::max<Eigen::Index>(1, problem.Samples() - p));
-  const double s2 = sse / dof;
-  Eigen::MatrixXd inv = Eigen::MatrixXd::Zero(p, p);
-  std::vector<bool> unbounded(static_cast<std::size_t>(p), false);
-  const double floor = 1e-13 * lambda.maxCoeff();
-  for (Eigen::Index k = 0; k < p; ++k) {
-    const Eigen::VectorXd v = eig.eigenvectors().col(k);
-    if (lambda[k] <= floor) {
-      for (Eigen::Index i = 0; i < p; ++i) {
-        if (std::abs(v[i]) > 1e-3) unbounded[static_cast<std::size_t>(i)] = true;
-      }
-      continue;
-    }
-    inv += v * v.transpose() / lambda[k];
-  }
-  inv = s2 * scale.cwiseInverse().asDiagonal() * inv * scale.cwiseInverse().asDiagonal();
-  for (Eigen::Index i = 0; i < p; ++i) {
-    for (Eigen::Index j = 0; j < p; ++j) cov(active[i], active[j]) = inv(i, j);
-    if (unbounded[static_cast<std::size_t>(i)]) cov(active[i], active[i]) = kInfinity;
-  }
-  return cov;
-}
-
-FitOutcome Fit(const TanhProblem& problem, const Eigen::VectorXd& lower,
-               const Eigen::VectorXd& upper, const std::vector<double>& nodes,
-               const IdentifyOptions& options, const Uniform01Fn& uniform01,
-               std::string_view stage, const IdentifyProgressFn& progress) {
-  const Eigen::Index d = problem.Dims();
-  FitOutcome out;
-  out.stats.samples = static_cast<std::size_t>(problem.Samples());
-  const PsoProgressFn pso_progress =
-      progress ? PsoProgressFn([&](const PsoProgress& p) { progress(stage, p); }) : PsoProgressFn();
-  const PsoResult pso = MinimizePso([&](const Eigen::VectorXd& th) { return problem.Sse(th); },
-                                    lower, upper, options.pso, uniform01, pso_progress);
-  out.theta = pso.best;
-  out.stats.pso_sse = pso.best_value;
-  out.stats.sse = pso.best_value;
-  out.stats.pso_iterations = pso.iterations;
-  out.stats.evaluations = pso.evaluations;
-
-  std::vector<bool> fixed(static_cast<std::size_t>(d));
-  for (Eigen::Index i = 0; i < d; ++i) fixed[static_cast<std::size_t>(i)] = lower[i] == upper[i];
-  std::vector<bool> on_bound(static_cast<std::size_t>(d), false);
-  if (options.refine_lm) {
-    // active set: a parameter that leaves its box is fixed at the bound and the rest refitted
-    Eigen::VectorXd th = pso.best;
-    std::string note;
-    bool clean = false;
-    for (Eigen::Index round = 0; round <= d && !clean; ++round) {
-      LmFunctor functor{problem, th, {}};
-      for (Eigen::Index i = 0; i < d; ++i) {
-        if (!fixed[static_cast<std::size_t>(i)] && !on_bound[static_cast<std::size_t>(i)]) {
-          functor.free.push_back(i);
-        }
-      }
-      if (functor.free.empty()) break;
-      Eigen::VectorXd xf = th(functor.free);
-      Eigen::LevenbergMarquardt<LmFunctor> lm(functor);
-      lm.parameters.maxfev = 200 * (static_cast<Eigen::Index>(functor.free.size()) + 1);
-      lm.parameters.ftol = 1e-12;
-      lm.parameters.xtol = 1e-12;
-      const auto status = lm.minimize(xf);
-      note = LmStatusText(status);
-      Eigen::VectorXd candidate = th;
-      candidate(functor.free) = xf;
-      clean = true;
-      for (const Eigen::Index i : functor.free) {
-        if (!std::isfinite(candidate[i])) candidate[i] = th[i];
-        if (candidate[i] < lower[i] || candidate[i] > upper[i]) {
-          candidate[i] = std::clamp(candidate[i], lower[i], upper[i]);
-          on_bound[static_cast<std::size_t>(i)] = true;
-          clean = false;
-        }
-      }
-      th = candidate;
-    }
-    const double sse = problem.Sse(th);
-    if (sse < out.stats.pso_sse) {
-      out.theta = th;
-      out.stats.sse = sse;
-      out.stats.lm_accepted = true;
-      out.stats.lm_note = note;
-    } else {
-      std::fill(on_bound.begin(), on_bound.end(), false);
-      out.stats.lm_note = std::string(note) + "; no improvement on the PSO optimum, which is kept";
-    }
-  } else {
-    out.stats.lm_note = "not run";
-  }
-  // parameters on a bound (from LM's active set or PSO's clamp) carry no standard error
-  std::vector<Eigen::Index> active;
-  for (Eigen::Index i = 0; i < d; ++i) {
-    const bool bound = !fixed[static_cast<std::size_t>(i)] &&
-                       (on_bound[static_cast<std::size_t>(i)] || out.theta[i] <= lower[i] ||
-                        out.theta[i] >= upper[i]);
-    if (bound) out.stats.at_bound.push_back(BoundName(problem, i, nodes));
-    if (!fixed[static_cast<std::size_t>(i)] && !bound) active.push_back(i);
-  }
-  out.stats.free_params = active.size();
-  out.covariance = Covariance(problem, out.theta, out.stats.sse, active);
-  return out;
-}
 
 struct DataScale {
   double f_mean, f_span, x_span, v_max, a_max;
@@ -437,6 +292,37 @@ void MapCurve(const Eigen::MatrixXd& a, const Eigen::VectorXd& values, const Eig
   }
 }
 
+// the lag's bounds (1/s): the option's, the upper one π × the highest sample rate by default
+ParamBounds EtaBounds(const std::vector<const RigSeries*>& data, const IdentifyOptions& options) {
+  ParamBounds b = options.eta_bounds;
+  if (b.upper <= 0.0) {
+    double step = kInfinity;
+    for (const RigSeries* s : data) step = std::min(step, NominalStep(*s));
+    b.upper = std::numbers::pi / step;
+  }
+  return b;
+}
+
+// the maps PSO → LM → covariance of every identify fit, with the stage named in progress
+FitOutcome RunFit(TanhProblem& problem, const Eigen::VectorXd& lower, const Eigen::VectorXd& upper,
+                  const IdentifyOptions& options, const Uniform01Fn& uniform01,
+                  const std::string& stage, const IdentifyProgressFn& progress) {
+  LeastSquaresOptions lsq;
+  lsq.pso = options.pso;
+  lsq.refine_lm = options.refine_lm;
+  const PsoProgressFn pso_progress =
+      progress ? PsoProgressFn([&](const PsoProgress& p) { progress(stage, p); }) : PsoProgressFn();
+  return FitLeastSquares(problem, lower, upper, lsq, uniform01, options.map, pso_progress);
+}
+
+// Bernstein coefficients on [0, φ_max] → power-basis coefficients, degree 1 or 2
+Eigen::MatrixXd BernsteinToPower(double phi_max, int degree) {
+  const double s = 1.0 / phi_max;
+  if (degree == 1) return (Eigen::MatrixXd(2, 2) << 1.0, 0.0, -s, s).finished();
+  return (Eigen::MatrixXd(3, 3) << 1.0, 0.0, 0.0, -2.0 * s, 2.0 * s, 0.0, s * s, -2.0 * s * s, s * s)
+      .finished();
+}
+
 void SetTable1(IdentificationResult& r, double phi_max_v) {
   MrDamperParams& p = r.table1;
   const auto& c = r.curves;
@@ -458,6 +344,7 @@ void SetTable1(IdentificationResult& r, double phi_max_v) {
   p.lambda1_m_per_s = r.lambda1_m_per_s;
   p.f0_n = r.f0_n;
   p.phi_max_v = phi_max_v;
+  p.eta_per_s = r.eta_per_s;
   p.include_offset_force = false;
   try {
     p.Validate();
@@ -494,7 +381,7 @@ void IdentifyPerVoltage(const std::vector<RigSeries>& data, const IdentifyOption
 
   std::vector<double> phis;
   for (const auto& g : groups) {
-    const TanhProblem problem(g, {0.0});
+    TanhProblem problem(g, 1, 1.0, false, options.negative_command);
     const auto bounds = BoundsFor(g, options);
     Eigen::VectorXd lower(problem.Dims()), upper(problem.Dims());
     for (std::size_t p = 0; p < TanhVoltageParams::kCount; ++p) {
@@ -511,8 +398,8 @@ void IdentifyPerVoltage(const std::vector<RigSeries>& data, const IdentifyOption
     }
     fit.phi_v = weighted / static_cast<double>(n);
     fit.bounds = bounds;
-    const FitOutcome outcome =
-        Fit(problem, lower, upper, {fit.phi_v}, options, uniform01, VoltageLabel(fit.phi_v), progress);
+    const FitOutcome outcome = RunFit(problem, lower, upper, options, uniform01,
+                                      VoltageLabel(fit.phi_v), progress);
     for (std::size_t p = 0; p < TanhVoltageParams::kCount; ++p) {
       const Eigen::Index i = problem.Index(p, 0);
       fit.params[p] = outcome.theta[i];
@@ -561,14 +448,11 @@ void IdentifyPerVoltage(const std::vector<RigSeries>& data, const IdentifyOption
 }
 
 void IdentifyDirect(const std::vector<RigSeries>& data, const IdentifyOptions& options,
-                    const Uniform01Fn& uniform01, const IdentifyProgressFn& progress,
-                    IdentificationResult& r) {
-  std::vector<double> phi;
-  std::vector<const RigSeries*> all;
-  for (const RigSeries& s : data) {
-    phi.insert(phi.end(), s.phi_v.begin(), s.phi_v.end());
-    all.push_back(&s);
-  }
+                    double phi_max_v, const Uniform01Fn& uniform01,
+                    const IdentifyProgressFn& progress, IdentificationResult& r) {
+  const std::vector<const RigSeries*> all = SeriesPointers(data);
+  const CommandTrack track(all, phi_max_v, options.negative_command);
+  std::vector<double> phi = track.phi;
   std::sort(phi.begin(), phi.end());
   std::size_t levels = 1;
   double level_start = phi.front();
@@ -583,29 +467,40 @@ void IdentifyDirect(const std::vector<RigSeries>& data, const IdentifyOptions& o
         "identify: direct mode needs data at two or more voltages; all samples are within " +
         std::to_string(options.voltage_tolerance_v) + " V of " + std::to_string(phi.front()) + " V");
   }
-  const double lo = phi.front();
-  const double hi = phi.back();
-  r.nodes_v = levels >= 3 ? std::vector<double>{lo, 0.5 * (lo + hi), hi} : std::vector<double>{lo, hi};
-  r.degree = static_cast<int>(r.nodes_v.size()) - 1;
+  const Eigen::Index points = levels >= 3 ? 3 : 2;
+  r.degree = static_cast<int>(points) - 1;
+  r.lag = options.lag;
 
-  const TanhProblem problem(all, r.nodes_v);
+  TanhProblem problem(all, points, phi_max_v, options.lag, options.negative_command);
+  for (Eigen::Index j = 0; j < points; ++j) r.nodes_v.push_back(problem.PointVoltage(j));
   r.direct_bounds = BoundsFor(all, options);
   Eigen::VectorXd lower(problem.Dims()), upper(problem.Dims());
   for (std::size_t p = 0; p < TanhVoltageParams::kCount; ++p) {
-    for (Eigen::Index j = 0; j < problem.Nodes(); ++j) {
-      lower[problem.Index(p, j)] = r.direct_bounds[p].lower;
-      upper[problem.Index(p, j)] = r.direct_bounds[p].upper;
+    for (Eigen::Index j = 0; j < problem.Points(); ++j) {
+      ParamBounds b = r.direct_bounds[p];
+      // the middle Bernstein coefficient lies beyond the curve's own range (the curve at
+      // φ_max/2 is the mean of b0, b1, b1, b2): twice the span
+      if (points == 3 && j == 1 && p != kLambda1 && p != kF0 && b.lower != b.upper) {
+        const double mid = 0.5 * (b.lower + b.upper), half = b.upper - b.lower;
+        b = {b.lower >= 0.0 ? b.lower : mid - half, mid + half};
+      }
+      lower[problem.Index(p, j)] = b.lower;
+      upper[problem.Index(p, j)] = b.upper;
     }
   }
-  const FitOutcome outcome =
-      Fit(problem, lower, upper, r.nodes_v, options, uniform01, "direct", progress);
+  if (options.lag) {
+    const ParamBounds eta = EtaBounds(all, options);
+    lower[problem.EtaIndex()] = std::log(eta.lower);
+    upper[problem.EtaIndex()] = std::log(eta.upper);
+  }
+  const FitOutcome outcome = RunFit(problem, lower, upper, options, uniform01, "direct", progress);
   r.direct = outcome.stats;
 
-  // node values → power-basis coefficients (exact interpolation of the nodes)
-  const Eigen::MatrixXd a = PolyFitMatrix(r.nodes_v, r.degree);
+  // Bernstein coefficients → power-basis coefficients (exact)
+  const Eigen::MatrixXd a = BernsteinToPower(phi_max_v, r.degree);
   for (std::size_t c = 0; c < kCurves; ++c) {
     std::vector<Eigen::Index> idx;
-    for (Eigen::Index j = 0; j < problem.Nodes(); ++j) idx.push_back(problem.Index(kCurveParam[c], j));
+    for (Eigen::Index j = 0; j < problem.Points(); ++j) idx.push_back(problem.Index(kCurveParam[c], j));
     r.curves[c].name = TanhVoltageParams::kNames[kCurveParam[c]];
     MapCurve(a, outcome.theta(idx), outcome.covariance(idx, idx), r.curves[c]);
   }
@@ -614,9 +509,73 @@ void IdentifyDirect(const std::vector<RigSeries>& data, const IdentifyOptions& o
       std::sqrt(outcome.covariance(problem.Lambda1Index(), problem.Lambda1Index()));
   r.f0_n = outcome.theta[problem.F0Index()];
   r.f0_std_error = std::sqrt(outcome.covariance(problem.F0Index(), problem.F0Index()));
+  if (options.lag) {
+    const Eigen::Index e = problem.EtaIndex();
+    r.eta_per_s = std::exp(outcome.theta[e]);
+    // ln η's standard error → η's (first order)
+    r.eta_std_error = r.eta_per_s * std::sqrt(outcome.covariance(e, e));
+    r.eta_on_bound = outcome.on_bound[static_cast<std::size_t>(e)];
+  }
 }
 
 }  // namespace
+
+std::vector<const RigSeries*> SeriesPointers(const std::vector<RigSeries>& data) {
+  std::vector<const RigSeries*> all;
+  all.reserve(data.size());
+  for (const RigSeries& s : data) all.push_back(&s);
+  return all;
+}
+
+CommandTrack::CommandTrack(const std::vector<const RigSeries*>& data, double phi_max_v,
+                           NegativeCommand negative) {
+  for (const RigSeries* s : data) {
+    const double dt = NominalStep(*s);
+    for (std::size_t i = 0; i < s->size(); ++i) {
+      const double v = negative == NegativeCommand::kAbs ? std::abs(s->phi_v[i]) : s->phi_v[i];
+      phi.push_back(std::clamp(v, 0.0, phi_max_v));
+      const bool restart = i == 0 || s->t_s[i] - s->t_s[i - 1] > 1.5 * dt;
+      step_s.push_back(restart ? 0.0 : dt);
+    }
+  }
+}
+
+std::vector<double> CommandTrack::Filtered(double eta_per_s) const {
+  std::vector<double> u(phi.size());
+  double decay = 1.0, decay_step = -1.0;
+  for (std::size_t i = 0; i < phi.size(); ++i) {
+    if (step_s[i] == 0.0 || eta_per_s <= 0.0) {
+      u[i] = phi[i];
+      continue;
+    }
+    if (step_s[i] != decay_step) {
+      decay_step = step_s[i];
+      decay = std::exp(-eta_per_s * decay_step);
+    }
+    u[i] = phi[i - 1] + (u[i - 1] - phi[i - 1]) * decay;
+  }
+  return u;
+}
+
+double NominalStep(const RigSeries& s) {
+  if (s.report.sample_rate_hz > 0.0) return 1.0 / s.report.sample_rate_hz;
+  if (s.size() < 2) return 0.0;
+  std::vector<double> steps(s.size() - 1);
+  for (std::size_t i = 1; i < s.size(); ++i) steps[i - 1] = s.t_s[i] - s.t_s[i - 1];
+  const auto mid = steps.begin() + static_cast<std::ptrdiff_t>(steps.size() / 2);
+  std::nth_element(steps.begin(), mid, steps.end());
+  return *mid;
+}
+
+double ResolvePhiMax(const std::vector<RigSeries>& data, const IdentifyOptions& options) {
+  if (options.phi_max_v > 0.0) return options.phi_max_v;
+  const std::vector<const RigSeries*> all = SeriesPointers(data);
+  double p = CommandPercentile(all, kRobustCommandFraction);
+  if (options.negative_command == NegativeCommand::kAbs) {
+    p = std::max(p, -CommandPercentile(all, 1.0 - kRobustCommandFraction));
+  }
+  return p > 0.0 ? p : MrDamperParams{}.phi_max_v;
+}
 
 double CurveFit::StdErrorAt(double phi_v) const {
   const std::array<double, 3> b{1.0, phi_v, phi_v * phi_v};
@@ -651,10 +610,11 @@ double RigForce(const TanhVoltageParams& p, double x, double xd, double xdd) noe
          p.f_y_n * Tanh((xd + p.lambda1_m_per_s * Sign(xdd)) * p.lambda2_s_per_m);
 }
 
-std::vector<double> ModelForce(const MrDamperParams& p, const RigSeries& s) {
+std::vector<double> ModelForce(const MrDamperParams& p, const RigSeries& s, NegativeCommand negative) {
+  const std::vector<double> u = CommandTrack({&s}, p.phi_max_v, negative).Filtered(p.eta_per_s);
   std::vector<double> f(s.size());
   for (std::size_t i = 0; i < s.size(); ++i) {
-    f[i] = RigForce(ParamsAtVoltage(p, s.phi_v[i]), s.x_m[i], s.xd_m_per_s[i], s.xdd_m_per_s2[i]);
+    f[i] = RigForce(ParamsAtVoltage(p, u[i]), s.x_m[i], s.xd_m_per_s[i], s.xdd_m_per_s2[i]);
   }
   return f;
 }
@@ -689,11 +649,17 @@ FitQuality CompareForces(const std::vector<double>& measured, const std::vector<
 
 void IdentifyOptions::Validate() const {
   pso.Validate();
+  if (bouc_wen_iterations < 1) throw std::invalid_argument("identify: bouc_wen_iterations must be >= 1");
   if (!(voltage_tolerance_v >= 0.0 && std::isfinite(voltage_tolerance_v))) {
     throw std::invalid_argument("identify: voltage_tolerance_v must be a finite value >= 0");
   }
   if (!(phi_max_v >= 0.0 && phi_max_v <= 24.0)) {
     throw std::invalid_argument("identify: phi_max_v must be in [0, 24] V (0: from the data)");
+  }
+  if (!(eta_bounds.lower > 0.0 && std::isfinite(eta_bounds.upper) &&
+        (eta_bounds.upper == 0.0 || eta_bounds.upper >= eta_bounds.lower))) {
+    throw std::invalid_argument(
+        "identify: the lag bounds must be 0 < lower <= upper (1/s; upper 0: pi x the sample rate)");
   }
   for (const auto& [name, b] : bounds) {
     if (std::find(TanhVoltageParams::kNames.begin(), TanhVoltageParams::kNames.end(), name) ==
@@ -745,17 +711,11 @@ IdentificationResult Identify(const std::vector<RigSeries>& data, const Identify
   r.mode = options.mode == IdentifyMode::kAuto
                ? (varying ? IdentifyMode::kDirect : IdentifyMode::kPerVoltage)
                : options.mode;
+  const double phi_max = ResolvePhiMax(data, options);
   if (r.mode == IdentifyMode::kPerVoltage) {
     IdentifyPerVoltage(data, options, uniform01, progress, r);
   } else {
-    IdentifyDirect(data, options, uniform01, progress, r);
-  }
-  double phi_max = options.phi_max_v;
-  if (phi_max <= 0.0) {
-    for (const RigSeries& s : data) {
-      phi_max = std::max(phi_max, *std::max_element(s.phi_v.begin(), s.phi_v.end()));
-    }
-    if (phi_max <= 0.0) phi_max = MrDamperParams{}.phi_max_v;
+    IdentifyDirect(data, options, phi_max, uniform01, progress, r);
   }
   SetTable1(r, phi_max);
   return r;

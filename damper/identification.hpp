@@ -12,11 +12,13 @@
 //   is least-squares fitted as a quadratic in voltage (Table 1's form; lower degree with
 //   fewer than three voltages) and λ1, f0 are averaged over the voltages (the paper takes
 //   them as constants).
-// direct — for data with a time-varying voltage. The five curves are parameterised by their
-//   values at up to three voltage nodes (lowest, middle, highest voltage of the data; the
-//   same quadratic, but with physical bounds) and fitted together with λ1 and f0 to every
-//   sample at once, PSO then LM as above. No current lag: the voltage column is taken as the
-//   field's voltage.
+// direct — for data with a time-varying voltage. The five curves are quadratics (linear with
+//   two voltage levels) in the field voltage u on [0, φ_max], parameterised by their Bernstein
+//   coefficients (at 0, φ_max/2 and φ_max), and fitted together with λ1, f0 and the command
+//   lag η to every sample at once, PSO then LM as above. Bounds on Bernstein coefficients hold
+//   the curve over the whole of [0, φ_max], so m_f, c_po, f_y and λ2 stay ≥ 0 everywhere.
+//   The field voltage is the command clamped into [0, φ_max] (or |φ| clamped, an option)
+//   through the first-order lag u̇ = −η(u − φ) (CommandTrack); without the lag, u = φ.
 //
 // Standard errors are the usual s²(JᵀJ)⁻¹ at the optimum (white residuals assumed); a
 // direction the data do not constrain shows as an infinite standard error.
@@ -27,6 +29,7 @@
 #include <string_view>
 #include <vector>
 
+#include "damper/least_squares.hpp"
 #include "damper/mr_damper_params.hpp"
 #include "damper/pso.hpp"
 #include "damper/rig_data.hpp"
@@ -55,13 +58,36 @@ struct TanhVoltageParams {
 // Table 1 curves and constants evaluated at φ (not clamped)
 TanhVoltageParams ParamsAtVoltage(const MrDamperParams& p, double phi_v);
 
+// what a command below 0 V does to the field (the driver's current): nothing (clamped to
+// 0 V) or the same as its magnitude
+enum class NegativeCommand { kClamp, kAbs };
+
+// the command of a set of rig series as the damper's field sees it: clamped into [0, φ_max]
+// (after |φ| for kAbs), then filtered by u̇ = −η(u − φ) with the command held between samples
+// (exact for a held command: u ← φ + (u − φ)·e^(−η·dt), dt the series' nominal step); a
+// time gap (a step above 1.5 nominal steps) or a new series restarts the filter settled at the
+// sample's command. η = 0: no lag.
+struct CommandTrack {
+  CommandTrack(const std::vector<const RigSeries*>& data, double phi_max_v, NegativeCommand negative);
+  std::vector<double> phi;      // the clamped command
+  std::vector<double> step_s;   // nominal step before each sample (0: a restart)
+  std::vector<double> Filtered(double eta_per_s) const;
+};
+
+// &data[i] for every i
+std::vector<const RigSeries*> SeriesPointers(const std::vector<RigSeries>& data);
+
+// the nominal sample step of a series: the reader's rate, else the median step
+double NominalStep(const RigSeries& s);
+
 // eq. 7 including the offset f0 (what a rig measures)
 double RigForce(const TanhVoltageParams& p, double x_m, double xd_m_per_s,
                 double xdd_m_per_s2) noexcept;
 
-// the model force at every sample of `s` (Table 1 model at each sample's voltage, or one
-// parameter set)
-std::vector<double> ModelForce(const MrDamperParams& p, const RigSeries& s);
+// the model force at every sample of `s` (Table 1 model at each sample's field voltage, the
+// command through CommandTrack with p.phi_max_v and p.eta_per_s; or one parameter set)
+std::vector<double> ModelForce(const MrDamperParams& p, const RigSeries& s,
+                               NegativeCommand negative = NegativeCommand::kClamp);
 std::vector<double> ModelForce(const TanhVoltageParams& p, const RigSeries& s);
 
 // goodness of fit: NRMSE = RMSE / std(F_meas) (so R² = 1 − NRMSE²), max |error|
@@ -83,13 +109,30 @@ enum class IdentifyMode { kAuto, kPerVoltage, kDirect };
 
 struct IdentifyOptions {
   IdentifyMode mode = IdentifyMode::kAuto;  // auto: direct when any file's voltage varies
-  PsoOptions pso;
+  // the swarm stops early once its best improved by less than 1e-5 (relative) over 50
+  // iterations: LM finishes the job
+  PsoOptions pso = [] {
+    PsoOptions p;
+    p.stall_iterations = 50;
+    p.stall_tolerance = 1e-5;
+    return p;
+  }();
+  // PSO iterations of the Bouc–Wen fit (model_fit.hpp): an evaluation integrates the
+  // hysteresis, 10–20 times a tanh evaluation; its swarm starts with Spencer's damper as one
+  // particle and LM refines the best
+  int bouc_wen_iterations = 75;
   bool refine_lm = true;
   double voltage_tolerance_v = 0.02;  // files within this of each other are one test voltage
   // bounds by parameter name (TanhVoltageParams::kNames) overriding the data-scaled
   // defaults; lower == upper fixes a parameter
   std::map<std::string, ParamBounds, std::less<>> bounds;
-  double phi_max_v = 0.0;  // of the fitted damper; 0: the highest voltage in the data
+  // of the fitted damper; 0: the 99.9th percentile of the commands (a one-sample spike does
+  // not set it)
+  double phi_max_v = 0.0;
+  bool lag = true;  // fit the command lag η (direct mode)
+  ParamBounds eta_bounds{1.0, 0.0};  // 1/s; upper 0: π × the sample rate
+  NegativeCommand negative_command = NegativeCommand::kClamp;
+  ParallelMapFn map;  // evaluates PSO swarms and Jacobian columns (results do not depend on it)
   void Validate() const;
 };
 
@@ -99,19 +142,6 @@ struct IdentifyOptions {
 //   f_y [0, 2 F_span], λ1 [0, 0.05 v], λ2 [1/v, 300/v], f0 [mean F − F_span, mean F + F_span]
 std::array<ParamBounds, TanhVoltageParams::kCount> DefaultBounds(
     const std::vector<const RigSeries*>& data);
-
-// how one optimisation went
-struct FitStats {
-  std::size_t samples = 0;
-  std::size_t free_params = 0;
-  double pso_sse = 0.0;  // N²
-  double sse = 0.0;      // final
-  int pso_iterations = 0;
-  std::int64_t evaluations = 0;
-  bool lm_accepted = false;  // LM improved on the PSO optimum and was kept
-  std::string lm_note;       // what LM did
-  std::vector<std::string> at_bound;  // parameters that ended on a bound
-};
 
 struct VoltageFit {
   double phi_v = 0.0;
@@ -142,14 +172,21 @@ struct IdentificationResult {
   std::array<CurveFit, 5> curves{};               // k_d, c_po, m_f, f_y, lambda2
   double lambda1_m_per_s = 0.0, lambda1_std_error = 0.0;
   double f0_n = 0.0, f0_std_error = 0.0;
-  // direct
+  // direct: the voltages of the Bernstein points (0, φ_max/2, φ_max)
   std::vector<double> nodes_v;
+  bool lag = false;
+  double eta_per_s = 0.0, eta_std_error = 0.0;  // 0: no lag fitted
+  bool eta_on_bound = false;
   std::array<ParamBounds, TanhVoltageParams::kCount> direct_bounds{};
   FitStats direct;
-  // the curves as a damper parameter set (phi_max_v from the options or the data)
+  // the curves as a damper parameter set (phi_max_v from the options or the data; eta_per_s)
   MrDamperParams table1;
   std::string validation_error;  // why table1 is not a usable damper; empty when it is
 };
+
+// φ_max of a fit: the option's, else the 99.9th percentile of the commands (with kAbs, the
+// larger of it and minus the 0.1th percentile), so a one-sample spike does not set it
+double ResolvePhiMax(const std::vector<RigSeries>& data, const IdentifyOptions& options);
 
 // stage: "1.50 V" per voltage or "direct"
 using IdentifyProgressFn = std::function<void(std::string_view stage, const PsoProgress&)>;
@@ -168,5 +205,10 @@ struct EnumNames<damper::IdentifyMode> {
       {damper::IdentifyMode::kAuto, "auto"},
       {damper::IdentifyMode::kDirect, "direct"},
       {damper::IdentifyMode::kPerVoltage, "per_voltage"}};
+};
+template <>
+struct EnumNames<damper::NegativeCommand> {
+  static constexpr std::pair<damper::NegativeCommand, std::string_view> kTable[] = {
+      {damper::NegativeCommand::kAbs, "abs"}, {damper::NegativeCommand::kClamp, "clamp"}};
 };
 }  // namespace seatbench::plant

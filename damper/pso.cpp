@@ -16,7 +16,8 @@ void PsoOptions::Validate() const {
 PsoResult MinimizePso(const std::function<double(const Eigen::VectorXd&)>& objective,
                       const Eigen::VectorXd& lower, const Eigen::VectorXd& upper,
                       const PsoOptions& options, const Uniform01Fn& uniform01,
-                      const PsoProgressFn& progress, const std::vector<Eigen::VectorXd>& initial) {
+                      const PsoProgressFn& progress, const std::vector<Eigen::VectorXd>& initial,
+                      const ParallelMapFn& map) {
   options.Validate();
   const Eigen::Index dims = lower.size();
   if (dims == 0 || upper.size() != dims) {
@@ -36,10 +37,13 @@ PsoResult MinimizePso(const std::function<double(const Eigen::VectorXd&)>& objec
   const Eigen::VectorXd v_max = options.max_velocity_fraction * width;
   const int n = options.swarm_size;
   std::int64_t evaluations = 0;
-  auto evaluate = [&](const Eigen::VectorXd& x) {
-    ++evaluations;
+  auto value_at = [&](const Eigen::VectorXd& x) {
     const double value = objective(x);
     return std::isfinite(value) ? value : std::numeric_limits<double>::infinity();
+  };
+  auto evaluate = [&](const Eigen::VectorXd& x) {
+    ++evaluations;
+    return value_at(x);
   };
 
   // initial swarm: given positions first, the rest uniform in the box
@@ -55,15 +59,32 @@ PsoResult MinimizePso(const std::function<double(const Eigen::VectorXd&)>& objec
   }
   std::vector<Eigen::VectorXd> p_best = x;
   std::vector<double> p_value(n);
+  // synchronous mode: the whole swarm at once through the map
+  std::vector<double> batch(map ? static_cast<std::size_t>(n) : 0);
+  auto evaluate_swarm = [&] {
+    map(batch.size(), [&](std::size_t i) { batch[i] = value_at(x[i]); });
+    evaluations += n;
+  };
+  if (map) evaluate_swarm();
   int g = 0;
   for (int i = 0; i < n; ++i) {
-    p_value[i] = evaluate(x[i]);
+    p_value[i] = map ? batch[static_cast<std::size_t>(i)] : evaluate(x[i]);
     if (p_value[i] < p_value[g]) g = i;
   }
   Eigen::VectorXd g_best = p_best[g];
   double g_value = p_value[g];
   if (progress) progress({0, options.iterations, g_value, g_best, evaluations});
 
+  auto improve = [&](int i, double value) {
+    if (value < p_value[i]) {
+      p_value[i] = value;
+      p_best[i] = x[i];
+      if (value < g_value) {
+        g_value = value;
+        g_best = x[i];
+      }
+    }
+  };
   double window_start_value = g_value;
   int window_start = 0;
   int it = 0;
@@ -83,15 +104,11 @@ PsoResult MinimizePso(const std::function<double(const Eigen::VectorXd&)>& objec
         x[i][d] = xd;
         v[i][d] = vd;
       }
-      const double value = evaluate(x[i]);
-      if (value < p_value[i]) {
-        p_value[i] = value;
-        p_best[i] = x[i];
-        if (value < g_value) {
-          g_value = value;
-          g_best = x[i];
-        }
-      }
+      if (!map) improve(i, evaluate(x[i]));
+    }
+    if (map) {
+      evaluate_swarm();
+      for (int i = 0; i < n; ++i) improve(i, batch[static_cast<std::size_t>(i)]);
     }
     if (progress) progress({it, options.iterations, g_value, g_best, evaluations});
     if (options.stall_iterations > 0 && it - window_start >= options.stall_iterations) {

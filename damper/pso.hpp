@@ -9,6 +9,11 @@
 //   x ← clamp(x + v, lower, upper); a clamped dimension's velocity is set to 0.
 // Particles are evaluated in index order and r1, r2 drawn in a fixed order, so a given
 // uniform stream gives a bitwise-identical run. A dimension with lower == upper is fixed.
+//
+// With a ParallelMapFn the update is synchronous instead: every particle of an iteration
+// moves towards the swarm's best of the previous iteration, the moved swarm is evaluated as
+// one batch (in parallel when the map runs on several threads) and the bests are updated in
+// index order afterwards; the result is the same for any number of threads.
 #include <Eigen/Core>
 #include <cstdint>
 #include <functional>
@@ -21,6 +26,10 @@ namespace seatbench::damper {
 // uniform variates on [0, 1); bench and tests back it with scenarios::Rng::Uniform01
 // (the damper library stays free of scenarios/, see DESIGN.md)
 using Uniform01Fn = std::function<double()>;
+
+// calls fn(i) for every i in [0, n), in any order and on any threads, and returns when all
+// are done (bench backs it with ParallelFor; the damper library has no threads of its own)
+using ParallelMapFn = std::function<void(std::size_t n, const std::function<void(std::size_t)>& fn)>;
 
 struct PsoOptions {
   int swarm_size = 40;
@@ -71,11 +80,14 @@ struct PsoResult {
 
 // minimises `objective` over the box [lower, upper]; a non-finite objective value counts as
 // +inf. `initial` positions (clamped into the box) replace the first random particles.
-// Throws std::invalid_argument on bad bounds or options.
+// With `map` the swarm is updated synchronously and evaluated through it (the objective must
+// then be safe to call from several threads). Throws std::invalid_argument on bad bounds or
+// options.
 PsoResult MinimizePso(const std::function<double(const Eigen::VectorXd&)>& objective,
                       const Eigen::VectorXd& lower, const Eigen::VectorXd& upper,
                       const PsoOptions& options, const Uniform01Fn& uniform01,
                       const PsoProgressFn& progress = {},
-                      const std::vector<Eigen::VectorXd>& initial = {});
+                      const std::vector<Eigen::VectorXd>& initial = {},
+                      const ParallelMapFn& map = {});
 
 }  // namespace seatbench::damper

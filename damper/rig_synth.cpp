@@ -172,14 +172,25 @@ RigSeries SynthesizeRig(const DamperModelParams& model, const SynthExcitation& e
       force.push_back(f);
     }
   };
+  // the field voltage of the tanh and Bingham models: the command through the lag
+  // u̇ = −η(u − φ), the command held over each sample step (exact), settled at the start
+  double u = phi_at(t_start);
+  auto lagged = [&](double phi, double eta_per_s) {
+    if (eta_per_s <= 0.0) return phi;
+    const double now = u;
+    u = phi + (u - phi) * std::exp(-eta_per_s * dt);
+    return now;
+  };
   if (const auto* p = std::get_if<MrDamperParams>(&model)) {
     MrDamperParams full = *p;
     full.include_offset_force = true;
     const MrTanhDamper damper(full);
-    run([&](double, const Kinematics& q, double phi) { return damper.Force(phi, q.x, q.xd, q.xdd); });
+    run([&](double, const Kinematics& q, double phi) {
+      return damper.Force(lagged(phi, full.eta_per_s), q.x, q.xd, q.xdd);
+    });
   } else if (const auto* b = std::get_if<BinghamParams>(&model)) {
     const BinghamDamper damper(*b);
-    run([&](double, const Kinematics& q, double phi) { return damper.Force(phi, q.xd); });
+    run([&](double, const Kinematics& q, double phi) { return damper.Force(lagged(phi, b->eta_per_s), q.xd); });
   } else {
     const BoucWenDamper damper(std::get<BoucWenParams>(model));
     BoucWenDamper::State state = damper.RestState(motion.At(t_start).x, phi_at(t_start));

@@ -92,8 +92,8 @@ CliCommand AddDamperCommand(CLI::App& app) {
       "acceleration_m_per_s2 with --with-derivatives).");
   synth->add_option("--model", c->model, "tanh | bouc_wen | bingham")->capture_default_str();
   synth->add_option("--model-params", c->model_params,
-                    "JSON object of the model's parameters (tanh: also a parameter file with a "
-                    "\"damper\" section, e.g. identify's damper.json)")
+                    "JSON object of the model's parameters, or identify's damper.json (a \"damper\" "
+                    "section for tanh, a \"plant_damper\" section for the others)")
       ->check(CLI::ExistingFile);
   synth->add_option("--excitation", c->excitation, "sine | random (band-limited)")
       ->capture_default_str();

@@ -32,13 +32,15 @@ Json DescribeModel(const damper::DamperModelParams& params) {
 
 // alphabetical
 const std::array kDamperRegistry{
-    DamperModelEntry{"bingham", "Coulomb plus viscous force, linear in the voltage (Stanway 1987)",
+    DamperModelEntry{"bingham", "Coulomb plus viscous force, linear in the voltage (Stanway 1987); "
+                     "eta_per_s > 0: behind the voltage filter du/dt = -eta (u - phi), u integrated with the plant",
                      ParseModel<damper::BinghamParams>, DescribeModel<damper::BinghamParams>},
     DamperModelEntry{"bouc_wen",
                      "modified Bouc-Wen with the voltage filter du/dt = -eta (u - phi) (Spencer 1997); "
                      "internal state (z, y, u) integrated with the plant",
                      ParseModel<damper::BoucWenParams>, DescribeModel<damper::BoucWenParams>},
-    DamperModelEntry{"tanh", "modified hyperbolic tangent, quadratic in the voltage (eq. 7, Table 1)",
+    DamperModelEntry{"tanh", "modified hyperbolic tangent, quadratic in the voltage (eq. 7, Table 1); "
+                     "eta_per_s > 0: behind the voltage filter du/dt = -eta (u - phi), u integrated with the plant",
                      ParseTanh, DescribeModel<damper::MrDamperParams>},
 };
 
@@ -73,6 +75,16 @@ damper::DamperModelParams ParseDamperModel(const Json& j, std::string_view model
     throw std::invalid_argument("--model: " + std::string(e.what()));
   }
   try {
+    // identify's damper.json of a plant damper: {"plant_damper": {"model": ..., "params": ...}}
+    if (j.is_object() && j.contains("plant_damper") && j["plant_damper"].is_object()) {
+      const Json& section = j["plant_damper"];
+      const std::string held = section.value("model", "");
+      if (held != entry->name) {
+        throw std::invalid_argument("the file holds a '" + held + "' damper, not '" +
+                                    std::string(entry->name) + "' (give --model " + held + ")");
+      }
+      return ParseDamperSection(section, "$.plant_damper", {});
+    }
     return entry->parse(j, "$", {});
   } catch (const std::invalid_argument& e) {
     throw std::invalid_argument(source + ": " + e.what());

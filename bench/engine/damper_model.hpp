@@ -37,8 +37,8 @@ const DamperModelEntry& FindDamperModel(std::string_view name);
 const DamperModelEntry& EntryOf(const damper::DamperModelParams& params);
 
 // `model` is a registered name; `j` an object of the model's keys (strict, over the
-// defaults) or, for tanh, a parameter file with a "damper" section (what `seatbench identify`
-// writes). Throws std::invalid_argument naming `source` and the JSON path.
+// defaults), a file with a "plant_damper" section of that model, or, for tanh, a parameter
+// file with a "damper" section (what `seatbench identify` writes). Throws std::invalid_argument naming `source` and the JSON path.
 damper::DamperModelParams ParseDamperModel(const controllers::Json& j, std::string_view model,
                                            const std::string& source);
 

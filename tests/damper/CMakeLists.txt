@@ -4,6 +4,7 @@ seatbench_test_suite(damper
     inverse_model_test.cpp
     forward_models_test.cpp
     identification_test.cpp
+    model_fit_test.cpp
     pso_test.cpp
     rig_data_test.cpp
   LIBS seatbench::damper seatbench::scenarios)

@@ -22,6 +22,18 @@ std::string Slurp(const fs::path& path) {
   return text.str();
 }
 
+// `run --params` with identify's damper.json (checked), then `damper synth --model-params`
+// with it (returned)
+CliResult RunWithIdentified(const fs::path& out, const fs::path& dir) {
+  const CliResult run = RunCli("run --params " + (out / "damper.json").string() +
+                               " --controllers passive --scenarios hil_sine --duration 1.5 --out " +
+                               (dir / "run").string());
+  INFO(run.output);
+  CHECK(run.exit_code == 0);
+  return RunCli("damper synth --model-params " + (out / "damper.json").string() + " --duration 0.1 --out " +
+                (dir / "again.csv").string());
+}
+
 TEST_CASE("damper synth, identify, and run with the identified damper", "[cli][identify]") {
   const fs::path dir = Scratch("identify");
   std::string files;
@@ -48,19 +60,38 @@ TEST_CASE("damper synth, identify, and run with the identified damper", "[cli][i
     CHECK(fs::exists(out / f));
   }
   CHECK_THAT(Slurp(out / "loops/rig_0.csv").substr(0, 200),
-             Contains("velocity_m_per_s") && Contains("force_measured_n") && Contains("force_table1_n"));
+             Contains("velocity_m_per_s") && Contains("force_measured_n") && Contains("force_tanh_n"));
   CHECK_THAT(Slurp(out / "damper.json"), Contains("\"damper\"") && Contains("kd0_n_per_m"));
 
-  const CliResult run = RunCli("run --params " + (out / "damper.json").string() +
-                               " --controllers passive --scenarios hil_sine --duration 1.5 --out " +
-                               (dir / "run").string());
-  INFO(run.output);
-  CHECK(run.exit_code == 0);
-
   // the identified damper also drives synth
-  const CliResult again = RunCli("damper synth --model-params " + (out / "damper.json").string() +
-                                 " --duration 0.1 --out " + (dir / "again.csv").string());
-  CHECK(again.exit_code == 0);
+  CHECK(RunWithIdentified(out, dir).exit_code == 0);
+}
+
+TEST_CASE("identify --model all ranks the models and writes the best as the plant damper",
+          "[cli][identify][ranking]") {
+  const fs::path dir = Scratch("identify_all");
+  const std::string file = (dir / "rig_bw.csv").string();
+  const CliResult synth = RunCli(
+      "damper synth --model bouc_wen --excitation random --amplitude 0.005 --band 0.5,10 "
+      "--duration 2 --voltage-random 0,2.5 --step 0.1 --force-noise 0.01 --seed 3 --out " + file);
+  INFO(synth.output);
+  REQUIRE(synth.exit_code == 0);
+  const fs::path out = dir / "out";
+  const CliResult id = RunCli("identify " + file +
+                              " --model all --holdout-fraction 0.3 --swarm 16 --iterations 25 --bouc-wen-iterations 25 --jobs 2 --out " +
+                              out.string());
+  INFO(id.output);
+  REQUIRE(id.exit_code == 0);
+  CHECK_THAT(id.output, Contains("Models, best first (by held-out NRMSE)") && Contains("| **bouc_wen** |") &&
+                            Contains("## bingham") && Contains("## tanh"));
+  const std::string damper = Slurp(out / "damper.json");
+  CHECK_THAT(damper, Contains("\"plant_damper\"") && Contains("\"bouc_wen\"") && Contains("eta_per_s"));
+  CHECK_THAT(Slurp(out / "loops/rig_bw_held_out.csv").substr(0, 200),
+             Contains("force_tanh_n") && Contains("force_bouc_wen_n") && Contains("force_bingham_n"));
+
+  const CliResult again = RunWithIdentified(out, dir);
+  CHECK(again.exit_code == 2);
+  CHECK_THAT(again.output, Contains("give --model bouc_wen"));
 }
 
 TEST_CASE("identify: bad input exits 2 naming the line or the option", "[cli][identify][bad-input]") {

@@ -220,6 +220,7 @@ TEST_CASE("identify with a time-varying voltage fits the Table 1 curves directly
   IdentifyOptions o = TestOptions();
   o.pso.swarm_size = 40;
   o.pso.iterations = 150;
+  o.lag = false;  // the data have none
   const IdentificationResult r = Run({s}, o, 4);
   REQUIRE(r.mode == IdentifyMode::kDirect);
   CHECK(r.nodes_v.size() == 3);

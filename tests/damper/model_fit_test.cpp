@@ -1,0 +1,182 @@
+// Identification of every damper model with the command lag: a synthetic Bouc–Wen damper
+// with lag is recovered, the model that made the data wins the ranking, the tanh curves stay
+// physical over the whole voltage range, and the PSO's parallel map does not change a result.
+#include "damper/model_fit.hpp"
+
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <thread>
+
+#include "damper/rig_synth.hpp"
+#include "scenarios/rng.hpp"
+
+namespace seatbench::damper {
+namespace {
+
+constexpr double kFitPhiMax = 2.5;
+
+// random stroke 0.5–10 Hz, 5 mm RMS, 1 kHz, a random command level every 0.1 s (a lag of
+// a few ms is visible at each step), force noise 1 % of its RMS
+RigSeries LaggedRig(const DamperModelParams& model, double duration_s, std::uint64_t seed) {
+  scenarios::Rng rng(scenarios::DeriveSeed(seed, "model_fit_test", 0));
+  SynthExcitation e;
+  e.kind = ExcitationKind::kRandom;
+  e.amplitude_m = 0.005;
+  e.duration_s = duration_s;
+  e.sample_rate_hz = 1000.0;
+  e.warmup_s = 0.0;  // from rest, as the fit assumes of a series' start but for y(0) - x(0)
+  SynthVoltage v;
+  v.kind = VoltageKind::kRandom;
+  v.low_v = 0.0;
+  v.high_v = kFitPhiMax;
+  v.step_s = 0.1;
+  SynthNoise n;
+  n.force_fraction = 0.01;
+  RigSeries s = SynthesizeRig(model, e, v, n, RandomSourceOf(rng));
+  s.report.sample_rate_hz = e.sample_rate_hz;
+  return s;
+}
+
+IdentifyOptions Options(int swarm, int iterations) {
+  IdentifyOptions o;
+  o.pso.swarm_size = swarm;
+  o.pso.iterations = iterations;
+  o.bouc_wen_iterations = iterations;
+  o.phi_max_v = kFitPhiMax;
+  return o;
+}
+
+ModelFit FitOne(std::string_view model, const std::vector<RigSeries>& data, const IdentifyOptions& o,
+                std::uint64_t seed) {
+  scenarios::Rng rng(seed);
+  const Uniform01Fn u = [&rng] { return rng.Uniform01(); };
+  if (model == "bouc_wen") return FitBoucWen(data, o, u);
+  if (model == "bingham") return FitBingham(data, o, u);
+  return TanhModelFit(Identify(data, o, u), o.negative_command);
+}
+
+const FittedParam& Param(const ModelFit& f, std::string_view name) {
+  for (const auto& p : f.table) {
+    if (p.name == name) return p;
+  }
+  FAIL("no parameter " << name);
+  return f.table.front();
+}
+
+BoucWenParams LaggedBoucWen() {
+  BoucWenParams p;  // Spencer's damper
+  p.x0_m = 0.0;
+  p.eta_per_s = 120.0;
+  p.phi_max_v = kFitPhiMax;
+  return p;
+}
+
+TEST_CASE("identify recovers a Bouc-Wen damper with command lag within 5 % on every identified parameter",
+          "[damper][identify][bouc_wen]") {
+  const BoucWenParams truth = LaggedBoucWen();
+  const RigSeries s = LaggedRig(truth, 3.0, 7);
+  const ModelFit f = FitOne("bouc_wen", {s}, Options(20, 40), 11);
+  const std::vector<std::pair<std::string_view, double>> want{
+      {"c0a", truth.c0a_n_s_per_m},   {"c0b", truth.c0b_n_s_per_m_v}, {"k0", truth.k0_n_per_m},
+      {"c1a", truth.c1a_n_s_per_m},   {"c1b", truth.c1b_n_s_per_m_v}, {"k1", truth.k1_n_per_m},
+      {"alpha_a", truth.alpha_a_n_per_m}, {"alpha_b", truth.alpha_b_n_per_m_v},
+      {"gamma", truth.gamma_per_m2}, {"beta", truth.beta_per_m2},  {"eta", truth.eta_per_s}};
+  int identified = 0;
+  for (const auto& [name, value] : want) {
+    const FittedParam& p = Param(f, name);
+    // identified: a finite standard error below 5 % of the value, not on a bound
+    const bool ident = !p.on_bound && std::isfinite(p.std_error) && p.std_error < 0.05 * std::abs(p.value);
+    INFO(name << " = " << p.value << " +- " << p.std_error << " (true " << value << ")");
+    if (!ident) continue;
+    ++identified;
+    CHECK(std::abs(p.value - value) <= 0.05 * std::abs(value));
+  }
+  CHECK(identified >= 6);
+  const FittedParam& eta = Param(f, "eta");
+  CHECK(std::abs(eta.value - truth.eta_per_s) <= 0.05 * truth.eta_per_s);
+  CHECK(f.validation_error.empty());
+  CHECK(CompareForces(s.force_n, PredictForce(f, s)).nrmse < 0.02);
+}
+
+TEST_CASE("identify --model all: the model that made the data ranks first on held-out data",
+          "[damper][identify][ranking]") {
+  MrDamperParams tanh;
+  tanh.eta_per_s = 80.0;
+  BinghamParams bingham;
+  bingham.eta_per_s = 80.0;
+  const std::vector<std::pair<std::string_view, DamperModelParams>> makers{
+      {"tanh", tanh}, {"bouc_wen", LaggedBoucWen()}, {"bingham", bingham}};
+  for (const auto& [maker, params] : makers) {
+    const RigSeries fit = LaggedRig(params, 2.0, 21);
+    const RigSeries check = LaggedRig(params, 1.0, 22);
+    std::map<std::string, double> nrmse;
+    for (const std::string_view model : {"tanh", "bouc_wen", "bingham"}) {
+      const ModelFit f = FitOne(model, {fit}, Options(20, 30), 5);
+      nrmse[std::string(model)] = CompareForces(check.force_n, PredictForce(f, check)).nrmse;
+    }
+    INFO("data from " << maker << ": tanh " << nrmse["tanh"] << ", bouc_wen " << nrmse["bouc_wen"]
+                      << ", bingham " << nrmse["bingham"]);
+    for (const auto& [model, value] : nrmse) {
+      if (model != maker) CHECK(nrmse[std::string(maker)] < value);
+    }
+  }
+}
+
+TEST_CASE("identify: the tanh curves are physical over the whole voltage range, not only at nodes",
+          "[damper][identify][physical]") {
+  // the fluid inertia is zero and the noise large: an unconstrained quadratic of m_f dips
+  // below zero somewhere; the Bernstein bounds keep it >= 0 everywhere
+  MrDamperParams truth;
+  truth.mf2_kg_per_v2 = truth.mf1_kg_per_v = truth.mf0_kg = 0.0;
+  scenarios::Rng rng(scenarios::DeriveSeed(3, "model_fit_test_physical", 0));
+  SynthExcitation e;
+  e.kind = ExcitationKind::kRandom;
+  e.duration_s = 4.0;
+  SynthVoltage v;
+  v.kind = VoltageKind::kRandom;
+  v.step_s = 0.25;
+  SynthNoise n;
+  n.force_fraction = 0.05;
+  const RigSeries s = SynthesizeRig(truth, e, v, n, RandomSourceOf(rng));
+  IdentifyOptions o = Options(30, 100);
+  o.lag = false;
+  scenarios::Rng fit_rng(2);
+  const IdentificationResult r = Identify({s}, o, [&fit_rng] { return fit_rng.Uniform01(); });
+  CHECK(r.validation_error.empty());
+  double lowest = INFINITY;
+  for (int k = 0; k <= 1000; ++k) lowest = std::min(lowest, r.curves[2].At(kFitPhiMax * k / 1000));
+  CHECK(lowest >= -1e-12);
+  // the constraint is active: a Bernstein point of m_f sits on its bound
+  bool mf_on_bound = false;
+  for (const auto& b : r.direct.at_bound) mf_on_bound = mf_on_bound || b.starts_with("m_f@");
+  CHECK(mf_on_bound);
+}
+
+TEST_CASE("identify: the result does not depend on how many threads evaluate the swarm",
+          "[damper][identify][parallel]") {
+  MrDamperParams truth;
+  truth.eta_per_s = 60.0;
+  const RigSeries s = LaggedRig(truth, 2.0, 31);
+  IdentifyOptions serial = Options(20, 20);
+  IdentifyOptions threaded = serial;
+  threaded.map = [](std::size_t n, const std::function<void(std::size_t)>& fn) {
+    std::vector<std::thread> threads;
+    for (std::size_t t = 0; t < 3; ++t) {
+      threads.emplace_back([&, t] {
+        for (std::size_t i = t; i < n; i += 3) fn(i);
+      });
+    }
+    for (auto& th : threads) th.join();
+  };
+  serial.map = [](std::size_t n, const std::function<void(std::size_t)>& fn) {
+    for (std::size_t i = n; i-- > 0;) fn(i);  // reverse order
+  };
+  const ModelFit a = FitOne("tanh", {s}, serial, 9);
+  const ModelFit b = FitOne("tanh", {s}, threaded, 9);
+  REQUIRE(a.table.size() == b.table.size());
+  for (std::size_t i = 0; i < a.table.size(); ++i) CHECK(a.table[i].value == b.table[i].value);
+  CHECK(a.stats.sse == b.stats.sse);
+}
+
+}  // namespace
+}  // namespace seatbench::damper
