@@ -350,6 +350,22 @@ void SetTable1(IdentificationResult& r, double phi_max_v) {
     p.Validate();
   } catch (const std::invalid_argument& e) {
     r.validation_error = e.what();
+    // where each curve that must stay >= 0 is lowest, and the remedy
+    for (const std::size_t curve : {1u, 2u, 3u, 4u}) {  // c_po, m_f, f_y, lambda2
+      const CurveFit& cv = r.curves[curve];
+      double lowest = kInfinity, at = 0.0;
+      for (int k = 0; k <= 1000; ++k) {
+        const double phi = phi_max_v * k / 1000;
+        if (cv.At(phi) < lowest) lowest = cv.At(phi), at = phi;
+      }
+      if (lowest >= 0.0) continue;
+      char buf[160];
+      std::snprintf(buf, sizeof buf, "; %s has its minimum %.4g at %.3g V", std::string(cv.name).c_str(), lowest, at);
+      r.validation_error += buf;
+    }
+    r.validation_error +=
+        " (the default bounds keep these curves >= 0 over [0, phi_max] in direct mode: drop a --bound "
+        "that lets one go negative; per voltage, fit more voltages or use --mode direct)";
   }
 }
 

@@ -217,12 +217,15 @@ struct Ranked {
   std::size_t free_params;
 };
 
-// the force-velocity loops of the first second (or less) of a file: measured and each model
+constexpr double kLoopFigureS = 0.3;  // a random test's loops blur beyond a few tenths of a second
+
+// the force-velocity and force-displacement loops of the start of a file: measured and each model
 std::optional<std::string> LoopFigure(const std::string& loop_csv, const std::vector<std::string>& models,
                                       const dm::RigSeries& s) {
-  const double t_end = s.t_s.front() + std::min(1.0, s.t_s.back() - s.t_s.front());
+  const double t_end = s.t_s.front() + std::min(kLoopFigureS, s.t_s.back() - s.t_s.front());
   std::ostringstream gp;
-  gp << "set terminal pngcairo size 1200,500 font ',10'\nset output 'loops.png'\nset datafile separator ','\n"
+  gp << "set terminal pngcairo noenhanced size 1200,500 font ',10'\nset output 'loops.png'\n"
+     << "set datafile separator ','\n"
      << "set key outside right\nset grid\nset multiplot layout 1,2 title 'force loops, " << Stem(s.source)
      << ", first " << FormatNum(t_end - s.t_s.front(), "%.2g") << " s'\n"
      << "set xlabel 'velocity (m/s)'\nset ylabel 'force (N)'\n";
@@ -643,7 +646,7 @@ int RunIdentify(IdentifyCli& c) {
     md << "\n";
   }
   md << "\nForce loops (measured and every model) in `loops/*.csv`"
-     << (figure ? "; `loops.png` shows the first second of the last file." : ".") << "\n\n";
+     << (figure ? "; `loops.png` shows the first 0.3 s of the last file." : ".") << "\n\n";
   if (usable) {
     md << "`damper.json` holds the " << chosen.model << " damper: `seatbench run --params damper.json` uses it"
        << (chosen.model == "tanh" ? " in the plant and in the control model.\n"

@@ -150,6 +150,15 @@ TEST_CASE("identify: the tanh curves are physical over the whole voltage range, 
   bool mf_on_bound = false;
   for (const auto& b : r.direct.at_bound) mf_on_bound = mf_on_bound || b.starts_with("m_f@");
   CHECK(mf_on_bound);
+
+  SECTION("bounds that let m_f go negative give the unconstrained, non-physical optimum, refused") {
+    o.bounds["m_f"] = {-5.0, 5.0};
+    scenarios::Rng loose_rng(2);
+    const IdentificationResult loose = Identify({s}, o, [&loose_rng] { return loose_rng.Uniform01(); });
+    CHECK(loose.direct.sse < r.direct.sse);  // the constraint cost something
+    CHECK_THAT(loose.validation_error, Catch::Matchers::Contains("m_f has its minimum") &&
+                                           Catch::Matchers::Contains("drop a --bound"));
+  }
 }
 
 TEST_CASE("identify: the result does not depend on how many threads evaluate the swarm",
@@ -176,6 +185,53 @@ TEST_CASE("identify: the result does not depend on how many threads evaluate the
   REQUIRE(a.table.size() == b.table.size());
   for (std::size_t i = 0; i < a.table.size(); ++i) CHECK(a.table[i].value == b.table[i].value);
   CHECK(a.stats.sse == b.stats.sse);
+}
+
+}  // namespace
+}  // namespace seatbench::damper
+
+namespace seatbench::damper {
+namespace {
+
+// two threads for the swarm (the result does not depend on it)
+void TwoThreads(std::size_t n, const std::function<void(std::size_t)>& fn) {
+  std::thread other([&] {
+    for (std::size_t i = 1; i < n; i += 2) fn(i);
+  });
+  for (std::size_t i = 0; i < n; i += 2) fn(i);
+  other.join();
+}
+
+TEST_CASE("identify on real rig data: the lag matters and Bouc-Wen predicts held-out force best",
+          "[damper][identify][real]") {
+  // 5 s of Dyke's NEES white-noise test of a prototype MR damper, every third sample
+  // (tests/data/rig/README.md); the last 30 % is held out
+  RigCsvOptions csv;
+  const RigSeries file = ReadRigCsv(std::string(SEATBENCH_TEST_DATA_DIR) + "/rig/nees_ranran50_excerpt.csv", csv);
+  auto [fitted, held_out] = SplitTail(file, 0.3);
+  IdentifyOptions o;
+  o.map = TwoThreads;
+  std::map<std::string, double> nrmse;
+  for (const std::string_view model : {"tanh", "bouc_wen", "bingham"}) {
+    nrmse[std::string(model)] =
+        CompareForces(held_out.force_n, PredictForce(FitOne(model, {fitted}, o, 1), held_out)).nrmse;
+  }
+  IdentifyOptions no_lag = o;
+  no_lag.lag = false;
+  const double tanh_no_lag =
+      CompareForces(held_out.force_n, PredictForce(FitOne("tanh", {fitted}, no_lag, 1), held_out)).nrmse;
+  INFO("held-out NRMSE: tanh " << nrmse["tanh"] << " (no lag " << tanh_no_lag << "), bouc_wen "
+                               << nrmse["bouc_wen"] << ", bingham " << nrmse["bingham"]);
+  // the damper lags its command (time constant ~8 ms): without the lag the tanh model
+  // misses a third of what it explains with it (measured 0.315 against 0.200)
+  CHECK(nrmse["tanh"] < 0.75 * tanh_no_lag);
+  // the hysteresis model predicts best, then tanh, then Bingham (no pre-yield branch)
+  CHECK(nrmse["bouc_wen"] < nrmse["tanh"]);
+  CHECK(nrmse["tanh"] < nrmse["bingham"]);
+  // an independent Bouc-Wen + lag fit of this damper reaches about 0.18 held out on another
+  // test of the series; this excerpt measures 0.164: a fit worse than the independent one
+  // fails
+  CHECK(nrmse["bouc_wen"] < 0.18);
 }
 
 }  // namespace
