@@ -351,7 +351,7 @@ void SetTable1(IdentificationResult& r, double phi_max_v) {
   } catch (const std::invalid_argument& e) {
     r.validation_error = e.what();
     // where each curve that must stay >= 0 is lowest, and the remedy
-    for (const std::size_t curve : {1u, 2u, 3u, 4u}) {  // c_po, m_f, f_y, lambda2
+    for (const std::size_t curve : {0u, 1u, 2u, 3u, 4u}) {
       const CurveFit& cv = r.curves[curve];
       double lowest = kInfinity, at = 0.0;
       for (int k = 0; k <= 1000; ++k) {
@@ -696,7 +696,7 @@ void IdentifyOptions::Validate() const {
 std::array<ParamBounds, TanhVoltageParams::kCount> DefaultBounds(
     const std::vector<const RigSeries*>& data) {
   const DataScale s = Scale(data);
-  return {{{-s.f_span / s.x_span, 3.0 * s.f_span / s.x_span},
+  return {{{0.0, 3.0 * s.f_span / s.x_span},
            {0.0, 3.0 * s.f_span / s.v_max},
            {0.0, s.f_span / s.a_max},
            {0.0, 2.0 * s.f_span},

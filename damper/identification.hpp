@@ -138,7 +138,7 @@ struct IdentifyOptions {
 
 // the data-scaled default bounds for a set of samples, with F_span = max|F − mean F|,
 // x_span = max|x − mean x|, v = max|ẋ|, a = max|ẍ|:
-//   k_d [−F_span/x_span, 3 F_span/x_span], c_po [0, 3 F_span/v], m_f [0, F_span/a],
+//   k_d [0, 3 F_span/x_span] (SPEC §3.5: every curve ≥ 0), c_po [0, 3 F_span/v], m_f [0, F_span/a],
 //   f_y [0, 2 F_span], λ1 [0, 0.05 v], λ2 [1/v, 300/v], f0 [mean F − F_span, mean F + F_span]
 std::array<ParamBounds, TanhVoltageParams::kCount> DefaultBounds(
     const std::vector<const RigSeries*>& data);

@@ -137,7 +137,7 @@ FitScale FitScaleOf(const std::vector<const RigSeries*>& data, const IdentifyOpt
   s.f_mean = 0.5 * (b[6].lower + b[6].upper);
   s.f_span = 0.5 * (b[6].upper - b[6].lower);
   s.v_max = 3.0 * s.f_span / b[1].upper;
-  s.x_span = -s.f_span / b[0].lower;
+  s.x_span = s.f_span / (b[0].upper / 3.0);
   s.phi_max = phi_max;
   double step = std::numeric_limits<double>::infinity();
   for (const RigSeries* r : data) step = std::min(step, NominalStep(*r));

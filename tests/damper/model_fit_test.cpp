@@ -4,6 +4,8 @@
 #include "damper/model_fit.hpp"
 
 #include <catch2/catch.hpp>
+
+using Catch::Matchers::WithinRel;
 #include <cmath>
 #include <thread>
 
@@ -159,6 +161,26 @@ TEST_CASE("identify: the tanh curves are physical over the whole voltage range, 
     CHECK_THAT(loose.validation_error, Catch::Matchers::Contains("m_f has its minimum") &&
                                            Catch::Matchers::Contains("drop a --bound"));
   }
+}
+
+TEST_CASE("the field voltage: commands clamped into [0, phi_max] (or their magnitude), lagged, restarted at gaps",
+          "[damper][identify][command]") {
+  RigSeries s;
+  s.t_s = {0.0, 0.001, 0.002, 0.003, 0.010, 0.011};  // a gap before the fifth sample
+  s.phi_v = {-0.4, 2.0, 3.0, 1.0, -0.2, 1.0};
+  s.report.sample_rate_hz = 1000.0;
+  const std::vector<double> clamped = CommandTrack({&s}, 2.5, NegativeCommand::kClamp).phi;
+  CHECK(clamped == std::vector<double>{0.0, 2.0, 2.5, 1.0, 0.0, 1.0});
+  const std::vector<double> magnitude = CommandTrack({&s}, 2.5, NegativeCommand::kAbs).phi;
+  CHECK(magnitude == std::vector<double>{0.4, 2.0, 2.5, 1.0, 0.2, 1.0});
+  const double eta = 300.0, decay = std::exp(-eta * 0.001);
+  const std::vector<double> u = CommandTrack({&s}, 2.5, NegativeCommand::kClamp).Filtered(eta);
+  CHECK(u[0] == 0.0);                                              // settled at the first command
+  CHECK_THAT(u[1], WithinRel(0.0 + (0.0 - 0.0) * decay, 1e-15));   // the 0 V command held over the step
+  CHECK_THAT(u[2], WithinRel(2.0 + (u[1] - 2.0) * decay, 1e-15));
+  CHECK_THAT(u[3], WithinRel(2.5 + (u[2] - 2.5) * decay, 1e-15));
+  CHECK(u[4] == 0.0);                                              // restarted after the gap
+  CHECK(CommandTrack({&s}, 2.5, NegativeCommand::kClamp).Filtered(0.0) == clamped);  // no lag
 }
 
 TEST_CASE("identify: the result does not depend on how many threads evaluate the swarm",
