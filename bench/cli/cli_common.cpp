@@ -69,6 +69,8 @@ Config LoadJobConfig(const JobOptions& o, Config base) {
     }
     config.origins["simulation.duration_s"] = {plant::Provenance::kAssumed, "command line --duration"};
   }
+  const std::string short_window = AnalysisWindowWarning(config.spec.sim, config.analysis);
+  if (!short_window.empty()) std::cerr << "warning: " << short_window << "\n";
   return config;
 }
 
@@ -87,10 +89,10 @@ std::vector<sc::ActuationLayer> ParseLayers(const std::vector<std::string>& name
 
 ProgressFn StderrProgress() {
   const auto start = std::chrono::steady_clock::now();
-  return [start](std::size_t done, std::size_t total, const RunRecord& r) {
+  return [start, remaining = RemainingTime()](std::size_t done, std::size_t total, const RunRecord& r) mutable {
     const double elapsed =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    const double eta = elapsed / static_cast<double>(done) * static_cast<double>(total - done);
+    const double eta = remaining(done, total, elapsed);
     std::fprintf(stderr, "[%zu/%zu] %s on %s (%s, seed %llu): %.2f s%s | elapsed %.1f s, ~%.1f s left\n",
                  done, total, r.controller.c_str(), r.scenario.c_str(),
                  std::string(plant::EnumToString(r.layer)).c_str(),

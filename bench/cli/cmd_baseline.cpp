@@ -3,6 +3,7 @@
 #include <filesystem>
 #include <iostream>
 #include <memory>
+#include <thread>
 
 #include "bench/results/atomic_output.hpp"
 #include "bench/regression/baseline.hpp"
@@ -14,8 +15,8 @@ namespace seatbench::bench {
 namespace {
 
 // runs the baseline jobs; a diverged run makes the results unusable as a baseline
-BaselineRun RunJobsOrThrow(bool quiet) {
-  BaselineRun run = RunBaseline(quiet ? ProgressFn{} : StderrProgress());
+BaselineRun RunJobsOrThrow(bool quiet, int jobs) {
+  BaselineRun run = RunBaseline(quiet ? ProgressFn{} : StderrProgress(), jobs);
   if (run.diverged > 0) {
     std::cerr << run.diverged << " run(s) diverged; their messages:\n";
     for (const auto& [job, doc] : run.results) {
@@ -35,6 +36,7 @@ CliCommand AddBaselineCommand(CLI::App& app) {
     std::string baseline_dir = kDefaultBaselineDir;
     ComparisonOptions options;
     bool quiet = false;
+    int jobs = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   };
   auto st = std::make_shared<State>();
   CLI::App* cmd = app.add_subcommand(
@@ -62,20 +64,25 @@ CliCommand AddBaselineCommand(CLI::App& app) {
   check->add_option("--out", st->out_dir, "also write the fresh results here");
   AddComparisonOptions(*check, st->options);
 
-  for (CLI::App* sub : {run, update, check}) sub->add_flag("--quiet", st->quiet, "no progress lines");
+  for (CLI::App* sub : {run, update, check}) {
+    sub->add_flag("--quiet", st->quiet, "no progress lines");
+    sub->add_option("--jobs", st->jobs, "runs simulated in parallel (results do not depend on it)")
+        ->check(CLI::Range(1, 256))
+        ->capture_default_str();
+  }
 
   return {cmd, [st, run, update]() -> int {
             // the repository's baseline when run from another folder
             if (st->baseline_dir == kDefaultBaselineDir) st->baseline_dir = RepositoryPath(st->baseline_dir);
             if (run->parsed()) {
-              const BaselineRun r = RunJobsOrThrow(st->quiet);
+              const BaselineRun r = RunJobsOrThrow(st->quiet, st->jobs);
               WriteResultsDir(st->out_dir, r.files);
               std::cerr << "wrote " << st->out_dir << "\n";
               return r.diverged > 0 ? 1 : 0;
             }
             if (update->parsed()) {
               const Tolerances tolerances = LoadComparisonTolerances(st->options);
-              const BaselineRun r = RunJobsOrThrow(st->quiet);
+              const BaselineRun r = RunJobsOrThrow(st->quiet, st->jobs);
               if (r.diverged > 0) {
                 std::cerr << "baseline not written: a baseline must not contain diverged runs\n";
                 return 1;
@@ -94,7 +101,7 @@ CliCommand AddBaselineCommand(CLI::App& app) {
             // check
             const Tolerances tolerances = LoadComparisonTolerances(st->options);
             const ResultSet baseline = LoadResultSet(st->baseline_dir);
-            const BaselineRun r = RunJobsOrThrow(st->quiet);
+            const BaselineRun r = RunJobsOrThrow(st->quiet, st->jobs);
             if (!st->out_dir.empty()) WriteResultsDir(st->out_dir, r.files);
             const int status = ReportComparison(Compare(baseline, r.results, tolerances), st->options);
             if (status != 0 && !st->options.json) {

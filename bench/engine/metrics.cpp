@@ -1,6 +1,7 @@
 #include "bench/engine/metrics.hpp"
 
 #include <algorithm>
+#include <sstream>
 #include <cmath>
 #include <limits>
 #include <cstdio>
@@ -127,6 +128,20 @@ std::string BandRmsKey(const Band& band) {
     return text;
   };
   return "seat_accel_band_" + edge(band.lo_hz) + "_" + edge(band.hi_hz) + "hz_rms_m_per_s2";
+}
+
+std::string AnalysisWindowWarning(const SimulationParams& sim, const AnalysisParams& analysis) {
+  const double window = sim.duration_s - sim.settle_s;
+  const double segment = analysis.psd_segment_length * sim.dt_ctrl_s;
+  if (window >= segment) return {};
+  std::ostringstream out;
+  out << "the analysis window is " << window << " s (duration_s " << sim.duration_s << " - settle_s "
+      << sim.settle_s << "), shorter than one PSD segment (" << analysis.psd_segment_length << " samples = "
+      << segment << " s): the PSD and the band r.m.s. (4-12 Hz) come from one " << window
+      << " s segment, df = " << 1.0 / std::max(window, sim.dt_ctrl_s) << " Hz";
+  if (window < 1.0) out << "; MTVV (1 s running r.m.s.) is taken over less than its 1 s window";
+  out << ". Give --duration of at least " << sim.settle_s + segment << " s for the full resolution.";
+  return out.str();
 }
 
 analysis::Psd SeatAccelPsd(const Series& series, const SimulationParams& sim,

@@ -71,6 +71,11 @@ analysis::Psd SeatAccelPsd(const Series& series, const SimulationParams& sim,
 // comfort class index; band RMS in 4–12 Hz and the configured bands; with end stops on,
 // their impact count (entries into a stop), peak force, contact time (% of t ≥ settle_s)
 // and the peak stroke in % of the free stroke, all from the stroke at the controller rate
+// what a short analysis window (duration − settle) does to the metrics, or empty: below one
+// PSD segment the PSD and band r.m.s. come from one shortened segment (coarser Δf); below
+// 1 s MTVV's 1 s running r.m.s. never fills
+std::string AnalysisWindowWarning(const SimulationParams& sim, const AnalysisParams& analysis);
+
 Metrics ComputeRunMetrics(const RunOutput& run, const SimulationParams& sim, double phi_max_v,
                           const AnalysisParams& analysis = {}, const plant::EndStopParams& end_stops = {});
 

@@ -4,6 +4,7 @@
 #include <compare>
 #include <cstdint>
 #include <functional>
+#include <optional>
 #include <map>
 #include <string>
 #include <string_view>
@@ -50,5 +51,18 @@ std::string RunLabel(const RunRecord& record);
 // parallel); `last` carries the run's series even when the matrix does not keep them
 // (they are dropped after the call)
 using ProgressFn = std::function<void(std::size_t done, std::size_t total, const RunRecord& last)>;
+
+// the seconds a job has left at this process's pace: the runs already done at the first
+// report but the one just finished (kept by --resume) took none of the elapsed time
+class RemainingTime {
+ public:
+  double operator()(std::size_t done, std::size_t total, double elapsed_s) {
+    if (!before_) before_ = done - 1;
+    return elapsed_s / static_cast<double>(done - *before_) * static_cast<double>(total - done);
+  }
+
+ private:
+  std::optional<std::size_t> before_;
+};
 
 }  // namespace seatbench::bench

@@ -48,7 +48,7 @@ constexpr const char* kReadme =
 
 }  // namespace
 
-BaselineRun RunBaseline(const ProgressFn& progress) {
+BaselineRun RunBaseline(const ProgressFn& progress, int jobs) {
   BaselineRun out;
   out.files["README.md"] = kReadme;
   for (const BaselineJob& job : BaselineJobs()) {
@@ -57,7 +57,7 @@ BaselineRun RunBaseline(const ProgressFn& progress) {
     config.spec.Validate();
     // the parts as the blocks of one matrix: a run two parts share is kept once
     const std::vector<RunRecord> records =
-        RunMatrixDefinition(config, MatrixDefinition{job.name, {}, job.parts}, false, 1, progress);
+        RunMatrixDefinition(config, MatrixDefinition{job.name, {}, job.parts}, false, jobs, progress);
     std::vector<std::string> controllers;
     std::vector<std::string> scenarios;
     for (const MatrixSpec& part : job.parts) {

@@ -33,6 +33,7 @@ struct BaselineRun {
 };
 
 // runs every job (a few seconds in Release)
-BaselineRun RunBaseline(const ProgressFn& progress = {});
+// `jobs` runs in parallel (the results do not depend on it)
+BaselineRun RunBaseline(const ProgressFn& progress = {}, int jobs = 1);
 
 }  // namespace seatbench::bench

@@ -120,6 +120,8 @@ std::vector<HistoryEntry> UpsertHistory(std::vector<HistoryEntry> entries, Histo
   const auto it = std::find_if(entries.begin(), entries.end(),
                                [&](const HistoryEntry& old) { return old.revision == e.revision; });
   if (it != entries.end()) {
+    // the same revision again: its runs replace theirs, another job's runs stay
+    for (auto& [label, metrics] : it->runs) e.runs.try_emplace(label, std::move(metrics));
     *it = std::move(e);
   } else {
     entries.push_back(std::move(e));

@@ -2,7 +2,8 @@
 // The metric history (results/history.jsonl): one JSON line per git revision with the
 // key metrics of a result set, appended by `seatbench history append` and shown as a
 // trend table by `seatbench history show`. Appending a revision that is already there
-// replaces its line, so re-running a revision does not grow the file.
+// merges into its line (the job's runs replace their earlier values, another job's stay), so
+// re-running a revision does not grow the file and a second job at it loses nothing.
 #include <map>
 #include <string>
 #include <vector>
@@ -39,7 +40,8 @@ HistoryEntry ParseHistoryEntry(const Json& j, const std::string& where);
 // every entry of the file in order; a missing file is an empty history
 std::vector<HistoryEntry> LoadHistory(const std::string& path);
 
-// `entries` with `e` appended, or in place of the entry of the same revision
+// `entries` with `e` appended, or merged into the entry of the same revision (e's runs
+// replace the same runs there; the runs of another job are kept)
 std::vector<HistoryEntry> UpsertHistory(std::vector<HistoryEntry> entries, HistoryEntry e);
 
 // rewrites the file atomically (temporary sibling, then rename)

@@ -739,7 +739,8 @@ HtmlReport RenderHtmlReport(const Config& config, const std::vector<RunRecord>& 
   }
   h << "<section id=\"definitions\">\n<h2>Definitions</h2>\n<ul>\n"
     << "<li>Every metric is taken over t ≥ settle_s; tables show means over the repetitions of a random "
-       "road, reductions are against passive on the same road (positive: lower than passive).</li>\n"
+       "road, reductions are against passive on the same road (positive: lower than passive). "
+       "The Paper tables' \"mean abs\" column is the mean of |x| (the paper's Tables 3-5 \"Mean\").</li>\n"
     << "<li>a_w: r.m.s. of the ISO 2631-1 Wk-weighted seat acceleration; MTVV: maximum of its running "
        "r.m.s. (τ = 1 s); VDV = (∫ a_w⁴ dt)^¼, not divided by the duration; the basic method suffices "
        "while MTVV/a_w ≤ 1.5 and VDV/(a_w T^¼) ≤ 1.75.</li>\n"

@@ -84,7 +84,7 @@ std::string PaperTables(const std::vector<RunRecord>& records) {
     out << "\n\n";
     for (const SignalTable& t : kTables) {
       out << "### " << t.title << " (" << t.unit << ")\n\n";
-      out << "| controller | Max | Min | Mean | RMS | RMS reduction % |\n";
+      out << "| controller | Max | Min | mean abs | RMS | RMS reduction % |\n";
       out << "|---|---|---|---|---|---|\n";
       const std::string p = std::string(t.prefix) + "_";
       const std::string u = std::string("_") + t.unit_suffix;
@@ -143,7 +143,7 @@ std::string ReproduceTables(const std::vector<RunRecord>& records, const std::st
   for (const auto layer : layers) {
     out << "## " << scenario << " — layer " << LayerName(layer) << " vs the paper\n\n";
     out << "### Table 4: seat velocity (m/s), ours / paper / gap %\n\n";
-    out << "| controller | Max | Min | Mean | RMS | RMS reduction % (gap in points) |\n";
+    out << "| controller | Max | Min | mean abs | RMS | RMS reduction % (gap in points) |\n";
     out << "|---|---|---|---|---|---|\n";
     for (const PaperRow& row : kPaperRows) {
       const auto it = groups.find(GroupKey{scenario, layer, row.controller});

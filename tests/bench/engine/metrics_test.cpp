@@ -179,3 +179,17 @@ TEST_CASE("a run that logs only its metrics' signals has the same metrics", "[me
     }
   }
 }
+
+TEST_CASE("a short analysis window is named with the metrics it coarsens", "[metrics][bad-input]") {
+  seatbench::bench::SimulationParams sim;
+  const seatbench::bench::AnalysisParams analysis;  // 4096-sample segment: 4.096 s at 1 kHz
+  sim.duration_s = 20.0;
+  CHECK(seatbench::bench::AnalysisWindowWarning(sim, analysis).empty());
+  sim.duration_s = 1.001;  // 1 ms after the settle
+  const std::string w = seatbench::bench::AnalysisWindowWarning(sim, analysis);
+  CHECK_THAT(w, Catch::Matchers::Contains("0.001 s") && Catch::Matchers::Contains("PSD") &&
+                    Catch::Matchers::Contains("MTVV") && Catch::Matchers::Contains("at least 5.096 s"));
+  sim.duration_s = 3.0;  // 2 s: the PSD is coarse, MTVV is fine
+  CHECK_THAT(seatbench::bench::AnalysisWindowWarning(sim, analysis),
+             !Catch::Matchers::Contains("MTVV") && Catch::Matchers::Contains("df = 0.5 Hz"));
+}

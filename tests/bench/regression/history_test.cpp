@@ -1,4 +1,4 @@
-// The metric history: key metrics only, one line per revision (re-appending replaces),
+// The metric history: key metrics only, one line per revision (re-appending merges),
 // strict reading, and the trend table.
 #include <catch2/catch.hpp>
 #include <filesystem>
@@ -26,7 +26,7 @@ sb::ResultSet Results(const std::string& revision, double rms) {
 
 }  // namespace
 
-TEST_CASE("history keeps key metrics, one entry per revision", "[history]") {
+TEST_CASE("history keeps key metrics, one entry per revision, every job's runs in it", "[history]") {
   const sb::HistoryEntry a = sb::MakeHistoryEntry(Results("aaaaaaaaaa", 0.5), "s.json", "2025-01-01T00:00:00Z");
   REQUIRE(a.runs.count("ci: paper_road/smc/mr/rep0") == 1);
   const sb::Metrics& m = a.runs.at("ci: paper_road/smc/mr/rep0");
@@ -41,6 +41,15 @@ TEST_CASE("history keeps key metrics, one entry per revision", "[history]") {
   REQUIRE(entries.size() == 2);  // replaced in place
   CHECK(entries[0].recorded_utc == "t3");
   CHECK(entries[0].runs.at("ci: paper_road/smc/mr/rep0").at("seat_accel_rms_m_per_s2") == 0.6);
+
+  // another job at the same revision joins the line, replacing nothing
+  sb::ResultSet other = Results("aaaaaaaaaa", 0.7);
+  other["seat"] = other.at("ci");
+  other.erase("ci");
+  entries = sb::UpsertHistory(entries, sb::MakeHistoryEntry(other, "t.json", "t4"));
+  REQUIRE(entries.size() == 2);
+  CHECK(entries[0].runs.at("ci: paper_road/smc/mr/rep0").at("seat_accel_rms_m_per_s2") == 0.6);
+  CHECK(entries[0].runs.at("seat: paper_road/smc/mr/rep0").at("seat_accel_rms_m_per_s2") == 0.7);
 
   const fs::path dir = Scratch("history");
   const std::string file = (dir / "history.jsonl").string();

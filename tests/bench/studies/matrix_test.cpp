@@ -82,3 +82,14 @@ TEST_CASE("tables and the paper comparison have every controller and a ranking v
   CHECK_THAT(rep, Contains("0.1642"));  // the paper's passive velocity RMS beside ours
   CHECK_THAT(rep, Contains("Ranking") && (Contains("holds") || Contains("does not hold")));
 }
+
+TEST_CASE("the time left after --resume counts only this process's runs", "[matrix][resume]") {
+  // 10 of 20 runs kept from the interrupted job; this process finished the 11th in 2 s
+  seatbench::bench::RemainingTime left;
+  CHECK(left(11, 20, 2.0) == 9 * 2.0);
+  CHECK(left(12, 20, 4.0) == 8 * 2.0);
+  // a fresh job: every run is this process's
+  seatbench::bench::RemainingTime fresh;
+  CHECK(fresh(1, 4, 3.0) == 9.0);
+  CHECK(fresh(2, 4, 4.0) == 4.0);
+}
