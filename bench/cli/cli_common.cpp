@@ -124,6 +124,8 @@ int WriteJob(const JobOptions& o, const Config& config, const MatrixSpec& matrix
   const std::map<int, Json> own = OwnBlockParameters(config, blocks, records);
   AddOwnBlocks(summary, blocks);
   files["summary.json"] = summary.dump(2) + "\n";
+  files["metrics.csv"] = MetricsCsv(records);
+  files["runs.csv"] = RunsCsv(records);
   // one JSON (and CSV) per run, formatted on o.jobs threads
   std::vector<std::string> run_json(records.size()), series_csv(records.size());
   ParallelFor(records.size(), o.jobs, [&](std::size_t i) {

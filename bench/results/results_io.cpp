@@ -8,6 +8,8 @@
 #include <limits>
 #include <regex>
 #include <sstream>
+#include <cstdio>
+#include <set>
 #include <stdexcept>
 
 #include "bench/engine/config.hpp"
@@ -449,6 +451,68 @@ void AddOwnBlocks(Json& summary, const std::vector<MatrixSpec>& blocks) {
     summary["blocks"].push_back({{"block", b}, {"preset", blocks[b].preset}, {"parameters", blocks[b].parameters},
                                  {"scenarios", blocks[b].scenarios}});
   }
+}
+
+std::string_view MetricUnit(std::string_view metric) {
+  static constexpr std::pair<std::string_view, std::string_view> kSuffixes[] = {
+      {"_m_per_s1_75", "m/s^1.75"}, {"_m_per_s2", "m/s^2"}, {"_m_per_s", "m/s"}, {"_m_s", "m*s"},
+      {"_pct", "%"},                {"_count", "1"},        {"_ratio", "1"},     {"_hz", "Hz"},
+      {"_n", "N"},                  {"_w", "W"},            {"_v", "V"},         {"_s", "s"},
+      {"_m", "m"}};
+  for (const auto& [suffix, unit] : kSuffixes) {
+    if (metric.ends_with(suffix)) return unit;
+  }
+  return {};
+}
+
+namespace {
+
+// block, scenario, controller, layer, repetition, seed (CSV fields; names hold no commas)
+std::string RunKeyFields(const RunRecord& r) {
+  return std::to_string(r.block) + "," + r.scenario + "," + r.controller + "," +
+         std::string(plant::EnumToString(r.layer)) + "," + std::to_string(r.repetition) + "," +
+         std::to_string(r.seed);
+}
+
+std::string CsvNumber(double v) {
+  if (!std::isfinite(v)) return {};
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.17g", v);
+  return buf;
+}
+
+}  // namespace
+
+std::string MetricsCsv(const std::vector<RunRecord>& records) {
+  std::string out = "block,scenario,controller,layer,repetition,seed,metric,value,unit\n";
+  for (const RunRecord& r : records) {
+    if (r.missing) continue;
+    const std::string key = RunKeyFields(r);
+    for (const auto& [name, value] : r.metrics) {
+      out += key + "," + name + "," + CsvNumber(value) + "," + std::string(MetricUnit(name)) + "\n";
+    }
+  }
+  return out;
+}
+
+std::string RunsCsv(const std::vector<RunRecord>& records) {
+  std::set<std::string> names;
+  for (const RunRecord& r : records) {
+    for (const auto& m : r.metrics) names.insert(m.first);
+  }
+  std::string out = "block,scenario,controller,layer,repetition,seed,status,wall_time_s";
+  for (const auto& n : names) out += "," + n;
+  out += "\n";
+  for (const RunRecord& r : records) {
+    if (r.missing) continue;
+    out += RunKeyFields(r) + "," + (r.status == RunStatus::kOk ? "ok" : "diverged") + "," + CsvNumber(r.wall_s);
+    for (const auto& n : names) {
+      const auto it = r.metrics.find(n);
+      out += "," + (it == r.metrics.end() ? std::string() : CsvNumber(it->second));
+    }
+    out += "\n";
+  }
+  return out;
 }
 
 std::string SeriesCsv(const Series& s) {

@@ -44,6 +44,17 @@ void AddOwnBlocks(Json& summary, const std::vector<MatrixSpec>& blocks);
 // one CSV of a run's series (time, road, states, reference, errors, forces, voltage)
 std::string SeriesCsv(const Series& series);
 
+// the unit of a metric from its name's suffix ("seat_a_w_m_per_s2" → "m/s^2", "_pct" → "%",
+// a count or ratio → "1"); empty when the name carries none
+std::string_view MetricUnit(std::string_view metric);
+
+// tidy tables of a job's runs (not-run ones left out), for pandas or R without flattening:
+// metrics.csv, long: block, scenario, controller, layer, repetition, seed, metric, value, unit
+// (one row per run and metric; a non-finite value is empty);
+// runs.csv, wide: the same keys, status and wall_time_s, then one column per metric (sorted)
+std::string MetricsCsv(const std::vector<RunRecord>& records);
+std::string RunsCsv(const std::vector<RunRecord>& records);
+
 // what identifies a run across two results files
 struct RunKey {
   std::string scenario;

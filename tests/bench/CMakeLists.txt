@@ -12,7 +12,7 @@ seatbench_test_suite(bench/studies CLI
           studies/matrix_test.cpp studies/tune_test.cpp
   LIBS seatbench::bench_studies)
 seatbench_test_suite(bench/results CLI
-  SOURCES results/resume_test.cpp results/shard_test.cpp
+  SOURCES results/resume_test.cpp results/shard_test.cpp results/tidy_csv_test.cpp
   LIBS seatbench::bench_results)
 seatbench_test_suite(bench/regression CLI
   SOURCES regression/compare_test.cpp regression/history_test.cpp
