@@ -738,7 +738,7 @@ CliCommand AddIdentifyCommand(CLI::App& app) {
       ->capture_default_str();
   cmd->add_flag("--no-lm", c->no_lm, "skip the Levenberg-Marquardt refinement");
   cmd->add_option("--bound", c->bounds,
-                  "NAME=LOWER:UPPER overriding a default bound (k_d, c_po, m_f, f_y, lambda1, "
+                  "NAME=LOWER:UPPER overriding a default bound of the tanh fit (k_d, c_po, m_f, f_y, lambda1, "
                   "lambda2, f0; LOWER = UPPER fixes it)");
   cmd->add_option("--phi-max", c->identify.phi_max_v,
                   "phi_max_v of the fitted damper (V; default: the 99.9th percentile of the command)");
