@@ -27,6 +27,7 @@ struct JobOptions {
   std::optional<std::uint64_t> seed;  // else the configured seed
   double duration_s = 0.0;            // 0: the configured duration
   bool save_series = false;
+  double series_rate_hz = 0.0;  // --series-rate: the rate of the saved series (0: the control rate)
   std::optional<int> repetitions;     // else the matrix's
   int jobs = 1;                       // runs in parallel (set to the core count by AddJobOptions)
   Json shard;                         // run --shard: written to summary.json as "shard"

@@ -1,5 +1,6 @@
 // Shared pieces of the matrix-running commands.
 #include <chrono>
+#include <cmath>
 #include <cstdint>
 #include <cstdio>
 #include <iostream>
@@ -48,6 +49,10 @@ void AddJobOptions(CLI::App& cmd, JobOptions& o, const std::string& default_out)
   cmd.add_option("--repetitions", o.repetitions, "seeds per random scenario (default: the matrix's)")
       ->check(CLI::Range(1, 1000));
   cmd.add_flag("--save-series", o.save_series, "also write one CSV time series per run");
+  cmd.add_option("--series-rate", o.series_rate_hz,
+                 "rate of the saved series (Hz): every k-th control sample, k = control rate / this, "
+                 "without a filter (default: the control rate; a 10 s run at 1 kHz is about 3 MB)")
+      ->check(CLI::PositiveNumber);
   o.jobs = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   cmd.add_option("--jobs", o.jobs, "runs simulated in parallel (results do not depend on it)")
       ->check(CLI::Range(1, 256))
@@ -68,6 +73,12 @@ Config LoadJobConfig(const JobOptions& o, Config base) {
       throw std::invalid_argument(std::string("--duration: ") + e.what());
     }
     config.origins["simulation.duration_s"] = {plant::Provenance::kAssumed, "command line --duration"};
+  }
+  const double control_hz = 1.0 / config.spec.sim.dt_ctrl_s;
+  if (o.series_rate_hz > control_hz * (1.0 + 1e-9)) {
+    throw std::invalid_argument("--series-rate " + std::to_string(o.series_rate_hz) +
+                                " Hz is above the control rate " + std::to_string(control_hz) +
+                                " Hz (simulation.dt_ctrl_s); give at most that");
   }
   const std::string short_window = AnalysisWindowWarning(config.spec.sim, config.analysis);
   if (!short_window.empty()) std::cerr << "warning: " << short_window << "\n";
@@ -126,6 +137,10 @@ int WriteJob(const JobOptions& o, const Config& config, const MatrixSpec& matrix
   files["summary.json"] = summary.dump(2) + "\n";
   files["metrics.csv"] = MetricsCsv(records);
   files["runs.csv"] = RunsCsv(records);
+  // the saved series' decimation (checked against the control rate by LoadJobConfig)
+  const double control_hz = 1.0 / config.spec.sim.dt_ctrl_s;
+  const auto every = static_cast<std::size_t>(
+      o.series_rate_hz > 0.0 ? std::max(1.0, std::round(control_hz / o.series_rate_hz)) : 1.0);
   // one JSON (and CSV) per run, formatted on o.jobs threads
   std::vector<std::string> run_json(records.size()), series_csv(records.size());
   ParallelFor(records.size(), o.jobs, [&](std::size_t i) {
@@ -134,7 +149,7 @@ int WriteJob(const JobOptions& o, const Config& config, const MatrixSpec& matrix
     const auto block = own.find(r.block);
     run_json[i] = RunJson(r, block == own.end() ? parameters : block->second).dump(2) + "\n";
     // a run kept from an interrupted job has its series in `extra`
-    if (o.save_series && r.series.size() > 0) series_csv[i] = SeriesCsv(r.series);
+    if (o.save_series && r.series.size() > 0) series_csv[i] = SeriesCsv(r.series, every);
   });
   int diverged = 0;
   std::size_t done = 0;

@@ -41,8 +41,9 @@ std::map<int, Json> OwnBlockParameters(const Config& job, const std::vector<Matr
 // (nothing is added when no block has its own)
 void AddOwnBlocks(Json& summary, const std::vector<MatrixSpec>& blocks);
 
-// one CSV of a run's series (time, road, states, reference, errors, forces, voltage)
-std::string SeriesCsv(const Series& series);
+// one CSV of a run's series (time, road, states, reference, errors, forces, voltage), every
+// `every`-th sample from the first (decimated without a filter: for plotting, not for spectra)
+std::string SeriesCsv(const Series& series, std::size_t every = 1);
 
 // the unit of a metric from its name's suffix ("seat_a_w_m_per_s2" → "m/s^2", "_pct" → "%",
 // a count or ratio → "1"); empty when the name carries none

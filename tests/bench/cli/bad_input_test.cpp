@@ -84,6 +84,8 @@ TEST_CASE("bad input: exit 2, a message naming where and what, nothing written",
   const std::string big_garbage = Repeat("garbage ", 50'000'000);
 
   const std::vector<Case> cases{
+      {"--series-rate", "above the control rate", quick + " --duration 2 --save-series --series-rate 5000",
+       {"--series-rate", "above the control rate 1000", "give at most that"}},
       // parameter file (--params)
       {"--params", "malformed JSON", params + file("syntax.json", R"({"plant": {"m_s_kg": 90,}})"),
        {"syntax.json", "not valid JSON", "byte 25"}},
