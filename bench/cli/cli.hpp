@@ -100,6 +100,7 @@ struct ComparisonOptions {
   std::string tolerances_file = kDefaultTolerancesFile;
   bool exact = false;
   bool json = false;
+  bool all = false;  // list every moved metric (default: grouped beyond kListMovedUpTo)
   std::string markdown_file;
 };
 struct Comparison;

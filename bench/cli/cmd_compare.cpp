@@ -17,6 +17,8 @@ void AddComparisonOptions(CLI::App& cmd, ComparisonOptions& o) {
   cmd.add_flag("--exact", o.exact, "zero tolerance: every metric must be bitwise identical")
       ->excludes("--tolerances");
   cmd.add_flag("--json", o.json, "print the comparison as JSON instead of tables");
+  cmd.add_flag("--all", o.all, "list every metric beyond tolerance (default: grouped by scenario, "
+                               "controller and layer when there are more than 20)");
   cmd.add_option("--markdown", o.markdown_file, "also write a Markdown summary (pull-request comment)");
 }
 
@@ -37,7 +39,7 @@ int ReportComparison(const Comparison& c, const ComparisonOptions& o) {
   if (o.json) {
     std::cout << ComparisonJson(c).dump(2) << "\n";
   } else {
-    std::cout << ComparisonText(c);
+    std::cout << ComparisonText(c, o.all);
   }
   if (!o.markdown_file.empty()) {
     WriteFileAtomic(o.markdown_file, ComparisonMarkdown(c));

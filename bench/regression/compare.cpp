@@ -4,6 +4,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
+#include <map>
 #include <set>
 #include <stdexcept>
 
@@ -324,9 +326,40 @@ std::string RelChange(double b, double c) {
   return FormatNumber(100.0 * (c - b) / std::abs(b), 3) + " %";
 }
 
-std::vector<Section> Sections(const Comparison& c) {
+// the moved metrics by run group (the run label without its repetition): runs, metrics
+// moved and the largest relative move
+Section GroupedMoves(const Comparison& c) {
+  struct Group {
+    std::set<std::string> runs;
+    std::size_t metrics = 0;
+    const MetricChange* worst = nullptr;
+    double worst_rel = -1.0;
+  };
+  std::map<std::string, Group> groups;
+  for (const auto& m : c.moved) {
+    const auto rep = m.run.rfind("/rep");
+    Group& g = groups[rep == std::string::npos ? m.run : m.run.substr(0, rep)];
+    g.runs.insert(m.run);
+    ++g.metrics;
+    const double rel = m.baseline != 0.0 ? std::abs((m.current - m.baseline) / m.baseline)
+                                         : std::numeric_limits<double>::infinity();
+    if (!(rel <= g.worst_rel)) g.worst = &m, g.worst_rel = rel;
+  }
+  Section s{"metrics beyond tolerance (" + std::to_string(c.moved.size()) + " in " +
+                std::to_string(groups.size()) + " groups; `--all` lists each)",
+            {{"scenario/controller/layer", "runs", "metrics moved", "largest move", "change %", "direction"}, {}}};
+  for (const auto& [name, g] : groups) {
+    s.table.rows.push_back({name, std::to_string(g.runs.size()), std::to_string(g.metrics), g.worst->metric,
+                            RelChange(g.worst->baseline, g.worst->current), g.worst->Direction()});
+  }
+  return s;
+}
+
+std::vector<Section> Sections(const Comparison& c, bool all) {
   std::vector<Section> out;
-  if (!c.moved.empty()) {
+  if (!all && c.moved.size() > kListMovedUpTo) {
+    out.push_back(GroupedMoves(c));
+  } else if (!c.moved.empty()) {
     Section s{"metrics beyond tolerance (" + std::to_string(c.moved.size()) + ")",
               {{"run", "metric", "baseline", "current", "change", "change %", "tolerance", "direction"}, {}}};
     for (const auto& m : c.moved) {
@@ -366,10 +399,10 @@ std::string CountsText(const Comparison& c) {
 
 }  // namespace
 
-std::string ComparisonText(const Comparison& c) {
+std::string ComparisonText(const Comparison& c, bool all) {
   std::string out = "baseline:   " + c.baseline_label + "\ncurrent:    " + c.current_label +
                     "\ntolerances: " + c.tolerances_source + "\n" + CountsText(c) + "\n";
-  for (const auto& s : Sections(c)) out += "\n" + s.title + ":\n" + s.table.Plain();
+  for (const auto& s : Sections(c, all)) out += "\n" + s.title + ":\n" + s.table.Plain();
   if (!c.notes.empty()) {
     out += "\nnotes:\n";
     for (const auto& n : c.notes) out += "  " + n + "\n";
@@ -384,7 +417,7 @@ std::string ComparisonMarkdown(const Comparison& c) {
                     "- baseline: `" + c.baseline_label + "`\n- current: `" + c.current_label +
                     "`\n- tolerances: `" + c.tolerances_source + "`\n- " + CountsText(c) + "\n\n" +
                     c.Verdict() + "\n";
-  for (const auto& s : Sections(c)) out += "\n#### " + s.title + "\n\n" + s.table.Markdown(kMaxRows);
+  for (const auto& s : Sections(c, false)) out += "\n#### " + s.title + "\n\n" + s.table.Markdown(kMaxRows);
   if (!c.notes.empty()) {
     out += "\n#### notes\n\n";
     for (const auto& n : c.notes) out += "- " + n + "\n";

@@ -99,8 +99,11 @@ struct Comparison {
 
 Comparison Compare(const ResultSet& baseline, const ResultSet& current, const Tolerances& tolerances);
 
-// terminal table, GitHub Markdown for a pull-request comment, machine JSON
-std::string ComparisonText(const Comparison& c);
+// terminal table, GitHub Markdown for a pull-request comment, machine JSON. Beyond
+// kListMovedUpTo moved metrics the text and the Markdown group them by scenario, controller and
+// layer (runs, metrics moved, the largest move); `all` lists every one in the text.
+inline constexpr std::size_t kListMovedUpTo = 20;
+std::string ComparisonText(const Comparison& c, bool all = false);
 std::string ComparisonMarkdown(const Comparison& c);
 Json ComparisonJson(const Comparison& c);
 

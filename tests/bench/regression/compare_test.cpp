@@ -333,3 +333,33 @@ TEST_CASE("baseline update then compare: bitwise identical on the same binary", 
   CHECK(r.exit_code == 1);
   CHECK_THAT(r.output, Contains("seat_vel_rms_m_per_s") && Contains("ci: "));
 }
+
+TEST_CASE("compare groups many moved metrics by scenario, controller and layer; --all lists each",
+          "[compare]") {
+  sb::Comparison c;
+  for (int rep = 0; rep < 3; ++rep) {
+    for (int k = 0; k < 8; ++k) {
+      sb::MetricChange m;
+      m.run = "ci: paper_road/smc/mr/rep" + std::to_string(rep);
+      m.metric = "metric_" + std::to_string(k) + "_m";
+      m.baseline = 1.0;
+      m.current = 1.0 + 0.01 * (k + 1) * (rep + 1);  // the largest: metric_7 in rep2, +24 %
+      c.moved.push_back(m);
+    }
+  }
+  sb::MetricChange other;
+  other.run = "ci: hil_sine/passive/mr/rep0";
+  other.metric = "stroke_rms_m";
+  other.baseline = 2.0;
+  other.current = 1.0;
+  c.moved.push_back(other);
+  REQUIRE(c.moved.size() > sb::kListMovedUpTo);
+
+  const std::string grouped = sb::ComparisonText(c);
+  CHECK_THAT(grouped, Contains("25 in 2 groups") && Contains("ci: paper_road/smc/mr") &&
+                          Contains("metric_7_m") && Contains("24 %") && Contains("-50 %"));
+  CHECK_THAT(grouped, !Contains("metric_3_m"));  // not listed one by one
+  CHECK_THAT(sb::ComparisonMarkdown(c), Contains("2 groups"));
+  const std::string all = sb::ComparisonText(c, true);
+  CHECK_THAT(all, Contains("metrics beyond tolerance (25)") && Contains("metric_3_m") && Contains("rep1"));
+}
