@@ -58,8 +58,12 @@ void BoucWenForces(const BoucWenParams& p, const RigSamples& s, const std::vecto
       const StrokeKinematics a{s.x[i - 1], s.xd[i - 1], s.xdd[i - 1]};
       const StrokeKinematics b{s.x[i], s.xd[i], s.xdd[i]};
       const double phi = s.track.phi[i - 1];
-      const double rate = damper.FastestRate(state, a.x, a.xd);
-      const int parts = std::clamp(static_cast<int>(std::ceil(h * rate / kSubstepRate)), 1, kMaxSubsteps);
+      if (!state.allFinite()) {  // diverged (parameters the swarm tries): no force from here on
+        std::fill(out + i, out + s.size(), std::numeric_limits<double>::quiet_NaN());
+        return;
+      }
+      const double want = std::ceil(h * damper.FastestRate(state, a.x, a.xd) / kSubstepRate);
+      const int parts = want > 1.0 ? static_cast<int>(std::min(want, static_cast<double>(kMaxSubsteps))) : 1;
       const double sub = h / parts;
       for (int k = 0; k < parts; ++k) {
         const double t0 = k * sub;
