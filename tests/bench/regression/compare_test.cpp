@@ -334,7 +334,7 @@ TEST_CASE("baseline update then compare: bitwise identical on the same binary", 
   CHECK_THAT(r.output, Contains("seat_vel_rms_m_per_s") && Contains("ci: "));
 }
 
-TEST_CASE("compare groups many moved metrics by scenario, controller and layer; --all lists each",
+TEST_CASE("compare groups many moved metrics by scenario, controller and layer, and --all lists each",
           "[compare]") {
   sb::Comparison c;
   for (int rep = 0; rep < 3; ++rep) {
