@@ -327,12 +327,7 @@ ModelFit TanhModelFit(const IdentificationResult& r, NegativeCommand negative) {
       fit.stats.evaluations += v.stats.evaluations;
     }
   }
-  auto on_bound = [&](std::string_view name) {
-    for (const auto& b : fit.stats.at_bound) {
-      if (b == name || (b.starts_with(name) && b.size() > name.size() && b[name.size()] == '@')) return true;
-    }
-    return false;
-  };
+  auto on_bound = [&](std::string_view name) { return OnBound(name, fit.stats.at_bound); };
   static constexpr std::array<std::string_view, 3> kPower{"0", "1", "2"};
   for (const CurveFit& cv : r.curves) {
     for (std::size_t k = 0; k <= static_cast<std::size_t>(r.degree); ++k) {
@@ -345,6 +340,13 @@ ModelFit TanhModelFit(const IdentificationResult& r, NegativeCommand negative) {
   if (r.lag) fit.table.push_back({"eta", "1/s", r.eta_per_s, r.eta_std_error, {0.0, 0.0}, r.eta_on_bound, false});
   fit.validation_error = r.validation_error;
   return fit;
+}
+
+bool OnBound(std::string_view name, const std::vector<std::string>& at_bound) {
+  for (const auto& b : at_bound) {
+    if (b == name || (b.starts_with(name) && b.size() > name.size() && b[name.size()] == '@')) return true;
+  }
+  return false;
 }
 
 std::vector<double> PredictForce(const ModelFit& fit, const RigSeries& s) {

@@ -52,6 +52,9 @@ ModelFit FitBingham(const std::vector<RigSeries>& data, const IdentifyOptions& o
 // the tanh identification in the same form (the table lists the Table 1 coefficients)
 ModelFit TanhModelFit(const IdentificationResult& r, NegativeCommand negative);
 
+// whether parameter `name` (or one of its points, "name@…") is in a fit's at_bound list
+bool OnBound(std::string_view name, const std::vector<std::string>& at_bound);
+
 // the force the rig would measure (offset included) at every sample of `s`
 std::vector<double> PredictForce(const ModelFit& fit, const RigSeries& s);
 

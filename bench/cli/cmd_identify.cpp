@@ -296,12 +296,6 @@ void InputsTable(std::ostringstream& md, const std::vector<const dm::RigSeries*>
 // the tanh model's own sections: per-voltage parameters or the direct fit, Table 1, and how
 // well the data identify each curve
 void TanhSections(std::ostringstream& md, const dm::IdentificationResult& r, const dm::IdentifyOptions& opt) {
-  auto bound_of = [&](std::string_view name, const std::vector<std::string>& at_bound) {
-    for (const auto& b : at_bound) {
-      if (b == name || (b.starts_with(name) && b.size() > name.size() && b[name.size()] == '@')) return true;
-    }
-    return false;
-  };
   std::vector<std::string> at_bound = r.direct.at_bound;
   if (r.mode == dm::IdentifyMode::kPerVoltage) {
     md << "Mode `per_voltage`.\n\n### Per-voltage parameters (eq. 26), value ± standard error\n\n| voltage V |";
@@ -342,7 +336,7 @@ void TanhSections(std::ostringstream& md, const dm::IdentificationResult& r, con
       const double phi = r.table1.phi_max_v * k / 50;
       worst = std::max(worst, cv.StdErrorAt(phi) / std::max(std::abs(cv.At(phi)), 1e-300));
     }
-    const std::string ident = bound_of(cv.name, at_bound) ? "on a bound (no standard error)"
+    const std::string ident = dm::OnBound(cv.name, at_bound) ? "on a bound (no standard error)"
                               : std::isfinite(worst)      ? FormatNum(100.0 * worst, "%.2g") + " %"
                                                           : "unconstrained";
     md << "| " << cv.name << " | " << WithError(cv.coeff[2], cv.std_error[2]) << " | "
@@ -350,7 +344,7 @@ void TanhSections(std::ostringstream& md, const dm::IdentificationResult& r, con
        << " | " << ident << " |\n";
   }
   const auto relative = [&](std::string_view name, double v, double se) {
-    if (bound_of(name, at_bound)) return std::string("on a bound");
+    if (dm::OnBound(name, at_bound)) return std::string("on a bound");
     if (!std::isfinite(se)) return std::string("unconstrained");
     return FormatNum(100.0 * se / std::max(std::abs(v), 1e-300), "%.2g") + " %";
   };
