@@ -29,8 +29,8 @@ CliCommand AddRunCommand(CLI::App& app) {
              "controllers and seven baselines on the paper road (3 seeds) and the HIL sine, layer mr, 50 s, "
              "plus paper_hil on the emulated bench; and a realistic seat (preset seat, end stops) on ISO 7096 "
              "EM1/3/5/6/8 and ISO 8608 C/D/E roads, 5 seeds x 50 s, judged against the passive frontier), "
-             "print the verdict and the tables and write summary.json, tables.md, report.html and one JSON "
-             "per run.");
+             "print the headline (a table per block: the gain over passive with 95 % intervals) and write "
+             "summary.json, tables.md (every table), report.html, metrics.csv, runs.csv and one JSON per run.");
   AddJobOptions(*run, st->job, "results/out/run");
   run->add_option("--matrix", st->matrix_file, "scenario matrix file (JSON; see README)")
       ->check(CLI::ExistingFile);
@@ -92,7 +92,8 @@ CliCommand AddRunCommand(CLI::App& app) {
               return 128 + signal.load();
             }
             MatrixReport report =
-                MakeMatrixReport(config, records, plots, "seatbench run: " + matrix.name, st->job.jobs);
+                MakeMatrixReport(config, records, plots, "seatbench run: " + matrix.name, st->job.jobs,
+                                 HeadlineBlocks(config, matrix), &std::cerr);
             std::cout << report.text;
             std::map<std::string, std::string> files = resumed.series_files;
             files.merge(report.files);

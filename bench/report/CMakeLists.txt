@@ -1,5 +1,6 @@
 add_library(seatbench_bench_report STATIC
   gnuplot.cpp
+  headline.cpp
   html_report.cpp
   tables.cpp
   text_table.cpp

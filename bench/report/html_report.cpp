@@ -23,8 +23,6 @@ namespace {
 
 using controllers::ActuationLayer;
 
-std::string LayerText(ActuationLayer layer) { return std::string(plant::EnumToString(layer)); }
-
 // `decimals` after the point; "n/a" when not finite
 std::string Dec(double v, int decimals) {
   if (!std::isfinite(v)) return "n/a";
@@ -155,7 +153,7 @@ std::string ComfortTables(const std::vector<RunRecord>& records, const AnalysisP
   std::ostringstream out;
   for (const Group& g : GroupsOf(records)) {
     const int reps = PassiveRuns(records, g);
-    out << "## Comfort: " << g.scenario << " — layer " << LayerText(g.layer);
+    out << "## Comfort: " << g.scenario << " — layer " << LayerName(g.layer);
     if (reps > 1) out << " (mean of " << reps << " seeds)";
     out << "\n\n";
 
@@ -377,10 +375,10 @@ PlotJob MakePlotJob(const std::vector<RunPlot>& plots) {
   const std::vector<Group> groups = GroupsOf(plots);
   for (std::size_t gi = 0; gi < groups.size(); ++gi) {
     const Group& g = groups[gi];
-    const std::string where = g.scenario + ", layer " + LayerText(g.layer);
+    const std::string where = g.scenario + ", layer " + LayerName(g.layer);
     const std::string stem = "g" + std::to_string(gi);
-    const std::string id_stem = g.scenario + "-" + LayerText(g.layer);
-    FigureGroup fg{g.scenario + " — layer " + LayerText(g.layer), {}};
+    const std::string id_stem = g.scenario + "-" + LayerName(g.layer);
+    FigureGroup fg{g.scenario + " — layer " + LayerName(g.layer), {}};
     std::vector<std::pair<std::string, std::string>> psd_runs, time_runs, tracking_runs;
     for (std::size_t ri = 0; ri < plots.size(); ++ri) {
       const RunPlot& p = plots[ri];
@@ -481,13 +479,13 @@ PlotJob MakePlotJob(const std::vector<RunPlot>& plots) {
     const std::string file = "force_r" + std::to_string(ri) + ".png";
     job.files[data] = TimeData(p);
     BeginFigure(job, file, 1100, 380);
-    job.script << "set title " << Quote("backstepping_smc force — " + p.scenario + ", layer " + LayerText(p.layer))
+    job.script << "set title " << Quote("backstepping_smc force — " + p.scenario + ", layer " + LayerName(p.layer))
                << "\nset xlabel 'time (s)'\nset ylabel 'force (N)'\n"
                << "plot " << Quote(data) << " using 1:11 with lines lw 1.2 lc rgb '#1f77b4' title 'demanded', "
                << Quote(data) << " using 1:12 with lines lw 1.2 lc rgb '#d62728' title 'produced'\n";
-    forces.figures.push_back({"fig18-" + p.scenario + "-" + LayerText(p.layer),
+    forces.figures.push_back({"fig18-" + p.scenario + "-" + LayerName(p.layer),
                               "Force demanded by backstepping_smc (after the semi-active gate) against the "
-                              "force the damper produced, " + p.scenario + ", layer " + LayerText(p.layer) +
+                              "force the damper produced, " + p.scenario + ", layer " + LayerName(p.layer) +
                                   " (cf. the paper's Fig. 18).",
                               file, {}});
   }
@@ -527,7 +525,7 @@ void AddFrontierFigures(PlotJob& job, const std::vector<Frontier>& frontiers) {
     job.files[stem + "_laws.dat"] = laws.str();
     const std::string file = stem + ".png";
     BeginFigure(job, file, 1100, 560);
-    const std::string where = f.scenario + ", layer " + LayerText(f.layer);
+    const std::string where = f.scenario + ", layer " + LayerName(f.layer);
     job.script << "set title " << Quote("Comfort against working space — " + where) << "\n"
                << "set xlabel 'stroke RMS (mm)'\nset ylabel 'seat a_w (m/s²)'\nset key inside right top\n"
                << "set offsets graph 0.05, graph 0.12, graph 0.05, graph 0.05\n"
@@ -539,7 +537,7 @@ void AddFrontierFigures(PlotJob& job, const std::vector<Frontier>& frontiers) {
                << Quote(stem + "_passive.dat") << " using 1:($3>0?$2:1/0) with points pt 6 ps 2.6 lc rgb '#d62728' "
                << "title 'end-stop impacts', " << Quote(stem + "_laws.dat")
                << " using 1:($3>0?$2:1/0) with points pt 6 ps 2.6 lc rgb '#d62728' notitle\n";
-    fg.figures.push_back({"frontier-" + f.scenario + "-" + LayerText(f.layer),
+    fg.figures.push_back({"frontier-" + f.scenario + "-" + LayerName(f.layer),
                           "Seat a_w against stroke RMS, means over " + std::to_string(f.roads) +
                               (f.roads == 1 ? " road" : " roads") +
                               ": passive at constant voltages (open circles, the frontier through the "
@@ -630,7 +628,7 @@ std::vector<std::pair<std::string, std::string>> JobFacts(const Config& config,
   for (const RunRecord& r : records) {
     add(controllers, r.controller);
     add(scenarios, r.scenario);
-    add(layers, LayerText(r.layer));
+    add(layers, LayerName(r.layer));
     diverged += r.status == RunStatus::kOk ? 0 : 1;
     max_rep = std::max(max_rep, r.repetition);
   }
@@ -775,15 +773,28 @@ std::string JobHtmlReport(const Config& config, const std::vector<RunRecord>& re
 }
 
 MatrixReport MakeMatrixReport(const Config& config, const std::vector<RunRecord>& records,
-                              const std::vector<RunPlot>& plots, const std::string& title, int jobs) {
-  // the verdict against the passive frontier first
-  const std::string tables = FrontierTables(records, config) + MatrixSummaryTable(records) + PaperTables(records) +
-                             HilTables(records) + FailedRunsTable(records);
+                              const std::vector<RunPlot>& plots, const std::string& title, int jobs,
+                              const std::vector<HeadlineBlock>& blocks, std::ostream* progress) {
+  const auto stage = [&](const std::string& what) {
+    if (progress != nullptr) *progress << what << std::endl;
+  };
+  stage("tables: headline, frontier, Tables 3-5, comfort");
+  const std::vector<HeadlineGroup> headline = ComputeHeadline(records, config, blocks);
+  const std::vector<LatencyRow> latency = ControlCycleLatency(records);
+  const double period = config.spec.sim.dt_ctrl_s;
+  const std::string tables = HeadlineMarkdown(headline) + FrontierTables(records, config) +
+                             MatrixSummaryTable(records) + PaperTables(records) + HilTables(records) +
+                             FailedRunsTable(records);
+  // tables.md stays deterministic: no timing in it (the latency is in report.html)
   const std::string comfort = ComfortTables(records, config.analysis);
   MatrixReport out;
-  out.text = tables + comfort;
+  out.text = HeadlineText(headline) + "\n" + LatencyHeadline(latency, period);
   out.files["tables.md"] = "# " + title + "\n\n" + tables + comfort;
+  stage("report.html: drawing the figures (gnuplot, " + std::to_string(std::max(jobs, 1)) + " at once)");
   out.files["report.html"] = JobHtmlReport(config, records, plots, title, {{"tables", "Tables", tables}}, jobs);
+  char size[32];
+  std::snprintf(size, sizeof size, "%.1f", static_cast<double>(out.files["report.html"].size()) / (1024.0 * 1024.0));
+  stage("report.html: " + std::string(size) + " MB");
   return out;
 }
 

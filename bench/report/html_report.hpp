@@ -19,6 +19,7 @@
 #include "analysis/welch_psd.hpp"
 #include "bench/engine/config.hpp"
 #include "bench/engine/run_record.hpp"
+#include "bench/report/headline.hpp"
 
 namespace seatbench::bench {
 
@@ -92,12 +93,16 @@ std::string JobHtmlReport(const Config& config, const std::vector<RunRecord>& re
                           std::vector<ReportSection> sections, int jobs = 1);
 
 // what a matrix job (`run`, and `merge` of its shards) prints and writes besides the run
-// files: the matrix summary, Tables 3-5, the HIL tables, failed runs and the comfort tables
+// files: the headline (stdout and first in tables.md and report.html), then in tables.md the
+// frontier tables, the matrix summary, Tables 3-5, the HIL tables, failed runs, the comfort
+// tables (the same for the same runs: no timing). `blocks` by block index (ComputeHeadline); a line per
+// stage on `progress` when given.
 struct MatrixReport {
-  std::string text;                            // for stdout
+  std::string text;                            // for stdout: the headline
   std::map<std::string, std::string> files;    // tables.md, report.html
 };
 MatrixReport MakeMatrixReport(const Config& config, const std::vector<RunRecord>& records,
-                              const std::vector<RunPlot>& plots, const std::string& title, int jobs);
+                              const std::vector<RunPlot>& plots, const std::string& title, int jobs,
+                              const std::vector<HeadlineBlock>& blocks = {}, std::ostream* progress = nullptr);
 
 }  // namespace seatbench::bench

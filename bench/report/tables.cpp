@@ -60,11 +60,9 @@ std::vector<std::string> OrderedControllers(const std::map<GroupKey, Metrics>& g
   return out;
 }
 
-std::string LayerName(controllers::ActuationLayer layer) {
-  return std::string(plant::EnumToString(layer));
-}
-
 }  // namespace
+
+std::string LayerName(controllers::ActuationLayer layer) { return std::string(plant::EnumToString(layer)); }
 
 std::string PaperTables(const std::vector<RunRecord>& records) {
   const auto groups = MeanOverRepetitions(records);

@@ -11,6 +11,9 @@
 
 namespace seatbench::bench {
 
+// "mr", "hil": a layer as tables and headings name it
+std::string LayerName(controllers::ActuationLayer layer);
+
 // Tables 3 (acceleration), 4 (velocity), 5 (displacement) per scenario and layer
 std::string PaperTables(const std::vector<RunRecord>& records);
 

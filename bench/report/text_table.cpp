@@ -16,7 +16,7 @@ std::size_t Width(const std::string& s) {
 
 }  // namespace
 
-std::string TextTable::Plain() const {
+std::string TextTable::Plain(bool rule) const {
   std::vector<std::size_t> widths(header.size(), 0);
   auto grow = [&](const std::vector<std::string>& row) {
     for (std::size_t c = 0; c < row.size() && c < widths.size(); ++c) {
@@ -38,7 +38,7 @@ std::string TextTable::Plain() const {
   std::string out = line(header);
   std::size_t total = 0;
   for (const std::size_t w : widths) total += w + 2;
-  out += std::string(total > 2 ? total - 2 : 0, '-') + "\n";
+  if (rule) out += std::string(total > 2 ? total - 2 : 0, '-') + "\n";
   for (const auto& row : rows) out += line(row);
   return out;
 }

@@ -11,7 +11,8 @@ struct TextTable {
   std::vector<std::vector<std::string>> rows;
 
   // columns padded to their widest cell, two spaces apart, a dashed rule under the header
-  std::string Plain() const;
+  // unless `rule` is false
+  std::string Plain(bool rule = true) const;
   // "| a | b |" rows; at most `max_rows` rows, then a line saying how many were left out
   std::string Markdown(std::size_t max_rows = static_cast<std::size_t>(-1)) const;
 };

@@ -74,7 +74,8 @@ Json ShardJson(const Config& config, const MatrixDefinition& m, const Shard& sha
   return j;
 }
 
-Json MergeShardSummaries(const std::vector<Json>& summaries, const std::vector<std::string>& sources) {
+Json MergeShardSummaries(const std::vector<Json>& summaries, const std::vector<std::string>& sources,
+                         std::vector<int>* run_blocks) {
   if (summaries.empty()) throw std::invalid_argument("merge: no shard given");
   auto fail = [&](std::size_t i, const std::string& what) {
     throw std::invalid_argument("merge: " + sources.at(i) + ": " + what);
@@ -138,6 +139,7 @@ Json MergeShardSummaries(const std::vector<Json>& summaries, const std::vector<s
         failed.push_back(RunKey{r.at("scenario"), r.at("controller"), r.at("layer"), r.at("repetition"), r.at("seed")}.Label());
       }
       out["runs"].push_back(std::move(r));
+      if (run_blocks != nullptr) run_blocks->push_back(key.first);
     }
   }
   if (out.contains("failed_runs")) out["failed_runs"] = failed;
@@ -196,13 +198,29 @@ std::size_t MergeShardDirs(const std::vector<std::string>& dirs, const std::stri
       }
     }
   }
-  const Json merged = MergeShardSummaries(summaries, sources);
+  std::vector<int> run_blocks;
+  const Json merged = MergeShardSummaries(summaries, sources, &run_blocks);
   files["summary.json"] = merged.dump(2) + "\n";
   // tables.md and report.html as the unsharded run writes them, from the merged runs (no
   // figures: those need the time series of the runs)
   const ResultsDoc doc = ParseResults(merged, out_dir + "/summary.json");
   const std::string title = "seatbench merge: " + std::to_string(dirs.size()) + " shard(s)";
-  files.merge(MakeMatrixReport(ReportSettings(doc.parameters), RunRecords(doc), {}, title, 1).files);
+  // the blocks as far as the summary tells them: their own parameters, no names
+  const Config settings = ReportSettings(doc.parameters);
+  std::vector<RunRecord> records = RunRecords(doc);
+  for (std::size_t i = 0; i < records.size() && i < run_blocks.size(); ++i) records[i].block = run_blocks[i];
+  MatrixDefinition blocks;
+  for (const RunRecord& r : records) {
+    if (r.block >= static_cast<int>(blocks.blocks.size())) blocks.blocks.resize(static_cast<std::size_t>(r.block) + 1);
+  }
+  blocks.block_names.resize(blocks.blocks.size());
+  for (const Json& b : merged.value("blocks", Json::array())) {
+    const auto i = b.at("block").get<std::size_t>();
+    if (i >= blocks.blocks.size()) continue;
+    blocks.blocks[i].preset = b.at("preset").get<std::string>();
+    blocks.blocks[i].parameters = b.at("parameters");
+  }
+  files.merge(MakeMatrixReport(settings, records, {}, title, 1, HeadlineBlocks(settings, blocks)).files);
   WriteResultsDir(out_dir, files);
   return merged.at("runs").size();
 }

@@ -35,8 +35,10 @@ Json ShardJson(const Config& config, const MatrixDefinition& m, const Shard& sha
 // one summary from shard summaries (any order): checks that they are shards of one job
 // (same count and parameters, every index once, every group once) and returns the
 // summary an unsharded run writes (same runs in the same order, no "shard" key);
-// throws std::invalid_argument naming `sources`
-Json MergeShardSummaries(const std::vector<Json>& summaries, const std::vector<std::string>& sources);
+// throws std::invalid_argument naming `sources`. `run_blocks`, when given, gets each merged
+// run's block index (summary.json does not hold it; the report's headline groups by it).
+Json MergeShardSummaries(const std::vector<Json>& summaries, const std::vector<std::string>& sources,
+                         std::vector<int>* run_blocks = nullptr);
 
 // reads DIR/summary.json of every shard folder (validated by the strict results loader),
 // merges them, and writes `out_dir` with the merged summary.json and the shards' runs/

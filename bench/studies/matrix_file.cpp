@@ -7,6 +7,7 @@
 #include <tuple>
 
 #include "controllers/registry.hpp"
+#include "damper/mr_damper_params.hpp"
 
 namespace seatbench::bench {
 
@@ -332,6 +333,21 @@ void FilterMatrix(MatrixDefinition& m, const std::vector<std::string>& controlle
   }
   if (out.blocks.empty()) throw std::invalid_argument("the filters leave no run in the matrix");
   m = std::move(out);
+}
+
+std::vector<HeadlineBlock> HeadlineBlocks(const Config& config, const MatrixDefinition& m) {
+  std::vector<HeadlineBlock> out;
+  out.reserve(m.blocks.size());
+  for (std::size_t i = 0; i < m.blocks.size(); ++i) {
+    const MatrixSpec& b = m.blocks[i];
+    HeadlineBlock h;
+    h.name = i < m.block_names.size() ? m.block_names[i] : "";
+    if (!b.preset.empty()) h.detail = "preset " + b.preset;
+    h.parameters = Json{{"preset", b.preset}, {"parameters", b.parameters}}.dump();
+    h.yield_force_0v_n = damper::CoefficientsAt(BlockConfig(config, b).spec.damper, 0.0).f_y_n;
+    out.push_back(std::move(h));
+  }
+  return out;
 }
 
 MatrixSpec Flatten(const MatrixDefinition& m) {

@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "bench/engine/config.hpp"
+#include "bench/report/headline.hpp"
 #include "bench/studies/matrix.hpp"
 
 namespace seatbench::bench {
@@ -57,6 +58,10 @@ void FilterMatrix(MatrixDefinition& m, const std::vector<std::string>& controlle
 // one MatrixSpec with the union of the blocks' controllers, scenarios and layers and
 // their largest repetition count (for descriptions of the whole matrix)
 MatrixSpec Flatten(const MatrixDefinition& m);
+
+// what the headline shows of each block: its name, its preset, the 0 V yield force of its
+// model damper (BlockConfig)
+std::vector<HeadlineBlock> HeadlineBlocks(const Config& config, const MatrixDefinition& m);
 
 // every block as one job (RunBlocks: one pool, one progress count, a run shared by two
 // blocks kept with the first); `control` as in RunMatrix (interruption, runs kept from an

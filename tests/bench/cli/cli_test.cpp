@@ -31,7 +31,11 @@ TEST_CASE("a run writes summary, tables and one JSON per run", "[cli]") {
   CHECK(fs::exists(out / "tables.md"));
   CHECK(fs::exists(out / "runs" / "hil_sine__smc__mr__rep0.json"));
   CHECK(fs::exists(out / "series" / "hil_sine__smc__mr__rep0.csv"));
-  CHECK_THAT(r.output, Contains("Table 4"));
+  // the terminal gets the headline, tables.md every table
+  CHECK_THAT(r.output, Contains("Headline") && Contains("smc") && !Contains("Table 4"));
+  std::ifstream tables(out / "tables.md");
+  const std::string md((std::istreambuf_iterator<char>(tables)), std::istreambuf_iterator<char>());
+  CHECK_THAT(md, Contains("## Headline") && Contains("Table 4"));
   // nothing temporary is left beside it
   for (const auto& entry : fs::directory_iterator(dir)) CHECK(entry.path().filename() == "out");
 }
