@@ -4,6 +4,7 @@
 #   ./dev.sh test                          the whole test suite (CTest)
 #   ./dev.sh seatbench ARGS...             any seatbench command
 #   ./dev.sh bench [benchmark options]     the micro benchmarks (JSON: results/out/micro.json)
+#   ./dev.sh report-check                  the report test in a real browser (installs chromium)
 #   ./dev.sh build | deps
 # CI stages (`./dev.sh ci`, which .ci/run runs: build, test, baseline, then these; README
 # "CI stages"):
@@ -161,10 +162,12 @@ case "$cmd" in
          "$BUILD_DIR/bench/seatbench_micro" --benchmark_out=results/out/micro.json \
            --benchmark_out_format=json "$@" ;;
   test) build; ctest --test-dir "$BUILD_DIR" --output-on-failure -j"$JOBS" "$@" ;;
+  report-check) deps chromium; build
+                ctest --test-dir "$BUILD_DIR" --output-on-failure -R "report fits" ;;
   asan) asan "$@" ;;
   tidy) tidy "$@" ;;
   fuzz) fuzz "$@" ;;
   ci) ci ;;
-  *) echo "usage: ./dev.sh run|test|bench|seatbench ARGS|build|deps|asan|tidy|fuzz [SECONDS]|ci" >&2
+  *) echo "usage: ./dev.sh run|test|bench|seatbench ARGS|build|deps|report-check|asan|tidy|fuzz [SECONDS]|ci" >&2
      exit 2 ;;
 esac

@@ -257,13 +257,14 @@ std::vector<HeadlineGroup> ComputeHeadline(const std::vector<RunRecord>& records
                      [](const HeadlineRow& a, const HeadlineRow& b) { return a.score > b.score; });
     for (std::size_t ci = 0; ci < g.columns.size(); ++ci) {
       HeadlineCell* best = nullptr;
+      int laws_here = 0;
       for (HeadlineRow& row : g.rows) {
         HeadlineCell& cell = row.cells[ci];
-        if (cell.present && std::isfinite(cell.figure.mean) && (best == nullptr || cell.figure.mean > best->figure.mean)) {
-          best = &cell;
-        }
+        if (!cell.present || !std::isfinite(cell.figure.mean)) continue;
+        ++laws_here;
+        if (best == nullptr || cell.figure.mean > best->figure.mean) best = &cell;
       }
-      if (best != nullptr) best->best = true;
+      if (best != nullptr && laws_here >= 2) best->best = true;  // a best among at least two
     }
     g.notes = Notes(records, g, config.spec.damper.phi_max_v, first.yield_force_0v_n);
     out.push_back(std::move(g));

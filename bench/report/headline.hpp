@@ -13,7 +13,7 @@
 //                  passive frontier at the same stroke RMS;
 //   a_w reduction vs 0 V passive (%) on the others;
 // each the mean over roads ± its 95 % half-width, paired by road (positive: better). The
-// best mean of a column is in [brackets]; "≈" marks a cell whose interval includes zero:
+// best mean of a column (of at least two laws) is in [brackets]; "≈" marks a cell whose interval includes zero:
 // indistinguishable from passive. Each group's notes say why for the ≈ cells, from the
 // runs' own metrics:
 //   locked   0 V passive's damper force RMS below half the 0 V yield force f_y(0) of the
@@ -45,7 +45,7 @@ struct HeadlineCell {
   PairedFigure figure;         // % (positive: better)
   double a_w_m_per_s2 = 0.0;   // mean over roads
   double stroke_rms_m = 0.0;   // mean over roads
-  bool best = false;           // the best mean of its column
+  bool best = false;           // the best mean of its column (when it has two laws or more)
   bool indistinguishable = false;
 };
 

@@ -13,6 +13,7 @@
 // saying how to install it.
 #include <iosfwd>
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -53,8 +54,11 @@ ProgressFn CollectRunPlots(const Config& config, std::vector<RunPlot>& plots, Pr
 // Markdown, per (scenario, layer): ISO 2631-1 comfort (a_w, VDV, MTVV, the
 // additional-methods ratios, crest factor, SEAT, 4–12 Hz band RMS, reductions, comfort
 // class), band RMS in every configured band with the reduction vs passive, and working
-// space, road holding and actuation. Means over repetitions.
-std::string ComfortTables(const std::vector<RunRecord>& records, const AnalysisParams& analysis);
+// space, road holding and actuation. Means over repetitions. Only the group of `scenario`
+// and `layer` when a scenario is given.
+std::string ComfortTables(const std::vector<RunRecord>& records, const AnalysisParams& analysis,
+                          const std::string& scenario = "",
+                          std::optional<controllers::ActuationLayer> layer = std::nullopt);
 
 // the subset of Markdown that PaperTables, ReproduceTables and ComfortTables write
 // (## and ### headings, | tables |, - bullets, paragraphs) as HTML; headings move down
@@ -66,6 +70,7 @@ struct ReportSection {
   std::string id;  // HTML id of the <section>
   std::string title;
   std::string markdown;
+  bool open = false;  // unfolded (a section is a <details> fold)
 };
 
 struct ReportOptions {
@@ -74,6 +79,7 @@ struct ReportOptions {
   std::vector<ReportSection> sections;  // after the figures
   std::ostream* warnings = nullptr;     // gets one line when the figures are left out
   int jobs = 1;                         // gnuplot processes at once (the same images for any number)
+  std::vector<HeadlineBlock> blocks;    // the matrix blocks, for the headline (ComputeHeadline)
 };
 
 struct HtmlReport {
@@ -90,7 +96,8 @@ HtmlReport RenderHtmlReport(const Config& config, const std::vector<RunRecord>& 
 // `jobs` gnuplot processes, the note (if any) on stderr
 std::string JobHtmlReport(const Config& config, const std::vector<RunRecord>& records,
                           const std::vector<RunPlot>& plots, const std::string& title,
-                          std::vector<ReportSection> sections, int jobs = 1);
+                          std::vector<ReportSection> sections, int jobs = 1,
+                          std::vector<HeadlineBlock> blocks = {});
 
 // what a matrix job (`run`, and `merge` of its shards) prints and writes besides the run
 // files: the headline (stdout and first in tables.md and report.html), then in tables.md the

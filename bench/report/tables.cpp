@@ -326,50 +326,60 @@ std::string FigureText(const PairedFigure& f) {
 
 }  // namespace
 
-std::string FrontierTables(const std::vector<RunRecord>& records, const Config& config) {
-  const std::vector<Frontier> frontiers = ComputeFrontiers(records);
-  if (frontiers.empty()) return "";
-  std::ostringstream out;
-  out << "## Against the passive frontier\n\n"
-      << "Seat a_w against passive at constant voltages on the same roads. Reductions and the frontier gain "
+std::string FrontierIntro() {
+  return "## Against the passive frontier\n\n"
+         "Seat a_w against passive at constant voltages on the same roads. Reductions and the frontier gain "
          "(a_w below the passive frontier at the same stroke RMS) are % (positive: better), the mean over "
          "roads ± the 95 % interval, paired by road; * marks an interval that excludes zero. "
          "A gain marked (clipped) lies outside the stroke range the passive settings span.\n\n";
-  for (const Frontier& f : frontiers) {
-    out << "### " << f.scenario << " — layer " << LayerName(f.layer) << " (" << f.roads
-        << (f.roads == 1 ? " road" : " roads") << "; best passive " << f.best_passive << ")\n\n";
-    std::optional<double> seat_limit;
-    for (const ScenarioDef& s : config.scenarios) {
-      if (s.name == f.scenario) seat_limit = SeatLimitPct(s);
-    }
-    if (seat_limit) out << "SEAT limit on this input: " << Fixed(*seat_limit, 0) << " % (ISO 7096).\n\n";
-    std::vector<const ControllerVerdict*> order;
-    for (const ControllerVerdict& c : f.controllers) order.push_back(&c);
-    std::stable_sort(order.begin(), order.end(), [](const ControllerVerdict* a, const ControllerVerdict* b) {
-      return a->frontier_gain_pct.mean > b->frontier_gain_pct.mean;
-    });
-    TextTable t;
-    t.header = {"controller", "a_w m/s^2", "SEAT %", "stroke RMS mm", "stroke peak mm", "impacts/run",
-                "vs 0 V passive %", "vs best passive %", "frontier gain %"};
-    for (const ControllerVerdict* c : order) {
-      t.rows.push_back({c->controller, Fixed(c->mean.a_w_m_per_s2, 3), Fixed(c->seat_pct, 1),
-                        Fixed(1e3 * c->mean.stroke_rms_m, 2),
-                        Fixed(1e3 * c->stroke_peak_m, 1), Fixed(c->impacts, 1), FigureText(c->reduction_vs_passive_pct),
-                        FigureText(c->reduction_vs_best_pct),
-                        FigureText(c->frontier_gain_pct) + (c->clipped ? " (clipped)" : "")});
-    }
-    out << t.Markdown() << "\n";
-    TextTable p;
-    p.header = {"passive setting", "a_w m/s^2", "SEAT %", "stroke RMS mm", "stroke peak mm", "impacts/run",
-                "on the frontier"};
-    for (const PassiveSetting& s : f.passive) {
-      p.rows.push_back({s.controller, Fixed(s.mean.a_w_m_per_s2, 3), Fixed(s.seat_pct, 1),
-                        Fixed(1e3 * s.mean.stroke_rms_m, 2),
-                        Fixed(1e3 * s.stroke_peak_m, 1), Fixed(s.impacts, 1), s.on_frontier ? "yes" : "no"});
-    }
-    out << p.Markdown() << "\n";
+}
+
+std::string FrontierHeading(const Frontier& f) {
+  return f.scenario + " — layer " + LayerName(f.layer) + " (" + std::to_string(f.roads) +
+         (f.roads == 1 ? " road" : " roads") + "; best passive " + f.best_passive + ")";
+}
+
+std::string FrontierSection(const Frontier& f, const Config& config) {
+  std::ostringstream out;
+  std::optional<double> seat_limit;
+  for (const ScenarioDef& s : config.scenarios) {
+    if (s.name == f.scenario) seat_limit = SeatLimitPct(s);
   }
+  if (seat_limit) out << "SEAT limit on this input: " << Fixed(*seat_limit, 0) << " % (ISO 7096).\n\n";
+  std::vector<const ControllerVerdict*> order;
+  for (const ControllerVerdict& c : f.controllers) order.push_back(&c);
+  std::stable_sort(order.begin(), order.end(), [](const ControllerVerdict* a, const ControllerVerdict* b) {
+    return a->frontier_gain_pct.mean > b->frontier_gain_pct.mean;
+  });
+  TextTable t;
+  t.header = {"controller", "a_w m/s^2", "SEAT %", "stroke RMS mm", "stroke peak mm", "impacts/run",
+              "vs 0 V passive %", "vs best passive %", "frontier gain %"};
+  for (const ControllerVerdict* c : order) {
+    t.rows.push_back({c->controller, Fixed(c->mean.a_w_m_per_s2, 3), Fixed(c->seat_pct, 1),
+                      Fixed(1e3 * c->mean.stroke_rms_m, 2),
+                      Fixed(1e3 * c->stroke_peak_m, 1), Fixed(c->impacts, 1), FigureText(c->reduction_vs_passive_pct),
+                      FigureText(c->reduction_vs_best_pct),
+                      FigureText(c->frontier_gain_pct) + (c->clipped ? " (clipped)" : "")});
+  }
+  out << t.Markdown() << "\n";
+  TextTable p;
+  p.header = {"passive setting", "a_w m/s^2", "SEAT %", "stroke RMS mm", "stroke peak mm", "impacts/run",
+              "on the frontier"};
+  for (const PassiveSetting& s : f.passive) {
+    p.rows.push_back({s.controller, Fixed(s.mean.a_w_m_per_s2, 3), Fixed(s.seat_pct, 1),
+                      Fixed(1e3 * s.mean.stroke_rms_m, 2),
+                      Fixed(1e3 * s.stroke_peak_m, 1), Fixed(s.impacts, 1), s.on_frontier ? "yes" : "no"});
+  }
+  out << p.Markdown() << "\n";
   return out.str();
+}
+
+std::string FrontierTables(const std::vector<RunRecord>& records, const Config& config) {
+  const std::vector<Frontier> frontiers = ComputeFrontiers(records);
+  if (frontiers.empty()) return "";
+  std::string out = FrontierIntro();
+  for (const Frontier& f : frontiers) out += "### " + FrontierHeading(f) + "\n\n" + FrontierSection(f, config);
+  return out;
 }
 
 }  // namespace seatbench::bench

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "bench/engine/config.hpp"
+#include "bench/engine/frontier.hpp"
 #include "bench/engine/run_record.hpp"
 
 namespace seatbench::bench {
@@ -45,6 +46,11 @@ std::string HilTables(const std::vector<RunRecord>& records);
 // first; then the passive settings. SEAT beside a_w, with the input's SEAT limit where it
 // has one (`config` names the scenarios). Empty when no block has a frontier.
 std::string FrontierTables(const std::vector<RunRecord>& records, const Config& config);
+// its parts: the "## Against the passive frontier" heading with the legend; one
+// frontier's heading text ("em1 — layer mr (5 roads; best passive passive@2V)") and tables
+std::string FrontierIntro();
+std::string FrontierHeading(const Frontier& f);
+std::string FrontierSection(const Frontier& f, const Config& config);
 
 // "## Failed runs": every diverged run with its message (time and state at failure);
 // empty when none failed

@@ -132,7 +132,8 @@ TEST_CASE("headline: blocks with the same parameters share a group, a frontier c
   CHECK(groups[0].title == "paper, paper_hil — layers mr, hil");
   REQUIRE(groups[0].columns.size() == 2);
   CHECK(groups[0].columns[1].label == "sine/hil");
-  CHECK(HeadlineCellText(CellOf(groups[0], "smc", 1)) == "[-3.0]");  // one road: no interval
+  // one road: no interval; the only law of its column: not marked best
+  CHECK(HeadlineCellText(CellOf(groups[0], "smc", 1)) == "-3.0");
   const HeadlineGroup& seat = groups[1];
   CHECK(seat.title == "seat (preset seat) — layer mr");
   REQUIRE(seat.columns.size() == 1);

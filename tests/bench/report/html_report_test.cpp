@@ -113,7 +113,7 @@ TEST_CASE("without gnuplot the report has every section and a note", "[report]")
   CHECK_FALSE(r.has_figures);
   CHECK_THAT(r.note, Contains("gnuplot-nox") && Contains(kMissingGnuplot));
   CHECK_THAT(warnings.str(), Contains("report.html") && Contains("gnuplot-nox"));
-  for (const char* id : {"summary", "comfort", "figures", "tables", "definitions", "figures-note"}) {
+  for (const char* id : {"headline", "summary", "comfort", "figures", "latency", "tables", "definitions", "figures-note"}) {
     INFO(id);
     CHECK_THAT(r.html, Contains(std::string("id=\"") + id + "\""));
   }
@@ -147,12 +147,19 @@ TEST_CASE("with gnuplot the figures are embedded and deterministic", "[report][g
   const HtmlReport r = Render("");
   REQUIRE(r.has_figures);
   CHECK(r.note.empty());
-  for (const char* id : {"fig14-paper_road-mr", "fig11-paper_road-mr", "fig12-hil_sine-mr", "fig13-hil_sine-mr",
-                         "fig10-paper_road-mr", "fig18-paper_road-mr", "fig18-hil_sine-mr"}) {
+  for (const char* id : {"fig14-paper_road-mr", "fig11-paper_road-mr", "fig11-hil_sine-mr", "fig10-paper_road-mr",
+                         "fig18-paper_road-mr", "fig18-hil_sine-mr", "overview", "latency"}) {
     INFO(id);
     CHECK_THAT(r.html, Contains(std::string("<figure id=\"") + id + "\"><img"));
   }
-  CHECK_THAT(r.html, Contains("src=\"data:image/png;base64,iVBORw0KGgo"));  // the PNG signature
+  // SVG data URIs, minified: the style groups are classes
+  CHECK_THAT(r.html, Contains("src=\"data:image/svg+xml;charset=utf-8,%3C?xml"));
+  CHECK_THAT(r.html, Contains("%3Cstyle%3E.c") && !Contains("stroke-linecap=%22butt%22"));
+  // the overview figure is in the headline section, before any fold
+  const auto headline = r.html.find("<section id=\"headline\">");
+  const auto overview = r.html.find("<figure id=\"overview\">");
+  CHECK(headline < overview);
+  CHECK(overview < r.html.find("<details"));
   CHECK_THAT(r.html, !Contains("id=\"figures-note\""));
   CHECK(Render("").html == r.html);
   // parallel runs finish in any order: the page does not depend on it
@@ -210,4 +217,65 @@ TEST_CASE("run and reproduce write report.html next to summary.json", "[report][
   const std::string html = ReadText(dir / "reproduce" / "report.html");
   CHECK_THAT(html, Contains("id=\"reproduce\"") && Contains("ideal_semiactive"));
   if (GnuplotInstalled()) CHECK_THAT(html, Contains("<figure id=\"fig14-paper_road-ideal_active\"><img"));
+}
+
+namespace {
+
+// the number of pages of a PDF (its page objects)
+int PdfPages(const std::string& pdf) {
+  int pages = 0;
+  for (std::size_t pos = pdf.find("/Type"); pos != std::string::npos; pos = pdf.find("/Type", pos + 5)) {
+    std::size_t k = pos + 5;
+    while (k < pdf.size() && (pdf[k] == ' ' || pdf[k] == '/')) ++k;
+    if (pdf.compare(k, 4, "Page") == 0 && (k + 4 >= pdf.size() || pdf[k + 4] != 's')) ++pages;
+  }
+  return pages;
+}
+
+}  // namespace
+
+TEST_CASE("the default matrix's report fits: headline first, at most 2 MB, at most 20 printed pages",
+          "[report][cli][browser]") {
+  using seatbench::testing::RunCli;
+  const auto dir = seatbench::testing::Scratch("report_fits");
+  const auto r = RunCli("run --duration 5.2 --jobs 2 --out " + (dir / "out").string());
+  INFO(r.output.substr(r.output.size() > 4000 ? r.output.size() - 4000 : 0));
+  REQUIRE(r.exit_code == 0);
+  // the terminal: the headline after the progress, at most 40 lines, then the stages
+  const auto first = r.output.find("Headline (");
+  const auto last = r.output.find("Control cycle (", first);
+  REQUIRE(first != std::string::npos);
+  REQUIRE(last != std::string::npos);
+  CHECK(std::count(r.output.begin() + static_cast<std::ptrdiff_t>(first),
+                   r.output.begin() + static_cast<std::ptrdiff_t>(last), '\n') <= 40);
+  CHECK_THAT(r.output, Contains("report.html: drawing the figures") && Contains("tables: headline"));
+
+  const std::filesystem::path html = dir / "out" / "report.html";
+  const std::string page = ReadText(html);
+  CHECK(page.size() <= 2'000'000);
+  // the first screen: the headline section, before any folded detail
+  const auto headline = page.find("<section id=\"headline\">");
+  REQUIRE(headline != std::string::npos);
+  CHECK(headline < page.find("<section id=\"verdict\">"));
+  CHECK(headline < page.find("<details"));
+  CHECK_THAT(page, Contains("<h3>seat (preset seat) — layer mr</h3>") && Contains("class=\"best\""));
+  if (GnuplotInstalled()) CHECK(page.find("<figure id=\"overview\">") < page.find("<details"));
+
+  // in a real browser, where one is installed
+  if (std::system("command -v chromium >/dev/null 2>&1") != 0) {
+    WARN("chromium is not installed: the printed-page and screenshot checks are skipped (./dev.sh report-check)");
+    return;
+  }
+  const std::string flags = "chromium --headless --no-sandbox --disable-gpu --no-first-run --user-data-dir=" +
+                            (dir / "profile").string() + " ";
+  const std::filesystem::path pdf = dir / "report.pdf";
+  const std::filesystem::path png = dir / "first_screen.png";
+  CHECK(std::system((flags + "--print-to-pdf=" + pdf.string() + " file://" + html.string() + " >/dev/null 2>&1").c_str()) == 0);
+  CHECK(std::system((flags + "--window-size=1280,1000 --screenshot=" + png.string() + " file://" + html.string() +
+                     " >/dev/null 2>&1").c_str()) == 0);
+  const int pages = PdfPages(ReadText(pdf));
+  INFO("printed pages: " << pages);
+  CHECK(pages >= 1);
+  CHECK(pages <= 20);
+  CHECK(std::filesystem::file_size(png) > 10'000);  // a drawn screen, not a blank one
 }
