@@ -29,10 +29,6 @@ struct CalibrateOptions {
   std::vector<std::string> free;  // paths of PaperCalibrationSpace(); empty: all
 };
 
-// SPEC §9 agreement thresholds for the verdict
-constexpr double kRmsTolerancePct = 10.0;       // velocity RMS, relative
-constexpr double kReductionTolerancePts = 5.0;  // reductions, points
-
 // the items with `separator` between them
 std::string Joined(const std::vector<std::string>& items, const char* separator = ",") {
   std::string out;
@@ -46,16 +42,10 @@ std::string Num(double v, int digits = 4) {
   return buf;
 }
 
-bool IsReduction(const TargetValue& t) { return t.metric.ends_with("_reduction_pct"); }
-
-// the gap of one value: points for a reduction, % of the target otherwise
-double Gap(const TargetValue& t, double ours) {
-  return IsReduction(t) ? ours - t.value : 100.0 * (ours - t.value) / std::abs(t.value);
-}
-
-bool Within(const TargetValue& t, double ours) {
-  return std::isfinite(ours) && std::abs(Gap(t, ours)) <= (IsReduction(t) ? kReductionTolerancePts : kRmsTolerancePct);
-}
+// SPEC §9 agreement: the reproduce verdict's tolerance (tables.hpp)
+bool IsReduction(const TargetValue& t) { return IsReductionMetric(t.metric); }
+double Gap(const TargetValue& t, double ours) { return PaperGap(t.metric, t.value, ours); }
+bool Within(const TargetValue& t, double ours) { return WithinPaperTolerance(t.metric, t.value, ours); }
 
 struct Sweep {
   std::string layer, switching;
@@ -110,7 +100,7 @@ std::string Verdict(const std::vector<Sweep>& sweeps, const Sweep& best) {
   out << (reproduced ? "REPRODUCED" : "NOT REPRODUCED within the bounds") << ": the closest set (layer "
       << best.layer << ", switching " << best.switching << ", J = " << Num(best.result.at_best.objective) << ") has "
       << within << " of " << values.size() << " reported values within tolerance (velocity RMS ±"
-      << kRmsTolerancePct << " %, reductions ±" << kReductionTolerancePts << " points) and " << inversions
+      << kPaperRmsTolerancePct << " %, reductions ±" << kPaperReductionTolerancePts << " points) and " << inversions
       << " ranking pair(s) out of order.\n\n";
   out << "Best objective per sweep (layer, switching): ";
   for (std::size_t i = 0; i < sweeps.size(); ++i) {

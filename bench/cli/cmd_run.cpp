@@ -1,6 +1,7 @@
 // seatbench run and seatbench reproduce: a matrix of runs, Tables 3–5, and the
 // comparison with the paper.
 #include <algorithm>
+#include <cstdio>
 #include <iostream>
 #include <memory>
 
@@ -14,6 +15,16 @@
 #include "bench/results/shard.hpp"
 
 namespace seatbench::bench {
+
+namespace {
+
+std::string Dec1(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%g", v);
+  return buf;
+}
+
+}  // namespace
 
 CliCommand AddRunCommand(CLI::App& app) {
   struct State {
@@ -104,33 +115,60 @@ CliCommand AddRunCommand(CLI::App& app) {
 }
 
 CliCommand AddReproduceCommand(CLI::App& app) {
-  auto job = std::make_shared<JobOptions>();
+  struct State {
+    JobOptions job;
+    bool presets = true;
+  };
+  auto st = std::make_shared<State>();
   CLI::App* reproduce = app.add_subcommand(
       "reproduce", "Compare with the paper: the five controllers on paper_road under the layers "
-                   "ideal_active, ideal_semiactive and mr, our Tables 3-5 beside the paper's "
-                   "values with the gap, and whether the paper's ranking holds.");
-  AddJobOptions(*reproduce, *job, "results/out/reproduce");
-  return {reproduce, [job] {
-            const Config config = LoadJobConfig(*job);
+                   "ideal_active, ideal_semiactive and mr (3 seeds unless --repetitions), the verdict first "
+                   "(how many of the paper's values are within tolerance per layer, which embedded preset comes "
+                   "closest), then our Tables 3-5 in full beside the paper's values with the gap, and whether "
+                   "the paper's ranking holds.");
+  AddJobOptions(*reproduce, st->job, "results/out/reproduce");
+  reproduce->add_flag("!--no-presets", st->presets,
+                      "do not run the same roads under every embedded preset (the verdict's closest preset)");
+  return {reproduce, [st] {
+            const JobOptions& job = st->job;
+            const Config config = LoadJobConfig(job);
             MatrixSpec matrix = ReproduceMatrix();
-            if (job->repetitions) matrix.repetitions = *job->repetitions;
-            matrix.keep_series = job->save_series;
-            matrix.jobs = job->jobs;
+            matrix.repetitions = job.repetitions.value_or(std::max(3, matrix.repetitions));
+            matrix.keep_series = job.save_series;
+            matrix.jobs = job.jobs;
             std::vector<RunPlot> plots;
             const auto records = RunMatrix(config, matrix, CollectRunPlots(config, plots, StderrProgress()));
-            std::string text = ReproduceTables(records, "paper_road");
-            if (!job->preset.empty()) {
-              const Preset preset = FindPreset(job->preset);
-              text = "Parameters: preset " + preset.name + " (" + preset.doc + ")\n\n" + text;
+            // the same roads under every embedded preset (the job's other options over each)
+            std::vector<std::pair<std::string, std::vector<ReproduceScore>>> presets;
+            if (st->presets) {
+              MatrixSpec same = matrix;
+              same.keep_series = false;
+              for (const Preset& p : EmbeddedPresets()) {
+                std::cerr << "preset " << p.name << ": the same " << records.size() << " runs" << std::endl;
+                JobOptions o = job;
+                o.preset = p.name;
+                presets.emplace_back(p.name, ScoreReproduction(RunMatrix(LoadJobConfig(o), same), "paper_road"));
+              }
+            }
+            const std::string parameters =
+                (job.preset.empty() ? std::string("default parameters") : "preset " + job.preset) +
+                (job.params_file.empty() ? "" : " and " + job.params_file) + ", " +
+                std::to_string(matrix.repetitions) + " seeds × " + Dec1(config.spec.sim.duration_s) + " s";
+            std::string text = ReproduceVerdict(ScoreReproduction(records, "paper_road"), parameters, presets) +
+                               ReproduceTables(records, "paper_road");
+            if (!job.preset.empty()) {
+              const Preset preset = FindPreset(job.preset);
+              text += "Parameters: preset " + preset.name + " (" + preset.doc + ")\n\n";
             }
             std::cout << text;
             const std::string tables = PaperTables(records) + FailedRunsTable(records);
             const std::string comfort = ComfortTables(records, config.analysis);
-            const std::string report = JobHtmlReport(
-                config, records, plots, "seatbench reproduce",
-                {{"reproduce", "The paper's Tables 3-5 beside ours", text}, {"tables", "Tables 3-5", tables}},
-                job->jobs);
-            return WriteJob(*job, config, matrix, records,
+            ReportSection verdict{"reproduce", "The paper's Tables 3-5 beside ours", text};
+            verdict.open = true;
+            const std::string report =
+                JobHtmlReport(config, records, plots, "seatbench reproduce", {verdict, {"tables", "Tables 3-5", tables}},
+                              job.jobs);
+            return WriteJob(job, config, matrix, records,
                             {{"reproduce.md", "# seatbench reproduce\n\n" + text},
                              {"tables.md", "# seatbench reproduce\n\n" + tables + comfort},
                              {"report.html", report}}) > 0

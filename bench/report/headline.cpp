@@ -102,6 +102,10 @@ std::vector<HeadlineColumn> Columns(const std::vector<RunRecord>& records, const
       c.best_passive = f.best_passive;
       for (const PassiveSetting& p : f.passive) {
         if (p.controller == f.best_passive) c.best_passive_a_w_m_per_s2 = p.mean.a_w_m_per_s2;
+        if (p.controller == "passive" && p.impacts > 0.0 && f.best_passive != "passive") {
+          c.impacts = "0 V passive hits the end stops (" + Printf("%.1f", p.impacts) + " impacts per run): the best "
+                      "passive setting is the best without impacts";
+        }
       }
     }
     const double force_rms = MeanMetric(passive, "damper_force_rms_n");
@@ -148,12 +152,13 @@ HeadlineCell Cell(const std::vector<RunRecord>& records, const std::vector<int>&
 // the causes of the group's ≈ cells, one line per cause
 std::vector<std::string> Notes(const std::vector<RunRecord>& records, const HeadlineGroup& g, double phi_max_v,
                                double yield_force_n) {
-  std::vector<std::string> locked, single, idle;
+  std::vector<std::string> locked, single, idle, impacts;
   int spread = 0;
   int spread_roads = 0;
   for (std::size_t ci = 0; ci < g.columns.size(); ++ci) {
     const HeadlineColumn& c = g.columns[ci];
     if (c.roads < 2) single.push_back(c.label);
+    if (!c.impacts.empty()) impacts.push_back(c.label + ": " + c.impacts + ", " + c.best_passive + ".");
     if (!c.locked.empty()) {
       locked.push_back(c.label + " (" + c.locked + ")");
       continue;
@@ -173,7 +178,8 @@ std::vector<std::string> Notes(const std::vector<RunRecord>& records, const Head
   if (!locked.empty()) {
     notes.push_back(Join(locked) + ": 0 V passive's damper force is under half the 0 V yield force " +
                     Printf("%.0f", yield_force_n) +
-                    " N, the damper is locked: no voltage makes it softer, no law can beat passive.");
+                    " N, the damper is locked: no voltage makes it softer than at 0 V, so no law can do much better than "
+                    "passive.");
   }
   if (!idle.empty()) {
     notes.push_back("≈ " + Join(idle) + ": mean command below " + Printf("%.2f", kIdleCommandShare * phi_max_v) +
@@ -185,6 +191,7 @@ std::vector<std::string> Notes(const std::vector<RunRecord>& records, const Head
                     " roads (more roads, --repetitions, would tell).");
   }
   if (!single.empty()) notes.push_back(Join(single) + ": one run (a deterministic input), no interval.");
+  notes.insert(notes.end(), impacts.begin(), impacts.end());
   return notes;
 }
 

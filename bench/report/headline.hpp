@@ -59,6 +59,7 @@ struct HeadlineColumn {
   std::string best_passive;           // frontier columns: the best passive setting
   double best_passive_a_w_m_per_s2 = 0.0;
   std::string locked;  // "stroke RMS …, damper force RMS …" of a locked damper, empty when it moves
+  std::string impacts;  // why the best passive setting is not 0 V passive when that has less a_w
 };
 
 struct HeadlineRow {
@@ -84,8 +85,8 @@ std::vector<HeadlineGroup> ComputeHeadline(const std::vector<RunRecord>& records
 std::string HeadlineCellText(const HeadlineCell& cell);
 
 // aligned plain text for the terminal: a legend line, then per group a caption, the table
-// with the reference rows (0 V passive a_w, best passive a_w) and the notes (at most four:
-// one per cause); 38 lines for the default matrix
+// with the reference rows (0 V passive a_w, best passive a_w) and the notes (one per cause,
+// and one per column whose 0 V passive hits the end stops); 38 lines for the default matrix
 std::string HeadlineText(const std::vector<HeadlineGroup>& groups);
 
 // the same as Markdown (tables.md, report.html)

@@ -7,6 +7,7 @@
 #include <iomanip>
 #include <sstream>
 #include <stdexcept>
+#include <tuple>
 
 #include "bench/engine/frontier.hpp"
 #include "bench/report/text_table.hpp"
@@ -128,17 +129,163 @@ std::string GapPoints(double ours, double paper) {
 
 }  // namespace
 
-std::string ReproduceTables(const std::vector<RunRecord>& records, const std::string& scenario) {
-  const auto groups = MeanOverRepetitions(records);
+std::vector<PaperValue> PaperValues() {
+  std::vector<PaperValue> out;
+  for (const PaperRow& row : kPaperRows) out.push_back({row.controller, "seat_vel_rms_m_per_s", row.vel_rms});
+  for (const PaperRow& row : kPaperRows) {
+    if (std::string_view(row.controller) == "passive") continue;
+    out.push_back({row.controller, "seat_accel_rms_m_per_s2_reduction_pct", row.acc_red});
+    out.push_back({row.controller, "seat_vel_rms_m_per_s_reduction_pct", row.vel_red});
+    out.push_back({row.controller, "seat_disp_rms_m_reduction_pct", row.disp_red});
+  }
+  return out;
+}
+
+bool IsReductionMetric(std::string_view metric) { return metric.ends_with("_reduction_pct"); }
+
+double PaperGap(std::string_view metric, double paper, double ours) {
+  return IsReductionMetric(metric) ? ours - paper : 100.0 * (ours - paper) / std::abs(paper);
+}
+
+bool WithinPaperTolerance(std::string_view metric, double paper, double ours) {
+  return std::isfinite(ours) && std::abs(PaperGap(metric, paper, ours)) <=
+                                    (IsReductionMetric(metric) ? kPaperReductionTolerancePts : kPaperRmsTolerancePct);
+}
+
+namespace {
+
+// the paper's signals, ranked passive > smc > fuzzy_smc > skyhook_backstepping > backstepping_smc
+constexpr std::pair<const char*, const char*> kRankedSignals[] = {{"acceleration", "seat_accel_rms_m_per_s2"},
+                                                                  {"velocity", "seat_vel_rms_m_per_s"},
+                                                                  {"displacement", "seat_disp_rms_m"}};
+
+// whether each controller's RMS lies below the previous one's in the paper's order; false
+// with *missing set when a controller did not run
+bool RankingHolds(const std::map<GroupKey, Metrics>& groups, const std::string& scenario,
+                  controllers::ActuationLayer layer, const std::string& key, std::string* missing) {
+  bool holds = true;
+  double previous = std::numeric_limits<double>::infinity();
+  for (const PaperRow& row : kPaperRows) {
+    const auto it = groups.find(GroupKey{scenario, layer, row.controller});
+    if (it == groups.end()) {
+      *missing = row.controller;
+      return false;
+    }
+    const double v = Get(it->second, key);
+    if (!(v < previous)) holds = false;
+    previous = v;
+  }
+  return holds;
+}
+
+std::vector<controllers::ActuationLayer> LayersOf(const std::map<GroupKey, Metrics>& groups,
+                                                  const std::string& scenario) {
   std::vector<controllers::ActuationLayer> layers;
   for (const auto& [key, m] : groups) {
-    if (key.scenario == scenario &&
-        std::find(layers.begin(), layers.end(), key.layer) == layers.end()) {
+    if (key.scenario == scenario && std::find(layers.begin(), layers.end(), key.layer) == layers.end()) {
       layers.push_back(key.layer);
     }
   }
+  return layers;
+}
+
+}  // namespace
+
+std::vector<ReproduceScore> ScoreReproduction(const std::vector<RunRecord>& records, const std::string& scenario) {
+  const auto groups = MeanOverRepetitions(records);
+  std::vector<ReproduceScore> out;
+  for (const auto layer : LayersOf(groups, scenario)) {
+    ReproduceScore s;
+    s.layer = layer;
+    for (const PaperValue& v : PaperValues()) {
+      const auto it = groups.find(GroupKey{scenario, layer, v.controller});
+      if (it == groups.end()) continue;
+      ++s.values;
+      const double ours = Get(it->second, v.metric);
+      if (WithinPaperTolerance(v.metric, v.value, ours)) ++s.within;
+      const double tolerance = IsReductionMetric(v.metric) ? kPaperReductionTolerancePts : kPaperRmsTolerancePct;
+      const double gap = std::isfinite(ours) ? PaperGap(v.metric, v.value, ours) / tolerance : 1e3;
+      s.objective += gap * gap;
+    }
+    for (const auto& [signal, key] : kRankedSignals) {
+      std::string missing;
+      if (RankingHolds(groups, scenario, layer, key, &missing)) ++s.rankings_held;
+    }
+    out.push_back(s);
+  }
+  return out;
+}
+
+namespace {
+
+// the layer that comes closest: most values within tolerance, then the least objective
+const ReproduceScore* Closest(const std::vector<ReproduceScore>& scores) {
+  const ReproduceScore* best = nullptr;
+  for (const ReproduceScore& s : scores) {
+    if (best == nullptr || s.within > best->within || (s.within == best->within && s.objective < best->objective)) {
+      best = &s;
+    }
+  }
+  return best;
+}
+
+std::string ScoreText(const ReproduceScore& s) {
+  return LayerName(s.layer) + " " + std::to_string(s.within) + "/" + std::to_string(s.values);
+}
+
+}  // namespace
+
+std::string ReproduceVerdict(const std::vector<ReproduceScore>& ours, const std::string& parameters,
+                             const std::vector<std::pair<std::string, std::vector<ReproduceScore>>>& presets) {
   std::ostringstream out;
-  for (const auto layer : layers) {
+  const bool reproduced = std::any_of(ours.begin(), ours.end(), [](const ReproduceScore& s) {
+    return s.values > 0 && s.within == s.values && s.rankings_held == 3;
+  });
+  out << (reproduced ? "REPRODUCED" : "NOT REPRODUCED") << " (" << parameters
+      << "): the paper's values within tolerance (velocity RMS ±" << kPaperRmsTolerancePct << " %, reductions ±"
+      << kPaperReductionTolerancePts << " points) — ";
+  for (std::size_t i = 0; i < ours.size(); ++i) out << (i ? ", " : "") << ScoreText(ours[i]);
+  out << "; the paper's ranking holds for ";
+  for (std::size_t i = 0; i < ours.size(); ++i) {
+    out << (i ? ", " : "") << ours[i].rankings_held << " of 3 signals on " << LayerName(ours[i].layer);
+  }
+  out << ".";
+  const std::pair<std::string, std::vector<ReproduceScore>>* closest = nullptr;
+  for (const auto& p : presets) {
+    const ReproduceScore* s = Closest(p.second);
+    const ReproduceScore* c = closest == nullptr ? nullptr : Closest(closest->second);
+    if (s != nullptr && (c == nullptr || s->within > c->within || (s->within == c->within && s->objective < c->objective))) {
+      closest = &p;
+    }
+  }
+  if (closest != nullptr) {
+    out << " Closest preset: " << closest->first << " (" << ScoreText(*Closest(closest->second)) << ").";
+  }
+  out << "\n\n";
+  if (!presets.empty()) {
+    TextTable t;
+    t.header = {"preset"};
+    for (const ReproduceScore& s : presets.front().second) t.header.push_back(LayerName(s.layer) + " within");
+    t.header.emplace_back("rankings held");
+    for (const auto& [name, scores] : presets) {
+      std::vector<std::string> row{name};
+      int held = 0;
+      for (const ReproduceScore& s : scores) {
+        row.push_back(std::to_string(s.within) + "/" + std::to_string(s.values));
+        held += s.rankings_held;
+      }
+      row.push_back(std::to_string(held) + "/" + std::to_string(3 * scores.size()));
+      t.rows.push_back(row);
+    }
+    out << "Every embedded preset on the same roads:\n\n" << t.Markdown() << "\n";
+  }
+  return out.str();
+}
+
+std::string ReproduceTables(const std::vector<RunRecord>& records, const std::string& scenario) {
+  const auto groups = MeanOverRepetitions(records);
+  std::ostringstream out;
+  for (const auto layer : LayersOf(groups, scenario)) {
     out << "## " << scenario << " — layer " << LayerName(layer) << " vs the paper\n\n";
     out << "### Table 4: seat velocity (m/s), ours / paper / gap %\n\n";
     out << "| controller | Max | Min | mean abs | RMS | RMS reduction % (gap in points) |\n";
@@ -158,58 +305,46 @@ std::string ReproduceTables(const std::vector<RunRecord>& records, const std::st
           << cell("seat_vel_rms_m_per_s", row.vel_rms) << " | " << Fixed(red, 1) << " / "
           << Fixed(row.vel_red, 1) << " / " << GapPoints(red, row.vel_red) << " |\n";
     }
-    out << "\n### RMS reduction vs passive (%), ours / paper / gap in points\n\n";
-    out << "| controller | acceleration (Table 3) | velocity (Table 4) | displacement (Table 5) |\n";
-    out << "|---|---|---|---|\n";
-    for (const PaperRow& row : kPaperRows) {
-      const auto it = groups.find(GroupKey{scenario, layer, row.controller});
-      if (it == groups.end() || std::string_view(row.controller) == "passive") continue;
-      const Metrics& m = it->second;
-      auto cell = [&](const std::string& key, double paper) {
-        const double ours = Get(m, key);
-        return Fixed(ours, 1) + " / " + Fixed(paper, 1) + " / " + GapPoints(ours, paper);
-      };
-      out << "| " << row.controller << " | "
-          << cell("seat_accel_rms_m_per_s2_reduction_pct", row.acc_red) << " | "
-          << cell("seat_vel_rms_m_per_s_reduction_pct", row.vel_red) << " | "
-          << cell("seat_disp_rms_m_reduction_pct", row.disp_red) << " |\n";
-    }
-    // the paper's ranking: each controller's RMS below the previous one's
-    for (const auto& [signal, key] :
-         {std::pair<std::string, std::string>{"acceleration", "seat_accel_rms_m_per_s2"},
-          {"velocity", "seat_vel_rms_m_per_s"},
-          {"displacement", "seat_disp_rms_m"}}) {
-      bool holds = true;
-      std::string order;
-      double previous = std::numeric_limits<double>::infinity();
-      std::string missing;
+    // Tables 3 and 5: the paper's text gives only the RMS reductions
+    for (const auto& [title, prefix, unit_suffix, unit, digits, paper_of] :
+         {std::tuple<const char*, const char*, const char*, const char*, int, double PaperRow::*>{
+              "Table 3: seat acceleration", "seat_accel", "m_per_s2", "m/s^2", 4, &PaperRow::acc_red},
+          {"Table 5: seat displacement", "seat_disp", "m", "m", 5, &PaperRow::disp_red}}) {
+      out << "\n### " << title << " (" << unit << "), ours; RMS reduction ours / paper / gap in points "
+          << "(the paper's Max, Min, Mean and RMS are not in its text)\n\n";
+      out << "| controller | Max | Min | mean abs | RMS | RMS reduction % |\n|---|---|---|---|---|---|\n";
+      const std::string p = std::string(prefix) + "_";
+      const std::string u = std::string("_") + unit_suffix;
       for (const PaperRow& row : kPaperRows) {
         const auto it = groups.find(GroupKey{scenario, layer, row.controller});
-        if (it == groups.end()) {
-          missing = row.controller;
-          break;
-        }
-        const double v = Get(it->second, key);
-        if (!(v < previous)) holds = false;
-        previous = v;
+        if (it == groups.end()) continue;
+        const Metrics& m = it->second;
+        const double red = Get(m, p + "rms" + u + "_reduction_pct");
+        out << "| " << row.controller << " | " << Fixed(Get(m, p + "max" + u), digits) << " | "
+            << Fixed(Get(m, p + "min" + u), digits) << " | " << Fixed(Get(m, p + "mean_abs" + u), digits) << " | "
+            << Fixed(Get(m, p + "rms" + u), digits) << " | " << Fixed(red, 1) << " / " << Fixed(row.*paper_of, 1)
+            << " / " << GapPoints(red, row.*paper_of) << " |\n";
       }
+    }
+    for (const auto& [signal, key] : kRankedSignals) {
+      std::string missing;
+      const bool holds = RankingHolds(groups, scenario, layer, key, &missing);
       out << "\n- Ranking passive > smc > fuzzy_smc > skyhook_backstepping > backstepping_smc by "
           << signal << " RMS: ";
       if (!missing.empty()) {
         out << "not checked (" << missing << " was not run)";
-      } else {
-        out << (holds ? "holds" : "does not hold");
-        // the order we found, best first
-        std::vector<std::pair<double, std::string>> ranked;
-        for (const PaperRow& row : kPaperRows) {
-          ranked.emplace_back(Get(groups.at(GroupKey{scenario, layer, row.controller}), key),
-                              row.controller);
-        }
-        std::sort(ranked.begin(), ranked.end(), std::greater<>());
-        out << " (ours, highest RMS first: ";
-        for (std::size_t i = 0; i < ranked.size(); ++i) out << (i ? " > " : "") << ranked[i].second;
-        out << ")";
+        continue;
       }
+      out << (holds ? "holds" : "does not hold");
+      // the order we found, highest RMS first
+      std::vector<std::pair<double, std::string>> ranked;
+      for (const PaperRow& row : kPaperRows) {
+        ranked.emplace_back(Get(groups.at(GroupKey{scenario, layer, row.controller}), key), row.controller);
+      }
+      std::sort(ranked.begin(), ranked.end(), std::greater<>());
+      out << " (ours, highest RMS first: ";
+      for (std::size_t i = 0; i < ranked.size(); ++i) out << (i ? " > " : "") << ranked[i].second;
+      out << ")";
     }
     out << "\n\n";
   }

@@ -4,6 +4,7 @@
 #include <map>
 #include <span>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "bench/engine/config.hpp"
@@ -27,8 +28,44 @@ struct PaperRow {
 };
 std::span<const PaperRow> PaperRows();
 
-// our Tables 3–5 for the paper road beside the paper's values with a gap column,
-// per layer, and whether the paper's ranking holds
+// one of the paper's reported values a reproduction is judged on (SPEC §9)
+struct PaperValue {
+  std::string controller;
+  std::string metric;  // "seat_vel_rms_m_per_s", "seat_accel_rms_m_per_s2_reduction_pct", ...
+  double value = 0.0;
+};
+// Table 4's velocity RMS per controller, then per law the acceleration, velocity and
+// displacement RMS reductions: 17 values
+std::vector<PaperValue> PaperValues();
+
+// the tolerance of the verdicts (reproduce, calibrate): an RMS within ±10 % of the paper's,
+// a reduction within ±5 points
+inline constexpr double kPaperRmsTolerancePct = 10.0;
+inline constexpr double kPaperReductionTolerancePts = 5.0;
+bool IsReductionMetric(std::string_view metric);
+// points for a reduction, % of the paper's value otherwise
+double PaperGap(std::string_view metric, double paper, double ours);
+bool WithinPaperTolerance(std::string_view metric, double paper, double ours);
+
+// how close one layer of a job comes to the paper on `scenario`: the values within
+// tolerance, and the paper's ranking per signal (acceleration, velocity, displacement RMS)
+struct ReproduceScore {
+  controllers::ActuationLayer layer = controllers::ActuationLayer::kMr;
+  int within = 0;
+  int values = 0;         // of PaperValues() (fewer when a controller did not run)
+  int rankings_held = 0;  // of 3
+  double objective = 0.0;  // Σ (gap / tolerance)², to break ties
+};
+std::vector<ReproduceScore> ScoreReproduction(const std::vector<RunRecord>& records, const std::string& scenario);
+
+// the verdict's first lines: REPRODUCED or NOT REPRODUCED, the values within tolerance per
+// layer, the rankings, and which of the `presets` (name → its scores) comes closest
+std::string ReproduceVerdict(const std::vector<ReproduceScore>& ours, const std::string& parameters,
+                             const std::vector<std::pair<std::string, std::vector<ReproduceScore>>>& presets);
+
+// our Tables 3–5 for the paper road in full beside the paper's values with a gap column
+// (the paper gives Table 4 in full, of Tables 3 and 5 only the RMS reductions), per layer,
+// and whether the paper's ranking holds
 std::string ReproduceTables(const std::vector<RunRecord>& records, const std::string& scenario);
 
 // per scenario and layer: each controller's seat-acceleration RMS (mean ± sample

@@ -55,16 +55,8 @@ std::vector<CalibrationDim> PaperCalibrationSpace() {
 
 CalibrationTarget PaperCalibrationTarget() {
   CalibrationTarget t;
-  for (const PaperRow& row : PaperRows()) {
-    t.values.push_back({row.controller, "seat_vel_rms_m_per_s", row.vel_rms});
-    t.ranking.emplace_back(row.controller);
-  }
-  for (const PaperRow& row : PaperRows()) {
-    if (std::string_view(row.controller) == "passive") continue;
-    t.values.push_back({row.controller, "seat_accel_rms_m_per_s2_reduction_pct", row.acc_red});
-    t.values.push_back({row.controller, "seat_vel_rms_m_per_s_reduction_pct", row.vel_red});
-    t.values.push_back({row.controller, "seat_disp_rms_m_reduction_pct", row.disp_red});
-  }
+  for (const PaperRow& row : PaperRows()) t.ranking.emplace_back(row.controller);
+  for (const PaperValue& v : PaperValues()) t.values.push_back({v.controller, v.metric, v.value});
   t.ranking_metrics = {"seat_accel_rms_m_per_s2", "seat_vel_rms_m_per_s", "seat_disp_rms_m"};
   t.ranking_weight = 0.1;
   return t;

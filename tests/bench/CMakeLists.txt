@@ -5,7 +5,7 @@ seatbench_test_suite(bench/engine CLI
           engine/scenario_catalog_test.cpp
   LIBS seatbench::bench_engine)
 seatbench_test_suite(bench/report CLI
-  SOURCES report/headline_test.cpp report/html_report_test.cpp
+  SOURCES report/headline_test.cpp report/html_report_test.cpp report/reproduce_test.cpp
   LIBS seatbench::bench_studies)  # the matrix makes the records the report is drawn from
 seatbench_test_suite(bench/studies CLI
   SOURCES studies/calibration_test.cpp studies/hil_test.cpp studies/matrix_file_test.cpp

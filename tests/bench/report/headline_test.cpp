@@ -94,7 +94,7 @@ TEST_CASE("headline cells: paired reduction, best mark, ≈ with its cause", "[h
   const std::string text = HeadlineText(groups);
   INFO(text);
   CHECK_THAT(text, Contains("road_b (stroke RMS 0.20 mm, damper force RMS 30 N): 0 V passive's damper force is "
-                            "under half the 0 V yield force 135 N, the damper is locked"));
+                            "under half the 0 V yield force 135 N, the damper is locked: no voltage makes it softer"));
   CHECK_THAT(text, Contains("≈ add on road_a: mean command below"));
   CHECK_THAT(text, Contains("≈ 1 cell: within the spread over 4 roads"));
   // legend, blank, caption, header, passive a_w, three laws, three notes

@@ -214,6 +214,11 @@ TEST_CASE("run and reproduce write report.html next to summary.json", "[report][
   INFO(r.output);
   REQUIRE(r.exit_code == 0);
   CHECK(std::filesystem::exists(dir / "reproduce" / "summary.json"));
+  // the verdict first (after the progress lines), 3 seeds by default, every preset tried
+  const auto verdict = r.output.find("REPRODUCED (default parameters, 3 seeds × 2 s)");
+  CHECK(verdict != std::string::npos);
+  CHECK(verdict < r.output.find("## paper_road — layer ideal_active vs the paper"));
+  CHECK_THAT(r.output, Contains("Closest preset: ") && Contains("| paper_calibrated |") && Contains("[45/45]"));
   const std::string html = ReadText(dir / "reproduce" / "report.html");
   CHECK_THAT(html, Contains("id=\"reproduce\"") && Contains("ideal_semiactive"));
   if (GnuplotInstalled()) CHECK_THAT(html, Contains("<figure id=\"fig14-paper_road-ideal_active\"><img"));

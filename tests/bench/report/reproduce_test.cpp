@@ -1,0 +1,90 @@
+// The reproduce verdict: the paper's values within tolerance per layer, the ranking, the
+// closest preset; and Tables 3-5 in full.
+#include <catch2/catch.hpp>
+#include <string>
+
+#include "bench/report/tables.hpp"
+
+using namespace seatbench::bench;
+using Catch::Matchers::Contains;
+using Catch::Matchers::StartsWith;
+
+namespace {
+
+// the paper's five controllers on paper_road with the paper's values (SPEC §9), the RMS of
+// acceleration and displacement falling in the paper's order; `edit` changes them
+std::vector<RunRecord> PaperRecords(seatbench::controllers::ActuationLayer layer,
+                                    const std::function<void(const std::string&, Metrics&)>& edit = {}) {
+  std::vector<RunRecord> out;
+  double rms = 1.0;
+  for (const PaperRow& row : PaperRows()) {
+    RunRecord r;
+    r.controller = row.controller;
+    r.scenario = "paper_road";
+    r.layer = layer;
+    r.metrics = {{"seat_vel_rms_m_per_s", row.vel_rms},
+                 {"seat_vel_rms_m_per_s_reduction_pct", row.vel_red},
+                 {"seat_accel_rms_m_per_s2_reduction_pct", row.acc_red},
+                 {"seat_disp_rms_m_reduction_pct", row.disp_red},
+                 {"seat_accel_rms_m_per_s2", rms},
+                 {"seat_disp_rms_m", 0.01 * rms}};
+    rms -= 0.1;
+    if (edit) edit(row.controller, r.metrics);
+    out.push_back(std::move(r));
+  }
+  return out;
+}
+
+}  // namespace
+
+TEST_CASE("reproduce verdict: the paper's own values are reproduced", "[reproduce]") {
+  const auto scores = ScoreReproduction(PaperRecords(seatbench::controllers::ActuationLayer::kMr), "paper_road");
+  REQUIRE(scores.size() == 1);
+  CHECK(scores[0].values == 17);
+  CHECK(scores[0].within == 17);
+  CHECK(scores[0].rankings_held == 3);
+  CHECK_THAT(ReproduceVerdict(scores, "test", {}), StartsWith("REPRODUCED (test)") && Contains("mr 17/17"));
+}
+
+TEST_CASE("reproduce verdict: the tolerance edges, the ranking and the closest preset", "[reproduce]") {
+  using seatbench::controllers::ActuationLayer;
+  // passive's velocity RMS 9.9 % high (in), smc's 10.1 % high (out); fuzzy_smc's acceleration
+  // reduction 5 points low (in), skyhook_backstepping's 5.1 (out); displacement ranking broken
+  auto records = PaperRecords(ActuationLayer::kMr, [](const std::string& c, Metrics& m) {
+    if (c == "passive") m["seat_vel_rms_m_per_s"] *= 1.099;
+    if (c == "smc") m["seat_vel_rms_m_per_s"] *= 1.101;
+    if (c == "fuzzy_smc") m["seat_accel_rms_m_per_s2_reduction_pct"] -= 5.0;
+    if (c == "skyhook_backstepping") m["seat_accel_rms_m_per_s2_reduction_pct"] -= 5.1;
+    if (c == "backstepping_smc") m["seat_disp_rms_m"] = 1.0;
+  });
+  const auto ideal = PaperRecords(ActuationLayer::kIdealActive, [](const std::string& c, Metrics& m) {
+    if (c != "passive") m["seat_vel_rms_m_per_s_reduction_pct"] += 20.0;
+  });
+  records.insert(records.end(), ideal.begin(), ideal.end());
+  const auto scores = ScoreReproduction(records, "paper_road");
+  REQUIRE(scores.size() == 2);
+  const ReproduceScore& mr = scores[0].layer == ActuationLayer::kMr ? scores[0] : scores[1];
+  const ReproduceScore& active = scores[0].layer == ActuationLayer::kMr ? scores[1] : scores[0];
+  CHECK(mr.within == 15);
+  CHECK(mr.rankings_held == 2);
+  CHECK(active.within == 13);
+  // the closest preset: most values within, then the least objective
+  const std::vector<std::pair<std::string, std::vector<ReproduceScore>>> presets{
+      {"far", {active}}, {"near", {mr}}, {"also_near_but_worse", {mr}}};
+  auto worse = presets;
+  worse[2].second[0].objective += 1.0;
+  const std::string verdict = ReproduceVerdict(scores, "test", worse);
+  INFO(verdict);
+  CHECK_THAT(verdict, StartsWith("NOT REPRODUCED (test)"));
+  CHECK_THAT(verdict, Contains("mr 15/17") && Contains("ideal_active 13/17") && Contains("2 of 3 signals on mr"));
+  CHECK_THAT(verdict, Contains("Closest preset: near (mr 15/17)"));
+  CHECK_THAT(verdict, Contains("| far | 13/17 | 3/3 |"));
+}
+
+TEST_CASE("reproduce tables: Tables 3, 4 and 5 in full for every layer", "[reproduce]") {
+  const std::string t = ReproduceTables(PaperRecords(seatbench::controllers::ActuationLayer::kMr), "paper_road");
+  CHECK_THAT(t, Contains("### Table 3: seat acceleration") && Contains("### Table 4: seat velocity") &&
+                    Contains("### Table 5: seat displacement"));
+  CHECK_THAT(t, Contains("| smc | n/a | n/a | n/a | 0.9000 | 31.0 / 31.0 / 0.0 |"));
+  CHECK_THAT(t, Contains("by displacement RMS: holds"));
+}
