@@ -52,6 +52,7 @@ CliCommand AddCompareCommand(CLI::App& app) {
     std::string baseline;
     std::string current;
     ComparisonOptions options;
+    std::string html_file;
   };
   auto st = std::make_shared<State>();
   CLI::App* cmd = app.add_subcommand(
@@ -64,12 +65,16 @@ CliCommand AddCompareCommand(CLI::App& app) {
   cmd->add_option("BASELINE", st->baseline, "baseline results")->required();
   cmd->add_option("CURRENT", st->current, "results to check")->required();
   AddComparisonOptions(*cmd, st->options);
+  cmd->add_option("--html", st->html_file,
+                  "also write an HTML page: the headline of both sides side by side (cells baseline → current)");
   return {cmd, [st] {
             // the folders first: a missing one is the likelier mistake
             const ResultSet baseline = LoadResultSet(st->baseline);
             const ResultSet current = LoadResultSet(st->current);
             const Tolerances tolerances = LoadComparisonTolerances(st->options);
-            return ReportComparison(Compare(baseline, current, tolerances), st->options);
+            const Comparison c = Compare(baseline, current, tolerances);
+            if (!st->html_file.empty()) WriteFileAtomic(st->html_file, ComparisonHtml(baseline, current, c));
+            return ReportComparison(c, st->options);
           }};
 }
 

@@ -1,6 +1,7 @@
 add_library(seatbench_bench_regression STATIC
   baseline.cpp
   compare.cpp
+  compare_html.cpp
   history.cpp
 )
 add_library(seatbench::bench_regression ALIAS seatbench_bench_regression)

@@ -107,4 +107,11 @@ std::string ComparisonText(const Comparison& c, bool all = false);
 std::string ComparisonMarkdown(const Comparison& c);
 Json ComparisonJson(const Comparison& c);
 
+// `compare --html`: one page with the verdict, then per job and scenario group the
+// headline of both sides side by side — each cell baseline → current with the change, bold
+// where the change exceeds the two 95 % intervals together (√(h_b² + h_c²)) and the 0.1
+// the cells show — and both
+// headlines in full, folded
+std::string ComparisonHtml(const ResultSet& baseline, const ResultSet& current, const Comparison& c);
+
 }  // namespace seatbench::bench

@@ -965,7 +965,7 @@ h3{margin:.8em 0 .3em}
 table{border-collapse:collapse;margin:.5em 0;font-size:.84em}
 th,td{border:1px solid #ccc;padding:.2em .45em}th{background:#f3f3f3}
 td:not(:first-child){text-align:right;font-variant-numeric:tabular-nums;white-space:nowrap}
-td.best{font-weight:bold;background:#e8f4e8}td.same{color:#888}tr.ref td{background:#fafafa;font-style:italic}
+td.best{font-weight:bold;background:#e8f4e8}td.moved{font-weight:bold;background:#fdecc8}td.same{color:#888}tr.ref td{background:#fafafa;font-style:italic}
 figure{margin:.8em 0}figure img{max-width:100%;border:1px solid #eee}figcaption{font-size:.85em;color:#444}
 details{border:1px solid #ddd;border-radius:3px;margin:.4em 0;padding:.2em .6em}
 details>summary{cursor:pointer;font-weight:bold;padding:.2em 0}
@@ -974,7 +974,13 @@ details>summary{cursor:pointer;font-weight:bold;padding:.2em 0}
 nav a{margin-right:1em}
 @media print{details:not([open]){page-break-inside:avoid}nav{display:none}})";
 
-// the headline tables as HTML: the best cell bold, a ≈ cell grey
+std::string Details(const std::string& summary, const std::string& body, bool open = false) {
+  return std::string("<details") + (open ? " open" : "") + "><summary>" + Escape(summary) + "</summary>\n" + body +
+         "</details>\n";
+}
+
+}  // namespace
+
 std::string HeadlineHtml(const std::vector<HeadlineGroup>& groups) {
   std::ostringstream h;
   for (const HeadlineGroup& g : groups) {
@@ -1011,12 +1017,13 @@ std::string HeadlineHtml(const std::vector<HeadlineGroup>& groups) {
   return h.str();
 }
 
-std::string Details(const std::string& summary, const std::string& body, bool open = false) {
-  return std::string("<details") + (open ? " open" : "") + "><summary>" + Escape(summary) + "</summary>\n" + body +
-         "</details>\n";
-}
+std::string HtmlEscape(std::string_view text) { return Escape(text); }
 
-}  // namespace
+std::string HtmlPage(const std::string& title, const std::string& body) {
+  return "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n<title>" + Escape(title) +
+         "</title>\n<style>\n" + kStyle + "\n</style>\n</head>\n<body>\n<h1>" + Escape(title) + "</h1>\n" + body +
+         "</body>\n</html>\n";
+}
 
 HtmlReport RenderHtmlReport(const Config& config, const std::vector<RunRecord>& records,
                             const std::vector<RunPlot>& plots, const ReportOptions& options) {
@@ -1061,8 +1068,6 @@ HtmlReport RenderHtmlReport(const Config& config, const std::vector<RunRecord>& 
   };
 
   std::ostringstream h;
-  h << "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n<title>" << Escape(options.title)
-    << "</title>\n<style>\n" << kStyle << "\n</style>\n</head>\n<body>\n<h1>" << Escape(options.title) << "</h1>\n";
   h << "<nav><a href=\"#headline\">Headline</a>" << (frontiers.empty() ? "" : "<a href=\"#verdict\">Frontier</a>")
     << "<a href=\"#comfort\">Scenarios</a><a href=\"#figures\">Figures</a><a href=\"#latency\">Latency</a>";
   for (const ReportSection& s : options.sections) h << "<a href=\"#" << Escape(s.id) << "\">" << Escape(s.title) << "</a>";
@@ -1151,8 +1156,8 @@ HtmlReport RenderHtmlReport(const Config& config, const std::vector<RunRecord>& 
     << " Hz; s sign changes: zero crossings of the sliding surface per second (switching laws).</li>\n"
     << "<li>Regenerate: <code>./dev.sh run</code> or <code>build/bench/seatbench run --out DIR</code> "
        "(<code>reproduce</code> for the paper comparison).</li>\n"
-    << "</ul>\n</section>\n</body>\n</html>\n";
-  report.html = h.str();
+    << "</ul>\n</section>\n";
+  report.html = HtmlPage(options.title, h.str());
   return report;
 }
 

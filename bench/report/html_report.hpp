@@ -92,6 +92,15 @@ struct HtmlReport {
 HtmlReport RenderHtmlReport(const Config& config, const std::vector<RunRecord>& records,
                             const std::vector<RunPlot>& plots, const ReportOptions& options);
 
+// the headline tables as HTML (the best cell bold, a ≈ cell grey, the notes below each)
+std::string HeadlineHtml(const std::vector<HeadlineGroup>& groups);
+
+// a self-contained page in the report's style around `body` (HTML)
+std::string HtmlPage(const std::string& title, const std::string& body);
+
+// `text` with &, <, > and " as HTML entities
+std::string HtmlEscape(std::string_view text);
+
 // the page of a `run` or `reproduce` job: RenderHtmlReport with the default options and
 // `jobs` gnuplot processes, the note (if any) on stderr
 std::string JobHtmlReport(const Config& config, const std::vector<RunRecord>& records,

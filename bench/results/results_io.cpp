@@ -249,6 +249,7 @@ ResultsDoc ParseResults(const Json& raw, const std::string& source) {
       if (doc.contains("missing_runs")) out.missing_runs = StringList(doc, "missing_runs", "$");
       if (doc.contains("failed_runs")) StringList(doc, "failed_runs", "$");
       if (doc.contains("shard")) out.shard = doc["shard"];
+      if (doc.contains("blocks")) out.blocks = doc["blocks"];
       const Json& runs = Required(doc, "runs", "$");
       if (!runs.is_array()) ThrowAtPath("$.runs", "expected an array, got " + std::string(runs.type_name()));
       for (std::size_t i = 0; i < runs.size(); ++i) {

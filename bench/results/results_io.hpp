@@ -89,6 +89,7 @@ struct ResultsDoc {
   Json parameters;                  // resolved parameters with unit and provenance
   std::vector<RunResult> runs;
   Json shard;                             // a shard's "shard" object; null otherwise
+  Json blocks = Json::array();            // "blocks": the blocks with parameters of their own
   bool complete = true;                   // false: an interrupted matrix (1.2)
   std::vector<std::string> missing_runs;  // its runs not done, as RunKey::Label
 };

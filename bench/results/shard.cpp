@@ -146,10 +146,12 @@ Json MergeShardSummaries(const std::vector<Json>& summaries, const std::vector<s
   return out;
 }
 
-namespace {
-
-// the runs of a results document as the report reads them
-std::vector<RunRecord> RunRecords(const ResultsDoc& doc) {
+std::vector<RunRecord> ReportRecords(const ResultsDoc& doc) {
+  // the scenarios of the blocks with parameters of their own
+  std::map<std::string, int> own;
+  for (const Json& b : doc.blocks) {
+    for (const Json& s : b.value("scenarios", Json::array())) own[s.get<std::string>()] = b.at("block").get<int>();
+  }
   std::vector<RunRecord> records;
   for (const RunResult& r : doc.runs) {
     RunRecord out;
@@ -160,13 +162,13 @@ std::vector<RunRecord> RunRecords(const ResultsDoc& doc) {
     }
     out.repetition = r.key.repetition;
     out.seed = r.key.seed;
+    const auto it = own.find(r.key.scenario);
+    out.block = it == own.end() ? 0 : it->second;
     records.push_back(WithResult(std::move(out), r));
   }
   return records;
 }
 
-// the settings the report shows (simulation, analysis, seed) from a summary's resolved
-// parameters: each field's "value"
 Config ReportSettings(const Json& parameters) {
   Json j;
   for (const char* section : {"simulation", "analysis"}) {
@@ -177,7 +179,21 @@ Config ReportSettings(const Json& parameters) {
                      "summary.json $.parameters");
 }
 
-}  // namespace
+std::vector<HeadlineBlock> ReportBlocks(const Config& settings, const ResultsDoc& doc,
+                                        const std::vector<RunRecord>& records) {
+  MatrixDefinition blocks;
+  for (const RunRecord& r : records) {
+    if (r.block >= static_cast<int>(blocks.blocks.size())) blocks.blocks.resize(static_cast<std::size_t>(r.block) + 1);
+  }
+  blocks.block_names.resize(blocks.blocks.size());
+  for (const Json& b : doc.blocks) {
+    const auto i = b.at("block").get<std::size_t>();
+    if (i >= blocks.blocks.size()) continue;
+    blocks.blocks[i].preset = b.at("preset").get<std::string>();
+    blocks.blocks[i].parameters = b.at("parameters");
+  }
+  return HeadlineBlocks(settings, blocks);
+}
 
 std::size_t MergeShardDirs(const std::vector<std::string>& dirs, const std::string& out_dir) {
   namespace fs = std::filesystem;
@@ -205,22 +221,11 @@ std::size_t MergeShardDirs(const std::vector<std::string>& dirs, const std::stri
   // figures: those need the time series of the runs)
   const ResultsDoc doc = ParseResults(merged, out_dir + "/summary.json");
   const std::string title = "seatbench merge: " + std::to_string(dirs.size()) + " shard(s)";
-  // the blocks as far as the summary tells them: their own parameters, no names
+  // the blocks as the shards tell them: their indices and own parameters, no names
   const Config settings = ReportSettings(doc.parameters);
-  std::vector<RunRecord> records = RunRecords(doc);
+  std::vector<RunRecord> records = ReportRecords(doc);
   for (std::size_t i = 0; i < records.size() && i < run_blocks.size(); ++i) records[i].block = run_blocks[i];
-  MatrixDefinition blocks;
-  for (const RunRecord& r : records) {
-    if (r.block >= static_cast<int>(blocks.blocks.size())) blocks.blocks.resize(static_cast<std::size_t>(r.block) + 1);
-  }
-  blocks.block_names.resize(blocks.blocks.size());
-  for (const Json& b : merged.value("blocks", Json::array())) {
-    const auto i = b.at("block").get<std::size_t>();
-    if (i >= blocks.blocks.size()) continue;
-    blocks.blocks[i].preset = b.at("preset").get<std::string>();
-    blocks.blocks[i].parameters = b.at("parameters");
-  }
-  files.merge(MakeMatrixReport(settings, records, {}, title, 1, HeadlineBlocks(settings, blocks)).files);
+  files.merge(MakeMatrixReport(settings, records, {}, title, 1, ReportBlocks(settings, doc, records)).files);
   WriteResultsDir(out_dir, files);
   return merged.at("runs").size();
 }

@@ -106,3 +106,27 @@ TEST_CASE("compare finds the repository's tolerances from any folder, and names 
   CHECK(missing.exit_code == 2);
   CHECK_THAT(missing.output, Contains("nothing") && !Contains("tolerances.json"));
 }
+
+TEST_CASE("compare --html draws the headline of both sides side by side", "[cli][compare]") {
+  const fs::path dir = Scratch("compare_html");
+  // one deterministic run per law (no interval): a longer run moves the figures
+  const std::string job = "run --controllers passive,smc,skyhook_continuous --scenarios hil_sine --out ";
+  REQUIRE(RunCli(job + (dir / "a").string() + " --duration 3").exit_code == 0);
+  REQUIRE(RunCli(job + (dir / "b").string() + " --duration 6").exit_code == 0);
+  const CliResult same = RunCli("compare " + (dir / "a").string() + " " + (dir / "a").string() + " --html " +
+                                (dir / "same.html").string());
+  const CliResult other = RunCli("compare " + (dir / "a").string() + " " + (dir / "b").string() + " --html " +
+                                 (dir / "other.html").string());
+  INFO(same.output << other.output);
+  CHECK(same.exit_code == 0);
+  CHECK(other.exit_code == 1);  // the metrics moved
+  const auto read = [](const fs::path& p) {
+    std::ifstream in(p);
+    return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  };
+  const std::string s = read(dir / "same.html");
+  CHECK_THAT(s, Contains("<h1>seatbench compare</h1>") && Contains("<td>smc</td>") && Contains(" → ") &&
+                    Contains("(+0.0)") && Contains("within tolerance"));
+  CHECK_THAT(s, !Contains("class=\"moved\""));  // nothing moved
+  CHECK_THAT(read(dir / "other.html"), Contains("REGRESSION") && Contains("<td>skyhook_continuous</td>") && Contains("class=\"moved\""));
+}
