@@ -49,6 +49,16 @@ std::string ListText(const std::string& what, const Config& config) {
       out << "  " << s.name << " (generator " << s.generator << ") — " << s.description << "\n";
       out << FieldLines(described["scenarios"][s.name]["params"]);
     }
+    out << "generators (a matrix file's \"scenarios\": {NAME: {\"generator\": G, \"params\": {...}, "
+           "\"sweep\": {...}}}; the parameters with their defaults):\n";
+    for (const GeneratorEntry& g : Generators()) {
+      out << "  " << g.name << (g.random ? " (random: one road per seed)" : "") << " — " << g.description << "\n";
+      try {
+        out << FieldLines(g.describe(Json::object(), "$.params"));
+      } catch (const std::invalid_argument& e) {
+        out << "      no defaults for every parameter: " << e.what() << "\n";
+      }
+    }
   }
   if (what == "dampers" || what == "all") {
     out << "damper models (registry; the damper the seat feels is the section \"plant_damper\": "

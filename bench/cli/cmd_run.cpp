@@ -30,7 +30,7 @@ CliCommand AddRunCommand(CLI::App& app) {
   struct State {
     JobOptions job;
     std::string matrix_file;
-    std::vector<std::string> controllers, scenarios, layers;
+    std::vector<std::string> controllers, add_controllers, scenarios, layers;
     std::string shard;
     std::string resume_dir;
   };
@@ -46,6 +46,10 @@ CliCommand AddRunCommand(CLI::App& app) {
   run->add_option("--matrix", st->matrix_file, "scenario matrix file (JSON; see README)")
       ->check(CLI::ExistingFile);
   run->add_option("--controllers", st->controllers, "only these controllers of the matrix (comma separated)")
+      ->delimiter(',');
+  run->add_option("--add-controllers", st->add_controllers,
+                  "run these registered controllers too, in every block of the matrix (comma separated; "
+                  "`seatbench list controllers`)")
       ->delimiter(',');
   run->add_option("--scenarios", st->scenarios, "only these scenarios of the matrix (comma separated)")
       ->delimiter(',');
@@ -67,6 +71,7 @@ CliCommand AddRunCommand(CLI::App& app) {
             std::optional<std::vector<controllers::ActuationLayer>> layers;
             if (!st->layers.empty()) layers = ParseLayers(st->layers);
             FilterMatrix(matrix, st->controllers, st->scenarios, layers, st->job.repetitions);
+            AddControllers(matrix, st->add_controllers);
             std::optional<Shard> shard;
             if (!st->shard.empty()) {
               shard = ParseShard(st->shard);

@@ -121,6 +121,16 @@ std::vector<ScenarioDef> BuiltinScenarios() {
     out.push_back(ScenarioDef{"em" + class_name.substr(2), "iso7096",
                               Json{{"em_class", class_name}}, description, ""});
   }
+  // the default matrix's other inputs, and a sweep and a bump at their generators' defaults
+  for (const char* iso_class : {"C", "D", "E"}) {
+    out.push_back(ScenarioDef{std::string("iso_") + iso_class + "_20", "iso_filtered",
+                              Json{{"iso_class", iso_class}, {"speed_m_per_s", 20}},
+                              std::string("ISO 8608 class ") + iso_class + " road at 20 m/s (filtered white noise)", ""});
+  }
+  out.push_back(ScenarioDef{"paper_hil", "sine", Json::object(),
+                            "the paper's HIL experiment: 0.03 sin(4 pi t) m, for the emulated bench (layer hil)", ""});
+  out.push_back(ScenarioDef{"chirp", "chirp", Json::object(), "0.5-20 Hz logarithmic sine sweep, 10 mm", ""});
+  out.push_back(ScenarioDef{"bump", "bump", Json::object(), "50 mm x 1 m cosine bump at 5 m/s", ""});
   return out;
 }
 

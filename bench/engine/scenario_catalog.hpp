@@ -39,8 +39,11 @@ struct ScenarioDef {
   std::string params_path;
 };
 
-// the built-in scenarios: hil_sine (SPEC §7.3), paper_road (SPEC §7.1), then the ISO 7096
-// seat-rig inputs em1 ... em9 (SPEC §12.3)
+// the built-in scenarios: hil_sine (SPEC §7.3), paper_road (SPEC §7.1), the ISO 7096
+// seat-rig inputs em1 ... em9 (SPEC §12.3), the ISO 8608 roads iso_C_20, iso_D_20,
+// iso_E_20, paper_hil (the HIL sine, for the hil layer), chirp and bump (their generators'
+// defaults). Every one can be named in a matrix file; a file's own definition of the name
+// replaces it.
 std::vector<ScenarioDef> BuiltinScenarios();
 
 // the road of one scenario instance (validates; throws std::invalid_argument)

@@ -109,8 +109,12 @@ std::map<std::string, std::vector<std::string>> AddScenarios(const Json& j, cons
       }
     }
     for (const Member& m : members) {
-      for (const auto& existing : config.scenarios) {
-        if (existing.name == m.name) ThrowAtPath(p, "scenario '" + m.name + "' is defined twice");
+      // a built-in of the name gives way; a name the file defines twice is an error
+      for (auto it = config.scenarios.begin(); it != config.scenarios.end(); ++it) {
+        if (it->name != m.name) continue;
+        if (!it->params_path.empty()) ThrowAtPath(p, "scenario '" + m.name + "' is defined twice");
+        config.scenarios.erase(it);
+        break;
       }
       ScenarioDef sd{m.name, generator, m.params, description, JsonPath(p, "params")};
       try {
@@ -257,13 +261,6 @@ const char* DefaultMatrixJson() {
   "duration_s": 50,
   "settle_s": 1,
   "repetitions": 3,
-  "scenarios": {
-    "iso": {"generator": "iso_filtered",
-            "description": "ISO 8608 class C, D and E roads at 20 m/s (filtered white noise)",
-            "sweep": {"iso_class": ["C", "D", "E"], "speed_m_per_s": [20]}},
-    "paper_hil": {"generator": "sine",
-                  "description": "the paper's HIL experiment: 0.03 sin(4 pi t) m on the emulated bench"}
-  },
   "blocks": [
     {"name": "paper",
      "controllers": ["passive", "smc", "fuzzy_smc", "skyhook_backstepping", "backstepping_smc",
@@ -282,7 +279,7 @@ const char* DefaultMatrixJson() {
      "controllers": ["passive", "smc", "fuzzy_smc", "skyhook_backstepping", "backstepping_smc",
                      "skyhook_onoff", "skyhook_continuous", "groundhook", "hybrid_skyhook_groundhook",
                      "add", "sh_add", "lqr_clipped"],
-     "scenarios": ["em1", "em3", "em5", "em6", "em8", "iso"],
+     "scenarios": ["em1", "em3", "em5", "em6", "em8", "iso_C_20", "iso_D_20", "iso_E_20"],
      "layers": ["mr"]}
   ]
 })json";
@@ -333,6 +330,19 @@ void FilterMatrix(MatrixDefinition& m, const std::vector<std::string>& controlle
   }
   if (out.blocks.empty()) throw std::invalid_argument("the filters leave no run in the matrix");
   m = std::move(out);
+}
+
+void AddControllers(MatrixDefinition& m, const std::vector<std::string>& controllers) {
+  for (const std::string& c : controllers) {
+    try {
+      controllers::FindController(ParseControllerLabel(c).law);
+    } catch (const std::invalid_argument& e) {
+      throw std::invalid_argument("--add-controllers: " + std::string(e.what()));
+    }
+    for (MatrixSpec& b : m.blocks) {
+      if (std::find(b.controllers.begin(), b.controllers.end(), c) == b.controllers.end()) b.controllers.push_back(c);
+    }
+  }
 }
 
 std::vector<HeadlineBlock> HeadlineBlocks(const Config& config, const MatrixDefinition& m) {

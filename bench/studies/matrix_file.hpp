@@ -55,6 +55,10 @@ void FilterMatrix(MatrixDefinition& m, const std::vector<std::string>& controlle
                   const std::optional<std::vector<controllers::ActuationLayer>>& layers,
                   std::optional<int> repetitions);
 
+// `controllers` (any registered law or controller label) added to every block that does not
+// run it yet; throws std::invalid_argument naming an unknown one and the known ones
+void AddControllers(MatrixDefinition& m, const std::vector<std::string>& controllers);
+
 // one MatrixSpec with the union of the blocks' controllers, scenarios and layers and
 // their largest repetition count (for descriptions of the whole matrix)
 MatrixSpec Flatten(const MatrixDefinition& m);

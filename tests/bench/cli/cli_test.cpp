@@ -130,3 +130,26 @@ TEST_CASE("compare --html draws the headline of both sides side by side", "[cli]
   CHECK_THAT(s, !Contains("class=\"moved\""));  // nothing moved
   CHECK_THAT(read(dir / "other.html"), Contains("REGRESSION") && Contains("<td>skyhook_continuous</td>") && Contains("class=\"moved\""));
 }
+
+TEST_CASE("any registered law joins every block, and list scenarios shows every built-in and generator", "[cli]") {
+  const fs::path dir = Scratch("add_controllers");
+  const CliResult r = RunCli("run --scenarios paper_hil,hil_sine --add-controllers skyhook_continuous --duration 2 --out " +
+                             (dir / "out").string());
+  INFO(r.output);
+  REQUIRE(r.exit_code == 0);
+  CHECK(fs::exists(dir / "out" / "runs" / "paper_hil__skyhook_continuous__hil__rep0.json"));
+  CHECK(fs::exists(dir / "out" / "runs" / "hil_sine__skyhook_continuous__mr__rep0.json"));
+  const CliResult bad = RunCli("run --add-controllers lqr_magic --out " + (dir / "bad").string());
+  CHECK(bad.exit_code == 2);
+  CHECK_THAT(bad.output, Contains("--add-controllers: unknown controller 'lqr_magic'") && Contains("lqr_clipped"));
+  CHECK_FALSE(fs::exists(dir / "bad"));
+  const std::string list = RunCli("list scenarios").output;
+  for (const char* s : {"paper_road", "hil_sine", "paper_hil", "iso_C_20", "iso_D_20", "iso_E_20", "chirp", "bump",
+                        "em1", "em9"}) {
+    CHECK_THAT(list, Contains(std::string("  ") + s + " (generator "));
+  }
+  for (const char* g : {"bump", "chirp", "csv", "iso7096", "iso_filtered", "iso_harmonic", "paper_ou", "sine"}) {
+    CHECK_THAT(list, Contains(std::string("\n  ") + g + " "));
+  }
+  CHECK_THAT(list, Contains("f_start_hz = 0.5 Hz"));
+}

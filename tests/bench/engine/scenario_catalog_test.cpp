@@ -13,9 +13,9 @@ namespace {
 
 using Catch::Matchers::Contains;
 
-TEST_CASE("the built-in scenarios keep the paper's first, then em1 ... em9", "[scenario_catalog]") {
+TEST_CASE("the built-in scenarios keep the paper's first, then em1 ... em9, then the others", "[scenario_catalog]") {
   const std::vector<ScenarioDef> builtin = BuiltinScenarios();
-  REQUIRE(builtin.size() == 11);
+  REQUIRE(builtin.size() == 17);
   CHECK(builtin[0].name == "hil_sine");
   CHECK(builtin[1].name == "paper_road");
   for (std::size_t i = 1; i <= 9; ++i) {
@@ -25,6 +25,12 @@ TEST_CASE("the built-in scenarios keep the paper's first, then em1 ... em9", "[s
     CHECK(def.params["em_class"] == "EM" + std::to_string(i));
     CHECK(IsRandom(def));
   }
+  std::vector<std::string> others;
+  for (std::size_t i = 11; i < builtin.size(); ++i) {
+    others.push_back(builtin[i].name);
+    CHECK_NOTHROW(DescribeScenario(builtin[i]));  // valid parameters
+  }
+  CHECK(others == std::vector<std::string>{"iso_C_20", "iso_D_20", "iso_E_20", "paper_hil", "chirp", "bump"});
 }
 
 TEST_CASE("an em scenario is a platform input of its class", "[scenario_catalog]") {

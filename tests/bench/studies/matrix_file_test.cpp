@@ -251,3 +251,30 @@ TEST_CASE("block parameters, presets and frontiers are checked with their path",
   config.spec.sim.duration_s = 2.0;
   CHECK_THROWS_WITH(RunBlocks(config, {a, b}), Contains("hil_sine") && Contains("different parameters"));
 }
+
+TEST_CASE("a matrix file names any built-in scenario, and its own definition of a name replaces the built-in",
+          "[matrix-file]") {
+  Config config;
+  const MatrixDefinition m = ParseMatrix(Json::parse(R"({"name": "builtins", "blocks": [
+      {"controllers": ["passive", "smc"], "layers": ["mr"],
+       "scenarios": ["paper_road", "hil_sine", "paper_hil", "iso_C_20", "iso_D_20", "iso_E_20", "chirp", "bump",
+                     "em1", "em9"]}]})"),
+                                         "m.json", config);
+  CHECK(CountRuns(config, m.blocks[0]) == 2 * 10);
+  CHECK(config.Scenario("iso_D_20").params == Json{{"iso_class", "D"}, {"speed_m_per_s", 20}});
+  CHECK(config.Scenario("chirp").generator == "chirp");
+  // the file's iso_D_20 (another speed) replaces the built-in; a name twice in the file is an error
+  Config own;
+  ParseMatrix(Json::parse(R"({"scenarios": {"iso_D_20": {"generator": "iso_filtered",
+                                                        "params": {"iso_class": "D", "speed_m_per_s": 10}}},
+                              "blocks": [{"controllers": ["passive"], "scenarios": ["iso_D_20"], "layers": ["mr"]}]})"),
+              "m.json", own);
+  CHECK(own.Scenario("iso_D_20").params["speed_m_per_s"] == 10);
+  CHECK(std::count_if(own.scenarios.begin(), own.scenarios.end(),
+                      [](const ScenarioDef& d) { return d.name == "iso_D_20"; }) == 1);
+  CHECK_THAT(ErrorOf(R"({"scenarios": {"iso": {"generator": "iso_filtered", "sweep": {"iso_class": ["D"],
+                                                "speed_m_per_s": [20]}},
+                                       "iso_D_20": {"generator": "iso_filtered"}},
+                         "blocks": [{"controllers": ["passive"], "scenarios": ["iso"], "layers": ["mr"]}]})"),
+             Contains("'iso_D_20' is defined twice"));
+}
