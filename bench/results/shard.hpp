@@ -8,6 +8,7 @@
 
 #include "bench/engine/config.hpp"
 #include "bench/studies/matrix.hpp"
+#include "bench/results/results_io.hpp"
 #include "bench/studies/matrix_file.hpp"
 
 namespace seatbench::bench {

@@ -260,7 +260,7 @@ TEST_CASE("a matrix file names any built-in scenario, and its own definition of 
        "scenarios": ["paper_road", "hil_sine", "paper_hil", "iso_C_20", "iso_D_20", "iso_E_20", "chirp", "bump",
                      "em1", "em9"]}]})"),
                                          "m.json", config);
-  CHECK(CountRuns(config, m.blocks[0]) == 2 * 10);
+  CHECK(CountRuns(config, m.blocks[0]) == std::size_t{2} * 10);
   CHECK(config.Scenario("iso_D_20").params == Json{{"iso_class", "D"}, {"speed_m_per_s", 20}});
   CHECK(config.Scenario("chirp").generator == "chirp");
   // the file's iso_D_20 (another speed) replaces the built-in; a name twice in the file is an error
