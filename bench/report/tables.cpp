@@ -43,13 +43,21 @@ constexpr SignalTable kTables[] = {
     {"Table 5: seat displacement", "seat_disp", "m", "m", 5},
 };
 
-// controllers of a group in paper order first, then the others alphabetically
+// controllers of a group in paper order first, then the other laws alphabetically, then the
+// passive settings by voltage
 std::vector<std::string> OrderedControllers(const std::map<GroupKey, Metrics>& groups,
                                             const std::string& scenario,
                                             controllers::ActuationLayer layer) {
   std::vector<std::string> present;
+  std::vector<std::pair<double, std::string>> settings;
   for (const auto& [key, m] : groups) {
-    if (key.scenario == scenario && key.layer == layer) present.push_back(key.controller);
+    if (key.scenario != scenario || key.layer != layer) continue;
+    double v = 0.0;
+    if (key.controller != "passive" && PassiveVoltage(key.controller, &v)) {
+      settings.emplace_back(v, key.controller);
+    } else {
+      present.push_back(key.controller);
+    }
   }
   std::vector<std::string> out;
   for (std::string_view c : controllers::PaperControllers()) {
@@ -58,6 +66,8 @@ std::vector<std::string> OrderedControllers(const std::map<GroupKey, Metrics>& g
   for (const auto& c : present) {
     if (std::find(out.begin(), out.end(), c) == out.end()) out.push_back(c);
   }
+  std::sort(settings.begin(), settings.end());
+  for (const auto& [v, c] : settings) out.push_back(c);
   return out;
 }
 
