@@ -1,16 +1,19 @@
 #pragma once
-// report.html of a `run` or `reproduce` job: one self-contained page with the comfort
-// tables (ISO 2631-1 a_w, VDV, MTVV, SEAT, the 4–12 Hz and configured bands, working
-// space, road holding and actuation), Tables 3–5 and the paper comparison, and the
-// paper's figures drawn by gnuplot and embedded as base64 PNG data URIs:
-//   Fig. 14     seat-acceleration PSD per controller (log-log) with a 4–12 Hz zoom
+// report.html of a `run` or `reproduce` job: one self-contained page. First the headline
+// (headline.hpp) and its overview figure; then, folded (<details>), the frontier per
+// scenario, per scenario and layer the comfort tables (ISO 2631-1 a_w, VDV, MTVV, SEAT, the
+// 4–12 Hz and configured bands, working space, road holding and actuation) with its
+// figures, a_w against ISO 8608 class and speed, the control-cycle latency, Tables 3–5 and
+// the paper comparison, the job's facts and definitions. Figures are drawn by gnuplot as
+// SVG, minified and embedded as data URIs, passive and at most four laws per plot, one
+// colour and dash per law in every figure:
+//   Fig. 14     seat-acceleration PSD (log-log, 4–12 Hz shaded), a plot per set of laws
 //   Fig. 11–13  seat acceleration, velocity and displacement against the reference model
 //   Fig. 10     tracking errors e1, e2, e3
-//   Fig. 18     demanded against produced force of the first backstepping_smc run of each
-//               scenario that demands a force
-// Figures use the first repetition of each (scenario, layer), collected while the job
-// runs (CollectRunPlots). Without gnuplot the page is written all the same, with a note
-// saying how to install it.
+//   Fig. 18     demanded against produced force of backstepping_smc
+// (Figs. 10–13 and 18 on scenarios without a passive frontier). Figures use the first
+// repetition of each (scenario, layer), collected while the job runs (CollectRunPlots).
+// Without gnuplot the page is written all the same, with a note saying how to install it.
 #include <iosfwd>
 #include <map>
 #include <optional>
