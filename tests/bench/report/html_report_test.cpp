@@ -239,11 +239,26 @@ int PdfPages(const std::string& pdf) {
 
 }  // namespace
 
+// the sanitizer build (./dev.sh asan) runs the default matrix 10 times slower: it runs it for
+// 1.5 s there (the same pages, figures and code; fewer PSD points), 5.2 s (one full PSD
+// segment) in the Release suite
+#if defined(__SANITIZE_ADDRESS__)
+constexpr const char* kReportDuration = "1.5";
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+constexpr const char* kReportDuration = "1.5";
+#else
+constexpr const char* kReportDuration = "5.2";
+#endif
+#else
+constexpr const char* kReportDuration = "5.2";
+#endif
+
 TEST_CASE("the default matrix's report fits: headline first, at most 2 MB, at most 20 printed pages",
           "[report][cli][browser]") {
   using seatbench::testing::RunCli;
   const auto dir = seatbench::testing::Scratch("report_fits");
-  const auto r = RunCli("run --duration 5.2 --jobs 2 --out " + (dir / "out").string());
+  const auto r = RunCli(std::string("run --duration ") + kReportDuration + " --jobs 2 --out " + (dir / "out").string());
   INFO(r.output.substr(r.output.size() > 4000 ? r.output.size() - 4000 : 0));
   REQUIRE(r.exit_code == 0);
   // the terminal: the headline after the progress, at most 40 lines, then the stages
