@@ -1,7 +1,6 @@
 // seatbench run and seatbench reproduce: a matrix of runs, Tables 3–5, and the
 // comparison with the paper.
 #include <algorithm>
-#include <cstdio>
 #include <iostream>
 #include <memory>
 
@@ -11,20 +10,11 @@
 #include "bench/cli/interrupt.hpp"
 #include "bench/engine/preset.hpp"
 #include "bench/report/tables.hpp"
+#include "bench/report/text_table.hpp"
 #include "bench/results/resume.hpp"
 #include "bench/results/shard.hpp"
 
 namespace seatbench::bench {
-
-namespace {
-
-std::string Dec1(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%g", v);
-  return buf;
-}
-
-}  // namespace
 
 CliCommand AddRunCommand(CLI::App& app) {
   struct State {
@@ -158,7 +148,7 @@ CliCommand AddReproduceCommand(CLI::App& app) {
             const std::string parameters =
                 (job.preset.empty() ? std::string("default parameters") : "preset " + job.preset) +
                 (job.params_file.empty() ? "" : " and " + job.params_file) + ", " +
-                std::to_string(matrix.repetitions) + " seeds × " + Dec1(config.spec.sim.duration_s) + " s";
+                std::to_string(matrix.repetitions) + " seeds × " + FormatNumber(config.spec.sim.duration_s, 6) + " s";
             std::string text = ReproduceVerdict(ScoreReproduction(records, "paper_road"), parameters, presets) +
                                ReproduceTables(records, "paper_road");
             if (!job.preset.empty()) {

@@ -6,17 +6,12 @@
 #include "bench/regression/compare.hpp"
 #include "bench/report/headline.hpp"
 #include "bench/report/html_report.hpp"
+#include "bench/report/text_table.hpp"
 #include "bench/results/shard.hpp"
 
 namespace seatbench::bench {
 
 namespace {
-
-std::string Fmt(const char* format, double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, format, v);
-  return buf;
-}
 
 std::vector<HeadlineGroup> HeadlineOf(const ResultsDoc& doc) {
   const Config settings = ReportSettings(doc.parameters);
@@ -71,8 +66,8 @@ std::string SideBySide(const HeadlineGroup* base, const HeadlineGroup* cur) {
       const auto hw = [](const HeadlineCell* x) { return std::isfinite(x->figure.half_width) ? x->figure.half_width : 0.0; };
       // beyond the intervals, and beyond the 0.1 the cells show (one run: no interval)
       const bool moved = std::abs(delta) > std::max(std::hypot(hw(b), hw(c)), 0.05);
-      h << "<td" << (moved ? " class=\"moved\"" : "") << ">" << Fmt("%+.1f", b->figure.mean) << " → "
-        << Fmt("%+.1f", c->figure.mean) << "<br><small>(" << Fmt("%+.1f", delta) << ")</small></td>";
+      h << "<td" << (moved ? " class=\"moved\"" : "") << ">" << FormatWith("%+.1f", b->figure.mean) << " → "
+        << FormatWith("%+.1f", c->figure.mean) << "<br><small>(" << FormatWith("%+.1f", delta) << ")</small></td>";
     }
     h << "</tr>\n";
   }

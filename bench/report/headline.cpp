@@ -22,12 +22,6 @@ constexpr double kIdleCommandShare = 0.025;
 // 0 V passive's damper force RMS below this share of f_y(0): the damper is locked
 constexpr double kLockedForceShare = 0.5;
 
-std::string Printf(const char* format, double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, format, v);
-  return buf;
-}
-
 double MetricOr(const Metrics& m, const char* key, double fallback) {
   const auto it = m.find(key);
   return it == m.end() ? fallback : it->second;
@@ -103,15 +97,15 @@ std::vector<HeadlineColumn> Columns(const std::vector<RunRecord>& records, const
       for (const PassiveSetting& p : f.passive) {
         if (p.controller == f.best_passive) c.best_passive_a_w_m_per_s2 = p.mean.a_w_m_per_s2;
         if (p.controller == "passive" && p.impacts > 0.0 && f.best_passive != "passive") {
-          c.impacts = "0 V passive hits the end stops (" + Printf("%.1f", p.impacts) + " impacts per run): the best "
+          c.impacts = "0 V passive hits the end stops (" + FormatWith("%.1f", p.impacts) + " impacts per run): the best "
                       "passive setting is the best without impacts";
         }
       }
     }
     const double force_rms = MeanMetric(passive, "damper_force_rms_n");
     if (force_rms < kLockedForceShare * yield_force_n) {
-      c.locked = "stroke RMS " + Printf("%.2f", 1e3 * MeanMetric(passive, "stroke_rms_m")) + " mm, damper force RMS " +
-                 Printf("%.0f", force_rms) + " N";
+      c.locked = "stroke RMS " + FormatWith("%.2f", 1e3 * MeanMetric(passive, "stroke_rms_m")) + " mm, damper force RMS " +
+                 FormatWith("%.0f", force_rms) + " N";
     }
     out.push_back(std::move(c));
   }
@@ -177,12 +171,12 @@ std::vector<std::string> Notes(const std::vector<RunRecord>& records, const Head
   std::vector<std::string> notes;
   if (!locked.empty()) {
     notes.push_back(Join(locked) + ": 0 V passive's damper force is under half the 0 V yield force " +
-                    Printf("%.0f", yield_force_n) +
+                    FormatWith("%.0f", yield_force_n) +
                     " N, the damper is locked: no voltage makes it softer than at 0 V, so no law can do much better than "
                     "passive.");
   }
   if (!idle.empty()) {
-    notes.push_back("≈ " + Join(idle) + ": mean command below " + Printf("%.2f", kIdleCommandShare * phi_max_v) +
+    notes.push_back("≈ " + Join(idle) + ": mean command below " + FormatWith("%.2f", kIdleCommandShare * phi_max_v) +
                     " V, the law acts as 0 V passive.");
   }
   if (spread > 0) {
@@ -281,9 +275,9 @@ std::vector<HeadlineGroup> ComputeHeadline(const std::vector<RunRecord>& records
 
 std::string HeadlineCellText(const HeadlineCell& cell) {
   if (!cell.present || !std::isfinite(cell.figure.mean)) return "—";
-  std::string text = Printf("%+.1f", cell.figure.mean);
+  std::string text = FormatWith("%+.1f", cell.figure.mean);
   if (text == "-0.0") text = "+0.0";
-  if (std::isfinite(cell.figure.half_width)) text += "±" + Printf("%.1f", cell.figure.half_width);
+  if (std::isfinite(cell.figure.half_width)) text += "±" + FormatWith("%.1f", cell.figure.half_width);
   if (cell.best) text = "[" + text + "]";
   if (cell.indistinguishable) text = "≈" + text;
   return text;
@@ -303,13 +297,13 @@ TextTable GroupTable(const HeadlineGroup& g) {
   std::vector<std::string> passive{"0 V passive a_w m/s²"};
   std::vector<std::string> best{"best passive a_w m/s²"};
   for (const HeadlineColumn& c : g.columns) {
-    passive.push_back(Printf("%.3f", c.passive_a_w_m_per_s2));
+    passive.push_back(FormatWith("%.3f", c.passive_a_w_m_per_s2));
     if (!c.frontier) {
       best.emplace_back("—");
       continue;
     }
     std::string setting = c.best_passive == "passive" ? "0V" : c.best_passive.substr(c.best_passive.find('@') + 1);
-    best.push_back(Printf("%.3f", c.best_passive_a_w_m_per_s2) + " " + setting);
+    best.push_back(FormatWith("%.3f", c.best_passive_a_w_m_per_s2) + " " + setting);
   }
   t.rows.push_back(passive);
   if (any_frontier) t.rows.push_back(best);
@@ -398,9 +392,9 @@ std::string LatencyHeadline(const std::vector<LatencyRow>& rows, double budget_s
     return a.max_us < b.max_us;
   });
   const double budget_us = 1e6 * budget_s;
-  return "Control cycle (in-run, simulated time): p99 ≤ " + Printf("%.2f", worst_p99->p99_us) + " µs (" +
-         worst_p99->controller + "), max " + Printf("%.1f", worst_max->max_us) + " µs (" + worst_max->controller +
-         ") against the " + Printf("%.0f", budget_us) + " µs control period" +
+  return "Control cycle (in-run, simulated time): p99 ≤ " + FormatWith("%.2f", worst_p99->p99_us) + " µs (" +
+         worst_p99->controller + "), max " + FormatWith("%.1f", worst_max->max_us) + " µs (" + worst_max->controller +
+         ") against the " + FormatWith("%.0f", budget_us) + " µs control period" +
          (worst_max->max_us > budget_us ? ": a cycle overran the period" : "") + ".\n";
 }
 
@@ -410,12 +404,12 @@ std::string LatencyMarkdown(const std::vector<LatencyRow>& rows, double budget_s
   t.header = {"controller", "runs", "p50 µs (median of runs)", "p99 µs (worst run)", "max µs (worst run)",
               "max / period"};
   for (const LatencyRow& r : rows) {
-    t.rows.push_back({r.controller, std::to_string(r.runs), Printf("%.3f", r.p50_us), Printf("%.3f", r.p99_us),
-                      Printf("%.1f", r.max_us), Printf("%.4f", r.max_us / (1e6 * budget_s))});
+    t.rows.push_back({r.controller, std::to_string(r.runs), FormatWith("%.3f", r.p50_us), FormatWith("%.3f", r.p99_us),
+                      FormatWith("%.1f", r.max_us), FormatWith("%.4f", r.max_us / (1e6 * budget_s))});
   }
   return "## Control-cycle latency\n\nObservation → controller → gate and inverse model → command, timed in every "
          "run with steady_clock (the cost of a cycle inside a simulation, not a paced real-time loop), against "
-         "the control period dt_ctrl_s = " + Printf("%.0f", 1e6 * budget_s) + " µs.\n\n" + t.Markdown() + "\n";
+         "the control period dt_ctrl_s = " + FormatWith("%.0f", 1e6 * budget_s) + " µs.\n\n" + t.Markdown() + "\n";
 }
 
 }  // namespace seatbench::bench

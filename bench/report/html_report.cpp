@@ -320,11 +320,12 @@ std::vector<std::vector<std::string>> LineSets(const std::vector<std::string>& l
 }
 
 // the law's line in every figure: a colour and a dash fixed by its place in the paper's
-// order, then in the registry (passive black and solid); other labels grey
-std::string LineStyle(const std::string& controller) {
+// order, then in the registry (passive black and solid); other labels grey. Without the dash
+// (`dashed` false) for points.
+std::string LineStyle(const std::string& controller, bool dashed = true) {
   constexpr const char* kPalette[] = {"#1f77b4", "#ff7f0e", "#2ca02c", "#d62728", "#9467bd",
                                       "#8c564b", "#e377c2", "#bcbd22", "#17becf", "#7f7f7f"};
-  if (controller == "passive") return "lc rgb '#000000' dt 1 lw 1.6";
+  if (controller == "passive") return dashed ? "lc rgb '#000000' dt 1 lw 1.6" : "lc rgb '#000000'";
   std::vector<std::string_view> order;
   for (std::string_view c : controllers::PaperControllers()) {
     if (c != "passive") order.push_back(c);
@@ -333,10 +334,10 @@ std::string LineStyle(const std::string& controller) {
     if (e.name != "passive" && std::find(order.begin(), order.end(), e.name) == order.end()) order.push_back(e.name);
   }
   const auto it = std::find(order.begin(), order.end(), controller);
-  if (it == order.end()) return "lc rgb '#aaaaaa' dt 3 lw 1.3";
+  if (it == order.end()) return dashed ? "lc rgb '#aaaaaa' dt 3 lw 1.3" : "lc rgb '#aaaaaa'";
   const auto index = static_cast<std::size_t>(it - order.begin());
-  return "lc rgb '" + std::string(kPalette[index % std::size(kPalette)]) + "' dt " +
-         std::to_string(1 + (index / std::size(kPalette)) % 4) + " lw 1.3";
+  const std::string colour = "lc rgb '" + std::string(kPalette[index % std::size(kPalette)]) + "'";
+  return dashed ? colour + " dt " + std::to_string(1 + (index / std::size(kPalette)) % 4) + " lw 1.3" : colour;
 }
 
 std::string Num9(double v) {
@@ -407,10 +408,11 @@ std::string MinifySvg(const std::string& svg) {
     if (b == std::string::npos) continue;
     line = line.substr(b, line.find_last_not_of(" \t\r") - b + 1);
     if (line.starts_with("<title>") || line.starts_with("<desc>")) continue;
-    const bool opening = line.starts_with("<g ") && line.ends_with(">") && !line.ends_with("/>") &&
-                         line.find('<', 1) == std::string::npos;
-    if (line == "</g>" && !lines.empty() && lines.back().starts_with("<g ") && lines.back().ends_with(">") &&
-        !lines.back().ends_with("/>") && lines.back().find('<', 1) == std::string::npos) {
+    const auto opening_group = [](const std::string& l) {
+      return l.starts_with("<g ") && l.ends_with(">") && !l.ends_with("/>") && l.find('<', 1) == std::string::npos;
+    };
+    const bool opening = opening_group(line);
+    if (line == "</g>" && !lines.empty() && opening_group(lines.back())) {
       lines.pop_back();  // an empty group
       continue;
     }
@@ -509,10 +511,11 @@ void BeginFigure(PlotJob& job, const std::string& file, int width, int height) {
 // the runs of one (scenario, layer): (data file, controller) by controller
 using RunFiles = std::map<std::string, std::string>;
 
-// one curve per law of `laws` (passive first when it ran) of column `col` of the time
-// data, then the reference of the first run when `ref_col` > 0
-std::string TimeCurves(const RunFiles& runs, const std::vector<std::string>& laws, int col, int ref_col,
-                       bool with_passive) {
+// one curve per law of `laws` (passive first when it ran) of column `col` of its data file,
+// drawn `with` (gnuplot's style: "lines", "linespoints pt 7 ps 0.7"), then the reference
+// of the first run when `ref_col` > 0
+std::string Curves(const RunFiles& runs, const std::vector<std::string>& laws, int col, int ref_col,
+                   bool with_passive, const std::string& with = "lines") {
   std::vector<std::string> lines;
   if (with_passive && runs.contains("passive")) lines.emplace_back("passive");
   for (const auto& l : laws) {
@@ -521,7 +524,7 @@ std::string TimeCurves(const RunFiles& runs, const std::vector<std::string>& law
   std::ostringstream out;
   out << "plot ";
   for (std::size_t i = 0; i < lines.size(); ++i) {
-    out << (i ? ", " : "") << Quote(runs.at(lines[i])) << " using 1:" << col << " with lines "
+    out << (i ? ", " : "") << Quote(runs.at(lines[i])) << " using 1:" << col << " with " << with << " "
         << LineStyle(lines[i]) << " title " << Quote(lines[i]);
   }
   if (ref_col > 0 && !lines.empty()) {
@@ -587,7 +590,7 @@ void AddScenarioFigures(PlotJob& job, const std::vector<RunPlot>& plots, const s
                  << "set object 1 rect from first 4, graph 0 to first 12, graph 1 behind "
                     "fillcolor rgb '#eeeeee' fillstyle solid noborder\n";
       for (std::size_t k = 0; k < panels; ++k) {
-        job.script << TimeCurves(psd_runs, sets.empty() ? std::vector<std::string>{} : sets[k], 2, 0, true);
+        job.script << Curves(psd_runs, sets.empty() ? std::vector<std::string>{} : sets[k], 2, 0, true);
       }
       job.script << "unset multiplot\n";
       job.placed[place].push_back({"fig14-" + id_stem,
@@ -603,9 +606,9 @@ void AddScenarioFigures(PlotJob& job, const std::vector<RunPlot>& plots, const s
     BeginFigure(job, file, 1100, 760);
     job.script << "set multiplot layout 3,1 title "
                << Quote("Seat motion against the reference model — " + where) << "\nset xlabel 'time (s)'\n"
-               << "set ylabel 'acceleration (m/s²)'\n" << TimeCurves(time_runs, first, 2, 5, true)
-               << "set ylabel 'velocity (m/s)'\n" << TimeCurves(time_runs, first, 3, 6, true)
-               << "set ylabel 'displacement (m)'\n" << TimeCurves(time_runs, first, 4, 7, true)
+               << "set ylabel 'acceleration (m/s²)'\n" << Curves(time_runs, first, 2, 5, true)
+               << "set ylabel 'velocity (m/s)'\n" << Curves(time_runs, first, 3, 6, true)
+               << "set ylabel 'displacement (m)'\n" << Curves(time_runs, first, 4, 7, true)
                << "unset multiplot\n";
     job.placed[place].push_back({"fig11-" + id_stem,
                                  "Seat acceleration, velocity and displacement of passive and " + LawList(first) +
@@ -619,9 +622,9 @@ void AddScenarioFigures(PlotJob& job, const std::vector<RunPlot>& plots, const s
       BeginFigure(job, f10, 1100, 700);
       job.script << "set multiplot layout 3,1 title " << Quote("Tracking errors — " + where) << "\n"
                  << "set format y '%.1e'\nset xlabel 'time (s)'\n"
-                 << "set ylabel 'e1 (m·s)'\n" << TimeCurves(time_runs, first, 8, 0, false)
-                 << "set ylabel 'e2 (m)'\n" << TimeCurves(time_runs, first, 9, 0, false)
-                 << "set ylabel 'e3 (m/s)'\n" << TimeCurves(time_runs, first, 10, 0, false)
+                 << "set ylabel 'e1 (m·s)'\n" << Curves(time_runs, first, 8, 0, false)
+                 << "set ylabel 'e2 (m)'\n" << Curves(time_runs, first, 9, 0, false)
+                 << "set ylabel 'e3 (m/s)'\n" << Curves(time_runs, first, 10, 0, false)
                  << "unset multiplot\n";
       job.placed[place].push_back({"fig10-" + id_stem,
                                    "Tracking errors e1 = ∫(z_s − z_rs) dt, e2 = z_s − z_rs, e3 = ż_s − ż_rs of " +
@@ -740,9 +743,7 @@ void AddOverviewFigure(PlotJob& job, const std::vector<HeadlineGroup>& groups) {
         }
         const std::string name = "overview_g" + std::to_string(gi) + "_" + std::to_string(k) + "_" + std::to_string(li) + ".dat";
         job.files[name] = data.str();
-        std::string style = LineStyle(set[li]);
-        style = style.substr(0, style.find(" dt "));  // points: the colour only
-        plot << ", " << Quote(name) << " using 1:2:3 with yerrorbars pt 7 ps 0.8 " << style << " title "
+        plot << ", " << Quote(name) << " using 1:2:3 with yerrorbars pt 7 ps 0.8 " << LineStyle(set[li], false) << " title "
              << Quote(set[li]);
       }
       job.script << plot.str() << "\n";
@@ -819,10 +820,8 @@ void AddSpeedClassFigure(PlotJob& job, const Config& config, const std::vector<R
   }
   job.script << ")\n";
   for (std::size_t k = 0; k < panels; ++k) {
-    std::string curves = TimeCurves(files, sets.empty() ? std::vector<std::string>{} : sets[k], 2, 0, true);
-    std::size_t pos = 0;
-    while ((pos = curves.find("with lines", pos)) != std::string::npos) curves.replace(pos, 10, "with linespoints pt 7 ps 0.7"), pos += 10;
-    job.script << curves;
+    job.script << Curves(files, sets.empty() ? std::vector<std::string>{} : sets[k], 2, 0, true,
+                         "linespoints pt 7 ps 0.7");
   }
   job.script << "unset multiplot\n";
   job.placed[kPlaceFigures].push_back({"speed-class",

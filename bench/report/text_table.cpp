@@ -67,4 +67,10 @@ std::string FormatNumber(double value, int digits) {
   return buf;
 }
 
+std::string FormatWith(const char* printf_format, double value) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, printf_format, value);
+  return buf;
+}
+
 }  // namespace seatbench::bench

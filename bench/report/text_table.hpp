@@ -20,4 +20,7 @@ struct TextTable {
 // `value` with `digits` significant digits ("%.*g"); "nan"/"inf" spelt out
 std::string FormatNumber(double value, int digits = 10);
 
+// `value` through one printf conversion of a double ("%+.1f", "%.2f")
+std::string FormatWith(const char* printf_format, double value);
+
 }  // namespace seatbench::bench
