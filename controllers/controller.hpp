@@ -5,6 +5,7 @@
 // controllers/actuation.hpp (gate, inverse model, saturation).
 #include <limits>
 #include <memory>
+#include <string>
 #include <string_view>
 
 #include "controllers/param_json.hpp"
@@ -54,7 +55,14 @@ class Controller {
   Command Step(const Observation& obs) noexcept;
 
   // back to the state right after construction (a rerun is bitwise identical)
-  void Reset() { DoReset(); }
+  void Reset() {
+    failure_.clear();
+    DoReset();
+  }
+
+  // empty while the law works; what went wrong once a step of a law from outside the tree
+  // failed (a plug-in's error status, a Python exception). The runner stops the run there.
+  const std::string& failure() const noexcept { return failure_; }
 
   // an independent copy with the same parameters and state
   std::unique_ptr<Controller> Clone() const { return DoClone(); }
@@ -69,10 +77,17 @@ class Controller {
   Controller() = default;
   Controller(const Controller&) = default;
 
+  // records a failed step (the first failure is kept); DoStep then returns any command
+  void Fail(std::string message) noexcept {
+    if (failure_.empty()) failure_ = std::move(message);
+  }
+
  private:
   virtual Command DoStep(const Observation& obs) noexcept = 0;
   virtual void DoReset() {}
   virtual std::unique_ptr<Controller> DoClone() const = 0;
+
+  std::string failure_;
 };
 
 // implements Clone() by copy for a law whose whole state is copyable

@@ -416,6 +416,11 @@ RunOutput Loop(const RunSpec& spec, controllers::Controller& controller,
     const auto t0 = Clock::now();
     const controllers::Command cmd = controller.Step(obs);
     const auto t1 = Clock::now();
+    if (!controller.failure().empty()) [[unlikely]] {
+      std::ostringstream msg;
+      msg << "controller '" << controller.name() << "' failed at t = " << obs.time_s << " s: " << controller.failure();
+      throw ControllerError(msg.str());
+    }
     const controllers::Actuation act = actuator.Apply(cmd, obs);
     path.Sample(model, act, x, xdd_prev);
     const auto t2 = Clock::now();

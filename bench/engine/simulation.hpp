@@ -5,6 +5,7 @@
 #include <array>
 #include <cstdint>
 #include <optional>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -154,6 +155,11 @@ struct RunOutput {
   RunTiming timing;
   std::int64_t inverse_calls = 0;
   std::int64_t inverse_fallbacks = 0;
+};
+
+// a controller's step failed (Controller::failure()): the law, the time and its message
+struct ControllerError : std::runtime_error {
+  using std::runtime_error::runtime_error;
 };
 
 // runs one simulation; `road` must be sampled at sim.dt_plant_s and cover duration_s

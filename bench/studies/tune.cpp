@@ -53,7 +53,6 @@ void CheckSpec(const Config& config, TuneSpec& spec) {
   }
   for (const auto& name : spec.controllers) {
     sc::FindController(name);
-    sc::TunableGains(name);
   }
   if (spec.scenarios.empty()) throw std::invalid_argument("tune: no scenario selected");
   for (const auto& s : spec.scenarios) config.Scenario(s);
@@ -98,16 +97,15 @@ TunedController TuneOne(const Config& config, const std::string& name, const Tun
                         const EvaluationSet& training, const TuneProgressFn& progress) {
   TunedController t;
   t.name = name;
-  const auto gains = sc::TunableGains(name);
-  t.boxes.assign(gains.begin(), gains.end());
-  const Json described = sc::FindController(name).describe(config.ControllerParams(name),
-                                                            "$.controllers." + name);
+  const sc::ControllerEntry& entry = sc::FindController(name);
+  t.boxes = entry.gains;
+  const Json described = entry.describe(config.ControllerParams(name), "$.controllers." + name);
   const auto n = static_cast<Eigen::Index>(t.boxes.size());
   Eigen::VectorXd lower(n), upper(n), start(n);
   for (Eigen::Index d = 0; d < n; ++d) {
     const sc::GainBox& box = t.boxes[static_cast<std::size_t>(d)];
-    const double value = described.at(std::string(box.key)).at("value").get<double>();
-    t.default_gains[std::string(box.key)] = value;
+    const double value = described.at(box.key).at("value").get<double>();
+    t.default_gains[box.key] = value;
     lower[d] = Encode(box, box.min);
     upper[d] = Encode(box, box.max);
     start[d] = Encode(box, std::clamp(value, box.min, box.max));
@@ -126,7 +124,7 @@ TunedController TuneOne(const Config& config, const std::string& name, const Tun
     Json g = Json::object();
     for (Eigen::Index d = 0; d < n; ++d) {
       const sc::GainBox& box = t.boxes[static_cast<std::size_t>(d)];
-      g[std::string(box.key)] = std::clamp(Decode(box, u[d]), box.min, box.max);
+      g[box.key] = std::clamp(Decode(box, u[d]), box.min, box.max);
     }
     return g;
   };
@@ -417,7 +415,7 @@ Json TuneJson(const TuneResult& r, const TuneSpec& spec) {
   for (const auto& t : r.controllers) {
     Json c;
     for (const auto& box : t.boxes) {
-      c["boxes"][std::string(box.key)] = {
+      c["boxes"][box.key] = {
           {"min", box.min}, {"max", box.max},
           {"scale", box.scale == sc::GainScale::kLog ? "log" : "linear"}, {"provenance", "Assumed"}};
     }

@@ -1,6 +1,6 @@
 #pragma once
 // Gain tuning on equal terms (`seatbench tune`): every controller's tunable gains
-// (controllers/tuning_space.hpp) are searched by the same particle swarm (damper/pso.hpp)
+// (the registry entry's gains, controllers/registry.hpp) are searched by the same particle swarm (damper/pso.hpp)
 // with the same evaluation budget on training seeds, and defaults and tuned gains are then
 // compared on held-out seeds disjoint from the training seeds.
 #include <cstdint>
@@ -10,7 +10,7 @@
 
 #include "bench/studies/evaluation.hpp"
 #include "bench/engine/preset.hpp"
-#include "controllers/tuning_space.hpp"
+#include "controllers/registry.hpp"
 
 namespace seatbench::bench {
 

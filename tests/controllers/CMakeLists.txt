@@ -6,5 +6,5 @@ seatbench_test_suite(controllers
     lyapunov_test.cpp
     registry_contract_test.cpp
     switching_fuzzy_test.cpp
-    tuning_space_test.cpp
+    tunable_gains_test.cpp
   LIBS seatbench::controllers seatbench::bench_engine seatbench::scenarios)

@@ -206,7 +206,7 @@ TEST_CASE("registry: every entry honours the controller contract", "[registry]")
 }
 
 TEST_CASE("registry: table order, names and lookup", "[registry]") {
-  const auto reg = Registry();
+  const auto& reg = Registry();
   REQUIRE(reg.size() >= 5);
   for (std::size_t i = 1; i < reg.size(); ++i)
     CHECK(reg[i - 1].name < reg[i].name);  // alphabetical, unique
