@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.22)
-project(seatbench VERSION 0.1.0 LANGUAGES CXX)
+project(seatbench VERSION 0.1.0 LANGUAGES C CXX)
 
 # release build by default: the benchmark figures and the default matrix assume it
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
@@ -67,6 +67,8 @@ add_subdirectory(damper)
 add_subdirectory(controllers)
 add_subdirectory(scenarios)
 add_subdirectory(analysis)
+# the example plug-in (include/seatbench_plugin.h), built as a user would build theirs
+add_subdirectory(examples/plugin)
 add_subdirectory(bench)
 
 if(SEATBENCH_BUILD_TESTS)

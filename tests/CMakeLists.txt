@@ -30,6 +30,7 @@ add_subdirectory(controllers)
 add_subdirectory(scenarios)
 add_subdirectory(analysis)
 add_subdirectory(bench)
+add_subdirectory(plugin)
 
 # the include graph stays one-way (tests/layers_test.cmake); the fixture tree
 # tests/data/layers_upward holds two upward includes, so the check is seen to fail on them

@@ -39,8 +39,8 @@ std::string ListText(const std::string& what, const Config& config) {
   if (what == "controllers" || what == "all") {
     out << "controllers (registry):\n";
     for (const auto& e : sc::Registry()) {
-      out << "  " << e.name << " — " << e.description << "\n";
-      out << FieldLines(described["controllers"][std::string(e.name)]);
+      out << "  " << e.name << " — " << e.description << (e.origin.empty() ? "" : " [" + e.origin + "]") << "\n";
+      out << FieldLines(described["controllers"][e.name]);
     }
   }
   if (what == "scenarios" || what == "all") {

@@ -7,6 +7,7 @@
 
 #include "bench/engine/build_info.hpp"
 #include "bench/cli/cli.hpp"
+#include "controllers/plugin.hpp"
 
 namespace sb = seatbench::bench;
 
@@ -56,6 +57,18 @@ int main(int argc, char** argv) {
       sb::AddRobustCommand(app),
   };
 
+  // controller plug-ins (include/seatbench_plugin.h) for the commands that run or list laws
+  std::vector<std::string> plugins;
+  for (const auto& c : commands) {
+    const std::string name = c.app->get_name();
+    if (name == "run" || name == "reproduce" || name == "tune" || name == "robust" || name == "list") {
+      c.app->add_option("--plugin", plugins,
+                        "load the controller plug-in PATH.so (built against include/seatbench_plugin.h); its laws "
+                        "are then registered controllers (repeat for several)")
+          ->type_name("PATH");
+    }
+  }
+
   // a first word that is no command: name it and the nearest one (CLI11 would only say that a
   // command is required)
   if (argc > 1 && argv[1][0] != '-') {
@@ -89,6 +102,7 @@ int main(int argc, char** argv) {
     return app.exit(e) == 0 ? 0 : 2;
   }
   try {
+    for (const std::string& path : plugins) seatbench::controllers::LoadPlugin(path);
     for (const auto& c : commands) {
       if (c.app->parsed()) return c.action();
     }

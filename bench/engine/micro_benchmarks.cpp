@@ -17,6 +17,7 @@
 #include "bench/engine/scenario_catalog.hpp"
 #include "bench/engine/simulation.hpp"
 #include "controllers/actuation.hpp"
+#include "controllers/plugin.hpp"
 #include "controllers/registry.hpp"
 #include "damper/inverse_model.hpp"
 #include "damper/mr_tanh_damper.hpp"
@@ -298,6 +299,8 @@ void BM_PlantDamperRun(benchmark::State& state, const std::string& plant_damper,
 }
 
 void RegisterAll() {
+  // the example plug-in's plugin_linear_damper, to compare with the built-in linear_damper
+  controllers::LoadPlugin(SEATBENCH_EXAMPLE_PLUGIN);
   for (const auto& entry : controllers::Registry()) {
     const std::string name(entry.name);
     benchmark::RegisterBenchmark(("controller_step/" + name).c_str(), BM_ControllerStep, name);

@@ -1,0 +1,178 @@
+// Controller plug-ins (controllers/plugin.hpp, include/seatbench_plugin.h): the example plug-in
+// runs the built-in linear_damper's law bitwise, through the library and the command line (any
+// --jobs), and every way of breaking the interface is refused with a message naming it.
+#include <bit>
+#include <catch2/catch.hpp>
+#include <cstdint>
+#include <filesystem>
+#include <string>
+
+#include "bench/studies/matrix.hpp"
+#include "controllers/plugin.hpp"
+#include "controllers/registry.hpp"
+#include "tests/bench/cli_runner.hpp"
+
+namespace seatbench::bench {
+namespace {
+
+using Catch::Matchers::Contains;
+using testing::RunCli;
+
+std::string TestPlugin(const std::string& variant) {
+  return std::string(SEATBENCH_PLUGIN_DIR) + "/test_plugin_" + variant + ".so";
+}
+
+Config ShortRuns() {
+  Config c;
+  c.spec.sim.duration_s = 2.0;
+  return c;
+}
+
+std::uint64_t Bits(double x) { return std::bit_cast<std::uint64_t>(x); }
+
+// every metric of every record, bit for bit, with the controller names mapped a -> b
+void RequireSameMetrics(const std::vector<RunRecord>& a, const std::vector<RunRecord>& b) {
+  REQUIRE(a.size() == b.size());
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    INFO(RunLabel(a[i]) << " vs " << RunLabel(b[i]));
+    REQUIRE(a[i].metrics.size() == b[i].metrics.size());
+    for (const auto& [key, value] : a[i].metrics) {
+      INFO(key);
+      REQUIRE(b[i].metrics.count(key) == 1);
+      CHECK(Bits(value) == Bits(b[i].metrics.at(key)));
+    }
+  }
+}
+
+TEST_CASE("the example plug-in registers its law, described and tunable", "[plugin]") {
+  const auto names = controllers::LoadPlugin(SEATBENCH_EXAMPLE_PLUGIN);
+  REQUIRE(names == std::vector<std::string>{"plugin_linear_damper"});
+  // loading the same file again is a no-op
+  CHECK(controllers::LoadPlugin(SEATBENCH_EXAMPLE_PLUGIN) == names);
+  const auto& entry = controllers::FindController("plugin_linear_damper");
+  CHECK_THAT(entry.origin, Contains("plugin") && Contains("linear_damper_plugin.so"));
+  const Json described = entry.describe(Json::object(), "$.c");
+  CHECK(described["c_n_s_per_m"]["value"] == 1500.0);
+  CHECK(described["c_n_s_per_m"]["unit"] == "N*s/m");
+  CHECK(described["c_n_s_per_m"]["provenance"] == "Assumed");
+  REQUIRE(entry.gains.size() == 1);
+  CHECK(entry.gains[0].key == "c_n_s_per_m");
+  CHECK(entry.gains[0].scale == controllers::GainScale::kLog);
+  // the checks every built-in law's JSON gets, done by seatbench before the plug-in sees it
+  const plant::PlantParams model;
+  CHECK_THROWS_WITH(entry.make(model, Json{{"c", 1.0}}, "$.c"), Contains("$.c.c") && Contains("c_n_s_per_m"));
+  CHECK_THROWS_WITH(entry.make(model, Json{{"c_n_s_per_m", "soft"}}, "$.c"),
+                    Contains("$.c.c_n_s_per_m") && Contains("number"));
+  CHECK_THROWS_WITH(entry.make(model, Json{{"c_n_s_per_m", -1.0}}, "$.c"), Contains("outside [0, 1e+06]"));
+  CHECK(entry.make(model, Json{{"c_n_s_per_m", 2000.0}}, "$.c")->Params()["c_n_s_per_m"] == 2000.0);
+}
+
+TEST_CASE("a plug-in law runs the built-in law's runs bitwise, for any --jobs", "[plugin]") {
+  controllers::LoadPlugin(SEATBENCH_EXAMPLE_PLUGIN);
+  MatrixSpec m;
+  m.scenarios = {"paper_road", "hil_sine"};
+  m.layers = {controllers::ActuationLayer::kIdealSemiactive, controllers::ActuationLayer::kMr,
+              controllers::ActuationLayer::kHil};
+  m.passive_reference = false;
+  m.controllers = {"linear_damper"};
+  const auto built_in = RunMatrix(ShortRuns(), m);
+  m.controllers = {"plugin_linear_damper"};
+  const auto plugin = RunMatrix(ShortRuns(), m);
+  RequireSameMetrics(built_in, plugin);
+  m.jobs = 2;
+  m.controllers = {"plugin_linear_damper", "linear_damper"};
+  const auto both = RunMatrix(ShortRuns(), m);
+  REQUIRE(both.size() == 2 * plugin.size());
+  CHECK(built_in.front().metrics.at("seat_accel_rms_m_per_s2") > 0.0);
+}
+
+TEST_CASE("bad plug-ins are refused, naming the file and what is wrong", "[plugin]") {
+  using controllers::LoadPlugin;
+  CHECK_THROWS_WITH(LoadPlugin("/no/such/plugin.so"), Contains("/no/such/plugin.so") && Contains("no such file"));
+  CHECK_THROWS_WITH(LoadPlugin(std::string(SEATBENCH_PLUGIN_DIR) + "/CMakeFiles"), Contains("no such file"));
+  CHECK_THROWS_WITH(LoadPlugin(SEATBENCH_TEST_DATA_DIR "/rig/README.md"), Contains("cannot be loaded"));
+  CHECK_THROWS_WITH(LoadPlugin(TestPlugin("no_symbol")), Contains("does not export seatbench_plugin_laws"));
+  CHECK_THROWS_WITH(LoadPlugin(TestPlugin("abi")), Contains("ABI version 99") && Contains("loads version 1"));
+  CHECK_THROWS_WITH(LoadPlugin(TestPlugin("builtin_name")),
+                    Contains("'linear_damper' is already registered (built in)"));
+  CHECK_THROWS_WITH(LoadPlugin(TestPlugin("bad_json")), Contains("parameters_json is not JSON"));
+  LoadPlugin(SEATBENCH_EXAMPLE_PLUGIN);
+  CHECK_THROWS_WITH(LoadPlugin(TestPlugin("duplicate")),
+                    Contains("'plugin_linear_damper' is already registered (plugin ") &&
+                        Contains("linear_damper_plugin.so"));
+  // nothing of a refused plug-in was registered
+  CHECK_THROWS(controllers::FindController("checked_gain"));
+}
+
+TEST_CASE("a plug-in that rejects its parameters or fails a step stops the run with its message", "[plugin]") {
+  controllers::LoadPlugin(TestPlugin("checks"));
+  const auto& entry = controllers::FindController("checked_gain");
+  const plant::PlantParams model;
+  CHECK_THROWS_WITH(entry.make(model, Json{{"gain_n_s_per_m", 6000.0}}, "$.controllers.checked_gain"),
+                    Contains("$.controllers.checked_gain") && Contains("the plug-in rejected the parameters") &&
+                        Contains("above this law's 5000"));
+  Config c = ShortRuns();
+  c.controller_params["checked_gain"] = Json{{"fail_at_s", 0.5}};
+  MatrixSpec m;
+  m.scenarios = {"hil_sine"};
+  m.layers = {controllers::ActuationLayer::kMr};
+  m.controllers = {"checked_gain"};
+  m.passive_reference = false;
+  CHECK_THROWS_WITH(RunMatrix(c, m), Contains("controller 'checked_gain' failed at t = 0.5 s") &&
+                                         Contains("step returned 7: asked to fail at 0.5 s"));
+}
+
+TEST_CASE("run, list and tune take --plugin, and bad plug-ins exit 2 naming the problem", "[plugin][cli]") {
+  const auto dir = testing::Scratch("plugin");
+  const std::string plugin = std::string("--plugin ") + SEATBENCH_EXAMPLE_PLUGIN;
+  const auto list = RunCli("list controllers " + plugin);
+  CHECK(list.exit_code == 0);
+  CHECK_THAT(list.output, Contains("plugin_linear_damper") && Contains("linear_damper_plugin.so"));
+
+  // the same job with --jobs 1 and 2: the same runs.csv
+  const std::string job = "run " + plugin + " --controllers passive --add-controllers plugin_linear_damper,linear_damper --scenarios hil_sine,paper_road --repetitions 1 --duration 2.5";
+  const auto one = RunCli(job + " --jobs 1 --out " + (dir / "one").string());
+  REQUIRE(one.exit_code == 0);
+  const auto two = RunCli(job + " --jobs 2 --out " + (dir / "two").string());
+  REQUIRE(two.exit_code == 0);
+  const auto read = [](const std::filesystem::path& p) {
+    std::ifstream in(p);
+    return std::string(std::istreambuf_iterator<char>(in), {});
+  };
+  CHECK(read(dir / "one" / "metrics.csv") == read(dir / "two" / "metrics.csv"));
+  CHECK_THAT(read(dir / "one" / "metrics.csv"), Contains("plugin_linear_damper"));
+
+  const auto tune = RunCli("tune " + plugin + " --controllers plugin_linear_damper --scenarios hil_sine --duration 2 "
+                           "--budget 4 --swarm 2 --training-seeds 1 --holdout-seeds 2 --out " + (dir / "tune").string());
+  CHECK(tune.exit_code == 0);
+  CHECK_THAT(tune.output, Contains("plugin_linear_damper"));
+
+  const auto missing = RunCli("run --plugin /no/such.so --out " + (dir / "missing").string());
+  CHECK(missing.exit_code == 2);
+  CHECK_THAT(missing.output, Contains("/no/such.so") && Contains("no such file"));
+  CHECK_FALSE(std::filesystem::exists(dir / "missing"));
+  const auto abi = RunCli("reproduce --plugin " + TestPlugin("abi") + " --out " + (dir / "abi").string());
+  CHECK(abi.exit_code == 2);
+  CHECK_THAT(abi.output, Contains("ABI version 99"));
+  const auto robust = RunCli("robust --plugin " + TestPlugin("no_symbol") + " --out " + (dir / "robust").string());
+  CHECK(robust.exit_code == 2);
+  CHECK_THAT(robust.output, Contains("does not export"));
+
+  const std::string checks = "--plugin " + TestPlugin("checks");
+  const auto rejected = RunCli("run " + checks + " --controllers passive --add-controllers checked_gain --scenarios hil_sine --duration 2 --params " +
+                               testing::WriteFile(dir / "p.json", R"({"controllers": {"checked_gain": {"gain_n_s_per_m": 9000}}})") +
+                               " --out " + (dir / "rejected").string());
+  CHECK(rejected.exit_code == 2);
+  CHECK_THAT(rejected.output, Contains("above this law's 5000"));
+  CHECK_FALSE(std::filesystem::exists(dir / "rejected"));
+  const auto failed = RunCli("run " + checks + " --controllers passive --add-controllers checked_gain --scenarios hil_sine --duration 2 --params " +
+                             testing::WriteFile(dir / "f.json", R"({"controllers": {"checked_gain": {"fail_at_s": 0.25}}})") +
+                             " --out " + (dir / "failed").string());
+  CHECK(failed.exit_code == 2);
+  CHECK_THAT(failed.output, Contains("controller 'checked_gain' failed at t = 0.25 s") && Contains("asked to fail"));
+  CHECK_FALSE(std::filesystem::exists(dir / "failed" / "summary.json"));
+  std::filesystem::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace seatbench::bench
