@@ -36,6 +36,26 @@ if(SEATBENCH_BUILD_FUZZERS)
   add_compile_options(-fsanitize=fuzzer-no-link)
 endif()
 
+# The Python module (python/): built when pybind11 and the Python headers are there (Debian's
+# pybind11-dev, python3-dev; ./dev.sh installs them). Debian's interpreter, which has python3-numpy,
+# -pandas and -pytest, is preferred over another python3 on the PATH. Every library is then
+# position-independent, to be linked into the module.
+option(SEATBENCH_BUILD_PYTHON "Build the Python module when pybind11 is found" ON)
+if(SEATBENCH_BUILD_PYTHON)
+  if(NOT Python_EXECUTABLE AND EXISTS /usr/bin/python3)
+    set(Python_EXECUTABLE /usr/bin/python3)
+  endif()
+  set(PYBIND11_FINDPYTHON ON)
+  find_package(pybind11 CONFIG QUIET)
+  if(pybind11_FOUND)
+    set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+    # a position-independent library may still inline its own functions
+    add_compile_options($<$<COMPILE_LANG_AND_ID:CXX,GNU>:-fno-semantic-interposition>)
+  else()
+    message(STATUS "pybind11 not found (apt install pybind11-dev python3-dev): no Python module")
+  endif()
+endif()
+
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(PkgConfig REQUIRED)
@@ -70,6 +90,9 @@ add_subdirectory(analysis)
 # the example plug-in (include/seatbench_plugin.h), built as a user would build theirs
 add_subdirectory(examples/plugin)
 add_subdirectory(bench)
+if(pybind11_FOUND)
+  add_subdirectory(python)
+endif()
 
 if(SEATBENCH_BUILD_TESTS)
   enable_testing()

@@ -3,6 +3,7 @@
 #   ./dev.sh run [seatbench run options]   the default scenario matrix
 #   ./dev.sh test                          the whole test suite (CTest)
 #   ./dev.sh seatbench ARGS...             any seatbench command
+#   ./dev.sh python [ARGS...]              Debian's python3 with the seatbench module importable
 #   ./dev.sh bench [benchmark options]     the micro benchmarks (JSON: results/out/micro.json)
 #   ./dev.sh report-check                  the report test in a real browser (installs chromium)
 #   ./dev.sh build | deps
@@ -23,7 +24,8 @@ BUILD_TYPE=${SEATBENCH_BUILD_TYPE:-Release}
 WERROR=${SEATBENCH_WERROR:-OFF}
 JOBS=$(nproc)
 PACKAGES=(cmake g++ make ninja-build pkg-config libeigen3-dev nlohmann-json3-dev libfftw3-dev
-          libbenchmark-dev catch2 libcli11-dev gnuplot-nox)
+          libbenchmark-dev catch2 libcli11-dev gnuplot-nox
+          pybind11-dev python3-dev python3-numpy python3-pandas python3-pytest)
 # the sanitizer, clang-tidy and libFuzzer stages also need clang 14 and its runtimes
 CI_PACKAGES=(clang-14 clang-tidy-14 libclang-rt-14-dev)
 FUZZ_TARGETS=(params_json matrix_json tolerances_json damper_json rig_csv road_csv)
@@ -66,9 +68,10 @@ build() {
 # -Wpedantic (one setting also keeps `asan` and `ci` from rebuilding it for each other).
 san_build() {
   deps "${CI_PACKAGES[@]}"
-  CXX=clang++-14 configure build-san -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG="-g1 -O1" \
-    -DSEATBENCH_SANITIZE=address,undefined -DSEATBENCH_BUILD_FUZZERS=ON \
-    -DSEATBENCH_BUILD_BENCHMARKS=OFF -DSEATBENCH_WERROR=ON >/dev/null
+  # the Python module stays out: an ASan library cannot be loaded into Debian's python3
+  CC=clang-14 CXX=clang++-14 configure build-san -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG="-g1 -O1" \
+    -DCMAKE_C_FLAGS_DEBUG="-g1 -O1" -DSEATBENCH_SANITIZE=address,undefined -DSEATBENCH_BUILD_FUZZERS=ON \
+    -DSEATBENCH_BUILD_BENCHMARKS=OFF -DSEATBENCH_BUILD_PYTHON=OFF -DSEATBENCH_WERROR=ON >/dev/null
   cmake --build build-san -j"$JOBS"
 }
 
@@ -87,7 +90,7 @@ asan() {
 # clang-tidy 14 over every project source in compile_commands.json, tests/ included
 # (SEATBENCH_TIDY_TESTS=OFF: without, for a quicker look); a finding fails
 tidy() {
-  local folders="plant|damper|controllers|scenarios|analysis|bench|fuzz"
+  local folders="plant|damper|controllers|scenarios|analysis|bench|python|fuzz"
   [ "${SEATBENCH_TIDY_TESTS:-ON}" = OFF ] || folders+="|tests"
   deps "${CI_PACKAGES[@]}"
   # file by file: the unity build's batches are not project sources
@@ -158,6 +161,7 @@ case "$cmd" in
   build) build ;;
   run) build; "$BUILD_DIR/bench/seatbench" run "$@" ;;
   seatbench) build; "$BUILD_DIR/bench/seatbench" "$@" ;;
+  python) build; PYTHONPATH="$PWD/$BUILD_DIR/python${PYTHONPATH:+:$PYTHONPATH}" /usr/bin/python3 "$@" ;;
   bench) build; mkdir -p results/out
          "$BUILD_DIR/bench/seatbench_micro" --benchmark_out=results/out/micro.json \
            --benchmark_out_format=json "$@" ;;
@@ -168,6 +172,6 @@ case "$cmd" in
   tidy) tidy "$@" ;;
   fuzz) fuzz "$@" ;;
   ci) ci ;;
-  *) echo "usage: ./dev.sh run|test|bench|seatbench ARGS|build|deps|report-check|asan|tidy|fuzz [SECONDS]|ci" >&2
+  *) echo "usage: ./dev.sh run|test|bench|seatbench ARGS|python ARGS|build|deps|report-check|asan|tidy|fuzz [SECONDS]|ci" >&2
      exit 2 ;;
 esac

@@ -182,6 +182,7 @@ std::vector<std::string> LoadPlugin(const std::string& path) {
     throw;
   }
   std::vector<std::string> names;
+  names.reserve(entries.size());
   for (auto& e : entries) names.push_back(RegisterController(std::move(e)).name);
   loaded[file] = names;
   return names;

@@ -32,6 +32,14 @@ add_subdirectory(analysis)
 add_subdirectory(bench)
 add_subdirectory(plugin)
 
+# the Python module's pytest suite (tests/python), with Debian's pytest
+if(TARGET _seatbench)
+  add_test(NAME "python: pytest tests/python"
+           COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python)
+  set_tests_properties("python: pytest tests/python" PROPERTIES TIMEOUT 600
+    ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;SEATBENCH_EXAMPLE_PLUGIN=$<TARGET_FILE:linear_damper_plugin>;SEATBENCH_EXAMPLES=${PROJECT_SOURCE_DIR}/examples/python")
+endif()
+
 # the include graph stays one-way (tests/layers_test.cmake); the fixture tree
 # tests/data/layers_upward holds two upward includes, so the check is seen to fail on them
 add_test(NAME "layers: includes go one way"

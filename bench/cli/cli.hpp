@@ -14,6 +14,10 @@
 
 namespace seatbench::bench {
 
+// the whole command line: parses argv, loads --plugin files, runs the command; the exit status
+// (0 done, 1 a result to look at, 2 unusable input, 128 + signal when interrupted)
+int Main(int argc, char** argv);
+
 struct CliCommand {
   CLI::App* app;
   std::function<int()> action;  // exit status; may throw std::invalid_argument (exit 2)

@@ -35,7 +35,8 @@ CliCommand AddRunCommand(CLI::App& app) {
   AddJobOptions(*run, st->job, "results/out/run");
   run->add_option("--matrix", st->matrix_file, "scenario matrix file (JSON; see README)")
       ->check(CLI::ExistingFile);
-  run->add_option("--controllers", st->controllers, "only these controllers of the matrix (comma separated)")
+  run->add_option("--controllers", st->controllers, "only these controllers (comma separated): those of the matrix, and any other registered law, "
+                  "which joins every block")
       ->delimiter(',');
   run->add_option("--add-controllers", st->add_controllers,
                   "run these registered controllers too, in every block of the matrix (comma separated; "

@@ -110,6 +110,38 @@ struct Series {
   std::size_t size() const { return seat_accel_m_per_s2.size(); }
 };
 
+// every signal of a Series with its name (results CSV columns, the Python module), in order
+struct SeriesColumn {
+  const char* name;
+  std::vector<double> Series::*member;
+};
+inline constexpr std::array<SeriesColumn, 24> kSeriesColumns{{
+    {"time_s", &Series::time_s},
+    {"road_m", &Series::road_m},
+    {"seat_disp_m", &Series::seat_disp_m},
+    {"seat_vel_m_per_s", &Series::seat_vel_m_per_s},
+    {"seat_accel_m_per_s2", &Series::seat_accel_m_per_s2},
+    {"body_disp_m", &Series::body_disp_m},
+    {"body_vel_m_per_s", &Series::body_vel_m_per_s},
+    {"body_accel_m_per_s2", &Series::body_accel_m_per_s2},
+    {"tyre_disp_m", &Series::tyre_disp_m},
+    {"tyre_load_n", &Series::tyre_load_n},
+    {"ref_seat_disp_m", &Series::ref_seat_disp_m},
+    {"ref_seat_vel_m_per_s", &Series::ref_seat_vel_m_per_s},
+    {"ref_seat_accel_m_per_s2", &Series::ref_seat_accel_m_per_s2},
+    {"e1_m_s", &Series::e1_m_s},
+    {"e2_m", &Series::e2_m},
+    {"e3_m_per_s", &Series::e3_m_per_s},
+    {"sliding_surface", &Series::sliding_surface},
+    {"stroke_m", &Series::stroke_m},
+    {"stroke_vel_m_per_s", &Series::stroke_vel_m_per_s},
+    {"demanded_force_n", &Series::demanded_force_n},
+    {"damper_force_n", &Series::damper_force_n},
+    {"produced_force_n", &Series::produced_force_n},
+    {"cylinder_disp_m", &Series::cylinder_disp_m},
+    {"voltage_v", &Series::voltage_v},
+}};
+
 // which signals a run logs: all (for --save-series and the report's plots), or only those
 // ComputeRunMetrics reads — without time_s, road_m, body_disp_m, body_vel_m_per_s,
 // tyre_disp_m and the three ref_seat_* signals, which stay empty

@@ -520,23 +520,13 @@ std::string SeriesCsv(const Series& s, std::size_t every) {
   if (every == 0) throw std::invalid_argument("SeriesCsv: every must be >= 1");
   std::ostringstream out;
   out << std::setprecision(10);
-  out << "time_s,road_m,seat_disp_m,seat_vel_m_per_s,seat_accel_m_per_s2,body_disp_m,"
-         "body_vel_m_per_s,body_accel_m_per_s2,tyre_disp_m,tyre_load_n,ref_seat_disp_m,"
-         "ref_seat_vel_m_per_s,ref_seat_accel_m_per_s2,e1_m_s,e2_m,e3_m_per_s,sliding_surface,"
-         "stroke_m,stroke_vel_m_per_s,demanded_force_n,damper_force_n,produced_force_n,"
-         "cylinder_disp_m,voltage_v\n";
+  for (std::size_t c = 0; c < kSeriesColumns.size(); ++c) out << (c ? "," : "") << kSeriesColumns[c].name;
+  out << '\n';
   for (std::size_t i = 0; i < s.size(); i += every) {
-    const double row[] = {s.time_s[i], s.road_m[i], s.seat_disp_m[i], s.seat_vel_m_per_s[i],
-                          s.seat_accel_m_per_s2[i], s.body_disp_m[i], s.body_vel_m_per_s[i],
-                          s.body_accel_m_per_s2[i], s.tyre_disp_m[i], s.tyre_load_n[i],
-                          s.ref_seat_disp_m[i], s.ref_seat_vel_m_per_s[i],
-                          s.ref_seat_accel_m_per_s2[i], s.e1_m_s[i], s.e2_m[i], s.e3_m_per_s[i],
-                          s.sliding_surface[i], s.stroke_m[i], s.stroke_vel_m_per_s[i],
-                          s.demanded_force_n[i], s.damper_force_n[i], s.produced_force_n[i],
-                          s.cylinder_disp_m[i], s.voltage_v[i]};
-    for (std::size_t c = 0; c < std::size(row); ++c) {
+    for (std::size_t c = 0; c < kSeriesColumns.size(); ++c) {
       if (c) out << ',';
-      if (std::isfinite(row[c])) out << row[c];
+      const double v = (s.*kSeriesColumns[c].member)[i];
+      if (std::isfinite(v)) out << v;
     }
     out << '\n';
   }

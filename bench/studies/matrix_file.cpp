@@ -309,7 +309,18 @@ void FilterMatrix(MatrixDefinition& m, const std::vector<std::string>& controlle
     all_controllers.insert(b.controllers.begin(), b.controllers.end());
     all_scenarios.insert(b.scenarios.begin(), b.scenarios.end());
   }
-  check(controllers, all_controllers, "controller");
+  // a registered law the matrix does not run joins every block
+  std::vector<std::string> listed, outside;
+  for (const auto& c : controllers) {
+    bool registered = true;
+    try {
+      controllers::FindController(ParseControllerLabel(c).law);
+    } catch (const std::invalid_argument&) {
+      registered = false;
+    }
+    (all_controllers.count(c) == 0 && registered ? outside : listed).push_back(c);
+  }
+  check(listed, all_controllers, "controller");
   check(scenarios, all_scenarios, "scenario");
   auto keep = [](std::vector<std::string>& names, const std::vector<std::string>& wanted) {
     if (wanted.empty()) return;
@@ -321,6 +332,7 @@ void FilterMatrix(MatrixDefinition& m, const std::vector<std::string>& controlle
   for (std::size_t i = 0; i < m.blocks.size(); ++i) {
     MatrixSpec b = m.blocks[i];
     keep(b.controllers, controllers);
+    b.controllers.insert(b.controllers.end(), outside.begin(), outside.end());
     keep(b.scenarios, scenarios);
     if (layers) b.layers = *layers;
     if (repetitions) b.repetitions = *repetitions;

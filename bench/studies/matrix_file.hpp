@@ -48,7 +48,8 @@ MatrixDefinition DefaultMatrixDefinition(Config& config);
 // the embedded default matrix document
 const char* DefaultMatrixJson();
 
-// keeps only the named controllers / scenarios (names must occur in the matrix) and
+// keeps only the named controllers / scenarios (scenarios must occur in the matrix; a
+// controller the matrix does not run but the registry has joins every block) and
 // replaces every block's layers or repetitions when given; empty blocks are dropped
 void FilterMatrix(MatrixDefinition& m, const std::vector<std::string>& controllers,
                   const std::vector<std::string>& scenarios,

@@ -1,0 +1,487 @@
+// The native part of the Python module `seatbench` (_seatbench): the registry, the matrix
+// runner and the command line of the C++ code, and Python classes as controllers. The
+// pure-Python package (python/seatbench/__init__.py) wraps it.
+//
+// The GIL: every run releases it; a Python law takes it for each of its steps (and to be made,
+// copied, reset and freed), so the C++ plant of other runs goes on on the other threads
+// meanwhile, and a matrix of Python laws runs one Python step at a time. Every run has its own
+// instance of the class, so results do not depend on --jobs.
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <cmath>
+#include <memory>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "bench/cli/cli.hpp"
+#include "bench/engine/damper_model.hpp"
+#include "bench/engine/preset.hpp"
+#include "bench/engine/scenario_catalog.hpp"
+#include "bench/studies/matrix_file.hpp"
+#include "controllers/external_law.hpp"
+#include "controllers/plugin.hpp"
+#include "controllers/registry.hpp"
+
+namespace py = pybind11;
+namespace sb = seatbench::bench;
+namespace sc = seatbench::controllers;
+using sc::Json;
+
+namespace {
+
+Json ToJson(const py::handle& obj, const std::string& what) {
+  try {
+    return Json::parse(py::module_::import("json").attr("dumps")(obj).cast<std::string>());
+  } catch (const py::error_already_set& e) {
+    throw py::type_error(what + " must be JSON-serialisable (dicts, lists, numbers, strings): " + e.what());
+  }
+}
+
+py::object FromJson(const Json& j) { return py::module_::import("json").attr("loads")(j.dump()); }
+
+// the traceback of the Python exception being handled, as Python prints it
+std::string FormatPythonError(py::error_already_set& e) {
+  try {
+    const py::object lines = py::module_::import("traceback")
+                                 .attr("format_exception")(e.type(), e.value(), e.trace());
+    std::string out;
+    for (const py::handle line : lines) out += line.cast<std::string>();
+    while (!out.empty() && out.back() == '\n') out.pop_back();
+    return out;
+  } catch (...) {
+    return e.what();
+  }
+}
+
+// a reference to a Python object that is never released: registry entries live until the
+// process exits, after the interpreter has gone
+class Immortal {
+ public:
+  explicit Immortal(const py::object& o) : ptr_(o.inc_ref().ptr()) {}
+  py::handle get() const { return ptr_; }
+
+ private:
+  PyObject* ptr_;
+};
+
+// what register_controller read from the class, once
+struct PythonClass {
+  std::string name;
+  Immortal cls;
+  sc::DeclaredParams params;
+  bool voltage = false;  // output == "voltage"
+  bool eq22_gate = true;
+  bool wants_model = false;
+};
+
+// a Python class instance as a controller (the GIL taken for every call into Python)
+class PythonLaw final : public sc::Controller {
+ public:
+  PythonLaw(std::shared_ptr<const PythonClass> cls, py::object instance, Json params)
+      : cls_(std::move(cls)), instance_(std::move(instance)), params_(std::move(params)) {
+    step_ = instance_.attr("step");
+    if (py::hasattr(instance_, "reset")) reset_ = instance_.attr("reset");
+  }
+  PythonLaw(const PythonLaw&) = delete;
+  PythonLaw& operator=(const PythonLaw&) = delete;
+  ~PythonLaw() override {
+    const py::gil_scoped_acquire gil;
+    step_ = py::object();
+    reset_ = py::object();
+    instance_ = py::object();
+  }
+
+  std::string_view name() const override { return cls_->name; }
+  Json Params() const override { return params_; }
+
+ private:
+  sc::Command DoStep(const sc::Observation& obs) noexcept override {
+    const py::gil_scoped_acquire gil;
+    try {
+      const py::object result = step_(obs);
+      if (!(py::isinstance<py::float_>(result) || py::isinstance<py::int_>(result)) ||
+          py::isinstance<py::bool_>(result)) {
+        Fail(cls_->name + ".step() returned " + py::str(py::type::of(result).attr("__name__")).cast<std::string>() +
+             "; it must return a float: the " + (cls_->voltage ? "voltage in V" : "force in N"));
+        return {};
+      }
+      const double value = result.cast<double>();
+      if (!std::isfinite(value)) {
+        Fail(cls_->name + ".step() returned " + std::to_string(value) + "; it must be finite");
+        return {};
+      }
+      sc::Command cmd;
+      cmd.force_based = !cls_->voltage;
+      (cls_->voltage ? cmd.voltage_v : cmd.force_n) = value;
+      cmd.eq22_gate = cls_->eq22_gate;
+      return cmd;
+    } catch (py::error_already_set& e) {
+      Fail("Python exception in " + cls_->name + ".step():\n" + FormatPythonError(e));
+    } catch (const std::exception& e) {
+      Fail(cls_->name + ".step(): " + e.what());
+    }
+    return {};
+  }
+  void DoReset() override {
+    if (!reset_) return;
+    const py::gil_scoped_acquire gil;
+    try {
+      reset_();
+    } catch (py::error_already_set& e) {
+      throw std::runtime_error("Python exception in " + cls_->name + ".reset():\n" + FormatPythonError(e));
+    }
+  }
+  std::unique_ptr<sc::Controller> DoClone() const override {
+    const py::gil_scoped_acquire gil;
+    py::object copy = py::module_::import("copy").attr("deepcopy")(instance_);
+    return std::make_unique<PythonLaw>(cls_, std::move(copy), params_);
+  }
+
+  std::shared_ptr<const PythonClass> cls_;
+  py::object instance_, step_, reset_;
+  Json params_;
+};
+
+template <class T>
+T Attribute(const py::handle& cls, const char* name, T fallback) {
+  return py::hasattr(cls, name) ? cls.attr(name).cast<T>() : fallback;
+}
+
+std::string RegisterPythonClass(const py::object& cls, std::optional<std::string> name, bool replace) {
+  if (!py::isinstance<py::type>(cls)) throw py::type_error("register_controller expects a class, got an instance");
+  if (!py::hasattr(cls, "step") || !PyCallable_Check(cls.attr("step").ptr())) {
+    throw py::type_error("a controller class needs a method step(self, obs) returning a float");
+  }
+  const std::string law = name ? *name : Attribute<std::string>(cls, "name", "");
+  if (law.empty()) {
+    throw py::value_error("give the controller a name: register_controller(cls, name=...) or a class attribute name");
+  }
+  const std::string where = "Python controller '" + law + "'";
+  auto info = std::make_shared<PythonClass>(PythonClass{
+      law, Immortal(cls),
+      sc::DeclaredParams(py::hasattr(cls, "params") ? ToJson(cls.attr("params"), where + " params") : Json(nullptr),
+                         where)});
+  const std::string output = Attribute<std::string>(cls, "output", "force");
+  if (output != "force" && output != "voltage") {
+    throw py::value_error(where + ": output must be \"force\" or \"voltage\", got \"" + output + "\"");
+  }
+  info->voltage = output == "voltage";
+  info->eq22_gate = Attribute<bool>(cls, "eq22_gate", true);
+  info->wants_model = Attribute<bool>(cls, "wants_model", false);
+  sc::ControllerEntry e;
+  e.name = law;
+  e.description = Attribute<std::string>(cls, "description", "");
+  if (e.description.empty() && py::hasattr(cls, "__doc__") && !cls.attr("__doc__").is_none()) {
+    const std::string doc = cls.attr("__doc__").cast<std::string>();
+    const auto start = doc.find_first_not_of(" \n\t");
+    if (start != std::string::npos) e.description = doc.substr(start, doc.find('\n', start) - start);
+  }
+  e.gains = info->params.Gains(py::hasattr(cls, "tunable") ? ToJson(cls.attr("tunable"), where + " tunable")
+                                                           : Json(nullptr));
+  e.make = [info](const seatbench::plant::PlantParams& model, const Json& params,
+                  const std::string& path) -> std::unique_ptr<sc::Controller> {
+    Json merged = info->params.Merge(params, path);
+    const py::gil_scoped_acquire gil;
+    try {
+      py::dict kwargs = FromJson(merged);
+      if (info->wants_model) kwargs["model"] = FromJson(sc::WriteParams(model));
+      py::object instance = info->cls.get()(**kwargs);
+      return std::make_unique<PythonLaw>(info, std::move(instance), std::move(merged));
+    } catch (py::error_already_set& error) {
+      sc::ThrowAtPath(path, "Python exception in " + info->name + "(...):\n" + FormatPythonError(error));
+    }
+  };
+  e.describe = [info](const Json& params, const std::string& path) { return info->params.Describe(params, path); };
+  e.origin = "python " + py::str(cls.attr("__module__")).cast<std::string>() + "." +
+             py::str(cls.attr("__qualname__")).cast<std::string>();
+  return sc::RegisterController(std::move(e), replace).name;
+}
+
+// a finished run: its record shared with every series array handed out
+class PyRun {
+ public:
+  explicit PyRun(sb::RunRecord r) : record_(std::make_shared<sb::RunRecord>(std::move(r))) {}
+  const sb::RunRecord& record() const { return *record_; }
+  // the signals as read-only NumPy arrays over the record's own memory (no copy); signals the
+  // run did not log are left out
+  py::dict Series() const {
+    py::dict out;
+    const py::capsule owner(new std::shared_ptr<sb::RunRecord>(record_),
+                            [](void* p) { delete static_cast<std::shared_ptr<sb::RunRecord>*>(p); });
+    for (const sb::SeriesColumn& c : sb::kSeriesColumns) {
+      const std::vector<double>& v = record_->series.*c.member;
+      if (v.empty()) continue;
+      py::array_t<double> a({static_cast<py::ssize_t>(v.size())}, {static_cast<py::ssize_t>(sizeof(double))},
+                            v.data(), owner);
+      py::detail::array_proxy(a.ptr())->flags &= ~py::detail::npy_api::NPY_ARRAY_WRITEABLE_;
+      out[c.name] = a;
+    }
+    return out;
+  }
+
+ private:
+  std::shared_ptr<sb::RunRecord> record_;
+};
+
+struct JobArgs {
+  py::object matrix, params;
+  std::string preset;
+  std::vector<std::string> controllers, add_controllers, scenarios, layers;
+  std::optional<double> duration_s;
+  std::optional<int> repetitions;
+  std::optional<std::uint64_t> seed;
+  int jobs = 1;
+  bool series = false;
+};
+
+// the preset, the parameters (a dict in the --params format or a file), the seed and the
+// duration over `config`, as `seatbench run` applies its options
+sb::Config ApplyOptions(sb::Config config, const JobArgs& a) {
+  if (!a.preset.empty()) config = sb::ApplyPreset(sb::FindPreset(a.preset), std::move(config));
+  if (py::isinstance<py::str>(a.params)) {
+    config = sb::LoadConfigFile(a.params.cast<std::string>(), std::move(config));
+  } else if (!a.params.is_none()) {
+    config = sb::ParseConfig(ToJson(a.params, "params"), std::move(config),
+                             {seatbench::plant::Provenance::kAssumed, "Python params"});
+  }
+  if (a.seed) config.seed = *a.seed;
+  if (a.duration_s) {
+    config.spec.sim.duration_s = *a.duration_s;
+    try {
+      config.spec.Validate();
+    } catch (const std::invalid_argument& e) {
+      throw std::invalid_argument(std::string("duration_s: ") + e.what());
+    }
+    config.origins["simulation.duration_s"] = {seatbench::plant::Provenance::kAssumed, "Python duration_s"};
+  }
+  return config;
+}
+
+// the configuration and matrix as `seatbench run` builds them from its options
+std::pair<sb::Config, sb::MatrixDefinition> BuildJob(const JobArgs& a) {
+  sb::Config config;
+  sb::MatrixDefinition matrix;
+  if (a.matrix.is_none()) {
+    matrix = sb::DefaultMatrixDefinition(config);
+  } else if (py::isinstance<py::str>(a.matrix)) {
+    matrix = sb::LoadMatrixFile(a.matrix.cast<std::string>(), config);
+  } else {
+    matrix = sb::ParseMatrix(ToJson(a.matrix, "matrix"), "matrix", config);
+  }
+  config = ApplyOptions(std::move(config), a);
+  std::optional<std::vector<sc::ActuationLayer>> layers;
+  if (!a.layers.empty()) layers = sb::ParseLayers(a.layers);
+  sb::FilterMatrix(matrix, a.controllers, a.scenarios, layers, a.repetitions);
+  sb::AddControllers(matrix, a.add_controllers);
+  return {std::move(config), std::move(matrix)};
+}
+
+std::vector<PyRun> Records(std::vector<sb::RunRecord> records) {
+  std::vector<PyRun> out;
+  out.reserve(records.size());
+  for (auto& r : records) out.emplace_back(std::move(r));
+  return out;
+}
+
+std::vector<PyRun> RunJob(const JobArgs& a, const py::object& progress) {
+  auto [config, matrix] = BuildJob(a);
+  sb::ProgressFn report;
+  if (!progress.is_none()) {
+    report = [&progress](std::size_t done, std::size_t total, const sb::RunRecord& last) {
+      const py::gil_scoped_acquire gil;
+      progress(done, total, sb::RunLabel(last));
+    };
+  }
+  const py::gil_scoped_release release;
+  return Records(sb::RunMatrixDefinition(config, matrix, a.series, a.jobs, report, {}));
+}
+
+// one run of one controller, without the passive reference
+PyRun RunOne(const std::string& controller, const std::string& scenario, const std::string& layer,
+             const JobArgs& a) {
+  const sb::Config config = ApplyOptions(sb::Config{}, a);
+  sb::MatrixSpec m;
+  m.controllers = {controller};
+  m.scenarios = {scenario};
+  m.layers = sb::ParseLayers({layer});
+  m.passive_reference = false;
+  m.keep_series = a.series;
+  const py::gil_scoped_release release;
+  std::vector<PyRun> runs = Records(sb::RunMatrix(config, m));
+  return std::move(runs.front());
+}
+
+py::list ControllerList() {
+  py::list out;
+  for (const sc::ControllerEntry& e : sc::Registry()) {
+    py::dict d;
+    d["name"] = e.name;
+    d["description"] = e.description;
+    d["origin"] = e.origin.empty() ? "built-in" : e.origin;
+    d["parameters"] = FromJson(e.describe(Json::object(), "$.controllers." + e.name));
+    py::list gains;
+    for (const sc::GainBox& g : e.gains) {
+      gains.append(py::dict(py::arg("key") = g.key, py::arg("min") = g.min, py::arg("max") = g.max,
+                            py::arg("scale") = g.scale == sc::GainScale::kLog ? "log" : "linear"));
+    }
+    d["tunable"] = gains;
+    out.append(d);
+  }
+  return out;
+}
+
+py::list DamperList() {
+  py::list out;
+  for (const sb::DamperModelEntry& e : sb::DamperRegistry()) {
+    out.append(py::dict(py::arg("name") = std::string(e.name), py::arg("description") = std::string(e.description)));
+  }
+  return out;
+}
+
+py::list ScenarioList(const py::object& matrix) {
+  sb::Config config;
+  if (!matrix.is_none()) {
+    if (py::isinstance<py::str>(matrix)) {
+      sb::LoadMatrixFile(matrix.cast<std::string>(), config);
+    } else {
+      sb::ParseMatrix(ToJson(matrix, "matrix"), "matrix", config);
+    }
+  }
+  std::vector<std::string> names;
+  for (const auto& s : config.scenarios) names.push_back(s.name);
+  const Json described = sb::DescribeConfig(config, {}, names);
+  py::list out;
+  for (const auto& s : config.scenarios) {
+    out.append(py::dict(py::arg("name") = s.name, py::arg("generator") = s.generator,
+                        py::arg("description") = s.description,
+                        py::arg("params") = FromJson(described["scenarios"][s.name]["params"])));
+  }
+  return out;
+}
+
+py::object Parameters(const py::object& params, const std::string& preset) {
+  sb::Config config;
+  if (!preset.empty()) config = sb::ApplyPreset(sb::FindPreset(preset), std::move(config));
+  if (py::isinstance<py::str>(params)) {
+    config = sb::LoadConfigFile(params.cast<std::string>(), std::move(config));
+  } else if (!params.is_none()) {
+    config = sb::ParseConfig(ToJson(params, "params"), std::move(config),
+                             {seatbench::plant::Provenance::kAssumed, "Python params"});
+  }
+  std::vector<std::string> controllers, scenarios;
+  for (const auto& e : sc::Registry()) controllers.push_back(e.name);
+  for (const auto& s : config.scenarios) scenarios.push_back(s.name);
+  return FromJson(sb::DescribeConfig(config, controllers, scenarios));
+}
+
+int Cli(const std::vector<std::string>& args) {
+  std::vector<std::string> argv_text{"seatbench"};
+  argv_text.insert(argv_text.end(), args.begin(), args.end());
+  std::vector<char*> argv;
+  argv.reserve(argv_text.size() + 1);
+  for (auto& s : argv_text) argv.push_back(s.data());
+  argv.push_back(nullptr);
+  const py::gil_scoped_release release;
+  return sb::Main(static_cast<int>(argv_text.size()), argv.data());
+}
+
+}  // namespace
+
+PYBIND11_MODULE(_seatbench, m) {
+  m.doc() = "seatbench's C++ core: registry, matrix runner and command line";
+  py::register_exception<sb::ControllerError>(m, "ControllerError", PyExc_RuntimeError);
+
+  py::class_<sc::Observation>(m, "Observation", "what a controller sees at one control sample (SI units)")
+      .def_readonly("time_s", &sc::Observation::time_s)
+      .def_readonly("dt_s", &sc::Observation::dt_s)
+      .def_readonly("c_sh_n_s_per_m", &sc::Observation::c_sh_n_s_per_m)
+      .def_readonly("e1_m_s", &sc::Observation::e1_m_s)
+      .def_readonly("stroke_accel_m_per_s2", &sc::Observation::stroke_accel_m_per_s2)
+      .def_readonly("seat_accel_m_per_s2", &sc::Observation::seat_accel_m_per_s2)
+      .def_property_readonly("plant", [](const sc::Observation& o) {
+        return py::make_tuple(o.plant[0], o.plant[1], o.plant[2], o.plant[3], o.plant[4], o.plant[5]);
+      }, "(z_s, zs_dot, z_v, zv_dot, z_t, zt_dot)")
+      .def_property_readonly("reference", [](const sc::Observation& o) {
+        return py::make_tuple(o.reference[0], o.reference[1], o.reference[2], o.reference[3], o.reference[4],
+                              o.reference[5]);
+      }, "the skyhook reference model's state, same order as plant")
+      .def_property_readonly("seat_disp_m", [](const sc::Observation& o) { return o.plant[0]; })
+      .def_property_readonly("seat_vel_m_per_s", [](const sc::Observation& o) { return o.plant[1]; })
+      .def_property_readonly("body_disp_m", [](const sc::Observation& o) { return o.plant[2]; })
+      .def_property_readonly("body_vel_m_per_s", [](const sc::Observation& o) { return o.plant[3]; })
+      .def_property_readonly("tyre_disp_m", [](const sc::Observation& o) { return o.plant[4]; })
+      .def_property_readonly("tyre_vel_m_per_s", [](const sc::Observation& o) { return o.plant[5]; })
+      .def_property_readonly("stroke_m", [](const sc::Observation& o) { return o.plant[0] - o.plant[2]; },
+                             "x = z_s - z_v")
+      .def_property_readonly("stroke_vel_m_per_s", [](const sc::Observation& o) { return o.plant[1] - o.plant[3]; },
+                             "x_dot = zs_dot - zv_dot")
+      .def_property_readonly("ref_seat_disp_m", [](const sc::Observation& o) { return o.reference[0]; })
+      .def_property_readonly("ref_seat_vel_m_per_s", [](const sc::Observation& o) { return o.reference[1]; });
+
+  py::class_<PyRun>(m, "Run", "one finished run")
+      .def_property_readonly("controller", [](const PyRun& r) { return r.record().controller; })
+      .def_property_readonly("scenario", [](const PyRun& r) { return r.record().scenario; })
+      .def_property_readonly("layer", [](const PyRun& r) { return std::string(seatbench::plant::EnumToString(r.record().layer)); })
+      .def_property_readonly("repetition", [](const PyRun& r) { return r.record().repetition; })
+      .def_property_readonly("block", [](const PyRun& r) { return r.record().block; })
+      .def_property_readonly("seed", [](const PyRun& r) { return r.record().seed; })
+      .def_property_readonly("status", [](const PyRun& r) {
+        return r.record().status == sb::RunStatus::kOk ? "ok" : "diverged";
+      })
+      .def_property_readonly("message", [](const PyRun& r) { return r.record().message; })
+      .def_property_readonly("metrics", [](const PyRun& r) { return r.record().metrics; }, "metric name -> value")
+      .def_property_readonly("series", &PyRun::Series,
+                             "signal name -> read-only NumPy array at the control rate (empty unless series=True)")
+      .def_property_readonly("wall_s", [](const PyRun& r) { return r.record().wall_s; })
+      .def_property_readonly("label", [](const PyRun& r) { return sb::RunLabel(r.record()); })
+      .def("__repr__", [](const PyRun& r) { return "<seatbench.Run " + sb::RunLabel(r.record()) + ">"; });
+
+  m.def("controllers", &ControllerList, "every registered controller with its parameters and tunable gains");
+  m.def("dampers", &DamperList, "the damper models a plant_damper section may name");
+  m.def("scenarios", &ScenarioList, py::arg("matrix") = py::none(),
+        "every built-in scenario (and a matrix's own) with its generator and parameters");
+  m.def("parameters", &Parameters, py::arg("params") = py::none(), py::arg("preset") = "",
+        "every resolved parameter with unit and provenance");
+  m.def("presets", [] {
+    py::list out;
+    for (const auto& p : sb::EmbeddedPresets()) out.append(p.name);
+    return out;
+  }, "the embedded parameter presets");
+  m.def("register_controller", &RegisterPythonClass, py::arg("cls"), py::arg("name") = py::none(),
+        py::arg("replace") = false, "register a Python class as a controller; returns its name");
+  m.def("load_plugin", &sc::LoadPlugin, py::arg("path"), "load a controller plug-in (.so); returns its laws' names");
+  m.def("run_matrix", [](py::object matrix, py::object params, std::string preset, std::vector<std::string> controllers,
+                         std::vector<std::string> add_controllers, std::vector<std::string> scenarios,
+                         std::vector<std::string> layers, std::optional<double> duration_s,
+                         std::optional<int> repetitions, std::optional<std::uint64_t> seed, int jobs, bool series,
+                         const py::object& progress) {
+          JobArgs a{std::move(matrix), std::move(params), std::move(preset), std::move(controllers),
+                    std::move(add_controllers), std::move(scenarios), std::move(layers), duration_s,
+                    repetitions, seed, jobs, series};
+          return RunJob(a, progress);
+        },
+        py::arg("matrix") = py::none(), py::arg("params") = py::none(), py::arg("preset") = "",
+        py::arg("controllers") = std::vector<std::string>{}, py::arg("add_controllers") = std::vector<std::string>{},
+        py::arg("scenarios") = std::vector<std::string>{}, py::arg("layers") = std::vector<std::string>{},
+        py::arg("duration_s") = py::none(), py::arg("repetitions") = py::none(), py::arg("seed") = py::none(),
+        py::arg("jobs") = 1, py::arg("series") = false, py::arg("progress") = py::none());
+  m.def("run", [](const std::string& controller, const std::string& scenario, const std::string& layer,
+                  py::object params, std::string preset, std::optional<double> duration_s,
+                  std::optional<std::uint64_t> seed, bool series) {
+          JobArgs a;
+          a.params = std::move(params);
+          a.preset = std::move(preset);
+          a.duration_s = duration_s;
+          a.seed = seed;
+          a.series = series;
+          return RunOne(controller, scenario, layer, a);
+        },
+        py::arg("controller"), py::arg("scenario") = "paper_road", py::arg("layer") = "mr",
+        py::arg("params") = py::none(), py::arg("preset") = "", py::arg("duration_s") = py::none(),
+        py::arg("seed") = py::none(), py::arg("series") = true);
+  m.def("cli", &Cli, py::arg("args"), "run the seatbench command line with these arguments; returns the exit status");
+}
