@@ -6,6 +6,9 @@
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <cstdint>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -234,6 +237,49 @@ TEST_CASE("registry: enum fields reject unknown choices, naming the choices", "[
                       Contains("$.c.switching") && Contains("sgn") && Contains("sat"));
     CHECK_THROWS_AS(FindController(name).make(model, Json{{"switching", 1}}, "$.c"),
                     std::invalid_argument);
+  }
+}
+
+// README "Adding a controller", in-tree route: a law is a file pair, one registry row (with its
+// tunable gains) and, for a .cpp, one line in controllers/CMakeLists.txt. This names each place
+// and fails on a second table of every law (as the tuning space once was).
+TEST_CASE("adding a controller: one registry row, its .cpp in the CMake list, no other table of laws",
+          "[registry]") {
+  namespace fs = std::filesystem;
+  const fs::path root = fs::path(SEATBENCH_TEST_DATA_DIR).parent_path().parent_path();
+  const auto read = [](const fs::path& p) {
+    std::ifstream in(p, std::ios::binary);
+    return std::string(std::istreambuf_iterator<char>(in), {});
+  };
+  const std::string cmake = read(root / "controllers" / "CMakeLists.txt");
+  for (const auto& file : fs::directory_iterator(root / "controllers")) {
+    if (file.path().extension() != ".cpp") continue;
+    INFO("controllers/" << file.path().filename().string() << " must be in controllers/CMakeLists.txt");
+    CHECK_THAT(cmake, Contains("  " + file.path().filename().string()));
+  }
+  std::vector<std::string> built_in;
+  for (const ControllerEntry& e : Registry()) {
+    if (!e.origin.empty()) continue;
+    built_in.push_back(e.name);
+    INFO(e.name << ": the law's header is controllers/" << e.name << ".hpp");
+    CHECK(fs::exists(root / "controllers" / (e.name + ".hpp")));
+  }
+  REQUIRE(built_in.size() >= 13);
+  // the default matrix document names the laws it runs; it registers none (a law it omits
+  // runs with --add-controllers)
+  const std::vector<fs::path> runs_laws{root / "bench" / "studies" / "matrix_file.cpp"};
+  for (const char* folder : {"plant", "damper", "controllers", "scenarios", "analysis", "bench", "python"}) {
+    for (const auto& file : fs::recursive_directory_iterator(root / folder)) {
+      const fs::path& p = file.path();
+      if (!file.is_regular_file() || p == root / "controllers" / "registry.cpp") continue;
+      if (std::find(runs_laws.begin(), runs_laws.end(), p) != runs_laws.end()) continue;
+      const std::string text = read(p);
+      const bool every = std::all_of(built_in.begin(), built_in.end(), [&](const std::string& name) {
+        return text.find('"' + name + '"') != std::string::npos || text.find("\\\"" + name + "\\\"") != std::string::npos;
+      });
+      INFO(p.string() << " names every built-in law: a table besides controllers/registry.cpp");
+      CHECK_FALSE(every);
+    }
   }
 }
 
