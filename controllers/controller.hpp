@@ -60,6 +60,12 @@ class Controller {
     DoReset();
   }
 
+  // called by the runner around one run's loop, on the thread that runs it (after Reset()):
+  // a law from outside the tree may hold a resource for the whole run. A Python law holds the
+  // GIL, so that its steps do not hand the GIL to another thread twice per control period.
+  virtual void BeginRun() {}
+  virtual void EndRun() noexcept {}
+
   // empty while the law works; what went wrong once a step of a law from outside the tree
   // failed (a plug-in's error status, a Python exception). The runner stops the run there.
   const std::string& failure() const noexcept { return failure_; }

@@ -2,10 +2,10 @@
 // runner and the command line of the C++ code, and Python classes as controllers. The
 // pure-Python package (python/seatbench/__init__.py) wraps it.
 //
-// The GIL: every run releases it; a Python law takes it for each of its steps (and to be made,
-// copied, reset and freed), so the C++ plant of other runs goes on on the other threads
-// meanwhile, and a matrix of Python laws runs one Python step at a time. Every run has its own
-// instance of the class, so results do not depend on --jobs.
+// The GIL: every job releases it; a run of a Python law holds it from the start of its loop to
+// the end (PythonLaw::BeginRun), and the law takes it to be made, copied, reset and freed. So
+// runs of C++ laws go on on the other threads meanwhile, and runs of Python laws take turns, one
+// run at a time. Every run has its own instance of the class, so results do not depend on jobs.
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
@@ -141,9 +141,17 @@ class PythonLaw final : public sc::Controller {
     return std::make_unique<PythonLaw>(cls_, std::move(copy), params_);
   }
 
+  // the GIL over a whole run: a run of a Python law then holds it from start to end (the C++
+  // plant included) instead of taking it for each step, so that two runs on two threads do not
+  // hand it back and forth every period (measured: 8 runs of 50 s, jobs=2, 11.5 s per-step, 0.92 s
+  // with jobs=1)
+  void BeginRun() override { run_gil_.emplace(); }
+  void EndRun() noexcept override { run_gil_.reset(); }
+
   std::shared_ptr<const PythonClass> cls_;
   py::object instance_, step_, reset_;
   Json params_;
+  std::optional<py::gil_scoped_acquire> run_gil_;
 };
 
 template <class T>

@@ -529,6 +529,15 @@ RunOutput Simulate(const RunSpec& spec, controllers::Controller& controller,
   const damper::MrTanhDamper damper(spec.damper);
   controllers::Actuator actuator(spec.actuation, damper);
   controller.Reset();
+  // the law's hold over the run (a Python law's GIL), let go however the run ends
+  controller.BeginRun();
+  struct EndRun {
+    explicit EndRun(controllers::Controller& c) : c_(c) {}
+    EndRun(const EndRun&) = delete;
+    EndRun& operator=(const EndRun&) = delete;
+    ~EndRun() { c_.EndRun(); }
+    controllers::Controller& c_;
+  } const end_run(controller);
   if (spec.actuation.layer == controllers::ActuationLayer::kHil) {
     HilPath path(spec, sim.dt_ctrl_s);
     return Loop(spec, controller, road, actuator, path, log);
