@@ -94,6 +94,17 @@ if(pybind11_FOUND)
   add_subdirectory(python)
 endif()
 
+# `cmake --install build [--prefix DIR]`: the command, the plug-in header a plug-in is compiled
+# against, and the Python package
+include(GNUInstallDirs)
+install(TARGETS seatbench RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(FILES include/seatbench_plugin.h DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+if(pybind11_FOUND)
+  set(SEATBENCH_PYTHON_DIR ${CMAKE_INSTALL_LIBDIR}/python${Python_VERSION_MAJOR}.${Python_VERSION_MINOR}/dist-packages)
+  install(TARGETS _seatbench LIBRARY DESTINATION ${SEATBENCH_PYTHON_DIR}/seatbench)
+  install(FILES python/seatbench/__init__.py python/seatbench/__main__.py DESTINATION ${SEATBENCH_PYTHON_DIR}/seatbench)
+endif()
+
 if(SEATBENCH_BUILD_TESTS)
   enable_testing()
   find_package(Catch2 2.13 REQUIRED)

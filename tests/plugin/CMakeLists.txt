@@ -19,3 +19,7 @@ add_dependencies(seatbench_tests_plugin ${plugin_targets})
 target_compile_definitions(seatbench_tests_plugin PRIVATE
   SEATBENCH_PLUGIN_DIR="$<TARGET_FILE_DIR:test_plugin_checks>"
   SEATBENCH_EXAMPLE_PLUGIN="$<TARGET_FILE:linear_damper_plugin>")
+add_test(NAME "plugin: a plug-in compiled against the installed header runs in the installed seatbench"
+         COMMAND ${CMAKE_COMMAND} -DBUILD=${PROJECT_BINARY_DIR} -DSOURCE=${PROJECT_SOURCE_DIR}
+                 -DCC=${CMAKE_C_COMPILER} -DSCRATCH=${CMAKE_CURRENT_BINARY_DIR}/user_build
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/user_build.cmake)
