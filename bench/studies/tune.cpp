@@ -3,6 +3,7 @@
 #include <Eigen/Core>
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <limits>
 #include <mutex>
 #include <sstream>
@@ -93,8 +94,10 @@ double Decode(const sc::GainBox& box, double u) {
   return box.scale == sc::GainScale::kLog ? std::exp(u) : u;
 }
 
+// `particle_jobs`: threads for the particles of one swarm iteration (the swarm is updated
+// synchronously for any count, so the result does not depend on it)
 TunedController TuneOne(const Config& config, const std::string& name, const TuneSpec& spec,
-                        const EvaluationSet& training, const TuneProgressFn& progress) {
+                        const EvaluationSet& training, int particle_jobs, const TuneProgressFn& progress) {
   TunedController t;
   t.name = name;
   const sc::ControllerEntry& entry = sc::FindController(name);
@@ -151,7 +154,8 @@ TunedController TuneOne(const Config& config, const std::string& name, const Tun
              << " evaluations)";
         progress(line.str());
       },
-      {start});
+      {start},
+      [particle_jobs](std::size_t n, const std::function<void(std::size_t)>& fn) { ParallelFor(n, particle_jobs, fn); });
   t.evaluations = best.evaluations;
   if (best.best_value < t.default_objective) {
     t.tuned_gains = decode(best.best);
@@ -191,8 +195,12 @@ TuneResult Tune(const Config& config, const TuneSpec& spec_in, const TuneProgres
     if (progress) progress(line);
   };
   result.controllers.resize(spec.controllers.size());
-  ParallelFor(spec.controllers.size(), spec.jobs, [&](std::size_t i) {
-    result.controllers[i] = TuneOne(config, spec.controllers[i], spec, result.training, locked);
+  // the threads go to the controllers first, the rest to each swarm's particles (one controller
+  // on 2 threads: its particles in pairs)
+  const int controller_jobs = std::max(1, std::min(spec.jobs, static_cast<int>(spec.controllers.size())));
+  const int particle_jobs = std::max(1, spec.jobs / controller_jobs);
+  ParallelFor(spec.controllers.size(), controller_jobs, [&](std::size_t i) {
+    result.controllers[i] = TuneOne(config, spec.controllers[i], spec, result.training, particle_jobs, locked);
   });
 
   result.tuned_config = ApplyPreset(TunedPreset(result, spec), config);

@@ -38,7 +38,7 @@ struct TuneSpec {
   int budget = 64;         // objective evaluations per controller (particles × iterations)
   int swarm_size = 8;      // particles (capped at the budget)
   TuneObjective objective;
-  int jobs = 1;            // controllers tuned in parallel; results do not depend on it
+  int jobs = 1;            // threads: controllers tuned in parallel, then each swarm's particles (results do not depend on it)
 };
 
 struct TunedController {

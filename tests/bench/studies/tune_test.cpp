@@ -91,6 +91,16 @@ TEST_CASE("tune is deterministic for any --jobs", "[bench][tune]") {
   const TuneResult three = Tune(config, spec);
   CHECK(TuneJson(one, spec).dump() == TuneJson(three, spec).dump());
   CHECK(TuneTables(one, spec) == TuneTables(three, spec));
+  // one controller: the threads go to its swarm's particles
+  spec.controllers = {"smc"};
+  spec.budget = 6;
+  spec.swarm_size = 3;
+  spec.jobs = 1;
+  const TuneResult serial = Tune(config, spec);
+  spec.jobs = 2;
+  const TuneResult particles = Tune(config, spec);
+  CHECK(serial.controllers.front().evaluations == 6);
+  CHECK(TuneJson(serial, spec).dump() == TuneJson(particles, spec).dump());
 }
 
 TEST_CASE("robust samples lie in their distributions and are seeded", "[bench][robust]") {
