@@ -155,7 +155,9 @@ TunedController TuneOne(const Config& config, const std::string& name, const Tun
         progress(line.str());
       },
       {start},
-      [particle_jobs](std::size_t n, const std::function<void(std::size_t)>& fn) { ParallelFor(n, particle_jobs, fn); });
+      [particle_jobs](std::size_t count, const std::function<void(std::size_t)>& fn) {
+        ParallelFor(count, particle_jobs, fn);
+      });
   t.evaluations = best.evaluations;
   if (best.best_value < t.default_objective) {
     t.tuned_gains = decode(best.best);
