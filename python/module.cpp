@@ -249,24 +249,21 @@ struct JobArgs {
 // the preset, the parameters (a dict in the --params format or a file), the seed and the
 // duration over `config`, as `seatbench run` applies its options
 sb::Config ApplyOptions(sb::Config config, const JobArgs& a) {
-  if (!a.preset.empty()) config = sb::ApplyPreset(sb::FindPreset(a.preset), std::move(config));
+  sb::JobSettings s;
+  s.preset = a.preset;
+  Json params;
   if (py::isinstance<py::str>(a.params)) {
-    config = sb::LoadConfigFile(a.params.cast<std::string>(), std::move(config));
+    s.params_file = a.params.cast<std::string>();
   } else if (!a.params.is_none()) {
-    config = sb::ParseConfig(ToJson(a.params, "params"), std::move(config),
-                             {seatbench::plant::Provenance::kAssumed, "Python params"});
+    params = ToJson(a.params, "params");
+    s.params = &params;
+    s.params_source = "Python params";
   }
-  if (a.seed) config.seed = *a.seed;
-  if (a.duration_s) {
-    config.spec.sim.duration_s = *a.duration_s;
-    try {
-      config.spec.Validate();
-    } catch (const std::invalid_argument& e) {
-      throw std::invalid_argument(std::string("duration_s: ") + e.what());
-    }
-    config.origins["simulation.duration_s"] = {seatbench::plant::Provenance::kAssumed, "Python duration_s"};
-  }
-  return config;
+  s.seed = a.seed;
+  s.duration_s = a.duration_s.value_or(0.0);
+  s.duration_name = "duration_s";
+  s.duration_source = "Python duration_s";
+  return sb::ApplyJobSettings(std::move(config), s);
 }
 
 // the configuration and matrix as `seatbench run` builds them from its options
@@ -372,14 +369,10 @@ py::list ScenarioList(const py::object& matrix) {
 }
 
 py::object Parameters(const py::object& params, const std::string& preset) {
-  sb::Config config;
-  if (!preset.empty()) config = sb::ApplyPreset(sb::FindPreset(preset), std::move(config));
-  if (py::isinstance<py::str>(params)) {
-    config = sb::LoadConfigFile(params.cast<std::string>(), std::move(config));
-  } else if (!params.is_none()) {
-    config = sb::ParseConfig(ToJson(params, "params"), std::move(config),
-                             {seatbench::plant::Provenance::kAssumed, "Python params"});
-  }
+  JobArgs a;
+  a.params = params;
+  a.preset = preset;
+  const sb::Config config = ApplyOptions(sb::Config{}, a);
   std::vector<std::string> controllers, scenarios;
   for (const auto& e : sc::Registry()) controllers.push_back(e.name);
   for (const auto& s : config.scenarios) scenarios.push_back(s.name);

@@ -44,6 +44,22 @@ void AddJobOptions(CLI::App& cmd, JobOptions& o, const std::string& default_out)
 // 2^64 - 1, and CLI::NonNegativeNumber's message prints DBL_MAX in full)
 CLI::Validator SeedValidator();
 
+// what a job sets over the embedded defaults, in this order: an embedded preset (name or file),
+// the parameters (a --params file, or the same JSON as `params`, labelled `params_source`), the
+// seed, and the duration (`duration_name` prefixes its errors; `duration_source` is its origin).
+// Shared by `run`'s options and the Python module's arguments.
+struct JobSettings {
+  std::string preset;
+  std::string params_file;
+  const Json* params = nullptr;
+  std::string params_source;
+  std::optional<std::uint64_t> seed;
+  double duration_s = 0.0;  // 0 (or NaN): the configured duration
+  std::string duration_name = "--duration";
+  std::string duration_source = "command line --duration";
+};
+Config ApplyJobSettings(Config base, const JobSettings& s);
+
 // `base` with the preset, the parameter file (if any) and the command-line overrides applied
 Config LoadJobConfig(const JobOptions& o, Config base = {});
 

@@ -59,21 +59,34 @@ void AddJobOptions(CLI::App& cmd, JobOptions& o, const std::string& default_out)
       ->capture_default_str();
 }
 
-Config LoadJobConfig(const JobOptions& o, Config base) {
-  // refuse a folder of the user's before the job runs, not after
-  if (!o.out_dir.empty()) CheckResultsDirReplaceable(o.out_dir);
-  Config config = o.preset.empty() ? std::move(base) : ApplyPreset(FindPreset(o.preset), std::move(base));
-  if (!o.params_file.empty()) config = LoadConfigFile(o.params_file, std::move(config));
-  if (o.seed) config.seed = *o.seed;
-  if (o.duration_s != 0.0) {  // also nan, which CLI11's PositiveNumber lets through
-    config.spec.sim.duration_s = o.duration_s;
+Config ApplyJobSettings(Config base, const JobSettings& s) {
+  Config config = s.preset.empty() ? std::move(base) : ApplyPreset(FindPreset(s.preset), std::move(base));
+  if (!s.params_file.empty()) config = LoadConfigFile(s.params_file, std::move(config));
+  if (s.params != nullptr) {
+    config = ParseConfig(*s.params, std::move(config), {plant::Provenance::kAssumed, s.params_source});
+  }
+  if (s.seed) config.seed = *s.seed;
+  if (s.duration_s != 0.0) {  // also nan, which CLI11's PositiveNumber lets through
+    config.spec.sim.duration_s = s.duration_s;
     try {
       config.spec.Validate();
     } catch (const std::invalid_argument& e) {
-      throw std::invalid_argument(std::string("--duration: ") + e.what());
+      throw std::invalid_argument(s.duration_name + ": " + e.what());
     }
-    config.origins["simulation.duration_s"] = {plant::Provenance::kAssumed, "command line --duration"};
+    config.origins["simulation.duration_s"] = {plant::Provenance::kAssumed, s.duration_source};
   }
+  return config;
+}
+
+Config LoadJobConfig(const JobOptions& o, Config base) {
+  // refuse a folder of the user's before the job runs, not after
+  if (!o.out_dir.empty()) CheckResultsDirReplaceable(o.out_dir);
+  JobSettings settings;
+  settings.preset = o.preset;
+  settings.params_file = o.params_file;
+  settings.seed = o.seed;
+  settings.duration_s = o.duration_s;
+  Config config = ApplyJobSettings(std::move(base), settings);
   const double control_hz = 1.0 / config.spec.sim.dt_ctrl_s;
   if (o.series_rate_hz > control_hz * (1.0 + 1e-9)) {
     throw std::invalid_argument("--series-rate " + std::to_string(o.series_rate_hz) +
