@@ -80,9 +80,8 @@ TEST_CASE("a plug-in law runs the built-in law's runs bitwise, for any --jobs", 
   const auto plugin = RunMatrix(ShortRuns(), m);
   RequireSameMetrics(built_in, plugin);
   m.jobs = 2;
-  m.controllers = {"plugin_linear_damper", "linear_damper"};
-  const auto both = RunMatrix(ShortRuns(), m);
-  REQUIRE(both.size() == 2 * plugin.size());
+  const auto plugin_two_jobs = RunMatrix(ShortRuns(), m);
+  RequireSameMetrics(built_in, plugin_two_jobs);
   CHECK(built_in.front().metrics.at("seat_accel_rms_m_per_s2") > 0.0);
 }
 
