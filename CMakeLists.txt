@@ -78,6 +78,10 @@ endif()
 add_library(seatbench_cold INTERFACE)
 target_compile_options(seatbench_cold INTERFACE $<$<CONFIG:Release>:-O1>)
 
+# no fused multiply-add anywhere, whatever -march a build adds: SimulateBatch's SIMD lanes and
+# the scalar loop round alike (bench/engine/batch_kernel.hpp)
+add_compile_options(-ffp-contract=off)
+
 # every folder includes from the repository root
 add_library(seatbench_root INTERFACE)
 target_include_directories(seatbench_root INTERFACE ${PROJECT_SOURCE_DIR})

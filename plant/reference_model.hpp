@@ -67,24 +67,42 @@ class ReferenceStepper {
  public:
   ReferenceStepper(const ReferenceModel& model, double h_s);
 
+  // Z(h) for one c_sh, Φ Z + Γ0 z0_start + Γ1 (z0_end − z0_start), each row summed in
+  // column order (SimulateBatch's lanes do the same operations)
+  struct Discrete {
+    double c_sh_n_s_per_m;
+    Eigen::Matrix<double, 6, 6> phi;
+    State gamma0, gamma1;
+
+    State Apply(const State& zr, double z0_start_m, double z0_end_m) const noexcept {
+      const double rise = z0_end_m - z0_start_m;
+      State out;
+      for (int i = 0; i < 6; ++i) {
+        double sum = phi(i, 0) * zr[0];
+        for (int j = 1; j < 6; ++j) sum = sum + phi(i, j) * zr[j];
+        out[i] = (sum + gamma0[i] * z0_start_m) + gamma1[i] * rise;
+      }
+      return out;
+    }
+  };
+
+  // the exact step for c_sh, a value of SkyhookCoefficient() (nullptr for any other)
+  const Discrete* Find(double c_sh_n_s_per_m) const noexcept {
+    for (const Discrete& d : discrete_) {
+      if (c_sh_n_s_per_m == d.c_sh_n_s_per_m) return &d;
+    }
+    return nullptr;
+  }
+
   // c_sh is a value of SkyhookCoefficient(); any other value takes one RK4 step (Step)
   State Step(const State& zr, double z0_start_m, double z0_end_m, double c_sh_n_s_per_m) const noexcept {
-    for (const Discrete& d : discrete_) {
-      if (c_sh_n_s_per_m == d.c_sh_n_s_per_m) {
-        return d.phi * zr + d.gamma0 * z0_start_m + d.gamma1 * (z0_end_m - z0_start_m);
-      }
-    }
+    if (const Discrete* d = Find(c_sh_n_s_per_m)) return d->Apply(zr, z0_start_m, z0_end_m);
     return model_.Step(zr, z0_start_m, z0_end_m, h_s_, c_sh_n_s_per_m);
   }
 
   double h_s() const { return h_s_; }
 
  private:
-  struct Discrete {
-    double c_sh_n_s_per_m;
-    Eigen::Matrix<double, 6, 6> phi;
-    State gamma0, gamma1;
-  };
   ReferenceModel model_;
   double h_s_;
   std::array<Discrete, 2> discrete_;

@@ -22,10 +22,15 @@ set(PRESET_DATA_CPP ${CMAKE_CURRENT_BINARY_DIR}/preset_data.cpp)
 configure_file(preset_data.cpp.in ${PRESET_DATA_CPP} @ONLY)
 
 add_library(seatbench_bench_engine STATIC
+  batch_kernel.cpp
+  batch_kernel_avx2.cpp
+  batch_kernel_avx512.cpp
+  batch_kernel_sse2.cpp
   build_info.cpp
   config.cpp
   damper_model.cpp
   frontier.cpp
+  memory.cpp
   metrics.cpp
   parallel.cpp
   preset.cpp
@@ -35,6 +40,17 @@ add_library(seatbench_bench_engine STATIC
   ${BUILD_INFO_CPP}
   ${PRESET_DATA_CPP})
 add_library(seatbench::bench_engine ALIAS seatbench_bench_engine)
+# the batch kernels (batch_kernel.hpp), each for its instruction set and chosen at run time;
+# the whole project is compiled without fused multiply-add (top CMakeLists.txt). On their own, not in
+# a unity file (a shared inline function must not be compiled for AVX)
+set(SEATBENCH_KERNEL_FLAGS_sse2 -msse2)
+set(SEATBENCH_KERNEL_FLAGS_avx2 -mavx2)
+set(SEATBENCH_KERNEL_FLAGS_avx512 -mavx512f)
+foreach(isa sse2 avx2 avx512)
+  set_source_files_properties(batch_kernel_${isa}.cpp PROPERTIES
+    COMPILE_OPTIONS "${SEATBENCH_KERNEL_FLAGS_${isa}}"
+    SKIP_UNITY_BUILD_INCLUSION ON)
+endforeach()
 add_dependencies(seatbench_bench_engine seatbench_build_info)
 target_link_libraries(seatbench_bench_engine
   PUBLIC seatbench::controllers seatbench::scenarios seatbench::analysis

@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <cstddef>
+#include <memory>
 #include <random>
 #include <string>
 #include <vector>
@@ -13,6 +14,7 @@
 #include "analysis/iso2631.hpp"
 #include "analysis/welch_psd.hpp"
 #include "bench/engine/config.hpp"
+#include "bench/engine/memory.hpp"
 #include "bench/engine/preset.hpp"
 #include "bench/engine/scenario_catalog.hpp"
 #include "bench/engine/simulation.hpp"
@@ -274,6 +276,39 @@ void TimeRuns(benchmark::State& state, bench::RunSpec spec, const std::string& n
   state.counters["realtime_factor"] = realtime;
 }
 
+// every registered law's 50 s paper-road run (mr layer), twice, one after another through Simulate
+// (batched = false) or in lockstep batches of batch::kLanes through SimulateBatch with the
+// named kernel; runs_per_s counts runs per second of wall time (one thread)
+void BM_PaperRoadAllLaws(benchmark::State& state, bool batched, const std::string& kernel, bench::SeriesLog log) {
+  bench::RunSpec spec = DefaultConfig().spec;
+  spec.actuation.layer = controllers::ActuationLayer::kMr;
+  spec.sim.duration_s = 50.0;
+  const scenarios::RoadProfile road = PaperRoad(spec.sim.duration_s);
+  std::vector<std::unique_ptr<controllers::Controller>> laws;
+  std::vector<bench::BatchRun> runs;
+  // every law twice: about the runs of one road instance in the default matrix (the laws
+  // under three layers)
+  for (int copy = 0; copy < 2; ++copy) {
+    for (const auto& entry : controllers::Registry()) {
+      laws.push_back(DefaultConfig().MakeController(entry.name));
+      runs.push_back({&spec, laws.back().get(), &road, log});
+    }
+  }
+  for (auto _ : state) {
+    if (batched) {
+      std::vector<bench::RunOutput> out = bench::SimulateBatch(runs, kernel);
+      benchmark::DoNotOptimize(out.data());
+    } else {
+      for (const bench::BatchRun& r : runs) {
+        bench::RunOutput out = bench::Simulate(*r.spec, *r.controller, road, log);
+        benchmark::DoNotOptimize(out.series.seat_accel_m_per_s2.data());
+      }
+    }
+  }
+  state.counters["runs_per_s"] =
+      benchmark::Counter(static_cast<double>(runs.size()), benchmark::Counter::kIsIterationInvariantRate);
+}
+
 // one full 50 s paper-road run (mr layer)
 void BM_PaperRoadRun(benchmark::State& state, const std::string& name) {
   TimeRuns(state, DefaultConfig().spec, name);
@@ -325,6 +360,18 @@ void RegisterAll() {
         ->Unit(benchmark::kMillisecond)
         ->UseRealTime();
   }
+  // every signal logged (--save-series, a plotted run) and the signals the metrics read
+  for (const auto& [log_name, log] : {std::pair{"all", bench::SeriesLog::kAll}, std::pair{"metrics", bench::SeriesLog::kMetrics}}) {
+    const std::string prefix = std::string("run_paper_road_50s_mr_every_law/") + log_name + "/";
+    benchmark::RegisterBenchmark((prefix + "scalar").c_str(), BM_PaperRoadAllLaws, false, "", log)
+        ->Unit(benchmark::kMillisecond)
+        ->UseRealTime();
+    for (const char* kernel : {"avx512", "avx2", "sse2"}) {
+      benchmark::RegisterBenchmark((prefix + "batched_" + kernel).c_str(), BM_PaperRoadAllLaws, true, kernel, log)
+          ->Unit(benchmark::kMillisecond)
+          ->UseRealTime();
+    }
+  }
   for (const char* plant_damper : {"tanh", "tanh_eta190", "bingham_eta190", "bouc_wen", "seat_bouc_wen"}) {
     for (const char* name : {"passive", "skyhook_onoff"}) {
       benchmark::RegisterBenchmark(
@@ -339,6 +386,7 @@ void RegisterAll() {
 }  // namespace
 
 int main(int argc, char** argv) {
+  bench::KeepFreedMemory();
   RegisterAll();
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;

@@ -33,6 +33,10 @@ class TanhPlantDamper {
   double ForceAt(double u_v, double x_m, double xd_m_per_s) const noexcept {
     return damper_.ForceWithoutInertia(damper_.At(u_v), x_m, xd_m_per_s, accel_sign_);
   }
+  // what the hold holds (SimulateBatch's lanes)
+  const damper::MrTanhDamper& model() const noexcept { return damper_; }
+  const damper::TanhCoefficients& coefficients() const noexcept { return coeffs_; }
+  double accel_sign() const noexcept { return accel_sign_; }
 
  private:
   damper::MrTanhDamper damper_;

@@ -3,11 +3,13 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <memory>
 #include <sstream>
 #include <stdexcept>
 #include <type_traits>
 #include <variant>
 
+#include "bench/engine/batch_kernel.hpp"
 #include "bench/engine/plant_damper.hpp"
 #include "damper/mr_tanh_damper.hpp"
 #include "plant/reference_model.hpp"
@@ -149,17 +151,24 @@ void RunSpec::Validate() const {
   }
 }
 
-void Series::Reserve(std::size_t n, bool full) {
+void Series::Resize(std::size_t n, bool full) {
   for (auto* v : {&seat_disp_m, &seat_vel_m_per_s, &seat_accel_m_per_s2, &body_accel_m_per_s2,
                   &tyre_load_n, &e1_m_s, &e2_m, &e3_m_per_s, &sliding_surface, &stroke_m,
                   &stroke_vel_m_per_s, &demanded_force_n, &damper_force_n, &produced_force_n,
                   &cylinder_disp_m, &voltage_v}) {
-    v->reserve(n);
+    v->resize(n);
   }
   if (!full) return;
   for (auto* v : {&time_s, &road_m, &body_disp_m, &body_vel_m_per_s, &tyre_disp_m, &ref_seat_disp_m,
                   &ref_seat_vel_m_per_s, &ref_seat_accel_m_per_s2}) {
-    v->reserve(n);
+    v->resize(n);
+  }
+}
+
+void Series::Truncate(std::size_t n) {
+  for (const SeriesColumn& c : kSeriesColumns) {
+    auto& v = this->*c.member;
+    if (v.size() > n) v.resize(n);
   }
 }
 
@@ -253,6 +262,11 @@ class DirectPath {
   // the damper's own force at the sample (equals what the plant received)
   double ProducedForce(double plant_force_n, double /*xdd*/) const noexcept { return plant_force_n; }
   double CylinderDisp(const X&) const noexcept { return kNaN; }
+
+  // what a period holds (SimulateBatch's lanes)
+  const controllers::Actuation& actuation() const noexcept { return act_; }
+  const PlantDamper& plant_damper() const noexcept { return damper_; }
+  const plant::QuarterSeatModel::MassInverse& mass_inverse() const noexcept { return mass_inverse_; }
 
  private:
   const controllers::Actuator& actuator_;
@@ -366,154 +380,223 @@ class HilPath {
   double measured_ = 0.0;
 };
 
-// the one simulation loop, for either actuation path
+// one run's loop, one control period at a time, for either actuation path: Sample() at the
+// control instant (observation, law, actuation, log), the plant and the reference over the
+// period (Integrate() here, one plant step after another; or SimulateBatch's kernel for
+// several runs at once, on their states), then EndPeriod()
 template <class Path>
-RunOutput Loop(const RunSpec& spec, controllers::Controller& controller,
-               const scenarios::RoadProfile& road, controllers::Actuator& actuator, Path& path,
-               SeriesLog log) {
+class RunLoop {
+ public:
   using X = typename Path::X;
-  const SimulationParams& sim = spec.sim;
-  const std::int64_t steps = sim.ControlSteps();
-  const int sub = sim.SubSteps();
-  const double dt = sim.dt_plant_s;
-  // the base (road or test-rig platform) comes with the excitation
-  const plant::QuarterSeatModel model(spec.plant, spec.end_stops, road.base);
-  const plant::ReferenceModel reference(spec.plant, spec.reference, road.base);
-  const bool on_road = road.base == plant::Base::kTyreOnRoad;
-  const plant::ReferenceStepper reference_step(reference, dt);
 
-  RunOutput out;
-  Series& s = out.series;
-  const bool full = log == SeriesLog::kAll;
-  s.Reserve(static_cast<std::size_t>(steps), full);
+  RunLoop(const RunSpec& spec, controllers::Controller& controller, const scenarios::RoadProfile& road,
+          controllers::Actuator& actuator, Path& path, SeriesLog log)
+      : spec_(spec),
+        sim_(spec.sim),
+        controller_(controller),
+        road_(road),
+        actuator_(actuator),
+        path_(path),
+        steps_(sim_.ControlSteps()),
+        sub_(sim_.SubSteps()),
+        dt_(sim_.dt_plant_s),
+        // the base (road or test-rig platform) comes with the excitation
+        model_(spec.plant, spec.end_stops, road.base),
+        reference_(spec.plant, spec.reference, road.base),
+        reference_step_(reference_, dt_),
+        on_road_(road.base == plant::Base::kTyreOnRoad),
+        full_(log == SeriesLog::kAll),
+        step_ns_(static_cast<std::size_t>(steps_)),
+        cycle_ns_(static_cast<std::size_t>(steps_)) {
+    out_.series.Resize(static_cast<std::size_t>(steps_), full_);
+    x_[plant::kZs] = sim_.initial_seat_disp_m;
+    x_[plant::kVs] = sim_.initial_seat_vel_m_per_s;
+    path_.Initialize(x_);
+    obs_.dt_s = sim_.dt_ctrl_s;
+    loop_start_ = Clock::now();
+  }
 
-  X x = X::Zero();
-  x[plant::kZs] = sim.initial_seat_disp_m;
-  x[plant::kVs] = sim.initial_seat_vel_m_per_s;
-  path.Initialize(x);
-  State zr = State::Zero();
-  double e1 = 0.0;
-  double xdd_prev = 0.0;
-  double seat_accel_prev = 0.0;
-  controllers::Observation obs;
-  obs.dt_s = sim.dt_ctrl_s;
-  using Clock = std::chrono::steady_clock;
-  std::vector<std::int64_t> step_ns(static_cast<std::size_t>(steps));
-  std::vector<std::int64_t> cycle_ns(static_cast<std::size_t>(steps));
-  std::int64_t done = 0;
-  const auto loop_start = Clock::now();
+  bool Running() const noexcept { return k_ < steps_ && out_.status == RunStatus::kOk; }
+  // the states the period's integration advances
+  X& state() noexcept { return x_; }
+  State& reference_state() noexcept { return zr_; }
+  double& e1() noexcept { return e1_; }
+  // the reference's exact step for the skyhook coefficient held from the sample
+  const plant::ReferenceStepper::Discrete& HeldReferenceStep() const {
+    const auto* d = reference_step_.Find(obs_.c_sh_n_s_per_m);
+    if (d == nullptr) throw std::logic_error("a skyhook coefficient that ReferenceModel::SkyhookCoefficient does not give");
+    return *d;
+  }
+  // the base input at plant step j of the period (j = 0 … sub: the period's plant steps' ends)
+  const double* RoadAtPeriod() const noexcept { return road_.z0_m.data() + k_ * sub_; }
 
-  for (std::int64_t k = 0; k < steps; ++k) {
-    const std::int64_t i0 = k * sub;
-    const State z = x.template head<6>();
-    obs.time_s = static_cast<double>(k) * sim.dt_ctrl_s;
-    obs.plant = z;
-    obs.reference = zr;
-    obs.c_sh_n_s_per_m = reference.SkyhookCoefficient(zr);
-    obs.e1_m_s = e1;
-    obs.stroke_accel_m_per_s2 = xdd_prev;
-    obs.seat_accel_m_per_s2 = seat_accel_prev;
+  // the control sample k: the law's observation and command, the actuation held for the
+  // period, and the logged signals
+  void Sample() {
+    const std::int64_t i0 = k_ * sub_;
+    const State z = x_.template head<6>();
+    obs_.time_s = static_cast<double>(k_) * sim_.dt_ctrl_s;
+    obs_.plant = z;
+    obs_.reference = zr_;
+    obs_.c_sh_n_s_per_m = reference_.SkyhookCoefficient(zr_);
+    obs_.e1_m_s = e1_;
+    obs_.stroke_accel_m_per_s2 = xdd_prev_;
+    obs_.seat_accel_m_per_s2 = seat_accel_prev_;
     const auto t0 = Clock::now();
-    const controllers::Command cmd = controller.Step(obs);
+    const controllers::Command cmd = controller_.Step(obs_);
     const auto t1 = Clock::now();
-    if (!controller.failure().empty()) [[unlikely]] {
+    if (!controller_.failure().empty()) [[unlikely]] {
       std::ostringstream msg;
-      msg << "controller '" << controller.name() << "' failed at t = " << obs.time_s << " s: " << controller.failure();
+      msg << "controller '" << controller_.name() << "' failed at t = " << obs_.time_s << " s: " << controller_.failure();
       throw ControllerError(msg.str());
     }
-    const controllers::Actuation act = actuator.Apply(cmd, obs);
-    path.Sample(model, act, x, xdd_prev);
+    const controllers::Actuation act = actuator_.Apply(cmd, obs_);
+    path_.Sample(model_, act, x_, xdd_prev_);
     const auto t2 = Clock::now();
-    step_ns[static_cast<std::size_t>(k)] = std::chrono::duration_cast<std::chrono::nanoseconds>(t1 - t0).count();
-    cycle_ns[static_cast<std::size_t>(k)] = std::chrono::duration_cast<std::chrono::nanoseconds>(t2 - t0).count();
-    done = k + 1;
+    step_ns_[static_cast<std::size_t>(k_)] = std::chrono::duration_cast<std::chrono::nanoseconds>(t1 - t0).count();
+    cycle_ns_[static_cast<std::size_t>(k_)] = std::chrono::duration_cast<std::chrono::nanoseconds>(t2 - t0).count();
+    done_ = k_ + 1;
 
     // log sample k
-    const AppliedForces f_now = path.Forces(x, 0.0);
-    const State dz = model.Derivative(z, road.z0_m[i0], f_now);
-    const double xdd = dz[plant::kVs] - dz[plant::kVv];
-    const double plant_force = f_now.stroke_force_n + f_now.stroke_inertia_kg * xdd;
-    if (full) {
-      const State dzr = reference.Derivative(zr, road.z0_m[i0], obs.c_sh_n_s_per_m);
-      s.time_s.push_back(obs.time_s);
-      s.road_m.push_back(on_road ? road.z0_m[i0] : kNaN);
-      s.body_disp_m.push_back(z[plant::kZv]);
-      s.body_vel_m_per_s.push_back(z[plant::kVv]);
-      s.tyre_disp_m.push_back(z[plant::kZt]);
-      s.ref_seat_disp_m.push_back(zr[plant::kZs]);
-      s.ref_seat_vel_m_per_s.push_back(zr[plant::kVs]);
-      s.ref_seat_accel_m_per_s2.push_back(dzr[plant::kVs]);
+    Series& s = out_.series;
+    const auto k = static_cast<std::size_t>(k_);
+    const double z0 = road_.z0_m[i0];
+    const AppliedForces f_now = path_.Forces(x_, 0.0);
+    const State dz = model_.Derivative(z, z0, f_now);
+    xdd_ = dz[plant::kVs] - dz[plant::kVv];
+    seat_accel_ = dz[plant::kVs];
+    const double plant_force = f_now.stroke_force_n + f_now.stroke_inertia_kg * xdd_;
+    if (full_) {
+      const State dzr = reference_.Derivative(zr_, z0, obs_.c_sh_n_s_per_m);
+      s.time_s[k] = obs_.time_s;
+      s.road_m[k] = on_road_ ? z0 : kNaN;
+      s.body_disp_m[k] = z[plant::kZv];
+      s.body_vel_m_per_s[k] = z[plant::kVv];
+      s.tyre_disp_m[k] = z[plant::kZt];
+      s.ref_seat_disp_m[k] = zr_[plant::kZs];
+      s.ref_seat_vel_m_per_s[k] = zr_[plant::kVs];
+      s.ref_seat_accel_m_per_s2[k] = dzr[plant::kVs];
     }
-    s.seat_disp_m.push_back(z[plant::kZs]);
-    s.seat_vel_m_per_s.push_back(z[plant::kVs]);
-    s.seat_accel_m_per_s2.push_back(dz[plant::kVs]);
-    s.body_accel_m_per_s2.push_back(dz[plant::kVv]);
-    s.tyre_load_n.push_back(on_road ? spec.plant.k_t_n_per_m * (z[plant::kZt] - road.z0_m[i0]) : kNaN);
-    s.e1_m_s.push_back(e1);
-    s.e2_m.push_back(z[plant::kZs] - zr[plant::kZs]);
-    s.e3_m_per_s.push_back(z[plant::kVs] - zr[plant::kVs]);
-    s.sliding_surface.push_back(cmd.sliding_surface);
-    s.stroke_m.push_back(plant::Stroke(z));
-    s.stroke_vel_m_per_s.push_back(plant::StrokeRate(z));
-    s.demanded_force_n.push_back(act.demanded_force_n);
-    s.damper_force_n.push_back(plant_force);
-    s.produced_force_n.push_back(path.ProducedForce(plant_force, xdd));
-    s.cylinder_disp_m.push_back(path.CylinderDisp(x));
-    s.voltage_v.push_back(act.drives_damper ? act.voltage_v : kNaN);
+    s.seat_disp_m[k] = z[plant::kZs];
+    s.seat_vel_m_per_s[k] = z[plant::kVs];
+    s.seat_accel_m_per_s2[k] = dz[plant::kVs];
+    s.body_accel_m_per_s2[k] = dz[plant::kVv];
+    s.tyre_load_n[k] = on_road_ ? spec_.plant.k_t_n_per_m * (z[plant::kZt] - z0) : kNaN;
+    s.e1_m_s[k] = e1_;
+    s.e2_m[k] = z[plant::kZs] - zr_[plant::kZs];
+    s.e3_m_per_s[k] = z[plant::kVs] - zr_[plant::kVs];
+    s.sliding_surface[k] = cmd.sliding_surface;
+    s.stroke_m[k] = plant::Stroke(z);
+    s.stroke_vel_m_per_s[k] = plant::StrokeRate(z);
+    s.demanded_force_n[k] = act.demanded_force_n;
+    s.damper_force_n[k] = plant_force;
+    s.produced_force_n[k] = path_.ProducedForce(plant_force, xdd_);
+    s.cylinder_disp_m[k] = path_.CylinderDisp(x_);
+    s.voltage_v[k] = act.drives_damper ? act.voltage_v : kNaN;
+  }
 
-    // integrate one controller period with the actuation held
-    for (int j = 0; j < sub; ++j) {
-      const double za = road.z0_m[i0 + j];
-      const double zb = road.z0_m[i0 + j + 1];
-      const double t_step = j * dt;
+  // one control period of plant steps with the actuation held
+  void Integrate() {
+    const double* z0 = RoadAtPeriod();
+    for (int j = 0; j < sub_; ++j) {
+      const double za = z0[j];
+      const double zb = z0[j + 1];
+      const double t_step = j * dt_;
       // a stiff damper state may split the step into equal parts
-      const int parts = path.Subdivisions(x, dt);
-      const double h = dt / parts;
-      X x_next = x;
+      const int parts = path_.Subdivisions(x_, dt_);
+      const double h = dt_ / parts;
+      X x_next = x_;
       for (int r = 0; r < parts; ++r) {
         const double t_part = r * h;
         x_next = plant::Rk4Step<6 + Path::kExtra>(x_next, h, [&](const X& st, double tau) {
-          return path.Derivative(model, st, za + (zb - za) * ((t_part + tau) / dt), t_step + t_part + tau);
+          return path_.Derivative(model_, st, za + (zb - za) * ((t_part + tau) / dt_), t_step + t_part + tau);
         });
       }
-      const State zr_next = reference_step.Step(zr, za, zb, obs.c_sh_n_s_per_m);
+      const State zr_next = reference_step_.Step(zr_, za, zb, obs_.c_sh_n_s_per_m);
       // e1 by the trapezoidal rule at the plant step
-      e1 += 0.5 * dt * ((x[plant::kZs] - zr[plant::kZs]) + (x_next[plant::kZs] - zr_next[plant::kZs]));
-      x = x_next;
-      zr = zr_next;
-    }
-    path.EndPeriod();
-    xdd_prev = xdd;
-    seat_accel_prev = dz[plant::kVs];
-
-    if (!x.allFinite() || !zr.allFinite() || x.cwiseAbs().maxCoeff() > sim.divergence_bound_si) {
-      out.status = RunStatus::kDiverged;
-      out.failure.time_s = static_cast<double>(k + 1) * sim.dt_ctrl_s;
-      for (std::size_t i = 0; i < out.failure.state.size(); ++i) out.failure.state[i] = x[static_cast<int>(i)];
-      std::ostringstream msg;
-      msg << "diverged at t = " << out.failure.time_s << " s (a state non-finite or beyond simulation."
-          << "divergence_bound_si = " << sim.divergence_bound_si << "): state [z_s, zs_dot, z_v, zv_dot, z_t, zt_dot] = ["
-          << x.template head<6>().transpose() << "]";
-      out.message = msg.str();
-      break;
+      e1_ += 0.5 * dt_ * ((x_[plant::kZs] - zr_[plant::kZs]) + (x_next[plant::kZs] - zr_next[plant::kZs]));
+      x_ = x_next;
+      zr_ = zr_next;
     }
   }
-  out.timing.wall_s = std::chrono::duration<double>(Clock::now() - loop_start).count();
-  out.timing.realtime_factor =
-      out.timing.wall_s > 0.0 ? static_cast<double>(done) * sim.dt_ctrl_s / out.timing.wall_s : 0.0;
-  step_ns.resize(static_cast<std::size_t>(done));
-  cycle_ns.resize(static_cast<std::size_t>(done));
-  out.timing.controller_step = ComputeLatencyStats(std::move(step_ns));
-  out.timing.control_cycle = ComputeLatencyStats(std::move(cycle_ns));
-  out.inverse_calls = actuator.inverse().call_count();
-  out.inverse_fallbacks = actuator.inverse().fallback_count();
-  return out;
+
+  // after the period: the derivatives the next sample observes, and the divergence check
+  void EndPeriod() {
+    path_.EndPeriod();
+    xdd_prev_ = xdd_;
+    seat_accel_prev_ = seat_accel_;
+    ++k_;
+    if (!x_.allFinite() || !zr_.allFinite() || x_.cwiseAbs().maxCoeff() > sim_.divergence_bound_si) {
+      out_.status = RunStatus::kDiverged;
+      out_.failure.time_s = static_cast<double>(k_) * sim_.dt_ctrl_s;
+      for (std::size_t i = 0; i < out_.failure.state.size(); ++i) out_.failure.state[i] = x_[static_cast<int>(i)];
+      std::ostringstream msg;
+      msg << "diverged at t = " << out_.failure.time_s << " s (a state non-finite or beyond simulation."
+          << "divergence_bound_si = " << sim_.divergence_bound_si << "): state [z_s, zs_dot, z_v, zv_dot, z_t, zt_dot] = ["
+          << x_.template head<6>().transpose() << "]";
+      out_.message = msg.str();
+    }
+  }
+
+  RunOutput Finish() {
+    out_.timing.wall_s = std::chrono::duration<double>(Clock::now() - loop_start_).count();
+    out_.timing.realtime_factor =
+        out_.timing.wall_s > 0.0 ? static_cast<double>(done_) * sim_.dt_ctrl_s / out_.timing.wall_s : 0.0;
+    out_.series.Truncate(static_cast<std::size_t>(done_));
+    step_ns_.resize(static_cast<std::size_t>(done_));
+    cycle_ns_.resize(static_cast<std::size_t>(done_));
+    out_.timing.controller_step = ComputeLatencyStats(std::move(step_ns_));
+    out_.timing.control_cycle = ComputeLatencyStats(std::move(cycle_ns_));
+    out_.inverse_calls = actuator_.inverse().call_count();
+    out_.inverse_fallbacks = actuator_.inverse().fallback_count();
+    return std::move(out_);
+  }
+
+ private:
+  using Clock = std::chrono::steady_clock;
+  const RunSpec& spec_;
+  const SimulationParams& sim_;
+  controllers::Controller& controller_;
+  const scenarios::RoadProfile& road_;
+  controllers::Actuator& actuator_;
+  Path& path_;
+  std::int64_t steps_;
+  int sub_;
+  double dt_;
+  plant::QuarterSeatModel model_;
+  plant::ReferenceModel reference_;
+  plant::ReferenceStepper reference_step_;
+  bool on_road_;
+  bool full_;
+  RunOutput out_;
+  X x_ = X::Zero();
+  State zr_ = State::Zero();
+  double e1_ = 0.0;
+  double xdd_prev_ = 0.0, seat_accel_prev_ = 0.0;  // at the previous sample
+  double xdd_ = 0.0, seat_accel_ = 0.0;            // at this sample
+  controllers::Observation obs_;
+  std::vector<std::int64_t> step_ns_, cycle_ns_;
+  std::int64_t k_ = 0;
+  std::int64_t done_ = 0;
+  Clock::time_point loop_start_;
+};
+
+// one run on its own: each period's plant steps one after another
+template <class Path>
+RunOutput Loop(const RunSpec& spec, controllers::Controller& controller, const scenarios::RoadProfile& road,
+               controllers::Actuator& actuator, Path& path, SeriesLog log) {
+  RunLoop<Path> run(spec, controller, road, actuator, path, log);
+  while (run.Running()) {
+    run.Sample();
+    run.Integrate();
+    run.EndPeriod();
+  }
+  return run.Finish();
 }
 
-}  // namespace
-
-RunOutput Simulate(const RunSpec& spec, controllers::Controller& controller,
-                   const scenarios::RoadProfile& road, SeriesLog log) {
+// what every run checks before its loop: the spec, and a road on the plant's grid that
+// covers the run
+void CheckRun(const RunSpec& spec, const scenarios::RoadProfile& road) {
   spec.Validate();
   const SimulationParams& sim = spec.sim;
   const double dt = sim.dt_plant_s;
@@ -526,18 +609,33 @@ RunOutput Simulate(const RunSpec& spec, controllers::Controller& controller,
     throw std::invalid_argument("road has " + std::to_string(road.z0_m.size()) +
                                 " samples, the run needs " + std::to_string(needed));
   }
+}
+
+// the law over a run: Reset() and its hold (a Python law's GIL) taken, let go however the
+// run ends
+class LawHold {
+ public:
+  explicit LawHold(controllers::Controller& c) : c_(c) {
+    c_.Reset();
+    c_.BeginRun();
+  }
+  LawHold(const LawHold&) = delete;
+  LawHold& operator=(const LawHold&) = delete;
+  ~LawHold() { c_.EndRun(); }
+
+ private:
+  controllers::Controller& c_;
+};
+
+}  // namespace
+
+RunOutput Simulate(const RunSpec& spec, controllers::Controller& controller,
+                   const scenarios::RoadProfile& road, SeriesLog log) {
+  CheckRun(spec, road);
+  const SimulationParams& sim = spec.sim;
   const damper::MrTanhDamper damper(spec.damper);
   controllers::Actuator actuator(spec.actuation, damper);
-  controller.Reset();
-  // the law's hold over the run (a Python law's GIL), let go however the run ends
-  controller.BeginRun();
-  struct EndRun {
-    explicit EndRun(controllers::Controller& c) : c_(c) {}
-    EndRun(const EndRun&) = delete;
-    EndRun& operator=(const EndRun&) = delete;
-    ~EndRun() { c_.EndRun(); }
-    controllers::Controller& c_;
-  } const end_run(controller);
+  const LawHold hold(controller);
   if (spec.actuation.layer == controllers::ActuationLayer::kHil) {
     HilPath path(spec, sim.dt_ctrl_s);
     return Loop(spec, controller, road, actuator, path, log);
@@ -559,6 +657,166 @@ RunOutput Simulate(const RunSpec& spec, controllers::Controller& controller,
         }
       },
       spec.PlantDamper());
+}
+
+bool Batchable(const RunSpec& spec) {
+  if (spec.actuation.layer == controllers::ActuationLayer::kHil) return false;
+  const damper::DamperModelParams plant_damper = spec.PlantDamper();
+  const auto* tanh = std::get_if<damper::MrDamperParams>(&plant_damper);
+  return tanh != nullptr && tanh->eta_per_s <= 0.0;
+}
+
+bool ShareBatch(const BatchRun& a, const BatchRun& b) {
+  const SimulationParams& x = a.spec->sim;
+  const SimulationParams& y = b.spec->sim;
+  return x.dt_plant_s == y.dt_plant_s && x.dt_ctrl_s == y.dt_ctrl_s && x.duration_s == y.duration_s &&
+         a.road->base == b.road->base && a.spec->end_stops.enabled == b.spec->end_stops.enabled;
+}
+
+namespace {
+
+using TanhPath = DirectPath<TanhPlantDamper>;
+
+// one run of a batch: its damper, actuation, path and loop (they refer to each other: not
+// movable)
+struct BatchLane {
+  explicit BatchLane(const BatchRun& r)
+      : damper(r.spec->damper),
+        actuator(r.spec->actuation, damper),
+        path(actuator, TanhPlantDamper(std::get<damper::MrDamperParams>(r.spec->PlantDamper()))),
+        hold(*r.controller),
+        loop(*r.spec, *r.controller, *r.road, actuator, path, r.log),
+        spec(*r.spec) {}
+  BatchLane(const BatchLane&) = delete;
+  BatchLane& operator=(const BatchLane&) = delete;
+
+  // lane l of the batch's rows: this run's plant, its hold over the period, its states
+  void Fill(batch::Lanes& lanes, batch::Period& period, int l) {
+    const plant::PlantParams& p = spec.plant;
+    const plant::EndStopParams& e = spec.end_stops;
+    const auto& x = loop.state();
+    const controllers::Actuation& act = path.actuation();
+    const TanhPlantDamper& d = path.plant_damper();
+    const damper::MrDamperParams& dp = d.model().params();
+    const damper::TanhCoefficients& c = d.coefficients();
+    const plant::QuarterSeatModel::MassInverse& m = path.mass_inverse();
+    lanes.c_s[l] = p.c_s_n_s_per_m;
+    lanes.k_s[l] = p.k_s_n_per_m;
+    lanes.c_v[l] = p.c_v_n_s_per_m;
+    lanes.k_v[l] = p.k_v_n_per_m;
+    lanes.k_t[l] = p.k_t_n_per_m;
+    lanes.inv_m_t[l] = 1.0 / p.m_t_kg;
+    lanes.stop_free[l] = e.free_stroke_m;
+    lanes.stop_k[l] = e.k_n_per_m;
+    lanes.stop_k3[l] = e.k3_n_per_m3;
+    lanes.stop_c[l] = e.c_n_s_per_m;
+    lanes.stop_ramp[l] = e.damping_ramp_m;
+    lanes.ss[l] = m.ss;
+    lanes.sv[l] = m.sv;
+    lanes.vv[l] = m.vv;
+    lanes.offset[l] = dp.include_offset_force ? dp.f0_n : 0.0;
+    lanes.k_d[l] = c.k_d_n_per_m;
+    lanes.c_po[l] = c.c_po_n_s_per_m;
+    lanes.f_y[l] = c.f_y_n;
+    lanes.lambda1_sign[l] = dp.lambda1_m_per_s * d.accel_sign();
+    lanes.lambda2[l] = c.lambda2_s_per_m;
+    lanes.drives[l] = act.drives_damper ? 1.0 : 0.0;
+    lanes.force[l] = act.force_n;
+    lanes.clip[l] = act.clip_when_active ? 1.0 : 0.0;
+    const plant::ReferenceStepper::Discrete& ref = loop.HeldReferenceStep();
+    for (int i = 0; i < 6; ++i) {
+      for (int j = 0; j < 6; ++j) lanes.ref_phi[6 * i + j][l] = ref.phi(i, j);
+      lanes.ref_gamma0[i][l] = ref.gamma0[i];
+      lanes.ref_gamma1[i][l] = ref.gamma1[i];
+      lanes.x[i][l] = x[i];
+      lanes.zr[i][l] = loop.reference_state()[i];
+    }
+    lanes.e1[l] = loop.e1();
+    period.road[l] = loop.RoadAtPeriod();
+  }
+
+  const damper::MrTanhDamper damper;
+  controllers::Actuator actuator;
+  TanhPath path;
+  const LawHold hold;
+  RunLoop<TanhPath> loop;
+  const RunSpec& spec;
+};
+
+// up to batch::kLanes runs in lockstep
+std::vector<RunOutput> SimulateLanes(std::span<const BatchRun> runs, const batch::Kernel& kernel) {
+  const int n = static_cast<int>(runs.size());
+  for (const BatchRun& r : runs) {
+    if (!Batchable(*r.spec)) {
+      throw std::invalid_argument("SimulateBatch: a run on the hil layer or with a stateful plant damper (Simulate runs it)");
+    }
+    if (!ShareBatch(runs[0], r)) {
+      throw std::invalid_argument("SimulateBatch: runs of one batch need the same time grid, base and end stops");
+    }
+    CheckRun(*r.spec, *r.road);
+  }
+  // the lanes, ended in the reverse order of their start (a Python law's hold, its GIL, nests)
+  struct LaneList : std::vector<std::unique_ptr<BatchLane>> {
+    LaneList() = default;
+    LaneList(const LaneList&) = delete;
+    LaneList& operator=(const LaneList&) = delete;
+    ~LaneList() {
+      while (!empty()) pop_back();
+    }
+  } lanes;
+  lanes.reserve(runs.size());
+  for (const BatchRun& r : runs) lanes.push_back(std::make_unique<BatchLane>(r));
+
+  const SimulationParams& sim = runs[0].spec->sim;
+  batch::Lanes rows{};
+  batch::Period period{};
+  period.runs = n;
+  period.sub = sim.SubSteps();
+  period.dt_s = sim.dt_plant_s;
+  period.end_stops = runs[0].spec->end_stops.enabled;
+  period.platform = runs[0].road->base == plant::Base::kPlatform;
+  for (;;) {
+    std::vector<int> running;
+    for (int l = 0; l < n; ++l) {
+      if (lanes[static_cast<std::size_t>(l)]->loop.Running()) running.push_back(l);
+    }
+    if (running.empty()) break;
+    for (const int l : running) lanes[static_cast<std::size_t>(l)]->loop.Sample();
+    // a lane whose run has ended (diverged) or that no run fills takes a running run's copy
+    for (int l = 0, next = 0; l < batch::kLanes; ++l) {
+      const bool own = next < static_cast<int>(running.size()) && running[static_cast<std::size_t>(next)] == l;
+      if (own) ++next;
+      lanes[static_cast<std::size_t>(own ? l : running[0])]->Fill(rows, period, l);
+    }
+    kernel.integrate(rows, period);
+    for (const int l : running) {
+      auto& loop = lanes[static_cast<std::size_t>(l)]->loop;
+      for (int i = 0; i < 6; ++i) {
+        loop.state()[i] = rows.x[i][l];
+        loop.reference_state()[i] = rows.zr[i][l];
+      }
+      loop.e1() = rows.e1[l];
+      loop.EndPeriod();
+    }
+  }
+  std::vector<RunOutput> out;
+  out.reserve(runs.size());
+  for (auto& lane : lanes) out.push_back(lane->loop.Finish());
+  return out;
+}
+
+}  // namespace
+
+std::vector<RunOutput> SimulateBatch(std::span<const BatchRun> runs, std::string_view kernel) {
+  const batch::Kernel& k = batch::SelectKernel(kernel);
+  std::vector<RunOutput> out;
+  out.reserve(runs.size());
+  for (std::size_t first = 0; first < runs.size(); first += batch::kLanes) {
+    for (RunOutput& o : SimulateLanes(runs.subspan(first, std::min<std::size_t>(batch::kLanes, runs.size() - first)), k)) {
+      out.push_back(std::move(o));
+    }
+  }
+  return out;
 }
 
 }  // namespace seatbench::bench

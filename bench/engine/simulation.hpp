@@ -5,8 +5,10 @@
 #include <array>
 #include <cstdint>
 #include <optional>
+#include <span>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "controllers/actuation.hpp"
@@ -105,7 +107,10 @@ struct Series {
   std::vector<double> cylinder_disp_m;   // hil: the cylinder's displacement; NaN otherwise
   std::vector<double> voltage_v;         // command voltage; NaN for the ideal layers
 
-  void Reserve(std::size_t n, bool full);
+  // n samples of every signal the log keeps (full: all; else those the metrics read), and
+  // the first n kept (a run that stopped early)
+  void Resize(std::size_t n, bool full);
+  void Truncate(std::size_t n);
   // samples logged (every run logs the signals its metrics read)
   std::size_t size() const { return seat_accel_m_per_s2.size(); }
 };
@@ -198,5 +203,31 @@ struct ControllerError : std::runtime_error {
 // (validated: throws std::invalid_argument). The controller is Reset() first.
 RunOutput Simulate(const RunSpec& spec, controllers::Controller& controller,
                    const scenarios::RoadProfile& road, SeriesLog log = SeriesLog::kAll);
+
+// one run of a batch (SimulateBatch)
+struct BatchRun {
+  const RunSpec* spec = nullptr;
+  controllers::Controller* controller = nullptr;
+  const scenarios::RoadProfile* road = nullptr;
+  SeriesLog log = SeriesLog::kAll;
+};
+
+// whether SimulateBatch takes the run: the direct path (ideal_active, ideal_semiactive, mr)
+// with the stateless tanh plant damper (the model damper, or a tanh plant damper without
+// command filter). Every other run (hil, Bingham, Bouc–Wen, a command filter) goes through
+// Simulate.
+bool Batchable(const RunSpec& spec);
+// whether two batchable runs may share a batch: the same time grid (dt_plant, dt_ctrl,
+// duration), base and end stops on or off
+bool ShareBatch(const BatchRun& a, const BatchRun& b);
+
+// runs batchable runs that share a batch in lockstep, batch::kLanes at a time: the plants in
+// SIMD lanes (bench/engine/batch_kernel.hpp), each law, actuation, reference and log per run
+// at the control rate. Output i is runs[i]'s; it depends on nothing but that run (not on the
+// other runs, their number or the CPU's vector width) and equals Simulate's but for tanh's
+// exp (within 1e-12 relative on every metric; batch_kernel.hpp). A run's timing is its own
+// law's; its wall time is the batch's. Throws like Simulate, and std::invalid_argument for
+// a run it does not take. `kernel` names one (batch::SelectKernel; empty: the CPU's widest).
+std::vector<RunOutput> SimulateBatch(std::span<const BatchRun> runs, std::string_view kernel = {});
 
 }  // namespace seatbench::bench

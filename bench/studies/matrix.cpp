@@ -4,11 +4,13 @@
 #include <chrono>
 #include <cstdint>
 #include <map>
+#include <memory>
 #include <mutex>
 #include <optional>
 #include <stdexcept>
 #include <tuple>
 
+#include "bench/engine/batch_kernel.hpp"
 #include "bench/engine/parallel.hpp"
 #include "controllers/registry.hpp"
 #include "scenarios/rng.hpp"
@@ -221,47 +223,86 @@ std::vector<RunRecord> RunBlocks(const Config& config, std::vector<MatrixSpec> b
     });
   }
 
+  // run i's spec: its block's parameters under its layer, with its seeds
+  auto spec_of = [&](std::size_t i) {
+    RunSpec run_spec = slots[i].config->spec;
+    run_spec.actuation.layer = records[i].layer;
+    // one physical bench damper for every run; sensor noise per road instance
+    run_spec.hil_damper_seed = scenarios::DeriveSeed(config.seed, "hil_damper", 0);
+    run_spec.sensor_seed = scenarios::DeriveSeed(slots[i].road->seed, "force_sensor", 0);
+    return run_spec;
+  };
+  // the runs in batches: consecutive runs on one road instance under one block's parameters
+  // that SimulateBatch takes share a batch (each run's result is the same in any batch);
+  // every other run is a batch of one through Simulate
+  struct Batch {
+    std::vector<std::size_t> runs;
+    bool lockstep = false;
+  };
+  std::vector<Batch> batches;
+  for (const std::size_t i : to_run) {
+    const bool lockstep = Batchable(spec_of(i));
+    if (lockstep && !batches.empty() && batches.back().lockstep && batches.back().runs.size() < batch::kLanes &&
+        slots[batches.back().runs[0]].road == slots[i].road && slots[batches.back().runs[0]].config == slots[i].config) {
+      batches.back().runs.push_back(i);
+    } else {
+      batches.push_back({{i}, lockstep});
+    }
+  }
+
   std::mutex progress_mutex;
   std::size_t done = kept;
   const std::size_t total = kept + to_run.size();
-  auto run_one = [&](std::size_t i) {
-    RunRecord& r = records[i];
-    Road& road = *slots[i].road;
-    const MatrixSpec& spec = *slots[i].block;
-    const Config& run_config = *slots[i].config;
-    const SimulationParams& sim = run_config.spec.sim;
+  auto run_batch = [&](const Batch& b) {
+    Road& road = *slots[b.runs[0]].road;
     if (control.stop != nullptr && control.stop->load() != 0) {
-      r.missing = true;
+      for (const std::size_t i : b.runs) records[i].missing = true;
     } else {
+      const Config& run_config = *slots[b.runs[0]].config;
+      const SimulationParams& sim = run_config.spec.sim;
       std::call_once(road.made, [&] { road.profile = MakeRoad(*road.def, sim.duration_s, sim.dt_plant_s, road.seed); });
-      RunSpec run_spec = run_config.spec;
-      run_spec.actuation.layer = r.layer;
-      // one physical bench damper for every run; sensor noise per road instance
-      run_spec.hil_damper_seed = scenarios::DeriveSeed(config.seed, "hil_damper", 0);
-      run_spec.sensor_seed = scenarios::DeriveSeed(road.seed, "force_sensor", 0);
-      auto controller = run_config.MakeController(r.controller);
-      const auto start = std::chrono::steady_clock::now();
-      // the first repetition may be plotted (CollectRunPlots): it logs every signal
-      const SeriesLog log = spec.keep_series || r.repetition == 0 ? SeriesLog::kAll : SeriesLog::kMetrics;
-      RunOutput out = Simulate(run_spec, *controller, *road.profile, log);
-      const auto stop = std::chrono::steady_clock::now();
-      r.status = out.status;
-      r.message = out.message;
-      r.failure = out.failure;
-      r.metrics = ComputeRunMetrics(out, sim, run_spec.damper.phi_max_v, run_config.analysis, run_spec.end_stops);
-      r.timing = out.timing;
-      r.wall_s = std::chrono::duration<double>(stop - start).count();
-      r.series = std::move(out.series);
-      {
-        const std::lock_guard<std::mutex> lock(progress_mutex);
-        ++done;
-        if (progress) progress(done, total, r);
+      std::vector<RunSpec> specs;
+      std::vector<std::unique_ptr<controllers::Controller>> laws;
+      std::vector<BatchRun> runs;
+      specs.reserve(b.runs.size());
+      for (const std::size_t i : b.runs) {
+        specs.push_back(spec_of(i));
+        laws.push_back(run_config.MakeController(records[i].controller));
+        // the first repetition may be plotted (CollectRunPlots): it logs every signal
+        const SeriesLog log =
+            slots[i].block->keep_series || records[i].repetition == 0 ? SeriesLog::kAll : SeriesLog::kMetrics;
+        runs.push_back({&specs.back(), laws.back().get(), &*road.profile, log});
       }
-      if (!spec.keep_series) r.series = Series{};
+      const auto start = std::chrono::steady_clock::now();
+      std::vector<RunOutput> outputs;
+      if (b.lockstep) {
+        outputs = SimulateBatch(runs);
+      } else {
+        outputs.push_back(Simulate(specs[0], *laws[0], *road.profile, runs[0].log));
+      }
+      const auto stop = std::chrono::steady_clock::now();
+      for (std::size_t k = 0; k < b.runs.size(); ++k) {
+        RunRecord& r = records[b.runs[k]];
+        RunOutput& out = outputs[k];
+        r.status = out.status;
+        r.message = out.message;
+        r.failure = out.failure;
+        r.metrics = ComputeRunMetrics(out, sim, specs[k].damper.phi_max_v, run_config.analysis, specs[k].end_stops);
+        r.timing = out.timing;
+        // a batch's runs share its wall time
+        r.wall_s = std::chrono::duration<double>(stop - start).count() / static_cast<double>(b.runs.size());
+        r.series = std::move(out.series);
+        {
+          const std::lock_guard<std::mutex> lock(progress_mutex);
+          ++done;
+          if (progress) progress(done, total, r);
+        }
+        if (!slots[b.runs[k]].block->keep_series) r.series = Series{};
+      }
     }
-    if (--road.users == 0) road.profile.reset();
+    if (road.users.fetch_sub(b.runs.size()) == b.runs.size()) road.profile.reset();
   };
-  ParallelFor(to_run.size(), jobs, [&](std::size_t k) { run_one(to_run[k]); });
+  ParallelFor(batches.size(), jobs, [&](std::size_t k) { run_batch(batches[k]); });
 
   // a later block's copy of a shared run (its series stay with the earlier block's record)
   for (std::size_t i = 0; i < records.size(); ++i) {

@@ -1,6 +1,6 @@
 # One suite per bench/ sub-folder; CLI: the suite runs the real binary too.
 seatbench_test_suite(bench/engine CLI
-  SOURCES engine/config_test.cpp engine/end_stop_run_test.cpp engine/frontier_covariance_test.cpp
+  SOURCES engine/batch_test.cpp engine/config_test.cpp engine/end_stop_run_test.cpp engine/frontier_covariance_test.cpp
           engine/frontier_test.cpp engine/metrics_test.cpp engine/plant_damper_test.cpp engine/preset_test.cpp
           engine/scenario_catalog_test.cpp
   LIBS seatbench::bench_engine)

@@ -6,22 +6,12 @@
 
 #include "bench/engine/config.hpp"
 #include "bench/engine/metrics.hpp"
+#include "tests/bench/engine/soft_seat.hpp"
 
 namespace seatbench::bench {
 namespace {
 
-// a damper soft enough for the seat to move (0 V slope c_po + f_y·λ2 = 1100 N·s/m)
-Config SoftSeat(bool stops) {
-  Config c = ParseConfig(Json::parse(R"({
-    "damper": {"kd0_n_per_m": 500, "kd1_n_per_m_v": 0, "kd2_n_per_m_v2": 0,
-               "cpo0_n_s_per_m": 300, "cpo1_n_s_per_m_v": 300, "cpo2_n_s_per_m_v2": 0,
-               "fy0_n": 20, "fy1_n_per_v": 300, "fy2_n_per_v2": -24,
-               "lambda2_0_s_per_m": 40, "lambda2_1_s_per_m_v": 0, "lambda2_2_s_per_m_v2": 0},
-    "simulation": {"duration_s": 6}})"));
-  c.spec.end_stops.enabled = stops;
-  c.spec.end_stops.free_stroke_m = 0.01;
-  return c;
-}
+Config SoftSeat(bool stops) { return bench::SoftSeat(stops, 6.0); }
 
 Metrics RunPassive(const Config& c) {
   const auto road = MakeRoad(c.Scenario("hil_sine"), c.spec.sim.duration_s, c.spec.sim.dt_plant_s, 1);

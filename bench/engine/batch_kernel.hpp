@@ -1,0 +1,80 @@
+#pragma once
+// Several runs' plants stepped in lockstep (SimulateBatch, bench/engine/simulation.cpp): the
+// 3-DOF plant with the tanh damper at its held voltage (or a force command), RK4 at dt_plant,
+// the skyhook reference's exact step and e1, in SIMD lanes — the states and every parameter
+// in structure-of-arrays rows, one lane per run. The control law, the actuation and the log
+// stay with each run, at the control rate.
+//
+// Each lane does the same IEEE operations in the same order as the scalar loop
+// (DirectPath<TanhPlantDamper> through QuarterSeatModel::Derivative, damper::Tanh with its
+// ExpNegative, plant::Rk4Step; ReferenceStepper::Discrete::Apply), and nothing is compiled
+// with fused multiply-add. A batched run is therefore bitwise the run Simulate gives: it
+// depends on nothing but its own run, not on the other lanes, the instruction set (SSE2, AVX2, AVX-512) or
+// the thread (tests/bench/engine/batch_test.cpp).
+#include <string_view>
+
+namespace seatbench::bench::batch {
+
+// runs per batch: one vector of 16 doubles, 2 AVX-512 registers (4 AVX2, 8 SSE2). The
+// compiler interleaves the registers' instructions, so a batch runs that many independent
+// dependency chains (measured: 16 lanes took 0.71× the time of 8 per run, 32 no less than 16)
+inline constexpr int kLanes = 16;
+
+// one batch's plants: a row of kLanes doubles per quantity. Lanes beyond the batch's runs
+// hold a copy of lane 0 (their results are not read)
+struct alignas(64) Lanes {
+  using Row = double[kLanes];
+  // the plant (constant over a run)
+  alignas(64) Row c_s, k_s, c_v, k_v, k_t, inv_m_t;
+  // the end stops (plant/end_stop.hpp), when the batch has them
+  alignas(64) Row stop_free, stop_k, stop_k3, stop_c, stop_ramp;
+  // held over a control period: the mass matrix's inverse (seat row, coupling, body row)
+  alignas(64) Row ss, sv, vv;
+  // the tanh damper at the held voltage (eq. 7 without its inertia part; lambda1_sign is
+  // λ1·sgn ẍ of the sample)
+  alignas(64) Row offset, k_d, c_po, f_y, lambda1_sign, lambda2;
+  // 1: the damper acts; 0: the force command `force` (0 where clip = 1 and it would feed
+  // energy into the stroke)
+  alignas(64) Row drives, force, clip;
+  // the reference's exact step for the held skyhook coefficient (ReferenceStepper::Discrete:
+  // Φ row-major, Γ0, Γ1)
+  alignas(64) Row ref_phi[36], ref_gamma0[6], ref_gamma1[6];
+  // the states: plant [z_s, ż_s, z_v, ż_v, z_t, ż_t], reference (the same order), e1
+  alignas(64) Row x[6], zr[6], e1;
+};
+
+// one control period of the batch
+struct Period {
+  const double* road[kLanes];  // each lane's base input at the period's plant steps 0 … sub
+  int runs;                    // lanes in use (1 … kLanes)
+  int sub;                     // plant steps in the period
+  double dt_s;                 // plant step
+  bool end_stops;
+  bool platform;               // base input is the platform acceleration (plant::Base::kPlatform)
+};
+
+// a kernel: integrates one period of every lane in use
+using IntegrateFn = void (*)(Lanes&, const Period&);
+// tanh of n values the way the kernel's damper force takes it (for tests)
+using TanhFn = void (*)(const double* y, double* out, int n);
+
+struct Kernel {
+  std::string_view name;  // "avx512", "avx2", "sse2"
+  int width;              // doubles per register
+  IntegrateFn integrate;
+  TanhFn tanh;
+};
+
+// the widest kernel this CPU runs; `name` picks one ("avx512", "avx2", "sse2"; throws
+// std::invalid_argument for another name or one this CPU cannot run)
+const Kernel& SelectKernel(std::string_view name = {});
+
+// each in its own translation unit, compiled for its instruction set (CMake)
+void IntegrateSse2(Lanes&, const Period&);
+void TanhSse2(const double*, double*, int);
+void IntegrateAvx2(Lanes&, const Period&);
+void TanhAvx2(const double*, double*, int);
+void IntegrateAvx512(Lanes&, const Period&);
+void TanhAvx512(const double*, double*, int);
+
+}  // namespace seatbench::bench::batch

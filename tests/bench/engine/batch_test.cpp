@@ -1,0 +1,214 @@
+// Batched runs (SimulateBatch, bench/engine/batch_kernel.hpp): bitwise the runs Simulate gives,
+// so a run's result depends on nothing but the run: not on the other runs in its batch, their
+// number or the vector width.
+#include <catch2/catch.hpp>
+#include <bit>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <memory>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "bench/engine/batch_kernel.hpp"
+#include "bench/engine/config.hpp"
+#include "bench/engine/metrics.hpp"
+#include "bench/engine/simulation.hpp"
+#include "controllers/registry.hpp"
+#include "damper/tanh.hpp"
+#include "tests/bench/engine/soft_seat.hpp"
+
+namespace seatbench::bench {
+namespace {
+
+using controllers::ActuationLayer;
+
+Config SoftSeat() { return bench::SoftSeat(true, 3.0); }
+
+Config PaperDamper() {
+  Config c;
+  c.spec.sim.duration_s = 3.0;
+  return c;
+}
+
+struct Case {
+  std::string name;
+  Config config;
+  std::string scenario;
+};
+
+std::vector<Case> Cases() {
+  return {{"paper damper, paper road", PaperDamper(), "paper_road"},
+          {"soft seat with end stops, HIL sine", SoftSeat(), "hil_sine"},
+          {"soft seat with end stops, ISO 7096 EM6 platform", SoftSeat(), "em6"}};
+}
+
+// one law's run of a case on a layer, owning what SimulateBatch points at
+struct Job {
+  RunSpec spec;
+  std::unique_ptr<controllers::Controller> law;
+  std::string label;
+};
+
+std::vector<Job> Jobs(const Config& config, ActuationLayer layer) {
+  std::vector<Job> jobs;
+  for (const auto& entry : controllers::Registry()) {
+    Job j{config.spec, config.MakeController(entry.name), entry.name};
+    j.spec.actuation.layer = layer;
+    jobs.push_back(std::move(j));
+  }
+  return jobs;
+}
+
+std::vector<BatchRun> Runs(std::vector<Job>& jobs, const scenarios::RoadProfile& road) {
+  std::vector<BatchRun> runs;
+  for (Job& j : jobs) runs.push_back({&j.spec, j.law.get(), &road, SeriesLog::kAll});
+  return runs;
+}
+
+Metrics MetricsOf(const RunOutput& out, const Config& c) {
+  return ComputeRunMetrics(out, c.spec.sim, c.spec.damper.phi_max_v, c.analysis, c.spec.end_stops);
+}
+
+// every logged sample of every signal, bitwise
+void RequireSameSeries(const Series& a, const Series& b) {
+  for (const SeriesColumn& col : kSeriesColumns) {
+    const auto& x = a.*col.member;
+    const auto& y = b.*col.member;
+    REQUIRE(x.size() == y.size());
+    for (std::size_t i = 0; i < x.size(); ++i) {
+      INFO(col.name << "[" << i << "]");
+      REQUIRE((x[i] == y[i] || (std::isnan(x[i]) && std::isnan(y[i]))));
+    }
+  }
+}
+
+TEST_CASE("batched runs are bitwise the scalar runs, every law and layer", "[batch]") {
+  for (const Case& c : Cases()) {
+    const auto road = MakeRoad(c.config.Scenario(c.scenario), c.config.spec.sim.duration_s,
+                               c.config.spec.sim.dt_plant_s, 7);
+    for (const auto layer : {ActuationLayer::kIdealActive, ActuationLayer::kIdealSemiactive, ActuationLayer::kMr}) {
+      std::vector<Job> jobs = Jobs(c.config, layer);
+      const std::vector<BatchRun> runs = Runs(jobs, road);
+      const std::vector<RunOutput> batched = SimulateBatch(runs);
+      REQUIRE(batched.size() == jobs.size());
+      for (std::size_t i = 0; i < jobs.size(); ++i) {
+        INFO(c.name << ", " << plant::EnumToString(layer) << ", " << jobs[i].label);
+        const RunOutput scalar = Simulate(jobs[i].spec, *jobs[i].law, road);
+        REQUIRE(scalar.status == batched[i].status);
+        RequireSameSeries(scalar.series, batched[i].series);
+        CHECK(scalar.inverse_calls == batched[i].inverse_calls);
+        const Metrics a = MetricsOf(scalar, c.config);
+        const Metrics b = MetricsOf(batched[i], c.config);
+        REQUIRE(a.size() == b.size());
+        for (const auto& [name, value] : a) {
+          INFO(name);
+          CHECK((value == b.at(name) || (std::isnan(value) && std::isnan(b.at(name)))));
+        }
+      }
+    }
+  }
+}
+
+TEST_CASE("a batched run does not depend on its batch: the other runs, their number, the vector width",
+          "[batch]") {
+  const Config c = SoftSeat();
+  const auto road = MakeRoad(c.Scenario("hil_sine"), c.spec.sim.duration_s, c.spec.sim.dt_plant_s, 3);
+  const auto road_b = MakeRoad(c.Scenario("hil_sine"), c.spec.sim.duration_s, c.spec.sim.dt_plant_s, 4);
+  std::vector<Job> jobs = Jobs(c, ActuationLayer::kMr);
+  REQUIRE(jobs.size() >= 10);  // more than one batch of kLanes
+  std::vector<BatchRun> runs = Runs(jobs, road);
+  // the same spec, law and road as runs[2], in other company (a run on another road beside it)
+  const BatchRun probe = runs[2];
+  const RunOutput alone = SimulateBatch(std::vector<BatchRun>{probe})[0];
+  const RunOutput in_full = SimulateBatch(runs)[2];
+  BatchRun other = runs[5];
+  other.road = &road_b;
+  const RunOutput second = SimulateBatch(std::vector<BatchRun>{other, runs[0], probe})[2];
+  RequireSameSeries(alone.series, in_full.series);
+  RequireSameSeries(alone.series, second.series);
+  // every kernel this CPU runs gives the same run, bitwise
+  for (const char* kernel : {"avx512", "avx2", "sse2"}) {
+    const RunOutput wide = [&] {
+      try {
+        return SimulateBatch(runs, kernel)[2];
+      } catch (const std::invalid_argument&) {
+        return alone;  // this CPU does not run it
+      }
+    }();
+    INFO(kernel);
+    RequireSameSeries(alone.series, wide.series);
+  }
+}
+
+TEST_CASE("a run that diverges in a batch stops as it does alone, the others go on", "[batch]") {
+  Config c = SoftSeat();
+  const auto road = MakeRoad(c.Scenario("hil_sine"), c.spec.sim.duration_s, c.spec.sim.dt_plant_s, 3);
+  std::vector<Job> jobs = Jobs(c, ActuationLayer::kMr);
+  jobs.resize(3);
+  // a bound the run passes after a fraction of a second
+  jobs[1].spec.sim.divergence_bound_si = 0.002;
+  const std::vector<BatchRun> runs = Runs(jobs, road);
+  const std::vector<RunOutput> batched = SimulateBatch(runs);
+  for (std::size_t i = 0; i < jobs.size(); ++i) {
+    const RunOutput alone = SimulateBatch(std::vector<BatchRun>{runs[i]})[0];
+    REQUIRE(batched[i].status == alone.status);
+    RequireSameSeries(alone.series, batched[i].series);
+  }
+  REQUIRE(batched[1].status == RunStatus::kDiverged);
+  CHECK(batched[1].failure.time_s < 1.0);
+  CHECK(batched[0].status == RunStatus::kOk);
+  CHECK(batched[0].series.size() == static_cast<std::size_t>(c.spec.sim.ControlSteps()));
+}
+
+TEST_CASE("SimulateBatch refuses runs it does not take", "[batch]") {
+  const Config c = PaperDamper();
+  const auto road = MakeRoad(c.Scenario("paper_road"), c.spec.sim.duration_s, c.spec.sim.dt_plant_s, 3);
+  std::vector<Job> jobs = Jobs(c, ActuationLayer::kMr);
+  jobs.resize(2);
+  jobs[1].spec.actuation.layer = ActuationLayer::kHil;
+  CHECK_FALSE(Batchable(jobs[1].spec));
+  CHECK_THROWS_AS(SimulateBatch(Runs(jobs, road)), std::invalid_argument);
+  jobs[1].spec = c.spec;
+  jobs[1].spec.sim.duration_s = 2.0;
+  CHECK_THROWS_AS(SimulateBatch(Runs(jobs, road)), std::invalid_argument);
+  const std::vector<BatchRun> one = Runs(jobs, road);
+  CHECK_THROWS_AS(SimulateBatch(std::span(one).first(1), "avx1024"), std::invalid_argument);
+}
+
+TEST_CASE("each kernel's tanh is damper::Tanh, bitwise, NaN and infinities included", "[batch][tanh]") {
+  std::vector<double> y;
+  for (double v = -25.0; v <= 25.0; v += 1.0 / 4096.0) y.push_back(v);
+  for (double v = 1e-300; v < 1.0; v *= 1.7) y.push_back(v);
+  for (const double v : {0.0, -0.0, 19.0, std::nextafter(19.0, 20.0), 19.5, 1e300, -1e300,
+                         std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity(),
+                         std::numeric_limits<double>::denorm_min(), std::numeric_limits<double>::quiet_NaN()}) {
+    y.push_back(v);
+  }
+  for (const char* name : {"avx512", "avx2", "sse2"}) {
+    const batch::Kernel* kernel = nullptr;
+    try {
+      kernel = &batch::SelectKernel(name);
+    } catch (const std::invalid_argument&) {
+      continue;  // this CPU does not run it
+    }
+    INFO(name);
+    // the last vector is partly filled
+    REQUIRE(y.size() % 8 != 0);
+    std::vector<double> t(y.size());
+    kernel->tanh(y.data(), t.data(), static_cast<int>(y.size()));
+    for (std::size_t i = 0; i < y.size(); ++i) {
+      const double scalar = damper::Tanh(y[i]);
+      INFO("tanh(" << y[i] << "): kernel " << t[i] << ", damper::Tanh " << scalar);
+      if (std::isnan(scalar)) {
+        REQUIRE(std::isnan(t[i]));
+      } else {
+        REQUIRE(std::bit_cast<std::uint64_t>(t[i]) == std::bit_cast<std::uint64_t>(scalar));
+      }
+    }
+  }
+}
+
+}  // namespace
+}  // namespace seatbench::bench
