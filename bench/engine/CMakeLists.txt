@@ -42,13 +42,15 @@ add_library(seatbench_bench_engine STATIC
 add_library(seatbench::bench_engine ALIAS seatbench_bench_engine)
 # the batch kernels (batch_kernel.hpp), each for its instruction set and chosen at run time;
 # the whole project is compiled without fused multiply-add (top CMakeLists.txt). On their own, not in
-# a unity file (a shared inline function must not be compiled for AVX)
+# a unity file (a shared inline function must not be compiled for AVX). -Wno-psabi: clang warns
+# that 16-double vectors pass differently with and without AVX-512; every function taking one has
+# internal linkage (batch_kernel_impl.hpp's Tag), so no call crosses translation units
 set(SEATBENCH_KERNEL_FLAGS_sse2 -msse2)
 set(SEATBENCH_KERNEL_FLAGS_avx2 -mavx2)
 set(SEATBENCH_KERNEL_FLAGS_avx512 -mavx512f)
 foreach(isa sse2 avx2 avx512)
   set_source_files_properties(batch_kernel_${isa}.cpp PROPERTIES
-    COMPILE_OPTIONS "${SEATBENCH_KERNEL_FLAGS_${isa}}"
+    COMPILE_OPTIONS "${SEATBENCH_KERNEL_FLAGS_${isa}};-Wno-psabi"
     SKIP_UNITY_BUILD_INCLUSION ON)
 endforeach()
 add_dependencies(seatbench_bench_engine seatbench_build_info)

@@ -390,7 +390,7 @@ class RunLoop {
   using X = typename Path::X;
 
   RunLoop(const RunSpec& spec, controllers::Controller& controller, const scenarios::RoadProfile& road,
-          controllers::Actuator& actuator, Path& path, SeriesLog log)
+          controllers::Actuator& actuator, Path& path, SeriesLog log, const std::atomic<int>* stop)
       : spec_(spec),
         sim_(spec.sim),
         controller_(controller),
@@ -406,6 +406,7 @@ class RunLoop {
         reference_step_(reference_, dt_),
         on_road_(road.base == plant::Base::kTyreOnRoad),
         full_(log == SeriesLog::kAll),
+        stop_(stop),
         step_ns_(static_cast<std::size_t>(steps_)),
         cycle_ns_(static_cast<std::size_t>(steps_)) {
     out_.series.Resize(static_cast<std::size_t>(steps_), full_);
@@ -416,7 +417,11 @@ class RunLoop {
     loop_start_ = Clock::now();
   }
 
-  bool Running() const noexcept { return k_ < steps_ && out_.status == RunStatus::kOk; }
+  // another period to go; a stop request ends the run here
+  bool Running() noexcept {
+    if (stop_ != nullptr && k_ < steps_ && stop_->load() != 0) out_.stopped = true;
+    return k_ < steps_ && out_.status == RunStatus::kOk && !out_.stopped;
+  }
   // the states the period's integration advances
   X& state() noexcept { return x_; }
   State& reference_state() noexcept { return zr_; }
@@ -568,6 +573,7 @@ class RunLoop {
   plant::ReferenceStepper reference_step_;
   bool on_road_;
   bool full_;
+  const std::atomic<int>* stop_;
   RunOutput out_;
   X x_ = X::Zero();
   State zr_ = State::Zero();
@@ -584,8 +590,8 @@ class RunLoop {
 // one run on its own: each period's plant steps one after another
 template <class Path>
 RunOutput Loop(const RunSpec& spec, controllers::Controller& controller, const scenarios::RoadProfile& road,
-               controllers::Actuator& actuator, Path& path, SeriesLog log) {
-  RunLoop<Path> run(spec, controller, road, actuator, path, log);
+               controllers::Actuator& actuator, Path& path, SeriesLog log, const std::atomic<int>* stop) {
+  RunLoop<Path> run(spec, controller, road, actuator, path, log, stop);
   while (run.Running()) {
     run.Sample();
     run.Integrate();
@@ -630,7 +636,7 @@ class LawHold {
 }  // namespace
 
 RunOutput Simulate(const RunSpec& spec, controllers::Controller& controller,
-                   const scenarios::RoadProfile& road, SeriesLog log) {
+                   const scenarios::RoadProfile& road, SeriesLog log, const std::atomic<int>* stop) {
   CheckRun(spec, road);
   const SimulationParams& sim = spec.sim;
   const damper::MrTanhDamper damper(spec.damper);
@@ -638,7 +644,7 @@ RunOutput Simulate(const RunSpec& spec, controllers::Controller& controller,
   const LawHold hold(controller);
   if (spec.actuation.layer == controllers::ActuationLayer::kHil) {
     HilPath path(spec, sim.dt_ctrl_s);
-    return Loop(spec, controller, road, actuator, path, log);
+    return Loop(spec, controller, road, actuator, path, log, stop);
   }
   // the plant damper; without one, the model damper. Tanh and Bingham with η > 0 carry their
   // command filter's state (η = 0: the stateless policy, no lag)
@@ -647,7 +653,7 @@ RunOutput Simulate(const RunSpec& spec, controllers::Controller& controller,
         using P = std::decay_t<decltype(params)>;
         auto run = [&]<class D>(const D& plant_damper) {
           DirectPath<D> path(actuator, plant_damper);
-          return Loop(spec, controller, road, actuator, path, log);
+          return Loop(spec, controller, road, actuator, path, log, stop);
         };
         if constexpr (std::is_same_v<P, damper::BoucWenParams>) {
           return run(BoucWenPlantDamper(params));
@@ -680,12 +686,12 @@ using TanhPath = DirectPath<TanhPlantDamper>;
 // one run of a batch: its damper, actuation, path and loop (they refer to each other: not
 // movable)
 struct BatchLane {
-  explicit BatchLane(const BatchRun& r)
+  BatchLane(const BatchRun& r, const std::atomic<int>* stop)
       : damper(r.spec->damper),
         actuator(r.spec->actuation, damper),
         path(actuator, TanhPlantDamper(std::get<damper::MrDamperParams>(r.spec->PlantDamper()))),
         hold(*r.controller),
-        loop(*r.spec, *r.controller, *r.road, actuator, path, r.log),
+        loop(*r.spec, *r.controller, *r.road, actuator, path, r.log, stop),
         spec(*r.spec) {}
   BatchLane(const BatchLane&) = delete;
   BatchLane& operator=(const BatchLane&) = delete;
@@ -744,7 +750,8 @@ struct BatchLane {
 };
 
 // up to batch::kLanes runs in lockstep
-std::vector<RunOutput> SimulateLanes(std::span<const BatchRun> runs, const batch::Kernel& kernel) {
+std::vector<RunOutput> SimulateLanes(std::span<const BatchRun> runs, const batch::Kernel& kernel,
+                                     const std::atomic<int>* stop) {
   const int n = static_cast<int>(runs.size());
   for (const BatchRun& r : runs) {
     if (!Batchable(*r.spec)) {
@@ -765,7 +772,7 @@ std::vector<RunOutput> SimulateLanes(std::span<const BatchRun> runs, const batch
     }
   } lanes;
   lanes.reserve(runs.size());
-  for (const BatchRun& r : runs) lanes.push_back(std::make_unique<BatchLane>(r));
+  for (const BatchRun& r : runs) lanes.push_back(std::make_unique<BatchLane>(r, stop));
 
   const SimulationParams& sim = runs[0].spec->sim;
   batch::Lanes rows{};
@@ -807,12 +814,13 @@ std::vector<RunOutput> SimulateLanes(std::span<const BatchRun> runs, const batch
 
 }  // namespace
 
-std::vector<RunOutput> SimulateBatch(std::span<const BatchRun> runs, std::string_view kernel) {
+std::vector<RunOutput> SimulateBatch(std::span<const BatchRun> runs, std::string_view kernel,
+                                     const std::atomic<int>* stop) {
   const batch::Kernel& k = batch::SelectKernel(kernel);
   std::vector<RunOutput> out;
   out.reserve(runs.size());
   for (std::size_t first = 0; first < runs.size(); first += batch::kLanes) {
-    for (RunOutput& o : SimulateLanes(runs.subspan(first, std::min<std::size_t>(batch::kLanes, runs.size() - first)), k)) {
+    for (RunOutput& o : SimulateLanes(runs.subspan(first, std::min<std::size_t>(batch::kLanes, runs.size() - first)), k, stop)) {
       out.push_back(std::move(o));
     }
   }

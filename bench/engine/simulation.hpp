@@ -3,6 +3,7 @@
 // (same road, same step), controller sampled at dt_ctrl with zero-order hold, and the
 // actuation path. Signals are logged at the controller rate (SPEC §1).
 #include <array>
+#include <atomic>
 #include <cstdint>
 #include <optional>
 #include <span>
@@ -192,6 +193,7 @@ struct RunOutput {
   RunTiming timing;
   std::int64_t inverse_calls = 0;
   std::int64_t inverse_fallbacks = 0;
+  bool stopped = false;  // the stop flag ended the run early (its results are incomplete)
 };
 
 // a controller's step failed (Controller::failure()): the law, the time and its message
@@ -201,8 +203,11 @@ struct ControllerError : std::runtime_error {
 
 // runs one simulation; `road` must be sampled at sim.dt_plant_s and cover duration_s
 // (validated: throws std::invalid_argument). The controller is Reset() first.
+// A non-null `stop` that turns non-zero ends the run at the next control period, with
+// RunOutput::stopped set (an interrupted job: InstallInterruptHandler's flag).
 RunOutput Simulate(const RunSpec& spec, controllers::Controller& controller,
-                   const scenarios::RoadProfile& road, SeriesLog log = SeriesLog::kAll);
+                   const scenarios::RoadProfile& road, SeriesLog log = SeriesLog::kAll,
+                   const std::atomic<int>* stop = nullptr);
 
 // one run of a batch (SimulateBatch)
 struct BatchRun {
@@ -227,7 +232,9 @@ bool ShareBatch(const BatchRun& a, const BatchRun& b);
 // other runs, their number or the CPU's vector width) and equals Simulate's but for tanh's
 // exp (within 1e-12 relative on every metric; batch_kernel.hpp). A run's timing is its own
 // law's; its wall time is the batch's. Throws like Simulate, and std::invalid_argument for
-// a run it does not take. `kernel` names one (batch::SelectKernel; empty: the CPU's widest).
-std::vector<RunOutput> SimulateBatch(std::span<const BatchRun> runs, std::string_view kernel = {});
+// a run it does not take. `kernel` names one (batch::SelectKernel; empty: the CPU's widest);
+// `stop` as for Simulate.
+std::vector<RunOutput> SimulateBatch(std::span<const BatchRun> runs, std::string_view kernel = {},
+                                     const std::atomic<int>* stop = nullptr);
 
 }  // namespace seatbench::bench

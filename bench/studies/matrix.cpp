@@ -232,40 +232,50 @@ std::vector<RunRecord> RunBlocks(const Config& config, std::vector<MatrixSpec> b
     run_spec.sensor_seed = scenarios::DeriveSeed(slots[i].road->seed, "force_sensor", 0);
     return run_spec;
   };
-  // the runs in batches: consecutive runs on one road instance under one block's parameters
-  // that SimulateBatch takes share a batch (each run's result is the same in any batch);
-  // every other run is a batch of one through Simulate
+  // the runs in batches: consecutive runs of one scenario under one block's parameters that
+  // SimulateBatch takes share a batch (each run's result is the same in any batch), at most
+  // batch::kLanes and no more than spreads them over `jobs` threads; every other run is a
+  // batch of one through Simulate
   struct Batch {
     std::vector<std::size_t> runs;
     bool lockstep = false;
   };
+  std::vector<bool> lockstep(records.size(), false);
+  std::size_t lockstep_runs = 0;
+  for (const std::size_t i : to_run) {
+    lockstep[i] = Batchable(spec_of(i));
+    lockstep_runs += lockstep[i] ? 1 : 0;
+  }
+  const std::size_t threads = static_cast<std::size_t>(std::max(jobs, 1));
+  const std::size_t lanes = std::clamp<std::size_t>((lockstep_runs + threads - 1) / threads, 1, batch::kLanes);
   std::vector<Batch> batches;
   for (const std::size_t i : to_run) {
-    const bool lockstep = Batchable(spec_of(i));
-    if (lockstep && !batches.empty() && batches.back().lockstep && batches.back().runs.size() < batch::kLanes &&
-        slots[batches.back().runs[0]].road == slots[i].road && slots[batches.back().runs[0]].config == slots[i].config) {
-      batches.back().runs.push_back(i);
-    } else {
-      batches.push_back({{i}, lockstep});
+    if (lockstep[i] && !batches.empty() && batches.back().lockstep && batches.back().runs.size() < lanes) {
+      const std::size_t first = batches.back().runs[0];
+      if (records[first].scenario == records[i].scenario && slots[first].config == slots[i].config) {
+        batches.back().runs.push_back(i);
+        continue;
+      }
     }
+    batches.push_back({{i}, lockstep[i]});
   }
 
   std::mutex progress_mutex;
   std::size_t done = kept;
   const std::size_t total = kept + to_run.size();
   auto run_batch = [&](const Batch& b) {
-    Road& road = *slots[b.runs[0]].road;
     if (control.stop != nullptr && control.stop->load() != 0) {
       for (const std::size_t i : b.runs) records[i].missing = true;
     } else {
       const Config& run_config = *slots[b.runs[0]].config;
       const SimulationParams& sim = run_config.spec.sim;
-      std::call_once(road.made, [&] { road.profile = MakeRoad(*road.def, sim.duration_s, sim.dt_plant_s, road.seed); });
       std::vector<RunSpec> specs;
       std::vector<std::unique_ptr<controllers::Controller>> laws;
       std::vector<BatchRun> runs;
       specs.reserve(b.runs.size());
       for (const std::size_t i : b.runs) {
+        Road& road = *slots[i].road;
+        std::call_once(road.made, [&] { road.profile = MakeRoad(*road.def, sim.duration_s, sim.dt_plant_s, road.seed); });
         specs.push_back(spec_of(i));
         laws.push_back(run_config.MakeController(records[i].controller));
         // the first repetition may be plotted (CollectRunPlots): it logs every signal
@@ -275,15 +285,21 @@ std::vector<RunRecord> RunBlocks(const Config& config, std::vector<MatrixSpec> b
       }
       const auto start = std::chrono::steady_clock::now();
       std::vector<RunOutput> outputs;
-      if (b.lockstep) {
-        outputs = SimulateBatch(runs);
+      // a run alone is as fast through Simulate (and bitwise the same)
+      if (b.lockstep && runs.size() > 1) {
+        outputs = SimulateBatch(runs, {}, control.stop);
       } else {
-        outputs.push_back(Simulate(specs[0], *laws[0], *road.profile, runs[0].log));
+        outputs.push_back(Simulate(specs[0], *laws[0], *runs[0].road, runs[0].log, control.stop));
       }
       const auto stop = std::chrono::steady_clock::now();
       for (std::size_t k = 0; k < b.runs.size(); ++k) {
         RunRecord& r = records[b.runs[k]];
         RunOutput& out = outputs[k];
+        // interrupted mid-run: like a run that did not start
+        if (out.stopped) {
+          r.missing = true;
+          continue;
+        }
         r.status = out.status;
         r.message = out.message;
         r.failure = out.failure;
@@ -300,7 +316,10 @@ std::vector<RunRecord> RunBlocks(const Config& config, std::vector<MatrixSpec> b
         if (!slots[b.runs[k]].block->keep_series) r.series = Series{};
       }
     }
-    if (road.users.fetch_sub(b.runs.size()) == b.runs.size()) road.profile.reset();
+    for (const std::size_t i : b.runs) {
+      Road& road = *slots[i].road;
+      if (--road.users == 0) road.profile.reset();
+    }
   };
   ParallelFor(batches.size(), jobs, [&](std::size_t k) { run_batch(batches[k]); });
 

@@ -60,8 +60,8 @@ MatrixSpec ReproduceMatrix();
 
 // interruption and resumption of a matrix (seatbench run, README "Interruption")
 struct RunControl {
-  // non-zero: start no new run (runs in progress finish); the others come back with
-  // RunRecord::missing set. InstallInterruptHandler's flag.
+  // non-zero: start no new run, and stop the runs in progress at their next control period;
+  // they come back with RunRecord::missing set. InstallInterruptHandler's flag.
   const std::atomic<int>* stop = nullptr;
   // runs of an interrupted job, kept instead of rerun: matched by (scenario, controller,
   // layer, repetition, seed), with their metrics, status and timing

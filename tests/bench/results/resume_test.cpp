@@ -29,10 +29,12 @@ extern char** environ;
 
 namespace {
 
-// three seeds of the paper road × three controllers: nine runs of 4 s
+// three seeds of the paper road and the (deterministic) HIL sine × three controllers: twelve runs of 4 s,
+// in one batch per scenario (with --jobs 1 the second is in flight when the first's progress
+// lines appear, and an interrupt stops it)
 std::string Matrix(const fs::path& dir, const std::string& controllers = R"("passive", "smc", "backstepping_smc")") {
   return WriteFile(dir / ("matrix" + std::to_string(controllers.size()) + ".json"), R"({"name": "resume", "duration_s": 4, "settle_s": 0.5, "seed": 3,
-    "repetitions": 3, "controllers": [)" + controllers + R"(], "scenarios": ["paper_road"], "layers": ["mr"]})");
+    "repetitions": 3, "controllers": [)" + controllers + R"(], "scenarios": ["paper_road", "hil_sine"], "layers": ["mr"]})");
 }
 
 // runs seatbench with `args`, output to `log`; sends SIGINT once the log shows the first
@@ -51,7 +53,7 @@ int RunAndInterrupt(const std::vector<std::string>& args, const fs::path& log) {
   pid_t pid = 0;
   REQUIRE(posix_spawn(&pid, argv[0], &files, nullptr, argv.data(), environ) == 0);
   posix_spawn_file_actions_destroy(&files);
-  // the progress line of the first run: "[1/9] ..."
+  // the progress line of the first run: "[1/12] ..."
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
   bool started = false;
   while (!started && std::chrono::steady_clock::now() < deadline) {
@@ -71,7 +73,7 @@ TEST_CASE("SIGINT keeps the completed runs, and --resume finishes the job as if 
   const fs::path dir = Scratch("resume");
   const std::string matrix = Matrix(dir);
   const std::string out = (dir / "interrupted").string();
-  const int status = RunAndInterrupt({"run", "--matrix", matrix, "--jobs", "2", "--out", out}, dir / "log.txt");
+  const int status = RunAndInterrupt({"run", "--matrix", matrix, "--jobs", "1", "--out", out}, dir / "log.txt");
   INFO(sb::ReadTextFile((dir / "log.txt").string()));
   REQUIRE(status == 130);
   CHECK_THAT(sb::ReadTextFile((dir / "log.txt").string()), Contains("--resume " + out));
@@ -80,7 +82,7 @@ TEST_CASE("SIGINT keeps the completed runs, and --resume finishes the job as if 
   const sb::ResultsDoc partial = sb::LoadResultsFile(out + "/summary.json");
   CHECK_FALSE(partial.complete);
   CHECK_FALSE(partial.runs.empty());
-  CHECK(partial.runs.size() + partial.missing_runs.size() == 9);
+  CHECK(partial.runs.size() + partial.missing_runs.size() == 12);
   REQUIRE_FALSE(partial.missing_runs.empty());
   for (const auto& r : partial.runs) CHECK(fs::exists(out + "/runs/" + r.key.scenario + "__" + r.key.controller + "__mr__rep" + std::to_string(r.key.repetition) + ".json"));
   CHECK(fs::directory_iterator(out + "/runs") != fs::directory_iterator());
@@ -95,7 +97,7 @@ TEST_CASE("SIGINT keeps the completed runs, and --resume finishes the job as if 
   REQUIRE(resumed.exit_code == 0);
   const sb::ResultsDoc done = sb::LoadResultsFile(out + "/summary.json");
   CHECK(done.complete);
-  CHECK(done.runs.size() == 9);
+  CHECK(done.runs.size() == 12);
   CHECK(fs::exists(out + "/tables.md"));
   // every metric bitwise, the runs in the same order
   const CliResult same = RunCli("compare --exact " + (dir / "full").string() + " " + out);
@@ -106,7 +108,7 @@ TEST_CASE("SIGINT keeps the completed runs, and --resume finishes the job as if 
   for (std::size_t i = 0; i < done.runs.size(); ++i) CHECK(done.runs[i].key == reference.runs[i].key);
   std::size_t files = 0;
   for (const auto& e : fs::directory_iterator(out + "/runs")) files += e.is_regular_file() ? 1 : 0;
-  CHECK(files == 9);
+  CHECK(files == 12);
 
   SECTION("a complete folder, another matrix, another seed or no folder: exit 2, named") {
     const CliResult complete = RunCli("run --matrix " + matrix + " --resume " + out);
