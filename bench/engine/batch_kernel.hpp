@@ -1,13 +1,15 @@
 #pragma once
 // Several runs' plants stepped in lockstep (SimulateBatch, bench/engine/simulation.cpp): the
-// 3-DOF plant with the tanh damper at its held voltage (or a force command), RK4 at dt_plant,
+// 3-DOF plant with the tanh damper at its held voltage or the Bouc–Wen damper with its three
+// states (n = 2), or a force command, RK4 at dt_plant,
 // the skyhook reference's exact step and e1, in SIMD lanes — the states and every parameter
 // in structure-of-arrays rows, one lane per run. The control law, the actuation and the log
 // stay with each run, at the control rate.
 //
 // Each lane does the same IEEE operations in the same order as the scalar loop
-// (DirectPath<TanhPlantDamper> through QuarterSeatModel::Derivative, damper::Tanh with its
-// ExpNegative, plant::Rk4Step; ReferenceStepper::Discrete::Apply), and nothing is compiled
+// (DirectPath<TanhPlantDamper> or DirectPath<BoucWenPlantDamper> through
+// QuarterSeatModel::Derivative, damper::Tanh with its ExpNegative or damper::BoucWenDamper,
+// plant::Rk4Step with a Bouc–Wen step's subdivision; ReferenceStepper::Discrete::Apply), and nothing is compiled
 // with fused multiply-add. A batched run is therefore bitwise the run Simulate gives: it
 // depends on nothing but its own run, not on the other lanes, the instruction set (SSE2, AVX2, AVX-512) or
 // the thread (tests/bench/engine/batch_test.cpp).
@@ -33,14 +35,18 @@ struct alignas(64) Lanes {
   // the tanh damper at the held voltage (eq. 7 without its inertia part; lambda1_sign is
   // λ1·sgn ẍ of the sample)
   alignas(64) Row offset, k_d, c_po, f_y, lambda1_sign, lambda2;
+  // the Bouc–Wen damper (damper::BoucWenParams; z_sat its SaturationZ) and its held command
+  alignas(64) Row bw_c0a, bw_c0b, bw_k0, bw_c1a, bw_c1b, bw_k1, bw_x0, bw_alpha_a, bw_alpha_b, bw_gamma,
+      bw_beta, bw_a, bw_n, bw_eta, bw_z_sat, bw_phi;
   // 1: the damper acts; 0: the force command `force` (0 where clip = 1 and it would feed
   // energy into the stroke)
   alignas(64) Row drives, force, clip;
   // the reference's exact step for the held skyhook coefficient (ReferenceStepper::Discrete:
   // Φ row-major, Γ0, Γ1)
   alignas(64) Row ref_phi[36], ref_gamma0[6], ref_gamma1[6];
-  // the states: plant [z_s, ż_s, z_v, ż_v, z_t, ż_t], reference (the same order), e1
-  alignas(64) Row x[6], zr[6], e1;
+  // the states: plant [z_s, ż_s, z_v, ż_v, z_t, ż_t] and a Bouc–Wen damper's [z, y, u],
+  // reference (the plant's order), e1
+  alignas(64) Row x[9], zr[6], e1;
 };
 
 // one control period of the batch
@@ -51,6 +57,7 @@ struct Period {
   double dt_s;                 // plant step
   bool end_stops;
   bool platform;               // base input is the platform acceleration (plant::Base::kPlatform)
+  bool bouc_wen;               // the plant damper: Bouc–Wen (else tanh)
 };
 
 // a kernel: integrates one period of every lane in use

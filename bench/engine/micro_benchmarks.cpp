@@ -279,8 +279,10 @@ void TimeRuns(benchmark::State& state, bench::RunSpec spec, const std::string& n
 // every registered law's 50 s paper-road run (mr layer), twice, one after another through Simulate
 // (batched = false) or in lockstep batches of batch::kLanes through SimulateBatch with the
 // named kernel; runs_per_s counts runs per second of wall time (one thread)
-void BM_PaperRoadAllLaws(benchmark::State& state, bool batched, const std::string& kernel, bench::SeriesLog log) {
-  bench::RunSpec spec = DefaultConfig().spec;
+void BM_PaperRoadAllLaws(benchmark::State& state, bool batched, const std::string& kernel, bench::SeriesLog log,
+                         bool seat) {
+  // seat: the realistic seat's plant (preset seat: Bouc–Wen plant damper, end stops)
+  bench::RunSpec spec = seat ? bench::ApplyPreset(bench::FindPreset("seat"), bench::Config{}).spec : DefaultConfig().spec;
   spec.actuation.layer = controllers::ActuationLayer::kMr;
   spec.sim.duration_s = 50.0;
   const scenarios::RoadProfile road = PaperRoad(spec.sim.duration_s);
@@ -360,16 +362,22 @@ void RegisterAll() {
         ->Unit(benchmark::kMillisecond)
         ->UseRealTime();
   }
-  // every signal logged (--save-series, a plotted run) and the signals the metrics read
-  for (const auto& [log_name, log] : {std::pair{"all", bench::SeriesLog::kAll}, std::pair{"metrics", bench::SeriesLog::kMetrics}}) {
-    const std::string prefix = std::string("run_paper_road_50s_mr_every_law/") + log_name + "/";
-    benchmark::RegisterBenchmark((prefix + "scalar").c_str(), BM_PaperRoadAllLaws, false, "", log)
-        ->Unit(benchmark::kMillisecond)
-        ->UseRealTime();
-    for (const char* kernel : {"avx512", "avx2", "sse2"}) {
-      benchmark::RegisterBenchmark((prefix + "batched_" + kernel).c_str(), BM_PaperRoadAllLaws, true, kernel, log)
+  // every signal logged (--save-series, a plotted run) and the signals the metrics read; the
+  // paper's plant and the realistic seat's
+  for (const bool seat : {false, true}) {
+    for (const auto& [log_name, log] :
+         {std::pair{"all", bench::SeriesLog::kAll}, std::pair{"metrics", bench::SeriesLog::kMetrics}}) {
+      const std::string prefix =
+          std::string("run_paper_road_50s_mr_every_law") + (seat ? "_seat/" : "/") + log_name + "/";
+      benchmark::RegisterBenchmark((prefix + "scalar").c_str(), BM_PaperRoadAllLaws, false, "", log, seat)
           ->Unit(benchmark::kMillisecond)
           ->UseRealTime();
+      for (const char* kernel : {"avx512", "avx2", "sse2"}) {
+        benchmark::RegisterBenchmark((prefix + "batched_" + kernel).c_str(), BM_PaperRoadAllLaws, true, kernel, log,
+                                     seat)
+            ->Unit(benchmark::kMillisecond)
+            ->UseRealTime();
+      }
     }
   }
   for (const char* plant_damper : {"tanh", "tanh_eta190", "bingham_eta190", "bouc_wen", "seat_bouc_wen"}) {

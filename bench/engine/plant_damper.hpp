@@ -123,6 +123,9 @@ class BoucWenPlantDamper {
     const double parts = std::ceil(dt * damper_.FastestRate(x.template tail<3>(), x_m, xd_m_per_s));
     return parts > 1.0 ? static_cast<int>(std::min(parts, 1e4)) : 1;
   }
+  // what the hold holds (SimulateBatch's lanes)
+  const damper::BoucWenDamper& model() const noexcept { return damper_; }
+  double held_voltage() const noexcept { return phi_v_; }
 
  private:
   damper::BoucWenDamper damper_;

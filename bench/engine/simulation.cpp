@@ -668,28 +668,33 @@ RunOutput Simulate(const RunSpec& spec, controllers::Controller& controller,
 bool Batchable(const RunSpec& spec) {
   if (spec.actuation.layer == controllers::ActuationLayer::kHil) return false;
   const damper::DamperModelParams plant_damper = spec.PlantDamper();
-  const auto* tanh = std::get_if<damper::MrDamperParams>(&plant_damper);
-  return tanh != nullptr && tanh->eta_per_s <= 0.0;
+  if (const auto* tanh = std::get_if<damper::MrDamperParams>(&plant_damper)) return tanh->eta_per_s <= 0.0;
+  // the kernel's |z|^(n-1) is |z|: n = 2 (another n takes std::pow)
+  if (const auto* bw = std::get_if<damper::BoucWenParams>(&plant_damper)) return bw->n == 2.0;
+  return false;
 }
 
 bool ShareBatch(const BatchRun& a, const BatchRun& b) {
   const SimulationParams& x = a.spec->sim;
   const SimulationParams& y = b.spec->sim;
   return x.dt_plant_s == y.dt_plant_s && x.dt_ctrl_s == y.dt_ctrl_s && x.duration_s == y.duration_s &&
-         a.road->base == b.road->base && a.spec->end_stops.enabled == b.spec->end_stops.enabled;
+         a.road->base == b.road->base && a.spec->end_stops.enabled == b.spec->end_stops.enabled &&
+         a.spec->PlantDamper().index() == b.spec->PlantDamper().index();
 }
 
 namespace {
 
-using TanhPath = DirectPath<TanhPlantDamper>;
-
 // one run of a batch: its damper, actuation, path and loop (they refer to each other: not
-// movable)
+// movable). D is the plant damper (TanhPlantDamper or BoucWenPlantDamper)
+template <class D>
 struct BatchLane {
+  using Path = DirectPath<D>;
+  using Params = std::conditional_t<std::is_same_v<D, TanhPlantDamper>, damper::MrDamperParams, damper::BoucWenParams>;
+
   BatchLane(const BatchRun& r, const std::atomic<int>* stop)
       : damper(r.spec->damper),
         actuator(r.spec->actuation, damper),
-        path(actuator, TanhPlantDamper(std::get<damper::MrDamperParams>(r.spec->PlantDamper()))),
+        path(actuator, D(std::get<Params>(r.spec->PlantDamper()))),
         hold(*r.controller),
         loop(*r.spec, *r.controller, *r.road, actuator, path, r.log, stop),
         spec(*r.spec) {}
@@ -702,9 +707,7 @@ struct BatchLane {
     const plant::EndStopParams& e = spec.end_stops;
     const auto& x = loop.state();
     const controllers::Actuation& act = path.actuation();
-    const TanhPlantDamper& d = path.plant_damper();
-    const damper::MrDamperParams& dp = d.model().params();
-    const damper::TanhCoefficients& c = d.coefficients();
+    const D& d = path.plant_damper();
     const plant::QuarterSeatModel::MassInverse& m = path.mass_inverse();
     lanes.c_s[l] = p.c_s_n_s_per_m;
     lanes.k_s[l] = p.k_s_n_per_m;
@@ -720,12 +723,34 @@ struct BatchLane {
     lanes.ss[l] = m.ss;
     lanes.sv[l] = m.sv;
     lanes.vv[l] = m.vv;
-    lanes.offset[l] = dp.include_offset_force ? dp.f0_n : 0.0;
-    lanes.k_d[l] = c.k_d_n_per_m;
-    lanes.c_po[l] = c.c_po_n_s_per_m;
-    lanes.f_y[l] = c.f_y_n;
-    lanes.lambda1_sign[l] = dp.lambda1_m_per_s * d.accel_sign();
-    lanes.lambda2[l] = c.lambda2_s_per_m;
+    if constexpr (std::is_same_v<D, TanhPlantDamper>) {
+      const damper::MrDamperParams& dp = d.model().params();
+      const damper::TanhCoefficients& c = d.coefficients();
+      lanes.offset[l] = dp.include_offset_force ? dp.f0_n : 0.0;
+      lanes.k_d[l] = c.k_d_n_per_m;
+      lanes.c_po[l] = c.c_po_n_s_per_m;
+      lanes.f_y[l] = c.f_y_n;
+      lanes.lambda1_sign[l] = dp.lambda1_m_per_s * d.accel_sign();
+      lanes.lambda2[l] = c.lambda2_s_per_m;
+    } else {
+      const damper::BoucWenParams& bw = d.model().params();
+      lanes.bw_c0a[l] = bw.c0a_n_s_per_m;
+      lanes.bw_c0b[l] = bw.c0b_n_s_per_m_v;
+      lanes.bw_k0[l] = bw.k0_n_per_m;
+      lanes.bw_c1a[l] = bw.c1a_n_s_per_m;
+      lanes.bw_c1b[l] = bw.c1b_n_s_per_m_v;
+      lanes.bw_k1[l] = bw.k1_n_per_m;
+      lanes.bw_x0[l] = bw.x0_m;
+      lanes.bw_alpha_a[l] = bw.alpha_a_n_per_m;
+      lanes.bw_alpha_b[l] = bw.alpha_b_n_per_m_v;
+      lanes.bw_gamma[l] = bw.gamma_per_m2;
+      lanes.bw_beta[l] = bw.beta_per_m2;
+      lanes.bw_a[l] = bw.a;
+      lanes.bw_n[l] = bw.n;
+      lanes.bw_eta[l] = bw.eta_per_s;
+      lanes.bw_z_sat[l] = d.model().SaturationZ();
+      lanes.bw_phi[l] = d.held_voltage();
+    }
     lanes.drives[l] = act.drives_damper ? 1.0 : 0.0;
     lanes.force[l] = act.force_n;
     lanes.clip[l] = act.clip_when_active ? 1.0 : 0.0;
@@ -734,45 +759,46 @@ struct BatchLane {
       for (int j = 0; j < 6; ++j) lanes.ref_phi[6 * i + j][l] = ref.phi(i, j);
       lanes.ref_gamma0[i][l] = ref.gamma0[i];
       lanes.ref_gamma1[i][l] = ref.gamma1[i];
-      lanes.x[i][l] = x[i];
       lanes.zr[i][l] = loop.reference_state()[i];
     }
+    for (int i = 0; i < Path::X::RowsAtCompileTime; ++i) lanes.x[i][l] = x[i];
     lanes.e1[l] = loop.e1();
     period.road[l] = loop.RoadAtPeriod();
   }
 
+  // the period's end states from lane l
+  void Take(const batch::Lanes& lanes, int l) {
+    auto& x = loop.state();
+    for (int i = 0; i < Path::X::RowsAtCompileTime; ++i) x[i] = lanes.x[i][l];
+    for (int i = 0; i < 6; ++i) loop.reference_state()[i] = lanes.zr[i][l];
+    loop.e1() = lanes.e1[l];
+  }
+
   const damper::MrTanhDamper damper;
   controllers::Actuator actuator;
-  TanhPath path;
+  Path path;
   const LawHold hold;
-  RunLoop<TanhPath> loop;
+  RunLoop<Path> loop;
   const RunSpec& spec;
 };
 
-// up to batch::kLanes runs in lockstep
+// up to batch::kLanes runs with the plant damper D in lockstep
+template <class D>
 std::vector<RunOutput> SimulateLanes(std::span<const BatchRun> runs, const batch::Kernel& kernel,
                                      const std::atomic<int>* stop) {
+  using Lane = BatchLane<D>;
   const int n = static_cast<int>(runs.size());
-  for (const BatchRun& r : runs) {
-    if (!Batchable(*r.spec)) {
-      throw std::invalid_argument("SimulateBatch: a run on the hil layer or with a stateful plant damper (Simulate runs it)");
-    }
-    if (!ShareBatch(runs[0], r)) {
-      throw std::invalid_argument("SimulateBatch: runs of one batch need the same time grid, base and end stops");
-    }
-    CheckRun(*r.spec, *r.road);
-  }
   // the lanes, ended in the reverse order of their start (a Python law's hold, its GIL, nests)
-  struct LaneList : std::vector<std::unique_ptr<BatchLane>> {
+  struct LaneList : std::vector<std::unique_ptr<Lane>> {
     LaneList() = default;
     LaneList(const LaneList&) = delete;
     LaneList& operator=(const LaneList&) = delete;
     ~LaneList() {
-      while (!empty()) pop_back();
+      while (!this->empty()) this->pop_back();
     }
   } lanes;
   lanes.reserve(runs.size());
-  for (const BatchRun& r : runs) lanes.push_back(std::make_unique<BatchLane>(r, stop));
+  for (const BatchRun& r : runs) lanes.push_back(std::make_unique<Lane>(r, stop));
 
   const SimulationParams& sim = runs[0].spec->sim;
   batch::Lanes rows{};
@@ -782,6 +808,7 @@ std::vector<RunOutput> SimulateLanes(std::span<const BatchRun> runs, const batch
   period.dt_s = sim.dt_plant_s;
   period.end_stops = runs[0].spec->end_stops.enabled;
   period.platform = runs[0].road->base == plant::Base::kPlatform;
+  period.bouc_wen = std::is_same_v<D, BoucWenPlantDamper>;
   for (;;) {
     std::vector<int> running;
     for (int l = 0; l < n; ++l) {
@@ -797,13 +824,9 @@ std::vector<RunOutput> SimulateLanes(std::span<const BatchRun> runs, const batch
     }
     kernel.integrate(rows, period);
     for (const int l : running) {
-      auto& loop = lanes[static_cast<std::size_t>(l)]->loop;
-      for (int i = 0; i < 6; ++i) {
-        loop.state()[i] = rows.x[i][l];
-        loop.reference_state()[i] = rows.zr[i][l];
-      }
-      loop.e1() = rows.e1[l];
-      loop.EndPeriod();
+      Lane& lane = *lanes[static_cast<std::size_t>(l)];
+      lane.Take(rows, l);
+      lane.loop.EndPeriod();
     }
   }
   std::vector<RunOutput> out;
@@ -817,10 +840,24 @@ std::vector<RunOutput> SimulateLanes(std::span<const BatchRun> runs, const batch
 std::vector<RunOutput> SimulateBatch(std::span<const BatchRun> runs, std::string_view kernel,
                                      const std::atomic<int>* stop) {
   const batch::Kernel& k = batch::SelectKernel(kernel);
+  for (const BatchRun& r : runs) {
+    if (!Batchable(*r.spec)) {
+      throw std::invalid_argument(
+          "SimulateBatch: a run on the hil layer or with a command filter, Bingham or a Bouc-Wen n != 2 plant damper "
+          "(Simulate runs it)");
+    }
+    if (!ShareBatch(runs[0], r)) {
+      throw std::invalid_argument("SimulateBatch: runs of one batch need the same time grid, base, end stops and plant damper model");
+    }
+    CheckRun(*r.spec, *r.road);
+  }
+  const bool bouc_wen = !runs.empty() && std::holds_alternative<damper::BoucWenParams>(runs[0].spec->PlantDamper());
   std::vector<RunOutput> out;
   out.reserve(runs.size());
   for (std::size_t first = 0; first < runs.size(); first += batch::kLanes) {
-    for (RunOutput& o : SimulateLanes(runs.subspan(first, std::min<std::size_t>(batch::kLanes, runs.size() - first)), k, stop)) {
+    const auto part = runs.subspan(first, std::min<std::size_t>(batch::kLanes, runs.size() - first));
+    for (RunOutput& o : bouc_wen ? SimulateLanes<BoucWenPlantDamper>(part, k, stop)
+                                 : SimulateLanes<TanhPlantDamper>(part, k, stop)) {
       out.push_back(std::move(o));
     }
   }

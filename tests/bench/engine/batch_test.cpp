@@ -14,6 +14,7 @@
 #include "bench/engine/batch_kernel.hpp"
 #include "bench/engine/config.hpp"
 #include "bench/engine/metrics.hpp"
+#include "bench/engine/preset.hpp"
 #include "bench/engine/simulation.hpp"
 #include "controllers/registry.hpp"
 #include "damper/tanh.hpp"
@@ -38,10 +39,31 @@ struct Case {
   std::string scenario;
 };
 
+// the realistic seat: a Bouc–Wen plant damper (its three states in the plant's RK4), end stops
+Config Seat() {
+  Config c = ApplyPreset(FindPreset("seat"), Config{});
+  c.spec.sim.duration_s = 3.0;
+  return c;
+}
+
+// a Bouc–Wen plant damper whose γ and β are 1000 times Spencer's prototype set:
+// its fastest rate ≈ 2 √(A (γ+β)) |ẋ − ẏ| splits a plant step into parts once |ẋ − ẏ| passes
+// about 3 mm/s (up to some 20 parts here), so the lanes of a batch take different numbers of parts
+Config SharpBoucWen() {
+  Config c = PaperDamper();
+  damper::BoucWenParams bw;
+  bw.gamma_per_m2 *= 1000.0;
+  bw.beta_per_m2 *= 1000.0;
+  c.spec.plant_damper = bw;
+  return c;
+}
+
 std::vector<Case> Cases() {
   return {{"paper damper, paper road", PaperDamper(), "paper_road"},
           {"soft seat with end stops, HIL sine", SoftSeat(), "hil_sine"},
-          {"soft seat with end stops, ISO 7096 EM6 platform", SoftSeat(), "em6"}};
+          {"soft seat with end stops, ISO 7096 EM6 platform", SoftSeat(), "em6"},
+          {"seat preset (Bouc-Wen plant damper, end stops), EM3 platform", Seat(), "em3"},
+          {"a sharp Bouc-Wen plant damper (steps in parts), HIL sine", SharpBoucWen(), "hil_sine"}};
 }
 
 // one law's run of a case on a layer, owning what SimulateBatch points at
