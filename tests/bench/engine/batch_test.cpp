@@ -75,6 +75,7 @@ struct Job {
 
 std::vector<Job> Jobs(const Config& config, ActuationLayer layer) {
   std::vector<Job> jobs;
+  jobs.reserve(controllers::Registry().size());
   for (const auto& entry : controllers::Registry()) {
     Job j{config.spec, config.MakeController(entry.name), entry.name};
     j.spec.actuation.layer = layer;
@@ -85,6 +86,7 @@ std::vector<Job> Jobs(const Config& config, ActuationLayer layer) {
 
 std::vector<BatchRun> Runs(std::vector<Job>& jobs, const scenarios::RoadProfile& road) {
   std::vector<BatchRun> runs;
+  runs.reserve(jobs.size());
   for (Job& j : jobs) runs.push_back({&j.spec, j.law.get(), &road, SeriesLog::kAll});
   return runs;
 }
@@ -138,8 +140,12 @@ TEST_CASE("a batched run does not depend on its batch: the other runs, their num
   const Config c = SoftSeat();
   const auto road = MakeRoad(c.Scenario("hil_sine"), c.spec.sim.duration_s, c.spec.sim.dt_plant_s, 3);
   const auto road_b = MakeRoad(c.Scenario("hil_sine"), c.spec.sim.duration_s, c.spec.sim.dt_plant_s, 4);
+  // every law three times: more runs than two batches take
   std::vector<Job> jobs = Jobs(c, ActuationLayer::kMr);
-  REQUIRE(jobs.size() >= 10);  // more than one batch of kLanes
+  for (int copy = 0; copy < 2; ++copy) {
+    for (Job& j : Jobs(c, ActuationLayer::kMr)) jobs.push_back(std::move(j));
+  }
+  REQUIRE(jobs.size() > static_cast<std::size_t>(batch::kLanes));
   std::vector<BatchRun> runs = Runs(jobs, road);
   // the same spec, law and road as runs[2], in other company (a run on another road beside it)
   const BatchRun probe = runs[2];
@@ -148,17 +154,24 @@ TEST_CASE("a batched run does not depend on its batch: the other runs, their num
   BatchRun other = runs[5];
   other.road = &road_b;
   const RunOutput second = SimulateBatch(std::vector<BatchRun>{other, runs[0], probe})[2];
+  // runs[2]'s first twin (a later copy of the laws) in the call's second batch or later
+  const std::size_t laws = controllers::Registry().size();
+  const auto lanes = static_cast<std::size_t>(batch::kLanes);
+  const std::size_t twin = 2 + laws * ((lanes - 2 + laws - 1) / laws);
+  REQUIRE(twin >= lanes);
+  REQUIRE(twin < runs.size());
+  const RunOutput second_batch = SimulateBatch(runs)[twin];
   RequireSameSeries(alone.series, in_full.series);
   RequireSameSeries(alone.series, second.series);
+  RequireSameSeries(alone.series, second_batch.series);
   // every kernel this CPU runs gives the same run, bitwise
   for (const char* kernel : {"avx512", "avx2", "sse2"}) {
-    const RunOutput wide = [&] {
-      try {
-        return SimulateBatch(runs, kernel)[2];
-      } catch (const std::invalid_argument&) {
-        return alone;  // this CPU does not run it
-      }
-    }();
+    RunOutput wide;
+    try {
+      wide = SimulateBatch(runs, kernel)[2];
+    } catch (const std::invalid_argument&) {
+      continue;  // this CPU does not run it
+    }
     INFO(kernel);
     RequireSameSeries(alone.series, wide.series);
   }
