@@ -45,8 +45,9 @@ add_library(seatbench::bench_engine ALIAS seatbench_bench_engine)
 # a unity file (a shared inline function must not be compiled for AVX). -Wno-psabi: clang warns
 # that 16-double vectors pass differently with and without AVX-512; every function taking one has
 # internal linkage (batch_kernel_impl.hpp's Tag), so no call crosses translation units
-set(SEATBENCH_KERNEL_FLAGS_sse2 -msse2)
-set(SEATBENCH_KERNEL_FLAGS_avx2 -mavx2)
+# (capped: a -march in CMAKE_CXX_FLAGS must not lift the narrower kernels to AVX-512)
+set(SEATBENCH_KERNEL_FLAGS_sse2 -msse2 -mno-avx)
+set(SEATBENCH_KERNEL_FLAGS_avx2 -mavx2 -mno-avx512f)
 set(SEATBENCH_KERNEL_FLAGS_avx512 -mavx512f)
 foreach(isa sse2 avx2 avx512)
   set_source_files_properties(batch_kernel_${isa}.cpp PROPERTIES

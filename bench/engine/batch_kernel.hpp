@@ -47,6 +47,8 @@ struct alignas(64) Lanes {
   // the states: plant [z_s, ż_s, z_v, ż_v, z_t, ż_t] and a Bouc–Wen damper's [z, y, u],
   // reference (the plant's order), e1
   alignas(64) Row x[9], zr[6], e1;
+  // out: the RK4 steps each lane took over the period (parts of a split step counted)
+  alignas(64) Row rk4_steps;
 };
 
 // one control period of the batch

@@ -198,6 +198,7 @@ struct Kernel {
     for (int i = 0; i < n; ++i) x[i] = Load(lanes.x[i]);
     for (int i = 0; i < 6; ++i) zr[i] = Load(lanes.zr[i]);
     D e1 = Load(lanes.e1);
+    D steps{};
     for (int j = 0; j < p.sub; ++j) {
       double a[W], b[W];
       for (int l = 0; l < W; ++l) {
@@ -209,6 +210,7 @@ struct Kernel {
       D x_next[9];
       for (int i = 0; i < n; ++i) x_next[i] = x[i];
       const D parts = p.bouc_wen ? g.BwParts(x, dt) : Splat(1.0);
+      steps = steps + parts;
       double each[W];
       Store(each, parts);
       double most = 1.0;
@@ -248,6 +250,7 @@ struct Kernel {
     for (int i = 0; i < n; ++i) Store(lanes.x[i], x[i]);
     for (int i = 0; i < 6; ++i) Store(lanes.zr[i], zr[i]);
     Store(lanes.e1, e1);
+    Store(lanes.rk4_steps, steps);
   }
 
   static void TanhOf(const double* y, double* out, int n) {

@@ -417,11 +417,15 @@ class RunLoop {
     loop_start_ = Clock::now();
   }
 
-  // another period to go; a stop request ends the run here
+  // another period to go; a stop request ends a run that is still going here (a run that
+  // has diverged or finished keeps its result)
   bool Running() noexcept {
-    if (stop_ != nullptr && k_ < steps_ && stop_->load() != 0) out_.stopped = true;
-    return k_ < steps_ && out_.status == RunStatus::kOk && !out_.stopped;
+    const bool going = k_ < steps_ && out_.status == RunStatus::kOk && !out_.stopped;
+    if (going && stop_ != nullptr && stop_->load() != 0) out_.stopped = true;
+    return going && !out_.stopped;
   }
+  // RK4 steps taken so far (a plant step split into parts counts each part)
+  void CountRk4Steps(std::int64_t n) noexcept { out_.rk4_steps += n; }
   // the states the period's integration advances
   X& state() noexcept { return x_; }
   State& reference_state() noexcept { return zr_; }
@@ -509,6 +513,7 @@ class RunLoop {
       const double t_step = j * dt_;
       // a stiff damper state may split the step into equal parts
       const int parts = path_.Subdivisions(x_, dt_);
+      CountRk4Steps(parts);
       const double h = dt_ / parts;
       X x_next = x_;
       for (int r = 0; r < parts; ++r) {
@@ -763,6 +768,7 @@ struct BatchLane {
     }
     for (int i = 0; i < Path::X::RowsAtCompileTime; ++i) lanes.x[i][l] = x[i];
     lanes.e1[l] = loop.e1();
+    lanes.rk4_steps[l] = 0.0;
     period.road[l] = loop.RoadAtPeriod();
   }
 
@@ -772,6 +778,7 @@ struct BatchLane {
     for (int i = 0; i < Path::X::RowsAtCompileTime; ++i) x[i] = lanes.x[i][l];
     for (int i = 0; i < 6; ++i) loop.reference_state()[i] = lanes.zr[i][l];
     loop.e1() = lanes.e1[l];
+    loop.CountRk4Steps(static_cast<std::int64_t>(lanes.rk4_steps[l]));
   }
 
   const damper::MrTanhDamper damper;
@@ -840,6 +847,14 @@ std::vector<RunOutput> SimulateLanes(std::span<const BatchRun> runs, const batch
 std::vector<RunOutput> SimulateBatch(std::span<const BatchRun> runs, std::string_view kernel,
                                      const std::atomic<int>* stop) {
   const batch::Kernel& k = batch::SelectKernel(kernel);
+  for (std::size_t i = 0; i < runs.size(); ++i) {
+    for (std::size_t j = 0; j < i; ++j) {
+      if (runs[i].controller == runs[j].controller) {
+        throw std::invalid_argument("SimulateBatch: runs " + std::to_string(j) + " and " + std::to_string(i) +
+                                    " share one controller (each run needs its own)");
+      }
+    }
+  }
   for (const BatchRun& r : runs) {
     if (!Batchable(*r.spec)) {
       throw std::invalid_argument(

@@ -194,6 +194,7 @@ struct RunOutput {
   std::int64_t inverse_calls = 0;
   std::int64_t inverse_fallbacks = 0;
   bool stopped = false;  // the stop flag ended the run early (its results are incomplete)
+  std::int64_t rk4_steps = 0;  // RK4 steps of the plant (a step split into parts counts each)
 };
 
 // a controller's step failed (Controller::failure()): the law, the time and its message

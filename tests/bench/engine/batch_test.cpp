@@ -2,6 +2,8 @@
 // so a run's result depends on nothing but the run: not on the other runs in its batch, their
 // number or the vector width.
 #include <catch2/catch.hpp>
+#include <algorithm>
+#include <atomic>
 #include <bit>
 #include <cmath>
 #include <cstdint>
@@ -95,21 +97,63 @@ Metrics MetricsOf(const RunOutput& out, const Config& c) {
   return ComputeRunMetrics(out, c.spec.sim, c.spec.damper.phi_max_v, c.analysis, c.spec.end_stops);
 }
 
-// every logged sample of every signal, bitwise
+bool SameBits(double a, double b) { return std::bit_cast<std::uint64_t>(a) == std::bit_cast<std::uint64_t>(b); }
+
+// every logged sample of every signal, bitwise (the sign of a zero, a NaN's bits)
 void RequireSameSeries(const Series& a, const Series& b) {
   for (const SeriesColumn& col : kSeriesColumns) {
     const auto& x = a.*col.member;
     const auto& y = b.*col.member;
     REQUIRE(x.size() == y.size());
     for (std::size_t i = 0; i < x.size(); ++i) {
-      INFO(col.name << "[" << i << "]");
-      REQUIRE((x[i] == y[i] || (std::isnan(x[i]) && std::isnan(y[i]))));
+      INFO(col.name << "[" << i << "]: " << x[i] << " and " << y[i]);
+      REQUIRE(SameBits(x[i], y[i]));
     }
   }
 }
 
+// the kernels this CPU runs (SSE2 always: x86-64's baseline)
+std::vector<std::string> Kernels() {
+  std::vector<std::string> names;
+  for (const char* name : {"avx512", "avx2", "sse2"}) {
+    try {
+      batch::SelectKernel(name);
+      names.emplace_back(name);
+    } catch (const std::invalid_argument&) {
+      // this CPU does not run it
+    }
+  }
+  return names;
+}
+
+// a passive law (0 V) that raises `flag` at its `at`-th step: an interrupt mid-batch
+class RaiseAt final : public controllers::Controller {
+ public:
+  RaiseAt(std::atomic<int>& flag, int at) : flag_(flag), at_(at) {}
+  std::string_view name() const override { return "raise_at"; }
+  Json Params() const override { return Json::object(); }
+
+ private:
+  controllers::Command DoStep(const controllers::Observation&) noexcept override {
+    if (++steps_ == at_) flag_.store(1);
+    controllers::Command c;
+    c.force_based = false;
+    return c;
+  }
+  void DoReset() override { steps_ = 0; }
+  std::unique_ptr<controllers::Controller> DoClone() const override { return std::make_unique<RaiseAt>(flag_, at_); }
+
+  std::atomic<int>& flag_;
+  int at_;
+  int steps_ = 0;
+};
+
 TEST_CASE("batched runs are bitwise the scalar runs, every law and layer", "[batch]") {
+  REQUIRE(Kernels().back() == "sse2");
   for (const Case& c : Cases()) {
+    // the RK4 steps every run took, and whether the lanes of a batch differed in them
+    std::int64_t most_steps = 0;
+    bool lanes_differ = false;
     const auto road = MakeRoad(c.config.Scenario(c.scenario), c.config.spec.sim.duration_s,
                                c.config.spec.sim.dt_plant_s, 7);
     for (const auto layer : {ActuationLayer::kIdealActive, ActuationLayer::kIdealSemiactive, ActuationLayer::kMr}) {
@@ -123,14 +167,26 @@ TEST_CASE("batched runs are bitwise the scalar runs, every law and layer", "[bat
         REQUIRE(scalar.status == batched[i].status);
         RequireSameSeries(scalar.series, batched[i].series);
         CHECK(scalar.inverse_calls == batched[i].inverse_calls);
+        CHECK(scalar.rk4_steps == batched[i].rk4_steps);
+        most_steps = std::max(most_steps, batched[i].rk4_steps);
+        lanes_differ = lanes_differ || batched[i].rk4_steps != batched[0].rk4_steps;
         const Metrics a = MetricsOf(scalar, c.config);
         const Metrics b = MetricsOf(batched[i], c.config);
         REQUIRE(a.size() == b.size());
         for (const auto& [name, value] : a) {
-          INFO(name);
-          CHECK((value == b.at(name) || (std::isnan(value) && std::isnan(b.at(name)))));
+          INFO(name << ": " << value << " and " << b.at(name));
+          CHECK(SameBits(value, b.at(name)));
         }
       }
+    }
+    const std::int64_t plant_steps = c.config.spec.sim.ControlSteps() * c.config.spec.sim.SubSteps();
+    INFO(c.name << ": most RK4 steps " << most_steps << " for " << plant_steps << " plant steps");
+    if (c.name.starts_with("a sharp Bouc-Wen")) {
+      // the split steps ran, in different numbers per lane
+      CHECK(most_steps > plant_steps);
+      CHECK(lanes_differ);
+    } else {
+      CHECK(most_steps == plant_steps);
     }
   }
 }
@@ -165,25 +221,25 @@ TEST_CASE("a batched run does not depend on its batch: the other runs, their num
   RequireSameSeries(alone.series, second.series);
   RequireSameSeries(alone.series, second_batch.series);
   // every kernel this CPU runs gives the same run, bitwise
-  for (const char* kernel : {"avx512", "avx2", "sse2"}) {
-    RunOutput wide;
-    try {
-      wide = SimulateBatch(runs, kernel)[2];
-    } catch (const std::invalid_argument&) {
-      continue;  // this CPU does not run it
-    }
+  for (const std::string& kernel : Kernels()) {
     INFO(kernel);
-    RequireSameSeries(alone.series, wide.series);
+    RequireSameSeries(alone.series, SimulateBatch(runs, kernel)[2].series);
   }
 }
 
-TEST_CASE("a run that diverges in a batch stops as it does alone, the others go on", "[batch]") {
-  Config c = SoftSeat();
-  const auto road = MakeRoad(c.Scenario("hil_sine"), c.spec.sim.duration_s, c.spec.sim.dt_plant_s, 3);
+// the first three laws under mr, the second with a divergence bound its run passes after a
+// fraction of a second
+std::vector<Job> ThreeWithOneDiverging(const Config& c) {
   std::vector<Job> jobs = Jobs(c, ActuationLayer::kMr);
   jobs.resize(3);
-  // a bound the run passes after a fraction of a second
   jobs[1].spec.sim.divergence_bound_si = 0.002;
+  return jobs;
+}
+
+TEST_CASE("a run that diverges in a batch stops as it does alone, the others go on", "[batch]") {
+  const Config c = SoftSeat();
+  const auto road = MakeRoad(c.Scenario("hil_sine"), c.spec.sim.duration_s, c.spec.sim.dt_plant_s, 3);
+  std::vector<Job> jobs = ThreeWithOneDiverging(c);
   const std::vector<BatchRun> runs = Runs(jobs, road);
   const std::vector<RunOutput> batched = SimulateBatch(runs);
   for (std::size_t i = 0; i < jobs.size(); ++i) {
@@ -195,6 +251,33 @@ TEST_CASE("a run that diverges in a batch stops as it does alone, the others go 
   CHECK(batched[1].failure.time_s < 1.0);
   CHECK(batched[0].status == RunStatus::kOk);
   CHECK(batched[0].series.size() == static_cast<std::size_t>(c.spec.sim.ControlSteps()));
+}
+
+TEST_CASE("an interrupt stops a batch's runs at the next period, a diverged run keeps its result", "[batch]") {
+  const Config c = SoftSeat();
+  const auto road = MakeRoad(c.Scenario("hil_sine"), c.spec.sim.duration_s, c.spec.sim.dt_plant_s, 3);
+  // run 1 diverges early; run 2's law raises the flag at its 1000th step (t = 0.999 s)
+  std::vector<Job> jobs = ThreeWithOneDiverging(c);
+  std::atomic<int> stop{0};
+  jobs[2].law = std::make_unique<RaiseAt>(stop, 1000);
+  const std::vector<RunOutput> out = SimulateBatch(Runs(jobs, road), {}, &stop);
+  REQUIRE(stop.load() == 1);
+  REQUIRE(out[1].status == RunStatus::kDiverged);
+  CHECK_FALSE(out[1].stopped);
+  REQUIRE(out[1].failure.time_s < 0.999);
+  for (const std::size_t i : {std::size_t{0}, std::size_t{2}}) {
+    INFO("run " << i);
+    CHECK(out[i].stopped);
+    CHECK(out[i].status == RunStatus::kOk);
+    // the periods up to the one whose sample raised the flag, every signal cut there
+    CHECK(out[i].series.size() == 1000);
+    CHECK(out[i].series.stroke_m.size() == 1000);
+  }
+  // Simulate stops the same way
+  stop.store(0);
+  const RunOutput alone = Simulate(jobs[2].spec, *jobs[2].law, road, SeriesLog::kAll, &stop);
+  CHECK(alone.stopped);
+  CHECK(alone.series.size() == 1000);
 }
 
 TEST_CASE("SimulateBatch refuses runs it does not take", "[batch]") {
@@ -210,6 +293,11 @@ TEST_CASE("SimulateBatch refuses runs it does not take", "[batch]") {
   CHECK_THROWS_AS(SimulateBatch(Runs(jobs, road)), std::invalid_argument);
   const std::vector<BatchRun> one = Runs(jobs, road);
   CHECK_THROWS_AS(SimulateBatch(std::span(one).first(1), "avx1024"), std::invalid_argument);
+  // two runs of one law instance would interleave its steps
+  jobs[1].spec = c.spec;
+  std::vector<BatchRun> shared = Runs(jobs, road);
+  shared[1].controller = shared[0].controller;
+  CHECK_THROWS_AS(SimulateBatch(shared), std::invalid_argument);
 }
 
 TEST_CASE("each kernel's tanh is damper::Tanh, bitwise, NaN and infinities included", "[batch][tanh]") {
@@ -221,16 +309,11 @@ TEST_CASE("each kernel's tanh is damper::Tanh, bitwise, NaN and infinities inclu
                          std::numeric_limits<double>::denorm_min(), std::numeric_limits<double>::quiet_NaN()}) {
     y.push_back(v);
   }
-  for (const char* name : {"avx512", "avx2", "sse2"}) {
-    const batch::Kernel* kernel = nullptr;
-    try {
-      kernel = &batch::SelectKernel(name);
-    } catch (const std::invalid_argument&) {
-      continue;  // this CPU does not run it
-    }
+  for (const std::string& name : Kernels()) {
+    const batch::Kernel* kernel = &batch::SelectKernel(name);
     INFO(name);
     // the last vector is partly filled
-    REQUIRE(y.size() % 8 != 0);
+    REQUIRE(y.size() % batch::kLanes != 0);
     std::vector<double> t(y.size());
     kernel->tanh(y.data(), t.data(), static_cast<int>(y.size()));
     for (std::size_t i = 0; i < y.size(); ++i) {
