@@ -816,8 +816,11 @@ std::vector<RunOutput> SimulateLanes(std::span<const BatchRun> runs, const batch
   period.end_stops = runs[0].spec->end_stops.enabled;
   period.platform = runs[0].road->base == plant::Base::kPlatform;
   period.bouc_wen = std::is_same_v<D, BoucWenPlantDamper>;
+  // the lanes whose runs go on this period (allocated once, not per period)
+  std::vector<int> running;
+  running.reserve(runs.size());
   for (;;) {
-    std::vector<int> running;
+    running.clear();
     for (int l = 0; l < n; ++l) {
       if (lanes[static_cast<std::size_t>(l)]->loop.Running()) running.push_back(l);
     }

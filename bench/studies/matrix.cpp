@@ -237,10 +237,7 @@ std::vector<RunRecord> RunBlocks(const Config& config, std::vector<MatrixSpec> b
   // SimulateBatch takes share a batch (each run's result is the same in any batch), at most
   // batch::kLanes and no more than spreads them over `jobs` threads; every other run is a
   // batch of one through Simulate
-  struct Batch {
-    std::vector<std::size_t> runs;
-    bool lockstep = false;
-  };
+  using Batch = std::vector<std::size_t>;  // its runs; batched when lockstep[its first]
   std::vector<bool> lockstep(records.size(), false);
   std::size_t lockstep_runs = 0;
   for (const std::size_t i : to_run) {
@@ -251,14 +248,14 @@ std::vector<RunRecord> RunBlocks(const Config& config, std::vector<MatrixSpec> b
   const std::size_t lanes = std::clamp<std::size_t>((lockstep_runs + threads - 1) / threads, 1, batch::kLanes);
   std::vector<Batch> batches;
   for (const std::size_t i : to_run) {
-    if (lockstep[i] && !batches.empty() && batches.back().lockstep && batches.back().runs.size() < lanes) {
-      const std::size_t first = batches.back().runs[0];
+    if (lockstep[i] && !batches.empty() && lockstep[batches.back()[0]] && batches.back().size() < lanes) {
+      const std::size_t first = batches.back()[0];
       if (records[first].scenario == records[i].scenario && slots[first].config == slots[i].config) {
-        batches.back().runs.push_back(i);
+        batches.back().push_back(i);
         continue;
       }
     }
-    batches.push_back({{i}, lockstep[i]});
+    batches.push_back({i});
   }
 
   std::mutex progress_mutex;
@@ -266,15 +263,15 @@ std::vector<RunRecord> RunBlocks(const Config& config, std::vector<MatrixSpec> b
   const std::size_t total = kept + to_run.size();
   auto run_batch = [&](const Batch& b) {
     if (control.stop != nullptr && control.stop->load() != 0) {
-      for (const std::size_t i : b.runs) records[i].missing = true;
+      for (const std::size_t i : b) records[i].missing = true;
     } else {
-      const Config& run_config = *slots[b.runs[0]].config;
+      const Config& run_config = *slots[b[0]].config;
       const SimulationParams& sim = run_config.spec.sim;
       std::vector<RunSpec> specs;
       std::vector<std::unique_ptr<controllers::Controller>> laws;
       std::vector<BatchRun> runs;
-      specs.reserve(b.runs.size());
-      for (const std::size_t i : b.runs) {
+      specs.reserve(b.size());
+      for (const std::size_t i : b) {
         Road& road = *slots[i].road;
         std::call_once(road.made, [&] { road.profile = MakeRoad(*road.def, sim.duration_s, sim.dt_plant_s, road.seed); });
         specs.push_back(spec_of(i));
@@ -287,14 +284,14 @@ std::vector<RunRecord> RunBlocks(const Config& config, std::vector<MatrixSpec> b
       const auto start = std::chrono::steady_clock::now();
       std::vector<RunOutput> outputs;
       // a run alone is as fast through Simulate (and bitwise the same)
-      if (b.lockstep && runs.size() > 1) {
+      if (lockstep[b[0]] && runs.size() > 1) {
         outputs = SimulateBatch(runs, {}, control.stop);
       } else {
         outputs.push_back(Simulate(specs[0], *laws[0], *runs[0].road, runs[0].log, control.stop));
       }
       const auto stop = std::chrono::steady_clock::now();
-      for (std::size_t k = 0; k < b.runs.size(); ++k) {
-        RunRecord& r = records[b.runs[k]];
+      for (std::size_t k = 0; k < b.size(); ++k) {
+        RunRecord& r = records[b[k]];
         RunOutput& out = outputs[k];
         // interrupted mid-run: like a run that did not start
         if (out.stopped) {
@@ -307,17 +304,17 @@ std::vector<RunRecord> RunBlocks(const Config& config, std::vector<MatrixSpec> b
         r.metrics = ComputeRunMetrics(out, sim, specs[k].damper.phi_max_v, run_config.analysis, specs[k].end_stops);
         r.timing = out.timing;
         // a batch's runs share its wall time
-        r.wall_s = std::chrono::duration<double>(stop - start).count() / static_cast<double>(b.runs.size());
+        r.wall_s = std::chrono::duration<double>(stop - start).count() / static_cast<double>(b.size());
         r.series = std::move(out.series);
         {
           const std::lock_guard<std::mutex> lock(progress_mutex);
           ++done;
           if (progress) progress(done, total, r);
         }
-        if (!slots[b.runs[k]].block->keep_series) r.series = Series{};
+        if (!slots[b[k]].block->keep_series) r.series = Series{};
       }
     }
-    for (const std::size_t i : b.runs) {
+    for (const std::size_t i : b) {
       Road& road = *slots[i].road;
       if (--road.users == 0) road.profile.reset();
     }
