@@ -9,14 +9,15 @@ endif()
 
 # each folder, lowest first, with the project folders it may include besides itself
 set(layer_folders plant damper controllers scenarios analysis
-    bench/engine bench/report bench/studies bench/results bench/regression bench/cli)
+    bench/engine bench/realtime bench/report bench/studies bench/results bench/regression bench/cli)
 set(allowed_plant "")
 set(allowed_damper plant)
 set(allowed_controllers plant damper)
 set(allowed_scenarios plant damper analysis)
 set(allowed_analysis "")
 set(allowed_bench/engine plant damper controllers scenarios analysis)
-set(allowed_bench/report ${allowed_bench/engine} bench/engine)
+set(allowed_bench/realtime ${allowed_bench/engine} bench/engine)
+set(allowed_bench/report ${allowed_bench/realtime} bench/realtime)
 set(allowed_bench/studies ${allowed_bench/report} bench/report)
 set(allowed_bench/results ${allowed_bench/studies} bench/studies)
 set(allowed_bench/regression ${allowed_bench/results} bench/results)

@@ -2,7 +2,7 @@
 # the binary itself.
 add_library(seatbench_cli STATIC cli_main.cpp cli_common.cpp cli_study.cpp interrupt.cpp
   cmd_baseline.cpp cmd_calibrate.cpp cmd_compare.cpp cmd_damper.cpp cmd_history.cpp cmd_identify.cpp
-  cmd_list.cpp cmd_merge.cpp cmd_robust.cpp cmd_run.cpp cmd_tune.cpp)
+  cmd_list.cpp cmd_merge.cpp cmd_realtime.cpp cmd_robust.cpp cmd_run.cpp cmd_tune.cpp)
 add_library(seatbench::cli ALIAS seatbench_cli)
 target_link_libraries(seatbench_cli PUBLIC seatbench::bench_regression CLI11::CLI11
   PRIVATE seatbench_warnings seatbench_cold)

@@ -93,6 +93,8 @@ CliCommand AddMergeCommand(CLI::App& app);
 CliCommand AddCalibrateCommand(CLI::App& app);
 CliCommand AddTuneCommand(CLI::App& app);
 CliCommand AddRobustCommand(CLI::App& app);
+CliCommand AddRealtimeCommand(CLI::App& app);
+CliCommand AddPlantServerCommand(CLI::App& app);
 
 // options shared by the studies over one configuration (tune, robust): --params, --matrix
 // (scenario definitions), --layer, --duration (default 20 s), --seed, --jobs, --out

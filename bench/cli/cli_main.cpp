@@ -55,13 +55,16 @@ int Main(int argc, char** argv) {
       AddCalibrateCommand(app),
       AddTuneCommand(app),
       AddRobustCommand(app),
+      AddRealtimeCommand(app),
+      AddPlantServerCommand(app),
   };
 
   // controller plug-ins (include/seatbench_plugin.h) for the commands that run or list laws
   std::vector<std::string> plugins;
   for (const auto& c : commands) {
     const std::string name = c.app->get_name();
-    if (name == "run" || name == "reproduce" || name == "tune" || name == "robust" || name == "list") {
+    if (name == "run" || name == "reproduce" || name == "tune" || name == "robust" || name == "list" ||
+        name == "realtime") {
       c.app->add_option("--plugin", plugins,
                         "load the controller plug-in PATH.so (built against include/seatbench_plugin.h); its laws "
                         "are then registered controllers (repeat for several)")

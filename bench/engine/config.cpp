@@ -17,6 +17,19 @@ namespace seatbench::bench {
 using controllers::ReadParams;
 using controllers::WriteParamsWithProvenance;
 
+std::uint64_t Config::RoadSeed(std::string_view scenario, int rep) const {
+  return scenarios::DeriveSeed(seed, scenario, static_cast<std::uint64_t>(rep));
+}
+
+RunSpec RunSpecFor(const RunSpec& spec, controllers::ActuationLayer layer, std::uint64_t base_seed,
+                   std::uint64_t road_seed) {
+  RunSpec run = spec;
+  run.actuation.layer = layer;
+  run.hil_damper_seed = scenarios::DeriveSeed(base_seed, "hil_damper", 0);
+  run.sensor_seed = scenarios::DeriveSeed(road_seed, "force_sensor", 0);
+  return run;
+}
+
 const ScenarioDef& Config::Scenario(std::string_view name) const {
   std::string known;
   for (const auto& s : scenarios) {

@@ -54,7 +54,15 @@ struct Config {
   Json ControllerParams(std::string_view label) const;
   // the controller of that label built with its overrides; throws listing the known ones
   std::unique_ptr<controllers::Controller> MakeController(std::string_view label) const;
+  // the road seed of a scenario instance (repetition `rep` of a matrix with this base seed)
+  std::uint64_t RoadSeed(std::string_view scenario, int rep) const;
 };
+
+// a run's spec: `spec` under `layer` on the road instance seeded `road_seed`, with one physical
+// bench damper for every run of a job (seeded by its base seed) and the bench's sensor noise
+// per road instance
+RunSpec RunSpecFor(const RunSpec& spec, controllers::ActuationLayer layer, std::uint64_t base_seed,
+                   std::uint64_t road_seed);
 
 // strict: unknown keys, wrong types and out-of-range values throw std::invalid_argument
 // naming the JSON path ("$.plant.m_s_kg: ..."; `root` is the path of `j`); every field `j`

@@ -279,6 +279,9 @@ class RunLoop {
     if (going && stop_ != nullptr && stop_->load() != 0) out_.stopped = true;
     return going && !out_.stopped;
   }
+  bool diverged() const noexcept { return out_.status == RunStatus::kDiverged; }
+  // the log so far (samples 0 … k − 1 written)
+  const Series& series() const noexcept { return out_.series; }
   // RK4 steps taken so far (a plant step split into parts counts each part)
   void CountRk4Steps(std::int64_t n) noexcept { out_.rk4_steps += n; }
   // the states the period's integration advances

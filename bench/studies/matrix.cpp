@@ -189,7 +189,7 @@ std::vector<RunRecord> RunBlocks(const Config& config, std::vector<MatrixSpec> b
                                           int group_index) {
       Road& road = roads[{scenario_name, rep}];
       road.def = &def;
-      road.seed = scenarios::DeriveSeed(config.seed, scenario_name, static_cast<std::uint64_t>(rep));
+      road.seed = config.RoadSeed(scenario_name, rep);
       for (const auto layer : spec.layers) {
         const std::size_t first = records.size();
         for (const auto& controller_name : spec.controllers) {
@@ -226,12 +226,7 @@ std::vector<RunRecord> RunBlocks(const Config& config, std::vector<MatrixSpec> b
 
   // run i's spec: its block's parameters under its layer, with its seeds
   auto spec_of = [&](std::size_t i) {
-    RunSpec run_spec = slots[i].config->spec;
-    run_spec.actuation.layer = records[i].layer;
-    // one physical bench damper for every run; sensor noise per road instance
-    run_spec.hil_damper_seed = scenarios::DeriveSeed(config.seed, "hil_damper", 0);
-    run_spec.sensor_seed = scenarios::DeriveSeed(slots[i].road->seed, "force_sensor", 0);
-    return run_spec;
+    return RunSpecFor(slots[i].config->spec, records[i].layer, config.seed, slots[i].road->seed);
   };
   // the runs in batches: consecutive runs of one scenario under one block's parameters that
   // SimulateBatch takes share a batch (each run's result is the same in any batch), at most

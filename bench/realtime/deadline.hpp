@@ -1,0 +1,55 @@
+#pragma once
+// Deadline statistics of a paced loop, read the way cyclictest reports them. Each cycle k
+// has a release time r_k = start + k·period and four stamps on CLOCK_MONOTONIC:
+//   wake-up latency  woke − r_k        (the scheduler's and the timer's delay)
+//   compute          ready − woke      (observation → law → gate, inverse → command ready;
+//                                       with an external plant, also the wait for its datagram)
+//   response         ready − r_k       (latency + compute: the command's age at the deadline)
+//   cycle            end − r_k         (all the cycle's work: the simulated plant, the log)
+// A cycle misses its deadline when its response exceeds the period (the command is not
+// ready before the next release); it overruns when its cycle exceeds the period (the next
+// cycle starts late).
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "controllers/param_json.hpp"
+
+namespace seatbench::bench {
+
+struct CycleStamps {
+  std::int64_t release_ns = 0;
+  std::int64_t woke_ns = 0;
+  std::int64_t ready_ns = 0;
+  std::int64_t end_ns = 0;
+};
+
+// mean, median, 99th and 99.9th percentiles and maximum, in seconds
+struct Spread {
+  double mean_s = 0.0;
+  double p50_s = 0.0;
+  double p99_s = 0.0;
+  double p999_s = 0.0;
+  double max_s = 0.0;
+  controllers::Json ToJson() const;  // in µs
+};
+Spread ComputeSpread(std::vector<std::int64_t> durations_ns);
+
+struct DeadlineStats {
+  double period_s = 0.0;
+  std::int64_t cycles = 0;
+  double mean_period_s = 0.0;  // (last wake − first wake) / (cycles − 1)
+  Spread wake_latency, compute, response, cycle;
+  std::int64_t misses = 0;            // response > period
+  std::int64_t longest_miss_run = 0;  // consecutive misses
+  std::int64_t overruns = 0;          // cycle > period
+  // response times in bins of histogram_bin_us from 0; the last bin counts everything at or
+  // beyond its lower edge (twice the period)
+  double histogram_bin_us = 1.0;
+  std::vector<std::int64_t> histogram;
+  controllers::Json ToJson() const;
+};
+
+DeadlineStats ComputeDeadlineStats(std::span<const CycleStamps> cycles, std::int64_t period_ns);
+
+}  // namespace seatbench::bench
