@@ -71,7 +71,7 @@ RealtimeOutput InProcess(const RunSpec& spec, controllers::Controller& controlle
     detail::RunLoop loop(spec, &controller, road, actuator, path, log, o.stop);
     Decision held;
     bool first = true;
-    const auto stamps = Pace(o, spec.sim.ControlSteps(), [&](CycleStamps& s) {
+    out.cycles = Pace(o, spec.sim.ControlSteps(), [&](CycleStamps& s) {
       if (!loop.Running()) return false;
       loop.Observe();
       Decision d = loop.Decide();
@@ -90,7 +90,7 @@ RealtimeOutput InProcess(const RunSpec& spec, controllers::Controller& controlle
       return true;
     });
     out.run = loop.Finish();
-    out.deadlines = ComputeDeadlineStats(stamps, o.period_ns);
+    out.deadlines = ComputeDeadlineStats(out.cycles, o.period_ns);
   });
   return out;
 }
@@ -244,7 +244,7 @@ RealtimeOutput External(const RunSpec& spec, controllers::Controller& controller
   for (auto* v : {&step_ns, &cycle_ns, &round_trip}) v->reserve(static_cast<std::size_t>(steps));
   std::optional<link::Measurement> final;
   std::uint32_t last_seq = 0;
-  const auto stamps = Pace(o, steps, [&](CycleStamps& s) {
+  out.cycles = Pace(o, steps, [&](CycleStamps& s) {
     if (o.stop != nullptr && o.stop->load() != 0) {
       plant.Stop(last_seq);
       out.run.stopped = true;
@@ -307,7 +307,7 @@ RealtimeOutput External(const RunSpec& spec, controllers::Controller& controller
   }
   stats.commands_missed_by_plant = plant.commands_missed();
   stats.round_trip = ComputeSpread(std::move(round_trip));
-  out.deadlines = ComputeDeadlineStats(stamps, o.period_ns);
+  out.deadlines = ComputeDeadlineStats(out.cycles, o.period_ns);
   out.link = stats;
   return out;
 }

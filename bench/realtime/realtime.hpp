@@ -46,6 +46,7 @@ struct RealtimeOutput {
   RunOutput run;  // as Simulate's: series, status, timing (timing.wall_s is the paced run's)
   RtGrant grant;
   DeadlineStats deadlines;
+  std::vector<CycleStamps> cycles;  // each cycle's stamps (in-process: cycle k is sample k)
   std::int64_t held_commands = 0;  // in-process plant: cycles whose late command the plant did not get
   std::optional<LinkStats> link;   // external plant
 };

@@ -20,3 +20,6 @@ seatbench_test_suite(bench/regression CLI
 seatbench_test_suite(bench/cli CLI
   SOURCES cli/bad_input_test.cpp cli/cli_test.cpp
   LIBS seatbench_root)
+seatbench_test_suite(bench/realtime CLI
+  SOURCES realtime/protocol_test.cpp realtime/realtime_test.cpp
+  LIBS seatbench::bench_realtime)
