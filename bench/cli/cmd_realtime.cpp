@@ -79,12 +79,6 @@ std::int64_t ParsePeriod(const std::string& text) {
   return static_cast<std::int64_t>(std::llround(v * scale));
 }
 
-std::vector<std::uint32_t> ParseSeqs(const std::vector<std::uint64_t>& v) {
-  std::vector<std::uint32_t> out;
-  for (const auto x : v) out.push_back(static_cast<std::uint32_t>(x));
-  return out;
-}
-
 }  // namespace
 
 CliCommand AddRealtimeCommand(CLI::App& app) {
@@ -193,7 +187,7 @@ CliCommand AddPlantServerCommand(CLI::App& app) {
     double timeout_periods = 3.0;
     double idle_timeout_s = 1.0;
     int sessions = 0;
-    std::vector<std::uint64_t> drop_commands, drop_measurements;
+    std::vector<std::uint32_t> drop_commands, drop_measurements;
   };
   auto st = std::make_shared<State>();
   CLI::App* cmd = app.add_subcommand(
@@ -227,8 +221,8 @@ CliCommand AddPlantServerCommand(CLI::App& app) {
             o.timeout_periods = st->timeout_periods;
             o.idle_timeout_s = st->idle_timeout_s;
             o.sessions = st->sessions;
-            o.drop_commands = ParseSeqs(st->drop_commands);
-            o.drop_measurements = ParseSeqs(st->drop_measurements);
+            o.drop_commands = st->drop_commands;
+            o.drop_measurements = st->drop_measurements;
             o.stop = &InstallInterruptHandler();
             o.on_listening = [&](int port) {
               std::cerr << "plant-server: listening on udp://" << o.listen.host << ":" << port << " (" << st->plant.scenario

@@ -80,7 +80,6 @@ std::string RealtimeReportHtml(const RealtimeRunInfo& info, const RealtimeOutput
                                const std::string& gnuplot, std::string& note) {
   const DeadlineStats& d = out.deadlines;
   std::ostringstream body;
-  body << "<h1>Real-time run: " << HtmlEscape(info.controller) << " on " << HtmlEscape(info.scenario) << "</h1>\n";
   body << "<pre>" << HtmlEscape(RealtimeHeadline(info, out, metrics)) << "</pre>\n";
   // the histogram on a log scale, the period (the budget) as a line
   std::ostringstream data;

@@ -196,16 +196,16 @@ TEST_CASE("a loop closed through plant-server over loopback is the simulated run
 TEST_CASE("a lost command is counted by the plant, which holds the last one") {
   const Plant p = MakePlant(0.3);
   PlantServerOptions so;
-  so.timeout_periods = 20.0;
+  so.timeout_periods = 200.0;  // 0.2 s: only the dropped command is ever that late
   so.drop_commands = {100};
   Server server(p, so);
   RampLaw law;
   const RealtimeOutput rt = RunRealtime(p.spec, law, p.road, External(server.bound));
   const std::vector<PlantSession> s = server.sessions.get();
   REQUIRE(s.size() == 1);
-  CHECK(s[0].commands_missed >= 1);
+  CHECK(s[0].commands_missed == 1);
   REQUIRE(rt.link);
-  CHECK(rt.link->commands_missed_by_plant == s[0].commands_missed);
+  CHECK(rt.link->commands_missed_by_plant == 1);
   const auto& v = rt.run.series.voltage_v;
   REQUIRE(v.size() == 300);
   CHECK(v[99] == 0.99);
@@ -219,7 +219,7 @@ TEST_CASE("a lost command is counted by the plant, which holds the last one") {
 TEST_CASE("a lost measurement leaves a starved cycle, a held command and one row filled") {
   const Plant p = MakePlant(0.3);
   PlantServerOptions so;
-  so.timeout_periods = 5.0;
+  so.timeout_periods = 200.0;
   so.drop_measurements = {50};
   Server server(p, so);
   RampLaw law;
@@ -228,7 +228,7 @@ TEST_CASE("a lost measurement leaves a starved cycle, a held command and one row
   REQUIRE(rt.link);
   CHECK(rt.link->rows_filled == 1);  // row 49 travelled with measurement 50
   CHECK(rt.link->starved_cycles >= 1);
-  CHECK(s[0].commands_missed >= 1);  // no command 50: the plant held 49's
+  CHECK(s[0].commands_missed == 1);  // no command 50: the plant held 49's
   const auto& v = rt.run.series.voltage_v;
   CHECK(v[49] == v[48]);  // filled from the row before
   CHECK(v[50] == 0.49);   // the plant held command 49
