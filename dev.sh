@@ -28,7 +28,7 @@ PACKAGES=(cmake g++ make ninja-build pkg-config libeigen3-dev nlohmann-json3-dev
           pybind11-dev python3-dev python3-numpy python3-pandas python3-pytest)
 # the sanitizer, clang-tidy and libFuzzer stages also need clang 14 and its runtimes
 CI_PACKAGES=(clang-14 clang-tidy-14 libclang-rt-14-dev)
-FUZZ_TARGETS=(params_json matrix_json tolerances_json damper_json rig_csv road_csv)
+FUZZ_TARGETS=(params_json matrix_json tolerances_json damper_json rig_csv road_csv link_datagram)
 
 deps() {
   local missing=()

@@ -184,6 +184,7 @@ LatencyStats ComputeLatencyStats(std::vector<std::int64_t> d) {
   };
   st.p50_s = quantile(0.5);
   st.p99_s = quantile(0.99);
+  st.p999_s = quantile(0.999);
   st.max_s = static_cast<double>(*std::max_element(d.begin(), d.end())) * 1e-9;
   return st;
 }

@@ -172,6 +172,8 @@ struct LatencyStats {
   double p50_s = 0.0;
   double p99_s = 0.0;
   double max_s = 0.0;
+  // the 99.9th percentile, for the real-time loop's deadlines (a run's results keep the four above)
+  double p999_s = 0.0;
 };
 
 // the cost of a run, measured with steady_clock into buffers allocated before the loop
@@ -182,7 +184,7 @@ struct RunTiming {
   double realtime_factor = 0.0;  // simulated seconds per wall-clock second
 };
 
-// mean, median, 99th percentile and maximum of durations in nanoseconds
+// mean, median, 99th and 99.9th percentiles and maximum of durations in nanoseconds
 LatencyStats ComputeLatencyStats(std::vector<std::int64_t> durations_ns);
 
 struct RunOutput {

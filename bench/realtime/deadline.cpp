@@ -5,26 +5,9 @@
 
 namespace seatbench::bench {
 
-controllers::Json Spread::ToJson() const {
-  return {{"mean_us", mean_s * 1e6}, {"p50_us", p50_s * 1e6}, {"p99_us", p99_s * 1e6},
-          {"p999_us", p999_s * 1e6}, {"max_us", max_s * 1e6}};
-}
-
-Spread ComputeSpread(std::vector<std::int64_t> d) {
-  Spread s;
-  if (d.empty()) return s;
-  std::sort(d.begin(), d.end());
-  double sum = 0.0;
-  for (const auto v : d) sum += static_cast<double>(v);
-  const auto at = [&](double q) {
-    return static_cast<double>(d[static_cast<std::size_t>(std::floor(q * static_cast<double>(d.size() - 1)))]) * 1e-9;
-  };
-  s.mean_s = sum / static_cast<double>(d.size()) * 1e-9;
-  s.p50_s = at(0.5);
-  s.p99_s = at(0.99);
-  s.p999_s = at(0.999);
-  s.max_s = static_cast<double>(d.back()) * 1e-9;
-  return s;
+controllers::Json LatencyJsonUs(const LatencyStats& s) {
+  return {{"mean_us", s.mean_s * 1e6}, {"p50_us", s.p50_s * 1e6}, {"p99_us", s.p99_s * 1e6},
+          {"p999_us", s.p999_s * 1e6}, {"max_us", s.max_s * 1e6}};
 }
 
 DeadlineStats ComputeDeadlineStats(std::span<const CycleStamps> cycles, std::int64_t period_ns) {
@@ -54,10 +37,10 @@ DeadlineStats ComputeDeadlineStats(std::span<const CycleStamps> cycles, std::int
     st.mean_period_s = static_cast<double>(cycles.back().woke_ns - cycles.front().woke_ns) * 1e-9 /
                        static_cast<double>(cycles.size() - 1);
   }
-  st.wake_latency = ComputeSpread(std::move(latency));
-  st.compute = ComputeSpread(std::move(compute));
-  st.response = ComputeSpread(std::move(response));
-  st.cycle = ComputeSpread(std::move(cycle));
+  st.wake_latency = ComputeLatencyStats(std::move(latency));
+  st.compute = ComputeLatencyStats(std::move(compute));
+  st.response = ComputeLatencyStats(std::move(response));
+  st.cycle = ComputeLatencyStats(std::move(cycle));
   return st;
 }
 
@@ -71,10 +54,10 @@ controllers::Json DeadlineStats::ToJson() const {
           {"misses", misses},
           {"longest_miss_run", longest_miss_run},
           {"overruns", overruns},
-          {"wake_latency", wake_latency.ToJson()},
-          {"compute", compute.ToJson()},
-          {"response", response.ToJson()},
-          {"cycle", cycle.ToJson()},
+          {"wake_latency", LatencyJsonUs(wake_latency)},
+          {"compute", LatencyJsonUs(compute)},
+          {"response", LatencyJsonUs(response)},
+          {"cycle", LatencyJsonUs(cycle)},
           {"response_histogram",
            {{"bin_us", histogram_bin_us},
             {"last_bin_from_us", static_cast<double>(histogram.empty() ? 0 : histogram.size() - 1) * histogram_bin_us},

@@ -13,6 +13,7 @@
 #include <span>
 #include <vector>
 
+#include "bench/engine/simulation.hpp"
 #include "controllers/param_json.hpp"
 
 namespace seatbench::bench {
@@ -24,22 +25,14 @@ struct CycleStamps {
   std::int64_t end_ns = 0;
 };
 
-// mean, median, 99th and 99.9th percentiles and maximum, in seconds
-struct Spread {
-  double mean_s = 0.0;
-  double p50_s = 0.0;
-  double p99_s = 0.0;
-  double p999_s = 0.0;
-  double max_s = 0.0;
-  controllers::Json ToJson() const;  // in µs
-};
-Spread ComputeSpread(std::vector<std::int64_t> durations_ns);
+// mean, p50, p99, p99.9 and max in µs ("mean_us", ...)
+controllers::Json LatencyJsonUs(const LatencyStats& s);
 
 struct DeadlineStats {
   double period_s = 0.0;
   std::int64_t cycles = 0;
   double mean_period_s = 0.0;  // (last wake − first wake) / (cycles − 1)
-  Spread wake_latency, compute, response, cycle;
+  LatencyStats wake_latency, compute, response, cycle;
   std::int64_t misses = 0;            // response > period
   std::int64_t longest_miss_run = 0;  // consecutive misses
   std::int64_t overruns = 0;          // cycle > period

@@ -17,7 +17,7 @@ controllers::Json LinkStats::ToJson() const {
           {"stale_datagrams", stale_datagrams},
           {"rows_filled", rows_filled},
           {"commands_missed_by_plant", commands_missed_by_plant},
-          {"round_trip", round_trip.ToJson()}};
+          {"round_trip", LatencyJsonUs(round_trip)}};
 }
 
 namespace {
@@ -306,7 +306,7 @@ RealtimeOutput External(const RunSpec& spec, controllers::Controller& controller
     out.run.stopped = true;
   }
   stats.commands_missed_by_plant = plant.commands_missed();
-  stats.round_trip = ComputeSpread(std::move(round_trip));
+  stats.round_trip = ComputeLatencyStats(std::move(round_trip));
   out.deadlines = ComputeDeadlineStats(out.cycles, o.period_ns);
   out.link = stats;
   return out;

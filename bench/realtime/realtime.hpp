@@ -38,7 +38,7 @@ struct LinkStats {
   std::int64_t stale_datagrams = 0;  // measurements older than the newest one (late or reordered)
   std::int64_t rows_filled = 0;      // samples whose measurement never came: their row holds the one before
   std::int64_t commands_missed_by_plant = 0;  // commands the plant did not have in time (it held the last)
-  Spread round_trip;                 // command sent → the plant's next measurement read
+  LatencyStats round_trip;                 // command sent → the plant's next measurement read
   controllers::Json ToJson() const;
 };
 

@@ -42,7 +42,7 @@ std::string RealtimeHeadline(const RealtimeRunInfo& info, const RealtimeOutput& 
   s << "\n";
   TextTable t;
   t.header = {"  (µs)", "mean", "p50", "p99", "p99.9", "max"};
-  const auto row = [&](const char* name, const Spread& x) {
+  const auto row = [&](const char* name, const LatencyStats& x) {
     t.rows.push_back({std::string("  ") + name, Us(x.mean_s), Us(x.p50_s), Us(x.p99_s), Us(x.p999_s), Us(x.max_s)});
   };
   row("wake-up latency", d.wake_latency);
