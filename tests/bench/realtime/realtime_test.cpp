@@ -248,6 +248,28 @@ TEST_CASE("a hello the plant's run does not match is rejected with both sides' f
   CHECK(server.sessions.get().size() == 1);
 }
 
+TEST_CASE("plant-server stops on a malformed command, naming the field") {
+  const Plant p = MakePlant(0.3);
+  PlantServerOptions so;
+  so.timeout_periods = 1e4;
+  Server server(p, so);
+  link::UdpSocket controller;
+  controller.Bind({"127.0.0.1", 0});
+  controller.SetPeer(link::Endpoint{"127.0.0.1", server.bound});
+  link::Buffer b{};
+  REQUIRE(controller.Send({b.data(), link::Encode(link::Hello{p.spec.sim.dt_ctrl_s, 300, 1000}, b)}));
+  link::RxBuffer rx{};
+  const auto m0 = controller.Receive(rx, MonotonicNs() + 5'000'000'000);
+  REQUIRE(m0);
+  REQUIRE(link::Check({rx.data(), m0->bytes}) == link::Type::kMeasurement);
+  link::Command c;
+  c.seq = 0;
+  const std::size_t n = link::Encode(c, b);
+  b[16] = 3;  // drives_damper 3
+  REQUIRE(controller.Send({b.data(), n}));
+  CHECK_THROWS_WITH(server.sessions.get(), Catch::Contains("command datagram 0: field 'drives_damper' is 3 (0 or 1)"));
+}
+
 TEST_CASE("refused real-time privileges are said, once each, and the loop runs at normal priority") {
   int fds[2];
   REQUIRE(pipe(fds) == 0);
@@ -323,9 +345,7 @@ TEST_CASE("a malformed datagram from the plant stops seatbench realtime with exi
   // answer the hello with a measurement of another protocol version
   auto peer = std::async(std::launch::async, [&fake] {
     link::RxBuffer rx{};
-    const auto r = fake.Receive(rx, std::chrono::duration_cast<std::chrono::nanoseconds>(
-                                        std::chrono::steady_clock::now().time_since_epoch()).count() +
-                                        5'000'000'000);
+    const auto r = fake.Receive(rx, MonotonicNs() + 5'000'000'000);
     if (!r) return false;
     fake.SetPeer(r->from);
     link::Buffer b{};
