@@ -6,12 +6,11 @@
 
 #include "bench/cli/cli.hpp"
 #include "bench/cli/interrupt.hpp"
-#include "bench/engine/build_info.hpp"
+#include "bench/engine/preset.hpp"
 #include "bench/report/realtime_report.hpp"
 #include "bench/report/text_table.hpp"
 #include "bench/results/atomic_output.hpp"
 #include "bench/results/results_io.hpp"
-#include "scenarios/rng.hpp"
 
 namespace seatbench::bench {
 
@@ -27,7 +26,8 @@ struct PlantOptions {
 
 void AddPlantOptions(CLI::App& cmd, PlantOptions& o) {
   o.settings.duration_s = 10.0;
-  cmd.add_option("--preset", o.settings.preset, "parameter preset applied before --params (seatbench list presets)");
+  cmd.add_option("--preset", o.settings.preset,
+                 "parameter preset applied before --params: " + PresetNames() + ", or a preset file (.json)");
   cmd.add_option("--params", o.settings.params_file, "JSON parameter file over the embedded defaults")
       ->check(CLI::ExistingFile);
   cmd.add_option("--scenario", o.scenario, "the excitation (seatbench list scenarios); a random one's road is "
