@@ -43,20 +43,15 @@ void AddPlantOptions(CLI::App& cmd, PlantOptions& o) {
 
 struct PlantSetup {
   Config config;
-  RunSpec spec;
-  scenarios::RoadProfile road;
   controllers::ActuationLayer layer{};
+  ScenarioRun run;
 };
 
 PlantSetup MakePlant(const PlantOptions& o) {
   PlantSetup p;
   p.config = ApplyJobSettings(Config{}, o.settings);
   p.layer = ParseLayers({o.layer}).front();
-  const ScenarioDef& def = p.config.Scenario(o.scenario);
-  const std::uint64_t seed = p.config.RoadSeed(o.scenario, 0);
-  p.spec = RunSpecFor(p.config.spec, p.layer, p.config.seed, seed);
-  p.spec.Validate();
-  p.road = MakeRoad(def, p.spec.sim.duration_s, p.spec.sim.dt_plant_s, seed);
+  p.run = MakeScenarioRun(p.config, o.scenario, p.layer);
   return p;
 }
 
@@ -123,20 +118,21 @@ CliCommand AddRealtimeCommand(CLI::App& app) {
             PlantSetup p = MakePlant(st->plant);
             CheckResultsDirReplaceable(st->out_dir);
             RealtimeOptions o;
-            o.period_ns = st->period.empty() ? static_cast<std::int64_t>(std::llround(p.spec.sim.dt_ctrl_s * 1e9))
+            o.period_ns = st->period.empty() ? static_cast<std::int64_t>(std::llround(p.run.spec.sim.dt_ctrl_s * 1e9))
                                              : ParsePeriod(st->period);
             o.rt = {!st->no_mlock, st->priority, st->cpu};
             if (!st->plant_endpoint.empty()) o.plant = link::ParseEndpoint(st->plant_endpoint, "--plant");
             o.link_timeout_s = st->link_timeout_s;
+            o.plant_id = p.run.fingerprint;
             o.stop = &InstallInterruptHandler();
-            const double total_s = p.spec.sim.duration_s;
+            const double total_s = p.run.spec.sim.duration_s;
             o.progress = [&](std::int64_t done, std::int64_t) {
               std::cerr << "realtime: " << FormatNumber(static_cast<double>(done) * static_cast<double>(o.period_ns) * 1e-9, 4)
-                        << " s of about " << FormatNumber(total_s * static_cast<double>(o.period_ns) * 1e-9 / p.spec.sim.dt_ctrl_s, 4)
+                        << " s of about " << FormatNumber(total_s * static_cast<double>(o.period_ns) * 1e-9 / p.run.spec.sim.dt_ctrl_s, 4)
                         << " s\n";
             };
             const auto law = p.config.MakeController(st->controller);
-            const RealtimeOutput out = RunRealtime(p.spec, *law, p.road, o, SeriesLog::kAll);
+            const RealtimeOutput out = RunRealtime(p.run.spec, *law, p.run.road, o, SeriesLog::kAll);
             for (const std::string& r : out.grant.refusals) std::cerr << "note: " << r << "\n";
             if (out.run.stopped) {
               std::cerr << "interrupted after " << out.run.series.size() << " samples; nothing written\n";
@@ -146,15 +142,15 @@ CliCommand AddRealtimeCommand(CLI::App& app) {
             record.controller = st->controller;
             record.scenario = st->plant.scenario;
             record.layer = p.layer;
-            record.seed = p.config.RoadSeed(st->plant.scenario, 0);
+            record.seed = p.run.road_seed;
             record.status = out.run.status;
             record.message = out.run.message;
             record.failure = out.run.failure;
-            record.metrics = ComputeRunMetrics(out.run, p.spec.sim, p.spec.damper.phi_max_v, p.config.analysis, p.spec.end_stops);
+            record.metrics = ComputeRunMetrics(out.run, p.run.spec.sim, p.run.spec.damper.phi_max_v, p.config.analysis, p.run.spec.end_stops);
             record.timing = out.run.timing;
             record.wall_s = out.run.timing.wall_s;
             RealtimeRunInfo info{st->controller, st->plant.scenario, st->plant.layer,
-                                 o.plant ? "udp://" + o.plant->Text() : "this process", p.spec.sim.duration_s};
+                                 o.plant ? "udp://" + o.plant->Text() : "this process", p.run.spec.sim.duration_s};
             Json doc = RunJson(record, DescribeConfig(p.config, {st->controller}, {st->plant.scenario}));
             Json rt = {{"plant", o.plant ? "udp://" + o.plant->Text() : "in_process"},
                        {"scheduling", out.grant.ToJson()},
@@ -220,16 +216,17 @@ CliCommand AddPlantServerCommand(CLI::App& app) {
             o.listen = link::ParseEndpoint(st->listen, "--listen");
             o.timeout_periods = st->timeout_periods;
             o.idle_timeout_s = st->idle_timeout_s;
+            o.plant_id = p.run.fingerprint;
             o.sessions = st->sessions;
             o.drop_commands = st->drop_commands;
             o.drop_measurements = st->drop_measurements;
             o.stop = &InstallInterruptHandler();
             o.on_listening = [&](int port) {
               std::cerr << "plant-server: listening on udp://" << o.listen.host << ":" << port << " (" << st->plant.scenario
-                        << ", " << st->plant.layer << ", " << FormatNumber(p.spec.sim.duration_s, 6) << " s)" << std::endl;
+                        << ", " << st->plant.layer << ", " << FormatNumber(p.run.spec.sim.duration_s, 6) << " s)" << std::endl;
             };
             o.log = [](const std::string& line) { std::cerr << "plant-server: " << line << std::endl; };
-            RunPlantServer(p.spec, p.road, o);
+            RunPlantServer(p.run.spec, p.run.road, o);
             return 0;
           }};
 }

@@ -290,4 +290,32 @@ Json DescribeConfig(const Config& config, const std::vector<std::string>& contro
   return out;
 }
 
+ScenarioRun MakeScenarioRun(const Config& config, const std::string& scenario, controllers::ActuationLayer layer,
+                            int rep) {
+  ScenarioRun r;
+  const ScenarioDef& def = config.Scenario(scenario);
+  r.road_seed = config.RoadSeed(scenario, rep);
+  r.spec = RunSpecFor(config.spec, layer, config.seed, r.road_seed);
+  r.spec.Validate();
+  r.road = MakeRoad(def, r.spec.sim.duration_s, r.spec.sim.dt_plant_s, r.road_seed);
+  // the values, not where they came from (one end may name a parameter file by another path)
+  Json described = DescribeConfig(config, {}, {scenario});
+  const auto drop_sources = [](auto& self, Json& j) -> void {
+    if (j.is_object()) j.erase("source");
+    if (j.is_structured()) {
+      for (auto& v : j) self(self, v);
+    }
+  };
+  drop_sources(drop_sources, described);
+  const std::string text =
+      described.dump() + "|" + std::string(plant::EnumToString(layer)) + "|" + std::to_string(r.road_seed);
+  std::uint64_t h = 14695981039346656037ULL;
+  for (const unsigned char ch : text) {
+    h ^= ch;
+    h *= 1099511628211ULL;
+  }
+  r.fingerprint = h;
+  return r;
+}
+
 }  // namespace seatbench::bench

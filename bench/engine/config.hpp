@@ -92,4 +92,18 @@ Json ParseJsonText(const std::string& text, const std::string& source);
 Json DescribeConfig(const Config& config, const std::vector<std::string>& controllers,
                     const std::vector<std::string>& scenarios);
 
+// one run of a scenario on its own (the real-time loop, the plant server, benchmarks): the
+// spec under `layer` and the road of repetition `rep`, seeded as in a matrix with the config's
+// base seed; throws std::invalid_argument for an unknown scenario or a spec that is not one
+struct ScenarioRun {
+  RunSpec spec;
+  scenarios::RoadProfile road;
+  std::uint64_t road_seed = 0;
+  // FNV-1a of the resolved parameters (no controller), the scenario, layer and road seed: two
+  // processes that print the same fingerprint simulate the same plant
+  std::uint64_t fingerprint = 0;
+};
+ScenarioRun MakeScenarioRun(const Config& config, const std::string& scenario, controllers::ActuationLayer layer,
+                            int rep = 0);
+
 }  // namespace seatbench::bench

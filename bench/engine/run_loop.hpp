@@ -234,6 +234,56 @@ inline Decision Decide(controllers::Controller& controller, controllers::Actuato
           std::chrono::duration_cast<std::chrono::nanoseconds>(t1 - t0).count()};
 }
 
+// a run stopped as diverged at time t with plant state z (the divergence bound it passed, or a
+// non-finite state)
+inline void MarkDiverged(RunOutput& out, double t, const plant::State& z, double bound) {
+  out.status = RunStatus::kDiverged;
+  out.failure.time_s = t;
+  for (std::size_t i = 0; i < out.failure.state.size(); ++i) out.failure.state[i] = z[static_cast<int>(i)];
+  std::ostringstream msg;
+  msg << "diverged at t = " << t << " s (a state non-finite or beyond simulation.divergence_bound_si = " << bound
+      << "): state [z_s, zs_dot, z_v, zv_dot, z_t, zt_dot] = [" << z.transpose() << "]";
+  out.message = msg.str();
+}
+
+// the end of a run's output: `samples` kept of its log, its wall time and realtime factor, the
+// latency of the law's steps and of the control cycles, the inverse model's counts
+inline void FinishOutput(RunOutput& out, double wall_s, std::int64_t samples, double dt_ctrl_s,
+                         std::vector<std::int64_t> step_ns, std::vector<std::int64_t> cycle_ns,
+                         const controllers::Actuator& actuator) {
+  out.timing.wall_s = wall_s;
+  out.timing.realtime_factor = wall_s > 0.0 ? static_cast<double>(samples) * dt_ctrl_s / wall_s : 0.0;
+  out.series.Truncate(static_cast<std::size_t>(samples));
+  out.timing.controller_step = ComputeLatencyStats(std::move(step_ns));
+  out.timing.control_cycle = ComputeLatencyStats(std::move(cycle_ns));
+  out.inverse_calls = actuator.inverse().call_count();
+  out.inverse_fallbacks = actuator.inverse().fallback_count();
+}
+
+// the command a plant holds over a period: a fresh one when it came in time, else the last one
+// (counted). `initial` is what it holds before any command.
+class CommandHold {
+ public:
+  explicit CommandHold(const Decision& initial) : last_(initial) {}
+  // the decision for this period: *fresh, or (null: none came in time) the last one, timed as
+  // `timing` says (the law's step that came too late is still its step)
+  Decision Next(const Decision* fresh, std::int64_t step_ns = -1) {
+    if (fresh != nullptr) {
+      last_ = *fresh;
+    } else {
+      ++held_;
+    }
+    Decision d = last_;
+    d.step_ns = step_ns;
+    return d;
+  }
+  std::int64_t held() const noexcept { return held_; }
+
+ private:
+  Decision last_;
+  std::int64_t held_ = 0;
+};
+
 // one run's loop, one control period at a time, for either actuation path: Sample() at the
 // control instant (observation, law, actuation, log), the plant and the reference over the
 // period (Integrate() here, one plant step after another; or SimulateBatch's kernel for
@@ -407,28 +457,15 @@ class RunLoop {
     seat_accel_prev_ = seat_accel_;
     ++k_;
     if (!x_.allFinite() || !zr_.allFinite() || x_.cwiseAbs().maxCoeff() > sim_.divergence_bound_si) {
-      out_.status = RunStatus::kDiverged;
-      out_.failure.time_s = static_cast<double>(k_) * sim_.dt_ctrl_s;
-      for (std::size_t i = 0; i < out_.failure.state.size(); ++i) out_.failure.state[i] = x_[static_cast<int>(i)];
-      std::ostringstream msg;
-      msg << "diverged at t = " << out_.failure.time_s << " s (a state non-finite or beyond simulation."
-          << "divergence_bound_si = " << sim_.divergence_bound_si << "): state [z_s, zs_dot, z_v, zv_dot, z_t, zt_dot] = ["
-          << x_.template head<6>().transpose() << "]";
-      out_.message = msg.str();
+      MarkDiverged(out_, static_cast<double>(k_) * sim_.dt_ctrl_s, x_.template head<6>(), sim_.divergence_bound_si);
     }
   }
 
   RunOutput Finish() {
-    out_.timing.wall_s = std::chrono::duration<double>(Clock::now() - loop_start_).count();
-    out_.timing.realtime_factor =
-        out_.timing.wall_s > 0.0 ? static_cast<double>(done_) * sim_.dt_ctrl_s / out_.timing.wall_s : 0.0;
-    out_.series.Truncate(static_cast<std::size_t>(done_));
     step_ns_.resize(static_cast<std::size_t>(done_));
     cycle_ns_.resize(static_cast<std::size_t>(done_));
-    out_.timing.controller_step = ComputeLatencyStats(std::move(step_ns_));
-    out_.timing.control_cycle = ComputeLatencyStats(std::move(cycle_ns_));
-    out_.inverse_calls = actuator_.inverse().call_count();
-    out_.inverse_fallbacks = actuator_.inverse().fallback_count();
+    FinishOutput(out_, std::chrono::duration<double>(Clock::now() - loop_start_).count(), done_, sim_.dt_ctrl_s,
+                 std::move(step_ns_), std::move(cycle_ns_), actuator_);
     return std::move(out_);
   }
 

@@ -33,9 +33,9 @@ DeadlineStats ComputeDeadlineStats(std::span<const CycleStamps> cycles, std::int
     const auto bin = static_cast<std::size_t>(std::max<std::int64_t>(response.back(), 0) / 1000);
     ++st.histogram[std::min(bin, bins - 1)];
   }
-  if (cycles.size() > 1) {
+  if (cycles.back().index > cycles.front().index) {
     st.mean_period_s = static_cast<double>(cycles.back().woke_ns - cycles.front().woke_ns) * 1e-9 /
-                       static_cast<double>(cycles.size() - 1);
+                       static_cast<double>(cycles.back().index - cycles.front().index);
   }
   st.wake_latency = ComputeLatencyStats(std::move(latency));
   st.compute = ComputeLatencyStats(std::move(compute));

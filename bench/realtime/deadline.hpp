@@ -8,7 +8,8 @@
 //   cycle            end − r_k         (all the cycle's work: the simulated plant, the log)
 // A cycle misses its deadline when its response exceeds the period (the command is not
 // ready before the next release); it overruns when its cycle exceeds the period (the next
-// cycle starts late).
+// cycle starts late). Only the cycles given count: with an external plant, a cycle that had no
+// measurement to answer is not the controller's (LinkStats::starved_cycles).
 #include <cstdint>
 #include <span>
 #include <vector>
@@ -19,6 +20,7 @@
 namespace seatbench::bench {
 
 struct CycleStamps {
+  std::int64_t index = 0;  // k: the cycle's place on the release grid
   std::int64_t release_ns = 0;
   std::int64_t woke_ns = 0;
   std::int64_t ready_ns = 0;
@@ -31,7 +33,7 @@ controllers::Json LatencyJsonUs(const LatencyStats& s);
 struct DeadlineStats {
   double period_s = 0.0;
   std::int64_t cycles = 0;
-  double mean_period_s = 0.0;  // (last wake − first wake) / (cycles − 1)
+  double mean_period_s = 0.0;  // (last wake − first wake) / (last index − first index)
   LatencyStats wake_latency, compute, response, cycle;
   std::int64_t misses = 0;            // response > period
   std::int64_t longest_miss_run = 0;  // consecutive misses

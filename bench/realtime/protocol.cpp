@@ -76,6 +76,7 @@ std::size_t Encode(const Hello& m, Buffer& b) noexcept {
   Put(b, 16, m.dt_ctrl_s);
   Put(b, 24, m.samples);
   Put(b, 28, m.period_us);
+  Put(b, 32, m.plant_id);
   return kHelloBytes;
 }
 
@@ -121,6 +122,7 @@ std::size_t Encode(const Reject& m, Buffer& b) noexcept {
   Put(b, 16, static_cast<std::uint32_t>(m.reason));
   Put(b, 20, m.samples);
   Put(b, 24, m.dt_ctrl_s);
+  Put(b, 32, m.plant_id);
   return kRejectBytes;
 }
 
@@ -158,6 +160,8 @@ Hello DecodeHello(std::span<const unsigned char> d) {
   m.dt_ctrl_s = Get<double>(d, 16);
   m.samples = Get<std::uint32_t>(d, 24);
   m.period_us = Get<std::uint32_t>(d, 28);
+  m.plant_id = Get<std::uint64_t>(d, 32);
+  if (m.period_us == 0) Bad(Type::kHello, 0, "period_us", "is 0");
   if (!(std::isfinite(m.dt_ctrl_s) && m.dt_ctrl_s > 0.0)) Bad(Type::kHello, 0, "dt_ctrl_s", "is " + Number(m.dt_ctrl_s) + ", not a period");
   if (m.samples == 0) Bad(Type::kHello, 0, "samples", "is 0");
   return m;
@@ -214,10 +218,13 @@ Command DecodeCommand(std::span<const unsigned char> d) {
 Reject DecodeReject(std::span<const unsigned char> d) {
   Reject m;
   const auto reason = Get<std::uint32_t>(d, 16);
-  if (reason != 1 && reason != 2) Bad(Type::kReject, 0, "reason", "is " + std::to_string(reason) + " (1 dt_ctrl_s, 2 samples)");
+  if (reason < 1 || reason > 3) {
+    Bad(Type::kReject, 0, "reason", "is " + std::to_string(reason) + " (1 dt_ctrl_s, 2 samples, 3 plant)");
+  }
   m.reason = static_cast<RejectReason>(reason);
   m.samples = Get<std::uint32_t>(d, 20);
   m.dt_ctrl_s = Get<double>(d, 24);
+  m.plant_id = Get<std::uint64_t>(d, 32);
   return m;
 }
 

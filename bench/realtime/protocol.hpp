@@ -30,11 +30,11 @@ enum class Type : std::uint16_t {
 const char* TypeName(Type t) noexcept;
 
 inline constexpr std::size_t kHeaderBytes = 16;
-inline constexpr std::size_t kHelloBytes = 32;
+inline constexpr std::size_t kHelloBytes = 40;
 inline constexpr std::size_t kMeasurementBytes = 352;
 inline constexpr std::size_t kCommandBytes = 56;
 inline constexpr std::size_t kStopBytes = 16;
-inline constexpr std::size_t kRejectBytes = 32;
+inline constexpr std::size_t kRejectBytes = 40;
 inline constexpr std::size_t kMaxBytes = kMeasurementBytes;
 using Buffer = std::array<unsigned char, kMaxBytes>;
 // what a datagram is read into: one byte longer than any (a longer one fails its length check)
@@ -49,6 +49,8 @@ struct Hello {
   double dt_ctrl_s = 0.0;      // the control period in simulated time
   std::uint32_t samples = 0;   // control samples of the run
   std::uint32_t period_us = 0;  // the controller's wall-clock period (the plant's timeout scales with it)
+  // the plant the controller expects (ScenarioRun::fingerprint; 0: any, a rig that does not check)
+  std::uint64_t plant_id = 0;
 };
 
 // measurement flags
@@ -74,11 +76,12 @@ struct Command {
   double sliding_surface = 0.0;
 };
 
-enum class RejectReason : std::uint32_t { kDtCtrl = 1, kSamples = 2 };
+enum class RejectReason : std::uint32_t { kDtCtrl = 1, kSamples = 2, kPlant = 3 };
 struct Reject {
   RejectReason reason = RejectReason::kDtCtrl;
-  std::uint32_t samples = 0;
-  double dt_ctrl_s = 0.0;
+  std::uint32_t samples = 0;   // the plant's
+  double dt_ctrl_s = 0.0;      // the plant's
+  std::uint64_t plant_id = 0;  // the plant's fingerprint
 };
 
 // the datagram's bytes in `out`; returns its length

@@ -25,6 +25,7 @@ struct RealtimeOptions {
   // false: cycles back to back, no sleeping (micro benchmarks: the loop's own cost)
   bool pace = true;
   std::optional<link::Endpoint> plant;  // unset: the plant in this process
+  std::uint64_t plant_id = 0;           // the plant expected (ScenarioRun::fingerprint; 0: any)
   double link_timeout_s = 1.0;          // no datagram from the plant for this long: an error
   const std::atomic<int>* stop = nullptr;
   // about once a second: control samples done and in all
@@ -34,9 +35,10 @@ struct RealtimeOptions {
 // the link to an external plant, seen from the controller
 struct LinkStats {
   std::int64_t measurements = 0;     // measurements read
-  std::int64_t starved_cycles = 0;   // cycles with no new measurement by their deadline (no command sent)
+  std::int64_t starved_cycles = 0;   // cycles with no new measurement by their deadline (no command
+                                     // sent; not in the deadline statistics)
   std::int64_t stale_datagrams = 0;  // measurements older than the newest one (late or reordered)
-  std::int64_t rows_filled = 0;      // samples whose measurement never came: their row holds the one before
+  std::int64_t rows_filled = 0;      // samples whose row never came: it holds the one before
   std::int64_t commands_missed_by_plant = 0;  // commands the plant did not have in time (it held the last)
   LatencyStats round_trip;                 // command sent → the plant's next measurement read
   controllers::Json ToJson() const;
@@ -57,7 +59,8 @@ struct RealtimeOutput {
 // is Simulate's, bitwise. The external plant: each cycle answers the newest measurement;
 // the series are the plant's rows. Throws like Simulate, std::invalid_argument for options
 // that are not ones, std::runtime_error when the plant link fails (no answer, a rejected
-// hello), link::ProtocolError for a malformed datagram.
+// hello, a session the plant ended early), link::ProtocolError for a malformed datagram from the
+// plant. The plant is told to stop however the run ends.
 RealtimeOutput RunRealtime(const RunSpec& spec, controllers::Controller& controller,
                            const scenarios::RoadProfile& road, const RealtimeOptions& options,
                            SeriesLog log = SeriesLog::kAll);
@@ -67,7 +70,8 @@ struct PlantServerOptions {
   // a command not there this many of the controller's periods (its hello's) after the
   // measurement it answers is missing: the plant holds the last one and counts it
   double timeout_periods = 3.0;
-  double idle_timeout_s = 1.0;  // no command at all for this long ends the session
+  double idle_timeout_s = 1.0;  // nothing from the controller for this long ends the session
+  std::uint64_t plant_id = 0;   // this plant's fingerprint: a hello expecting another is rejected
   // fault injection (tests): these commands are ignored as if lost, these measurements not sent
   std::vector<std::uint32_t> drop_commands, drop_measurements;
   int sessions = 0;  // sessions to serve; 0: until `stop`
@@ -80,14 +84,17 @@ struct PlantSession {
   std::int64_t samples = 0;          // control samples simulated
   std::int64_t commands_missed = 0;  // held for a missing command
   std::int64_t stale_commands = 0;   // arrived after their sample
+  std::int64_t ignored = 0;          // datagrams from others than the session's controller
   bool diverged = false;
   std::string ended;  // "run complete", "stop from the controller", "no command for 1 s", ...
 };
 
-// serves plant sessions on `listen`: a hello whose control period and sample count match
-// `spec` starts one, the plant (with `road`) runs the session's RunLoop, and each measurement
-// waits for its command. Throws link::ProtocolError for a malformed datagram from the
-// controller, std::invalid_argument when it cannot listen.
+// serves plant sessions on `listen`: a hello whose control period, sample count and plant
+// fingerprint match starts one, the plant (with `road`) runs the session's RunLoop, and each
+// measurement waits for its command. Between sessions anything else is logged and ignored; in a
+// session, datagrams from others than its controller are ignored (counted). Throws
+// link::ProtocolError for a malformed datagram from the session's controller,
+// std::invalid_argument when it cannot listen.
 std::vector<PlantSession> RunPlantServer(const RunSpec& spec, const scenarios::RoadProfile& road,
                                          const PlantServerOptions& options);
 

@@ -21,9 +21,9 @@ struct Setup {
   scenarios::RoadProfile road;
   Setup() {
     config.spec.sim.duration_s = kSeconds;
-    const std::uint64_t seed = config.RoadSeed("paper_road", 0);
-    spec = bench::RunSpecFor(config.spec, controllers::ActuationLayer::kMr, config.seed, seed);
-    road = bench::MakeRoad(config.Scenario("paper_road"), kSeconds, spec.sim.dt_plant_s, seed);
+    bench::ScenarioRun run = bench::MakeScenarioRun(config, "paper_road", controllers::ActuationLayer::kMr);
+    spec = run.spec;
+    road = std::move(run.road);
   }
 };
 

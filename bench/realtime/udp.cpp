@@ -82,6 +82,22 @@ int UdpSocket::LocalPort() const {
 
 void UdpSocket::SetPeer(const Endpoint& to) { peer_ = Address(to); }
 
+void UdpSocket::ConnectToPeer() {
+  if (connect(fd_, reinterpret_cast<const sockaddr*>(&peer_), sizeof peer_) != 0) {
+    throw std::invalid_argument("cannot address udp://" + AddressText(peer_) + ": " + std::strerror(errno));
+  }
+}
+
+bool SameAddress(const sockaddr_in& a, const sockaddr_in& b) noexcept {
+  return a.sin_addr.s_addr == b.sin_addr.s_addr && a.sin_port == b.sin_port;
+}
+
+std::string AddressText(const sockaddr_in& a) {
+  char host[INET_ADDRSTRLEN] = "?";
+  inet_ntop(AF_INET, &a.sin_addr, host, sizeof host);
+  return std::string(host) + ":" + std::to_string(ntohs(a.sin_port));
+}
+
 bool UdpSocket::Send(std::span<const unsigned char> bytes) noexcept {
   return sendto(fd_, bytes.data(), bytes.size(), 0, reinterpret_cast<const sockaddr*>(&peer_), sizeof peer_) ==
          static_cast<ssize_t>(bytes.size());
@@ -97,10 +113,12 @@ std::optional<UdpSocket::Received> UdpSocket::Receive(std::span<unsigned char> i
     if (ready <= 0) return std::nullopt;
     Received r;
     socklen_t len = sizeof r.from;
-    const ssize_t n = recvfrom(fd_, into.data(), into.size(), MSG_TRUNC, reinterpret_cast<sockaddr*>(&r.from), &len);
+    // without blocking: poll's readiness may be spurious (a datagram dropped on a bad checksum)
+    const ssize_t n =
+        recvfrom(fd_, into.data(), into.size(), MSG_TRUNC | MSG_DONTWAIT, reinterpret_cast<sockaddr*>(&r.from), &len);
     r.at_ns = MonotonicNs();
     if (n < 0) {
-      if (errno == EINTR || errno == EAGAIN) continue;
+      if (errno == EINTR || errno == EAGAIN || errno == EWOULDBLOCK) continue;
       // a refused earlier send (ICMP port unreachable) reads as an error once: wait on
       if (errno == ECONNREFUSED) continue;
       return std::nullopt;

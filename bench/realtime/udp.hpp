@@ -19,6 +19,11 @@ struct Endpoint {
 // std::invalid_argument naming `what` and the text
 Endpoint ParseEndpoint(const std::string& text, const std::string& what);
 
+// the same IPv4 address and port
+bool SameAddress(const sockaddr_in& a, const sockaddr_in& b) noexcept;
+// "127.0.0.1:47800"
+std::string AddressText(const sockaddr_in& a);
+
 class UdpSocket {
  public:
   UdpSocket();  // throws std::runtime_error when no socket can be made
@@ -32,6 +37,9 @@ class UdpSocket {
   // the peer Send() addresses (a plant's address, or the controller a hello came from)
   void SetPeer(const Endpoint& to);
   void SetPeer(const sockaddr_in& to) noexcept { peer_ = to; }
+  // receive from the peer only (connect(2): the kernel drops datagrams from anyone else)
+  void ConnectToPeer();
+  const sockaddr_in& peer() const noexcept { return peer_; }
   // sends to the peer; false when the kernel refused it (a full buffer, no route)
   bool Send(std::span<const unsigned char> bytes) noexcept;
 

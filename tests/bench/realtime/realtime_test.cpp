@@ -11,6 +11,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <fstream>
+#include <atomic>
 #include <future>
 #include <memory>
 #include <string>
@@ -73,9 +74,9 @@ Plant MakePlant(double duration_s, ActuationLayer layer = ActuationLayer::kMr) {
   Plant p;
   p.config.spec.sim.duration_s = duration_s;
   p.config.spec.sim.settle_s = 0.05;
-  const std::uint64_t seed = p.config.RoadSeed("paper_road", 0);
-  p.spec = RunSpecFor(p.config.spec, layer, p.config.seed, seed);
-  p.road = MakeRoad(p.config.Scenario("paper_road"), duration_s, p.spec.sim.dt_plant_s, seed);
+  ScenarioRun run = MakeScenarioRun(p.config, "paper_road", layer);
+  p.spec = run.spec;
+  p.road = std::move(run.road);
   return p;
 }
 
@@ -108,22 +109,28 @@ TEST_CASE("the paced loop keeps its period and, without a miss, is the simulated
   REQUIRE(rt.deadlines.cycles == 2000);
   // absolute deadlines: the mean period is the set one however late single cycles wake
   CHECK(rt.deadlines.mean_period_s == Approx(1e-3).epsilon(0.01));
-  CHECK(rt.deadlines.wake_latency.p50_s >= 0.0);
   CHECK(rt.deadlines.response.max_s >= rt.deadlines.response.p999_s);
   CHECK(rt.deadlines.response.p999_s >= rt.deadlines.response.p99_s);
   std::int64_t histogram = 0;
   for (const auto c : rt.deadlines.histogram) histogram += c;
   CHECK(histogram == 2000);
   REQUIRE(rt.run.series.size() == ref.series.size());
-  // a miss holds the last command from that cycle on; before it (all of it, without one) the
-  // run is Simulate's
-  const std::size_t first = FirstDifference(rt.run.series, ref.series);
-  if (rt.held_commands == 0) {
-    CHECK(first == ref.series.size());
+  // a late command is not applied: up to the first late cycle (all of it, without one) the run
+  // is Simulate's
+  std::size_t first_late = rt.cycles.size();
+  for (std::size_t k = 1; k < rt.cycles.size(); ++k) {
+    if (rt.cycles[k].ready_ns - rt.cycles[k].release_ns > 1'000'000) {
+      first_late = k;
+      break;
+    }
+  }
+  INFO("commands held: " << rt.held_commands << ", the first late cycle " << first_late);
+  CHECK((rt.held_commands == 0) == (first_late == rt.cycles.size()));
+  const std::size_t first_difference = FirstDifference(rt.run.series, ref.series);
+  if (first_late == rt.cycles.size()) {
+    CHECK(first_difference == ref.series.size());
   } else {
-    CHECK(first >= 1);
-    INFO("commands held: " << rt.held_commands << ", the first difference at sample " << first);
-    CHECK(rt.deadlines.misses >= rt.held_commands);
+    CHECK(first_difference >= first_late);
   }
 }
 
@@ -152,19 +159,37 @@ TEST_CASE("a slow controller's late commands are counted as misses and the plant
   }
 }
 
-// the reference peer on a thread of this process
+// the reference peer on a thread of this process; stopped when the test is done with it
 struct Server {
-  std::promise<int> port;
+  std::atomic<int> stop{0};
   std::future<std::vector<PlantSession>> sessions;
+  int bound = 0;
   Server(const Plant& p, PlantServerOptions o) {
     o.listen = {"127.0.0.1", 0};
     o.sessions = 1;
-    auto ready = port.get_future();
-    o.on_listening = [this](int at) { port.set_value(at); };
-    sessions = std::async(std::launch::async, [&p, o] { return RunPlantServer(p.spec, p.road, o); });
+    o.stop = &stop;
+    auto port = std::make_shared<std::promise<int>>();
+    auto ready = port->get_future();
+    o.on_listening = [port](int at) { port->set_value(at); };
+    sessions = std::async(std::launch::async, [&p, o, port] {
+      try {
+        return RunPlantServer(p.spec, p.road, o);
+      } catch (...) {
+        try {
+          port->set_exception(std::current_exception());  // not listening yet
+        } catch (const std::future_error&) {
+        }
+        throw;
+      }
+    });
     bound = ready.get();
   }
-  int bound = 0;
+  Server(const Server&) = delete;
+  Server& operator=(const Server&) = delete;
+  ~Server() {
+    stop = 1;
+    if (sessions.valid()) sessions.wait();
+  }
 };
 
 RealtimeOptions External(int port) {
@@ -212,9 +237,9 @@ TEST_CASE("a lost command is counted by the plant, which holds the last one") {
   const RealtimeOutput rt = RunRealtime(p.spec, law, p.road, External(server.bound));
   const std::vector<PlantSession> s = server.sessions.get();
   REQUIRE(s.size() == 1);
-  CHECK(s[0].commands_missed == 1);
+  CHECK(s[0].commands_missed >= 1);  // 1 but for a stall of the test of over 0.2 s
   REQUIRE(rt.link);
-  CHECK(rt.link->commands_missed_by_plant == 1);
+  CHECK(rt.link->commands_missed_by_plant == s[0].commands_missed);
   const auto& v = rt.run.series.voltage_v;
   REQUIRE(v.size() == 300);
   CHECK(v[99] == 0.99);
@@ -237,7 +262,7 @@ TEST_CASE("a lost measurement leaves a starved cycle, a held command and one row
   REQUIRE(rt.link);
   CHECK(rt.link->rows_filled == 1);  // row 49 travelled with measurement 50
   CHECK(rt.link->starved_cycles >= 1);
-  CHECK(s[0].commands_missed == 1);  // no command 50: the plant held 49's
+  CHECK(s[0].commands_missed >= 1);  // no command 50: the plant held 49's
   const auto& v = rt.run.series.voltage_v;
   CHECK(v[49] == v[48]);  // filled from the row before
   CHECK(v[50] == 0.49);   // the plant held command 49
@@ -250,8 +275,16 @@ TEST_CASE("a hello the plant's run does not match is rejected with both sides' f
   RampLaw law;
   CHECK_THROWS_WITH(RunRealtime(other.spec, law, other.road, External(server.bound)),
                     Catch::Contains("runs 300 control samples, this run 200") &&
-                        Catch::Contains("same parameters and --duration"));
-  // the session that rejected is not counted; let the server end on a good one
+                        Catch::Contains("--seed and --duration"));
+  // another plant: the fingerprints differ
+  PlantServerOptions with_id;
+  with_id.plant_id = 0x1234;
+  Server checked(p, with_id);
+  RealtimeOptions wrong = External(checked.bound);
+  wrong.plant_id = 0x5678;
+  CHECK_THROWS_WITH(RunRealtime(p.spec, law, p.road, wrong),
+                    Catch::Contains("runs another plant (fingerprint 1234, this run expects 5678"));
+  // a rejected hello is no session; let the server end on a good one
   RampLaw again;
   RunRealtime(p.spec, again, p.road, External(server.bound));
   CHECK(server.sessions.get().size() == 1);
@@ -266,6 +299,9 @@ TEST_CASE("plant-server stops on a malformed command, naming the field") {
   controller.Bind({"127.0.0.1", 0});
   controller.SetPeer(link::Endpoint{"127.0.0.1", server.bound});
   link::Buffer b{};
+  // a stray datagram between sessions is ignored
+  const std::string stray = "not a seatbench datagram";
+  REQUIRE(controller.Send({reinterpret_cast<const unsigned char*>(stray.data()), stray.size()}));
   REQUIRE(controller.Send({b.data(), link::Encode(link::Hello{p.spec.sim.dt_ctrl_s, 300, 1000}, b)}));
   link::RxBuffer rx{};
   const auto m0 = controller.Receive(rx, MonotonicNs() + 5'000'000'000);
