@@ -143,16 +143,13 @@ CliCommand AddRealtimeCommand(CLI::App& app) {
             record.scenario = st->plant.scenario;
             record.layer = p.layer;
             record.seed = p.run.road_seed;
-            record.status = out.run.status;
-            record.message = out.run.message;
-            record.failure = out.run.failure;
-            record.metrics = ComputeRunMetrics(out.run, p.run.spec.sim, p.run.spec.damper.phi_max_v, p.config.analysis, p.run.spec.end_stops);
-            record.timing = out.run.timing;
+            record.Take(out.run, p.run.spec, p.config.analysis);
             record.wall_s = out.run.timing.wall_s;
+            const std::string plant_url = o.plant ? "udp://" + o.plant->Text() : "";
             RealtimeRunInfo info{st->controller, st->plant.scenario, st->plant.layer,
-                                 o.plant ? "udp://" + o.plant->Text() : "this process", p.run.spec.sim.duration_s};
+                                 o.plant ? plant_url : "this process", p.run.spec.sim.duration_s};
             Json doc = RunJson(record, DescribeConfig(p.config, {st->controller}, {st->plant.scenario}));
-            Json rt = {{"plant", o.plant ? "udp://" + o.plant->Text() : "in_process"},
+            Json rt = {{"plant", o.plant ? plant_url : "in_process"},
                        {"scheduling", out.grant.ToJson()},
                        {"deadlines", out.deadlines.ToJson()}};
             if (o.plant) {

@@ -307,14 +307,8 @@ ScenarioRun MakeScenarioRun(const Config& config, const std::string& scenario, c
     }
   };
   drop_sources(drop_sources, described);
-  const std::string text =
-      described.dump() + "|" + std::string(plant::EnumToString(layer)) + "|" + std::to_string(r.road_seed);
-  std::uint64_t h = 14695981039346656037ULL;
-  for (const unsigned char ch : text) {
-    h ^= ch;
-    h *= 1099511628211ULL;
-  }
-  r.fingerprint = h;
+  r.fingerprint = scenarios::Fnv1a64(described.dump() + "|" + std::string(plant::EnumToString(layer)) + "|" +
+                                     std::to_string(r.road_seed));
   return r;
 }
 

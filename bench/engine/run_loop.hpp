@@ -218,11 +218,12 @@ struct Decision {
 };
 
 // the control model at one sample: the law's command, then the gate and the inverse model
-// (Actuator::Apply); throws ControllerError when the law reports a failed step
+// (Actuator::Apply), the law's step timed from `t0` (now); throws ControllerError when the law
+// reports a failed step
 inline Decision Decide(controllers::Controller& controller, controllers::Actuator& actuator,
-                       const controllers::Observation& obs) {
+                       const controllers::Observation& obs,
+                       std::chrono::steady_clock::time_point t0 = std::chrono::steady_clock::now()) {
   using Clock = std::chrono::steady_clock;
-  const auto t0 = Clock::now();
   const controllers::Command cmd = controller.Step(obs);
   const auto t1 = Clock::now();
   if (!controller.failure().empty()) [[unlikely]] {
@@ -265,8 +266,8 @@ inline void FinishOutput(RunOutput& out, double wall_s, std::int64_t samples, do
 class CommandHold {
  public:
   explicit CommandHold(const Decision& initial) : last_(initial) {}
-  // the decision for this period: *fresh, or (null: none came in time) the last one, timed as
-  // `timing` says (the law's step that came too late is still its step)
+  // the decision for this period: *fresh, or (null: none came in time) the last one, with
+  // `step_ns` as its step time (a law's step that came too late is still its step)
   Decision Next(const Decision* fresh, std::int64_t step_ns = -1) {
     if (fresh != nullptr) {
       last_ = *fresh;
@@ -369,7 +370,7 @@ class RunLoop {
   // the plant server, whose decisions come over the network — never calls it)
   Decision Decide() {
     decide_start_ = Clock::now();
-    return bench::detail::Decide(*controller_, actuator_, obs_);
+    return bench::detail::Decide(*controller_, actuator_, obs_, decide_start_);
   }
 
   // the decision held for the period (the plant damper at its voltage, or the ideal force)

@@ -2,6 +2,14 @@
 
 namespace seatbench::bench {
 
+void RunRecord::Take(const RunOutput& out, const RunSpec& spec, const AnalysisParams& analysis) {
+  status = out.status;
+  message = out.message;
+  failure = out.failure;
+  metrics = ComputeRunMetrics(out, spec.sim, spec.damper.phi_max_v, analysis, spec.end_stops);
+  timing = out.timing;
+}
+
 std::map<GroupKey, Metrics> MeanOverRepetitions(const std::vector<RunRecord>& records) {
   std::map<GroupKey, Metrics> sums;
   std::map<GroupKey, std::map<std::string, int>> counts;

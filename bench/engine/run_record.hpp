@@ -31,6 +31,10 @@ struct RunRecord {
   RunTiming timing;  // loop latency (not a metric: it varies from run to run)
   Series series;  // empty unless MatrixSpec::keep_series
   bool missing = false;  // not run: the job was interrupted before it (RunControl::stop)
+
+  // the run's status, message, failure, metrics (ComputeRunMetrics under `spec` and `analysis`)
+  // and timing; wall_s and the series are the caller's (a batch shares its wall time)
+  void Take(const RunOutput& out, const RunSpec& spec, const AnalysisParams& analysis);
 };
 
 // metrics averaged over repetitions, keyed by (scenario, layer, controller)

@@ -293,11 +293,7 @@ std::vector<RunRecord> RunBlocks(const Config& config, std::vector<MatrixSpec> b
           r.missing = true;
           continue;
         }
-        r.status = out.status;
-        r.message = out.message;
-        r.failure = out.failure;
-        r.metrics = ComputeRunMetrics(out, sim, specs[k].damper.phi_max_v, run_config.analysis, specs[k].end_stops);
-        r.timing = out.timing;
+        r.Take(out, specs[k], run_config.analysis);
         // a batch's runs share its wall time
         r.wall_s = std::chrono::duration<double>(stop - start).count() / static_cast<double>(b.size());
         r.series = std::move(out.series);
