@@ -86,6 +86,7 @@ add_compile_options(-ffp-contract=off)
 add_library(seatbench_root INTERFACE)
 target_include_directories(seatbench_root INTERFACE ${PROJECT_SOURCE_DIR})
 
+add_subdirectory(io)
 add_subdirectory(plant)
 add_subdirectory(damper)
 add_subdirectory(controllers)

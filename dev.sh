@@ -6,6 +6,7 @@
 #   ./dev.sh python [ARGS...]              Debian's python3 with the seatbench module importable
 #   ./dev.sh bench [benchmark options]     the micro benchmarks (JSON: results/out/micro.json)
 #   ./dev.sh report-check                  the report test in a real browser (installs chromium)
+#   ./dev.sh retune-seat [tune options]    regenerate the seat preset's tuned gains (~30 min on 2 cores)
 #   ./dev.sh build | deps
 # CI stages (`./dev.sh ci`, which .ci/run runs: build, test, baseline, then these; README
 # "CI stages"):
@@ -90,7 +91,7 @@ asan() {
 # clang-tidy 14 over every project source in compile_commands.json, tests/ included
 # (SEATBENCH_TIDY_TESTS=OFF: without, for a quicker look); a finding fails
 tidy() {
-  local folders="plant|damper|controllers|scenarios|analysis|bench|python|fuzz"
+  local folders="io|plant|damper|controllers|scenarios|analysis|bench|python|fuzz"
   [ "${SEATBENCH_TIDY_TESTS:-ON}" = OFF ] || folders+="|tests"
   deps "${CI_PACKAGES[@]}"
   # file by file: the unity build's batches are not project sources
@@ -154,6 +155,13 @@ ci() {
   echo "== all stages passed in $((SECONDS - start)) s" >&2
 }
 
+# the seat preset's tuned gains (its "tuned" section, the default matrix's <law>@tuned rows;
+# docs/model.md §12.7): every law with gains by the same swarm and budget on training roads apart
+# from the matrix's, the block-mean a_w ratio to 0 V passive with the end-stop penalty
+RETUNE_SEAT_ARGS=(--controllers add,backstepping_smc,fuzzy_smc,groundhook,hybrid_skyhook_groundhook,lqr_clipped,sh_add,skyhook_continuous,skyhook_onoff,smc
+                  --scenarios em1,em3,em5,em6,em8,iso_C_20,iso_D_20,iso_E_20 --relative --budget 64 --swarm 8
+                  --training-seeds 2 --holdout-seeds 2 --duration 50 --max-stroke 0.04 --max-saturation 1)
+
 cmd=${1:-run}
 [ $# -gt 0 ] && shift
 case "$cmd" in
@@ -172,6 +180,10 @@ case "$cmd" in
   tidy) tidy "$@" ;;
   fuzz) fuzz "$@" ;;
   ci) ci ;;
-  *) echo "usage: ./dev.sh run|test|bench|seatbench ARGS|python ARGS|build|deps|report-check|asan|tidy|fuzz [SECONDS]|ci" >&2
+  retune-seat) build
+               "$BUILD_DIR/bench/seatbench" tune --preset seat "${RETUNE_SEAT_ARGS[@]}" --out results/out/retune-seat "$@"
+               cp results/out/retune-seat/preset_with_tuned.json bench/engine/presets/seat.json
+               echo "bench/engine/presets/seat.json: its tuned section rewritten; rebuild, then ./dev.sh run" >&2 ;;
+  *) echo "usage: ./dev.sh run|test|bench|seatbench ARGS|python ARGS|build|deps|report-check|asan|tidy|fuzz [SECONDS]|ci|retune-seat" >&2
      exit 2 ;;
 esac

@@ -1,5 +1,5 @@
 #pragma once
-// ISO 2631-1:1997 whole-body vibration (SPEC §8): frequency weightings Wk and Wd as
+// ISO 2631-1:1997 whole-body vibration (docs/model.md §8): frequency weightings Wk and Wd as
 // cascades of bilinear-transformed biquads, the weighted r.m.s. a_w, the running
 // r.m.s. and MTVV, the fourth-power vibration dose value VDV, the Annex C comfort
 // reading, and the SEAT transmissibility of ISO 10326-1.
@@ -21,7 +21,7 @@ enum class Weighting { kWk, kWd };
 std::string_view WeightingName(Weighting w);
 
 /// Corner frequencies and quality factors of one weighting (ISO 2631-1 Annex A,
-/// SPEC §8). Band limiting: high-pass at f1 and low-pass at f2, both Butterworth
+/// docs/model.md §8). Band limiting: high-pass at f1 and low-pass at f2, both Butterworth
 /// (q1 = q2 = 1/√2); a–v transition (1 + s/ω3)/(1 + s/(q4 ω4) + s²/ω4²); upward
 /// step (1 + s/(q5 ω5) + s²/ω5²)/(1 + s/(q6 ω6) + s²/ω6²)·(ω5/ω6)², Wk only. ω = 2πf.
 struct WeightingConstants {

@@ -1,12 +1,12 @@
 #pragma once
-// Time-domain statistics of logged signals (SPEC §8): Max, Min, Mean (of |x|), RMS,
+// Time-domain statistics of logged signals (docs/model.md §8): Max, Min, Mean (of |x|), RMS,
 // reductions against a reference run, settling cut-off and chattering measures.
 #include <span>
 
 namespace seatbench::analysis {
 
 /// Summary of one signal. `mean_abs` is the mean of |x|: the paper's "Mean" column
-/// (its Table 4 Mean/RMS ratios are ≈ √(2/π), SPEC §8). Same unit as the signal.
+/// (its Table 4 Mean/RMS ratios are ≈ √(2/π), docs/model.md §8). Same unit as the signal.
 struct SignalStats {
   double max;
   double min;

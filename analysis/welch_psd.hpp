@@ -1,5 +1,5 @@
 #pragma once
-// Welch power spectral density (SPEC §8): Hann window, 50 % overlap, one-sided
+// Welch power spectral density (docs/model.md §8): Hann window, 50 % overlap, one-sided
 // density in unit²/Hz, FFTW with FFTW_ESTIMATE (bitwise deterministic), and band RMS.
 #include <cstddef>
 #include <memory>

@@ -1,5 +1,5 @@
 #pragma once
-// The one actuation path every controller's command goes through (SPEC §6):
+// The one actuation path every controller's command goes through (docs/model.md §6):
 //   semi-active gate (eq. 22, switchable) → layer:
 //   ideal_active      the desired force is applied as is;
 //   ideal_semiactive  applied only while dissipative (F_d·ẋ ≥ 0), else 0;
@@ -20,17 +20,30 @@ struct ActuationParams {
   ActuationLayer layer = ActuationLayer::kMr;
   bool semi_active_gate = true;
   damper::InverseKind inverse = damper::InverseKind::kExact;
+  // the loop's delay between a command and its effect, a whole number of control periods (a
+  // rig's computation, bus and driver; Feng et al. 2025 measured 40 ms, docs/model.md §12.8)
+  double delay_s = 0.0;
 
   template <class V>
   void VisitFields(V& v) {
     constexpr auto P = plant::Provenance::kPaper;
     v("layer", layer,
-      plant::FieldMeta{"", P, -plant::kInf, plant::kInf, false, false, "actuation layer"});
+      plant::FieldMeta{.unit = "", .provenance = P, .min = -plant::kInf, .max = plant::kInf, .doc = "actuation layer"});
     v("semi_active_gate", semi_active_gate,
-      plant::FieldMeta{"", P, 0, 1, false, false, "eq. 22: pass F_d only when zs_dot*(zs_dot - zv_dot) >= 0"});
+      plant::FieldMeta{.unit = "", .provenance = P, .min = 0, .max = 1, .doc = "eq. 22: pass F_d only when zs_dot*(zs_dot - zv_dot) >= 0"});
     v("inverse", inverse,
-      plant::FieldMeta{"", plant::Provenance::kAssumed, -plant::kInf, plant::kInf, false, false,
-                       "inverse damper model (force to voltage)"});
+      plant::FieldMeta{.unit = "",
+                       .provenance = plant::Provenance::kAssumed,
+                       .min = -plant::kInf,
+                       .max = plant::kInf,
+                       .doc = "inverse damper model (force to voltage)"});
+    v("delay_s", delay_s,
+      plant::FieldMeta{.unit = "s",
+                       .provenance = plant::Provenance::kAssumed,
+                       .min = 0.0,
+                       .max = 1.0,
+                       .doc = "delay between a command and its effect on the plant (a whole number of control "
+                              "periods; the plant holds the idle command until the first arrives)"});
   }
   void Validate() const {}
 };

@@ -1,5 +1,5 @@
 #pragma once
-// Back-stepping sliding mode control (paper eq. 14–21, SPEC §5):
+// Back-stepping sliding mode control (paper eq. 14–21, docs/model.md §5):
 //   z1 = e1, z2 = e2 + e1 (α1 = −z1), s = ż2 + c1 z2 + z1 = e3 + e2 + c1 z2 + z1,
 //   F_d = N + (c1 + 1)(e3 + e2) m_s + η m_s sgn(s) + z2 m_s            (eq. 19)
 // so that ṡ = −η sgn(s) − z2 (eq. 20) and, with V3 = (z1² + z2² + s²)/2,
@@ -16,14 +16,13 @@ struct BacksteppingSmcParams {
   template <class V>
   void VisitFields(V& v) {
     constexpr auto P = plant::Provenance::kPaper;
-    v("c1_per_s", c1_per_s, plant::FieldMeta{"1/s", P, 0.0, plant::kInf, true, false, "z2 gain of s"});
+    v("c1_per_s", c1_per_s, plant::FieldMeta{.unit = "1/s", .provenance = P, .min = 0.0, .max = plant::kInf, .min_open = true, .doc = "z2 gain of s"});
     v("eta_m_per_s2", eta_m_per_s2,
-      plant::FieldMeta{"m/s^2", P, 0.0, plant::kInf, false, false, "switching gain"});
+      plant::FieldMeta{.unit = "m/s^2", .provenance = P, .min = 0.0, .max = plant::kInf, .doc = "switching gain"});
     switching.VisitFields(v);
   }
   void Validate() const {
-    auto copy = *this;
-    plant::ValidateFields(copy, "backstepping_smc.");
+    plant::ValidateFields(*this, "backstepping_smc.");
   }
 };
 

@@ -51,7 +51,8 @@ class Controller {
   Controller& operator=(const Controller&) = delete;
 
   // checks the observation and calls DoStep; a non-finite observation gives the
-  // zero-force command (the runner reports the divergence itself)
+  // zero-force command (the runner reports the divergence itself); a non-finite command
+  // from a finite observation is the law's failure (failure(), the zero-force command)
   Command Step(const Observation& obs) noexcept;
 
   // back to the state right after construction (a rerun is bitwise identical)

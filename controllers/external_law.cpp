@@ -1,4 +1,5 @@
 #include "controllers/external_law.hpp"
+#include "io/format.hpp"
 
 #include <cmath>
 #include <sstream>
@@ -22,12 +23,6 @@ std::string TypeName(const Json& j) {
   if (j.is_boolean()) return "true or false";
   if (j.is_string()) return "a string";
   return std::string("a JSON ") + j.type_name();
-}
-
-std::string Number(double x) {
-  std::ostringstream out;
-  out << x;
-  return out.str();
 }
 
 // "[min, max]"
@@ -171,7 +166,7 @@ std::vector<GainBox> DeclaredParams::Gains(const Json& tunable) const {
     }
     if (box.scale == GainScale::kLog && !(box.min > 0.0)) Reject(at, "a log-scaled box needs min > 0");
     if (box.min < f->min || box.max > f->max) Reject(at, "the box leaves the parameter's range");
-    if (v < box.min || v > box.max) Reject(at, "the default " + Number(v) + " is outside the box");
+    if (v < box.min || v > box.max) Reject(at, "the default " + io::FormatNumber(v, 6) + " is outside the box");
     gains.push_back(std::move(box));
   }
   return gains;

@@ -1,5 +1,5 @@
 #pragma once
-// Fuzzy sliding mode control (paper eq. 24, SPEC §5): the smc law with its switching
+// Fuzzy sliding mode control (paper eq. 24, docs/model.md §5): the smc law with its switching
 // gain ε chosen by a fuzzy system,
 //   F_d = N + m_s (c1 e2 + c2 e3) + ε_fuzzy m_s sgn(s),  ε_fuzzy ∈ [0, ε_max].
 // The paper gives no fuzzy system; this one is Assumed: Mamdani, inputs s/s_scale and
@@ -26,20 +26,19 @@ struct FuzzySmcParams {
   void VisitFields(V& v) {
     constexpr auto A = plant::Provenance::kAssumed;
     v("c1_per_s2", smc.c1_per_s2,
-      plant::FieldMeta{"1/s^2", plant::Provenance::kPaper, 0.0, plant::kInf, true, false, "e1 gain of s"});
+      plant::FieldMeta{.unit = "1/s^2", .provenance = plant::Provenance::kPaper, .min = 0.0, .max = plant::kInf, .min_open = true, .doc = "e1 gain of s"});
     v("c2_per_s", smc.c2_per_s,
-      plant::FieldMeta{"1/s", plant::Provenance::kPaper, 0.0, plant::kInf, true, false, "e2 gain of s"});
+      plant::FieldMeta{.unit = "1/s", .provenance = plant::Provenance::kPaper, .min = 0.0, .max = plant::kInf, .min_open = true, .doc = "e2 gain of s"});
     smc.switching.VisitFields(v);
     v("epsilon_max_m_per_s2", epsilon_max_m_per_s2,
-      plant::FieldMeta{"m/s^2", A, 0.0, plant::kInf, false, false, "top of the output universe (2 x smc epsilon)"});
+      plant::FieldMeta{.unit = "m/s^2", .provenance = A, .min = 0.0, .max = plant::kInf, .doc = "top of the output universe (2 x smc epsilon)"});
     v("s_scale_m_per_s", s_scale_m_per_s,
-      plant::FieldMeta{"m/s", A, 0.0, plant::kInf, true, false, "|s| mapped to the PB/NB peak"});
+      plant::FieldMeta{.unit = "m/s", .provenance = A, .min = 0.0, .max = plant::kInf, .min_open = true, .doc = "|s| mapped to the PB/NB peak"});
     v("sdot_scale_m_per_s2", sdot_scale_m_per_s2,
-      plant::FieldMeta{"m/s^2", A, 0.0, plant::kInf, true, false, "|ds/dt| mapped to the PB/NB peak"});
+      plant::FieldMeta{.unit = "m/s^2", .provenance = A, .min = 0.0, .max = plant::kInf, .min_open = true, .doc = "|ds/dt| mapped to the PB/NB peak"});
   }
   void Validate() const {
-    auto copy = *this;
-    plant::ValidateFields(copy, "fuzzy_smc.");
+    plant::ValidateFields(*this, "fuzzy_smc.");
   }
 };
 

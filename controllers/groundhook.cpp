@@ -3,8 +3,7 @@
 namespace seatbench::controllers {
 
 void GroundhookParams::Validate() const {
-  auto copy = *this;
-  plant::ValidateFields(copy, "groundhook.");
+  plant::ValidateFields(*this, "groundhook.");
 }
 
 Groundhook::Groundhook(const plant::PlantParams& /*model*/, const GroundhookParams& params)

@@ -27,8 +27,11 @@ struct GroundhookParams {
   template <class V>
   void VisitFields(V& v) {
     v("c_gnd_n_s_per_m", c_gnd_n_s_per_m,
-      plant::FieldMeta{"N*s/m", plant::Provenance::kAssumed, 0.0, plant::kInf, false, false,
-                       "groundhook damping on the body velocity; default equal to c_sky"});
+      plant::FieldMeta{.unit = "N*s/m",
+                       .provenance = plant::Provenance::kAssumed,
+                       .min = 0.0,
+                       .max = plant::kInf,
+                       .doc = "groundhook damping on the body velocity; default equal to c_sky"});
   }
   void Validate() const;
 };

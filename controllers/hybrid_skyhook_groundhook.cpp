@@ -3,8 +3,7 @@
 namespace seatbench::controllers {
 
 void HybridSkyhookGroundhookParams::Validate() const {
-  auto copy = *this;
-  plant::ValidateFields(copy, "hybrid_skyhook_groundhook.");
+  plant::ValidateFields(*this, "hybrid_skyhook_groundhook.");
 }
 
 HybridSkyhookGroundhook::HybridSkyhookGroundhook(const plant::PlantParams& /*model*/,

@@ -17,11 +17,17 @@ struct HybridSkyhookGroundhookParams {
   void VisitFields(V& v) {
     constexpr auto A = plant::Provenance::kAssumed;
     v("gain_n_s_per_m", gain_n_s_per_m,
-      plant::FieldMeta{"N*s/m", A, 0.0, plant::kInf, false, false,
-                       "common damping gain G; default equal to c_sky"});
+      plant::FieldMeta{.unit = "N*s/m",
+                       .provenance = A,
+                       .min = 0.0,
+                       .max = plant::kInf,
+                       .doc = "common damping gain G; default equal to c_sky"});
     v("alpha", alpha,
-      plant::FieldMeta{"", A, 0.0, 1.0, false, false,
-                       "skyhook share (1 skyhook, 0 groundhook); 0.5 weighs both equally "
+      plant::FieldMeta{.unit = "",
+                       .provenance = A,
+                       .min = 0.0,
+                       .max = 1.0,
+                       .doc = "skyhook share (1 skyhook, 0 groundhook); 0.5 weighs both equally "
                        "(Ahmadian & Pare 2000)"});
   }
   void Validate() const;

@@ -15,12 +15,14 @@ struct LinearDamperParams {
   template <class V>
   void VisitFields(V& v) {
     v("c_n_s_per_m", c_n_s_per_m,
-      plant::FieldMeta{"N*s/m", plant::Provenance::kAssumed, 0.0, plant::kInf, false, false,
-                       "viscous damping coefficient"});
+      plant::FieldMeta{.unit = "N*s/m",
+                       .provenance = plant::Provenance::kAssumed,
+                       .min = 0.0,
+                       .max = plant::kInf,
+                       .doc = "viscous damping coefficient"});
   }
   void Validate() const {
-    auto copy = *this;
-    plant::ValidateFields(copy, "linear_damper.");
+    plant::ValidateFields(*this, "linear_damper.");
   }
 };
 

@@ -40,8 +40,7 @@ Eigen::MatrixXd SolveCare(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b,
 }
 
 void LqrClippedParams::Validate() const {
-  auto copy = *this;
-  plant::ValidateFields(copy, "lqr_clipped.");
+  plant::ValidateFields(*this, "lqr_clipped.");
 }
 
 LqrDesign DesignLqr(const plant::PlantParams& model, const LqrClippedParams& params) {

@@ -32,15 +32,27 @@ struct LqrClippedParams {
   void VisitFields(V& v) {
     constexpr auto A = plant::Provenance::kAssumed;
     v("accel_scale_m_per_s2", accel_scale_m_per_s2,
-      plant::FieldMeta{"m/s^2", A, 0.0, plant::kInf, true, false,
-                       "acceptable seat acceleration (Bryson's rule); ~1 m/s^2 is ISO 2631-1 "
+      plant::FieldMeta{.unit = "m/s^2",
+                       .provenance = A,
+                       .min = 0.0,
+                       .max = plant::kInf,
+                       .min_open = true,
+                       .doc = "acceptable seat acceleration (Bryson's rule); ~1 m/s^2 is ISO 2631-1 "
                        "'uncomfortable'"});
     v("stroke_scale_m", stroke_scale_m,
-      plant::FieldMeta{"m", A, 0.0, plant::kInf, true, false,
-                       "acceptable seat stroke (Bryson's rule)"});
+      plant::FieldMeta{.unit = "m",
+                       .provenance = A,
+                       .min = 0.0,
+                       .max = plant::kInf,
+                       .min_open = true,
+                       .doc = "acceptable seat stroke (Bryson's rule)"});
     v("force_scale_n", force_scale_n,
-      plant::FieldMeta{"N", A, 0.0, plant::kInf, true, false,
-                       "acceptable damper force (Bryson's rule); ~ the yield force at phi_max"});
+      plant::FieldMeta{.unit = "N",
+                       .provenance = A,
+                       .min = 0.0,
+                       .max = plant::kInf,
+                       .min_open = true,
+                       .doc = "acceptable damper force (Bryson's rule); ~ the yield force at phi_max"});
   }
   void Validate() const;
 };

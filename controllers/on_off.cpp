@@ -6,8 +6,7 @@
 namespace seatbench::controllers {
 
 void OnOffVoltages::Validate(const std::string& prefix) const {
-  auto copy = *this;
-  plant::ValidateFields(copy, prefix);
+  plant::ValidateFields(*this, prefix);
   if (off_voltage_v > on_voltage_v) {
     std::ostringstream msg;
     msg << prefix << "off_voltage_v = " << off_voltage_v << " exceeds " << prefix

@@ -18,11 +18,17 @@ struct OnOffVoltages {
   void VisitFields(V& v) {
     constexpr auto A = plant::Provenance::kAssumed;
     v("on_voltage_v", on_voltage_v,
-      plant::FieldMeta{"V", A, 0.0, plant::kInf, false, false,
-                       "high-damping state: phi_max of SPEC 3.1 (clamped to the damper's phi_max)"});
+      plant::FieldMeta{.unit = "V",
+                       .provenance = A,
+                       .min = 0.0,
+                       .max = plant::kInf,
+                       .doc = "high-damping state: phi_max of docs/model.md §3.1 (clamped to the damper's phi_max)"});
     v("off_voltage_v", off_voltage_v,
-      plant::FieldMeta{"V", A, 0.0, plant::kInf, false, false,
-                       "low-damping state: 0 V, the passive baseline's minimum damping"});
+      plant::FieldMeta{.unit = "V",
+                       .provenance = A,
+                       .min = 0.0,
+                       .max = plant::kInf,
+                       .doc = "low-damping state: 0 V, the passive baseline's minimum damping"});
   }
 
   // range-checks both voltages and throws std::invalid_argument unless

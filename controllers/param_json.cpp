@@ -1,17 +1,27 @@
 #include "controllers/param_json.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
-#include "damper/csv_fields.hpp"
+#include "io/format.hpp"
 
 namespace seatbench::controllers {
 
 std::string JsonPath(const std::string& parent, std::string_view key) {
-  return parent + "." + std::string(key);
+  const auto plain = [](char c) {
+    return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_' || c == '-' ||
+           c == '+' || c == '@' || c == '.';
+  };
+  if (!key.empty() && key.size() <= 80 && std::all_of(key.begin(), key.end(), plain)) {
+    return parent + "." + std::string(key);
+  }
+  // any other key as a quoted JSON string (escaped, shortened): `$.scenarios["../x"]`
+  return parent + "[" +
+         io::Shorten(Json(std::string(key)).dump(-1, ' ', false, Json::error_handler_t::replace), 80) + "]";
 }
 
-std::string ValueText(const Json& j) { return damper::Shorten(j.dump()); }
+std::string ValueText(const Json& j) { return io::Shorten(j.dump()); }
 
 void ThrowAtPath(const std::string& path, const std::string& message) {
   throw std::invalid_argument(path + ": " + message);

@@ -12,10 +12,11 @@ namespace seatbench::controllers {
 
 using Json = nlohmann::json;
 
-// "$.a.b" style path of `key` below `parent`
+// "$.a.b" style path of `key` below `parent`; a key of other characters (or longer than 80)
+// as a quoted, shortened JSON string: `$.scenarios["../x"]`
 std::string JsonPath(const std::string& parent, std::string_view key);
 
-// `j` as JSON text for a message, cut like a CSV field (damper::Shorten): a bad value can be
+// `j` as JSON text for a message, cut like a CSV field (io::Shorten): a bad value can be
 // megabytes long
 std::string ValueText(const Json& j);
 

@@ -12,8 +12,11 @@ struct PassiveParams {
   template <class V>
   void VisitFields(V& v) {
     v("voltage_v", voltage_v,
-      plant::FieldMeta{"V", plant::Provenance::kPaper, 0.0, plant::kInf, false, false,
-                       "constant command voltage"});
+      plant::FieldMeta{.unit = "V",
+                       .provenance = plant::Provenance::kPaper,
+                       .min = 0.0,
+                       .max = plant::kInf,
+                       .doc = "constant command voltage"});
   }
   void Validate() const {}
 };

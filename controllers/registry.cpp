@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "controllers/add.hpp"
+#include "io/format.hpp"
 #include "controllers/backstepping_smc.hpp"
 #include "controllers/fuzzy_smc.hpp"
 #include "controllers/groundhook.hpp"
@@ -37,7 +38,7 @@ ControllerEntry Law(std::string name, std::string description, std::vector<GainB
       std::move(gains), ""};
 }
 
-// the damper's voltage range (SPEC §3.1, φ_max 2.5 V) for the two-state laws
+// the damper's voltage range (docs/model.md §3.1, φ_max 2.5 V) for the two-state laws
 std::vector<GainBox> OnOffGains() {
   return {{"on_voltage_v", 0.0, 2.5, kLinear}, {"off_voltage_v", 0.0, 2.5, kLinear}};
 }
@@ -130,13 +131,13 @@ const ControllerEntry& FindController(std::string_view name) {
       if (e.name == name) return e;
     }
   }
-  throw std::invalid_argument("unknown controller '" + std::string(name) +
+  throw std::invalid_argument("unknown controller '" + io::Shorten(name) +
                               "'; known controllers: " + ControllerNames());
 }
 
 const ControllerEntry& RegisterController(ControllerEntry entry, bool replace) {
   if (!SnakeCase(entry.name)) {
-    throw std::invalid_argument("controller name '" + entry.name +
+    throw std::invalid_argument("controller name '" + io::Shorten(entry.name) +
                                 "' is not snake_case (a-z first, then a-z, 0-9, _; at most 64 characters)");
   }
   if (!entry.make || !entry.describe) {

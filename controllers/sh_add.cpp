@@ -5,8 +5,7 @@
 namespace seatbench::controllers {
 
 void ShAddParams::Validate() const {
-  auto copy = *this;
-  plant::ValidateFields(copy, "sh_add.");
+  plant::ValidateFields(*this, "sh_add.");
   voltages.Validate("sh_add.");
 }
 

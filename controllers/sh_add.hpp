@@ -20,8 +20,12 @@ struct ShAddParams {
   void VisitFields(V& v) {
     voltages.VisitFields(v);
     v("crossover_hz", crossover_hz,
-      plant::FieldMeta{"Hz", plant::Provenance::kAssumed, 0.0, plant::kInf, true, false,
-                       "alpha/(2 pi), skyhook below, ADD above; Savaresi & Spelta 2007 put it "
+      plant::FieldMeta{.unit = "Hz",
+                       .provenance = plant::Provenance::kAssumed,
+                       .min = 0.0,
+                       .max = plant::kInf,
+                       .min_open = true,
+                       .doc = "alpha/(2 pi), skyhook below, ADD above; Savaresi & Spelta 2007 put it "
                        "between the body resonance and the band where ADD wins; default "
                        "sqrt(2 k_s/m_s)/(2 pi), the seat's invariant point"});
   }

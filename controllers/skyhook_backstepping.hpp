@@ -1,5 +1,5 @@
 #pragma once
-// Skyhook back-stepping control (paper eq. 25, SPEC §5; the virtual controls are
+// Skyhook back-stepping control (paper eq. 25, docs/model.md §5; the virtual controls are
 // Derived, the paper prints only the force):
 //   z1 = e1, z2 = e2 + z1, z3 = e3 + 2 z2,
 //   F_d = N + 3 z3 m_s − 2 z1 m_s − z2 m_s,

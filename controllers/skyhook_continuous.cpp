@@ -3,8 +3,7 @@
 namespace seatbench::controllers {
 
 void SkyhookContinuousParams::Validate() const {
-  auto copy = *this;
-  plant::ValidateFields(copy, "skyhook_continuous.");
+  plant::ValidateFields(*this, "skyhook_continuous.");
 }
 
 SkyhookContinuous::SkyhookContinuous(const plant::PlantParams& /*model*/,

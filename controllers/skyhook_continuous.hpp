@@ -20,8 +20,11 @@ struct SkyhookContinuousParams {
   template <class V>
   void VisitFields(V& v) {
     v("c_sky_n_s_per_m", c_sky_n_s_per_m,
-      plant::FieldMeta{"N*s/m", plant::Provenance::kAssumed, 0.0, plant::kInf, false, false,
-                       "skyhook damping; default the reference model's c_sky (SPEC 10)"});
+      plant::FieldMeta{.unit = "N*s/m",
+                       .provenance = plant::Provenance::kAssumed,
+                       .min = 0.0,
+                       .max = plant::kInf,
+                       .doc = "skyhook damping; default the reference model's c_sky (docs/model.md §10)"});
   }
   void Validate() const;
 };

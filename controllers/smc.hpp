@@ -1,5 +1,5 @@
 #pragma once
-// Sliding mode control tracking the skyhook reference (paper eq. 23, SPEC §5):
+// Sliding mode control tracking the skyhook reference (paper eq. 23, docs/model.md §5):
 //   s = c1 e1 + c2 e2 + e3,  F_d = N + m_s (c1 e2 + c2 e3) + ε m_s sgn(s),  ε = 3,
 // which gives ṡ = −ε sgn(s) with an ideal actuator (V = s²/2, V̇ = −ε|s|).
 #include "controllers/tracking.hpp"
@@ -15,15 +15,14 @@ struct SmcParams {
   template <class V>
   void VisitFields(V& v) {
     constexpr auto P = plant::Provenance::kPaper;
-    v("c1_per_s2", c1_per_s2, plant::FieldMeta{"1/s^2", P, 0.0, plant::kInf, true, false, "e1 gain of s"});
-    v("c2_per_s", c2_per_s, plant::FieldMeta{"1/s", P, 0.0, plant::kInf, true, false, "e2 gain of s"});
+    v("c1_per_s2", c1_per_s2, plant::FieldMeta{.unit = "1/s^2", .provenance = P, .min = 0.0, .max = plant::kInf, .min_open = true, .doc = "e1 gain of s"});
+    v("c2_per_s", c2_per_s, plant::FieldMeta{.unit = "1/s", .provenance = P, .min = 0.0, .max = plant::kInf, .min_open = true, .doc = "e2 gain of s"});
     v("epsilon_m_per_s2", epsilon_m_per_s2,
-      plant::FieldMeta{"m/s^2", P, 0.0, plant::kInf, false, false, "switching gain"});
+      plant::FieldMeta{.unit = "m/s^2", .provenance = P, .min = 0.0, .max = plant::kInf, .doc = "switching gain"});
     switching.VisitFields(v);
   }
   void Validate() const {
-    auto copy = *this;
-    plant::ValidateFields(copy, "smc.");
+    plant::ValidateFields(*this, "smc.");
   }
 };
 

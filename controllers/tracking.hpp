@@ -1,6 +1,6 @@
 #pragma once
 // Tracking errors against the skyhook reference and the error dynamics shared by
-// every tracking law (paper eq. 11–13, SPEC §5):
+// every tracking law (paper eq. 11–13, docs/model.md §5):
 //   e1 = ∫(z_s − z_rs) dt,  e2 = z_s − z_rs,  e3 = ż_s − ż_rs,
 //   ė3 = (N − F_d) / m_s,   N = −k_s e2 − c_s e3 + k_s Δz_v + c_s Δż_v + c_sh ż_rs,
 // with Δz_v = z_v − z_rv. A law that wants the closed loop ė3 = ė3* asks for
@@ -29,11 +29,18 @@ struct SwitchingParams {
   template <class V>
   void VisitFields(V& v) {
     v("switching", switching,
-      plant::FieldMeta{"", plant::Provenance::kPaper, -plant::kInf, plant::kInf, false, false,
-                       "sgn (paper) or sat (boundary layer)"});
+      plant::FieldMeta{.unit = "",
+                       .provenance = plant::Provenance::kPaper,
+                       .min = -plant::kInf,
+                       .max = plant::kInf,
+                       .doc = "sgn (paper) or sat (boundary layer)"});
     v("boundary_layer", boundary_layer,
-      plant::FieldMeta{"unit of s", plant::Provenance::kAssumed, 0.0, plant::kInf, true, false,
-                       "boundary-layer width for sat(s/boundary_layer)"});
+      plant::FieldMeta{.unit = "unit of s",
+                       .provenance = plant::Provenance::kAssumed,
+                       .min = 0.0,
+                       .max = plant::kInf,
+                       .min_open = true,
+                       .doc = "boundary-layer width for sat(s/boundary_layer)"});
   }
   void Validate() const {}
 };

@@ -6,9 +6,11 @@ add_library(seatbench_damper STATIC
   identification.cpp
   least_squares.cpp
   model_fit.cpp
+  model_selection.cpp
   pso.cpp
   rig_data.cpp
+  rig_fit.cpp
   rig_synth.cpp
   savitzky_golay.cpp)
 add_library(seatbench::damper ALIAS seatbench_damper)
-target_link_libraries(seatbench_damper PUBLIC seatbench::plant PRIVATE seatbench_warnings)
+target_link_libraries(seatbench_damper PUBLIC seatbench::plant seatbench::io PRIVATE seatbench_warnings)

@@ -6,8 +6,7 @@
 namespace seatbench::damper {
 
 void BinghamParams::Validate() const {
-  auto copy = *this;
-  plant::ValidateFields(copy, "bingham.");
+  plant::ValidateFields(*this, "bingham.");
   const double fc = fc0_n + fc1_n_per_v * phi_max_v;
   const double c0 = c00_n_s_per_m + c01_n_s_per_m_v * phi_max_v;
   if (fc < 0.0 || c0 < 0.0) {

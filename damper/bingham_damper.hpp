@@ -1,10 +1,10 @@
 #pragma once
-// Bingham MR damper (Stanway, Sproston & Stevens 1987; SPEC §3.3), the simplest baseline:
+// Bingham MR damper (Stanway, Sproston & Stevens 1987; docs/model.md §3.3), the simplest baseline:
 //   F = f_c(φ) sgn(ẋ) + c_0(φ) ẋ + f0,   f_c = f_c0 + f_c1 φ,   c_0 = c_00 + c_01 φ
 // a Coulomb (yield) force plus viscous damping, no pre-yield and no hysteresis. Defaults
 // (Assumed) match the Table 1 model's yield force f_y and post-yield damping c_po at 0 V and
 // at φ_max = 2.5 V, linear in between. As a plant damper, φ may pass through the command
-// filter u̇ = −η (u − φ) first (SPEC §3.5; η = 0: none).
+// filter u̇ = −η (u − φ) first (docs/model.md §3.5; η = 0: none).
 #include "damper/force_range.hpp"
 #include "plant/parameter.hpp"
 
@@ -24,17 +24,20 @@ struct BinghamParams {
     using plant::FieldMeta;
     using plant::kInf;
     constexpr auto A = plant::Provenance::kAssumed;
-    v("fc0_n", fc0_n, FieldMeta{"N", A, 0.0, kInf, false, false, "Coulomb force at 0 V"});
-    v("fc1_n_per_v", fc1_n_per_v, FieldMeta{"N/V", A, -kInf, kInf, false, false, "its voltage slope"});
+    v("fc0_n", fc0_n, FieldMeta{.unit = "N", .provenance = A, .min = 0.0, .max = kInf, .doc = "Coulomb force at 0 V"});
+    v("fc1_n_per_v", fc1_n_per_v, FieldMeta{.unit = "N/V", .provenance = A, .min = -kInf, .max = kInf, .doc = "its voltage slope"});
     v("c00_n_s_per_m", c00_n_s_per_m,
-      FieldMeta{"N*s/m", A, 0.0, kInf, false, false, "viscous damping at 0 V"});
+      FieldMeta{.unit = "N*s/m", .provenance = A, .min = 0.0, .max = kInf, .doc = "viscous damping at 0 V"});
     v("c01_n_s_per_m_v", c01_n_s_per_m_v,
-      FieldMeta{"N*s/(m*V)", A, -kInf, kInf, false, false, "its voltage slope"});
-    v("f0_n", f0_n, FieldMeta{"N", A, -kInf, kInf, false, false, "force offset (preload)"});
-    v("phi_max_v", phi_max_v, FieldMeta{"V", A, 0.0, 24.0, true, false, "highest command voltage"});
+      FieldMeta{.unit = "N*s/(m*V)", .provenance = A, .min = -kInf, .max = kInf, .doc = "its voltage slope"});
+    v("f0_n", f0_n, FieldMeta{.unit = "N", .provenance = A, .min = -kInf, .max = kInf, .doc = "force offset (preload)"});
+    v("phi_max_v", phi_max_v, FieldMeta{.unit = "V", .provenance = A, .min = 0.0, .max = 24.0, .min_open = true, .doc = "highest command voltage"});
     v("eta_per_s", eta_per_s,
-      FieldMeta{"1/s", A, 0.0, kInf, false, false,
-                "first-order command filter rate; 0: no lag (the field follows the command at once)"});
+      FieldMeta{.unit = "1/s",
+                .provenance = A,
+                .min = 0.0,
+                .max = kInf,
+                .doc = "first-order command filter rate; 0: no lag (the field follows the command at once)"});
   }
   // range checks plus f_c, c_0 >= 0 at φ_max
   void Validate() const;

@@ -6,8 +6,7 @@
 namespace seatbench::damper {
 
 void BoucWenParams::Validate() const {
-  auto copy = *this;
-  plant::ValidateFields(copy, "bouc_wen.");
+  plant::ValidateFields(*this, "bouc_wen.");
 }
 
 BoucWenDamper::BoucWenDamper(const BoucWenParams& params) : p_(params) {

@@ -1,5 +1,5 @@
 #pragma once
-// Modified Bouc–Wen MR damper (Spencer, Dyke, Sain & Carlson 1997; SPEC §3.3):
+// Modified Bouc–Wen MR damper (Spencer, Dyke, Sain & Carlson 1997; docs/model.md §3.3):
 //   F  = c1 ẏ + k1 (x − x0)
 //   ż  = −γ |ẋ − ẏ| z |z|^(n−1) − β (ẋ − ẏ) |z|^n + A (ẋ − ẏ)
 //   ẏ  = (α z + c0 ẋ + k0 (x − y)) / (c0 + c1)
@@ -44,27 +44,27 @@ struct BoucWenParams {
     using plant::kInf;
     constexpr auto A = plant::Provenance::kAssumed;
     auto pos = [](std::string_view unit, std::string_view doc) {
-      return FieldMeta{unit, plant::Provenance::kAssumed, 0.0, kInf, false, false, doc};
+      return FieldMeta{.unit = unit, .provenance = plant::Provenance::kAssumed, .min = 0.0, .max = kInf, .doc = doc};
     };
     v("c0a_n_s_per_m", c0a_n_s_per_m, pos("N*s/m", "viscous damping at large velocity, 0 V"));
     v("c0b_n_s_per_m_v", c0b_n_s_per_m_v, pos("N*s/(m*V)", "its voltage slope"));
     v("k0_n_per_m", k0_n_per_m, pos("N/m", "stiffness at large velocity"));
     v("c1a_n_s_per_m", c1a_n_s_per_m,
-      FieldMeta{"N*s/m", A, 0.0, kInf, true, false, "low-velocity roll-off damping, 0 V"});
+      FieldMeta{.unit = "N*s/m", .provenance = A, .min = 0.0, .max = kInf, .min_open = true, .doc = "low-velocity roll-off damping, 0 V"});
     v("c1b_n_s_per_m_v", c1b_n_s_per_m_v, pos("N*s/(m*V)", "its voltage slope"));
     v("k1_n_per_m", k1_n_per_m, pos("N/m", "accumulator stiffness"));
-    v("x0_m", x0_m, FieldMeta{"m", A, -kInf, kInf, false, false, "accumulator initial displacement"});
+    v("x0_m", x0_m, FieldMeta{.unit = "m", .provenance = A, .min = -kInf, .max = kInf, .doc = "accumulator initial displacement"});
     v("alpha_a_n_per_m", alpha_a_n_per_m, pos("N/m", "Bouc-Wen gain, 0 V"));
     v("alpha_b_n_per_m_v", alpha_b_n_per_m_v, pos("N/(m*V)", "its voltage slope"));
     v("gamma_per_m2", gamma_per_m2, pos("1/m^2", "hysteresis shape gamma"));
     v("beta_per_m2", beta_per_m2, pos("1/m^2", "hysteresis shape beta"));
     v("a", a, pos("", "hysteresis gain A"));
-    v("n", n, FieldMeta{"", A, 1.0, 10.0, false, false, "hysteresis exponent"});
+    v("n", n, FieldMeta{.unit = "", .provenance = A, .min = 1.0, .max = 10.0, .doc = "hysteresis exponent"});
     v("eta_per_s", eta_per_s,
-      FieldMeta{"1/s", A, 0.0, kInf, true, false, "first-order voltage filter rate"});
-    v("phi_max_v", phi_max_v, FieldMeta{"V", A, 0.0, 24.0, true, false, "highest command voltage"});
+      FieldMeta{.unit = "1/s", .provenance = A, .min = 0.0, .max = kInf, .min_open = true, .doc = "first-order voltage filter rate"});
+    v("phi_max_v", phi_max_v, FieldMeta{.unit = "V", .provenance = A, .min = 0.0, .max = 24.0, .min_open = true, .doc = "highest command voltage"});
     v("max_substep_s", max_substep_s,
-      FieldMeta{"s", A, 0.0, 1e-3, true, false, "longest RK4 substep of the standalone integrator"});
+      FieldMeta{.unit = "s", .provenance = A, .min = 0.0, .max = 1e-3, .min_open = true, .doc = "longest RK4 substep of the standalone integrator"});
   }
   void Validate() const;
 };

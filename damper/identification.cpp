@@ -10,6 +10,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "io/csv.hpp"
 #include "damper/tanh.hpp"
 
 namespace seatbench::damper {
@@ -235,8 +236,15 @@ DataScale Scale(const std::vector<const RigSeries*>& data) {
     }
   }
   if (!(sc.f_span > 0.0 && sc.x_span > 0.0 && sc.v_max > 0.0 && sc.a_max > 0.0)) {
-    throw std::invalid_argument(
-        "identify: the data need a varying force, displacement, velocity and acceleration");
+    std::string files, held;
+    for (const RigSeries* s : data) files += (files.empty() ? "" : ", ") + s->source;
+    for (const auto& [name, span] : {std::pair{"force", sc.f_span}, std::pair{"displacement", sc.x_span},
+                                     std::pair{"velocity", sc.v_max}, std::pair{"acceleration", sc.a_max}}) {
+      if (!(span > 0.0)) held += (held.empty() ? "" : ", ") + std::string(name);
+    }
+    throw std::invalid_argument(io::Shorten(files, 400) + ": no variation in " + held +
+                                " (the same value in every sample); a fit needs the damper stroked: check the "
+                                "column names and that the rig was moving");
   }
   return sc;
 }
@@ -536,63 +544,6 @@ void IdentifyDirect(const std::vector<RigSeries>& data, const IdentifyOptions& o
 
 }  // namespace
 
-std::vector<const RigSeries*> SeriesPointers(const std::vector<RigSeries>& data) {
-  std::vector<const RigSeries*> all;
-  all.reserve(data.size());
-  for (const RigSeries& s : data) all.push_back(&s);
-  return all;
-}
-
-CommandTrack::CommandTrack(const std::vector<const RigSeries*>& data, double phi_max_v,
-                           NegativeCommand negative) {
-  for (const RigSeries* s : data) {
-    const double dt = NominalStep(*s);
-    for (std::size_t i = 0; i < s->size(); ++i) {
-      const double v = negative == NegativeCommand::kAbs ? std::abs(s->phi_v[i]) : s->phi_v[i];
-      phi.push_back(std::clamp(v, 0.0, phi_max_v));
-      const bool restart = i == 0 || s->t_s[i] - s->t_s[i - 1] > 1.5 * dt;
-      step_s.push_back(restart ? 0.0 : dt);
-    }
-  }
-}
-
-std::vector<double> CommandTrack::Filtered(double eta_per_s) const {
-  std::vector<double> u(phi.size());
-  double decay = 1.0, decay_step = -1.0;
-  for (std::size_t i = 0; i < phi.size(); ++i) {
-    if (step_s[i] == 0.0 || eta_per_s <= 0.0) {
-      u[i] = phi[i];
-      continue;
-    }
-    if (step_s[i] != decay_step) {
-      decay_step = step_s[i];
-      decay = std::exp(-eta_per_s * decay_step);
-    }
-    u[i] = phi[i - 1] + (u[i - 1] - phi[i - 1]) * decay;
-  }
-  return u;
-}
-
-double NominalStep(const RigSeries& s) {
-  if (s.report.sample_rate_hz > 0.0) return 1.0 / s.report.sample_rate_hz;
-  if (s.size() < 2) return 0.0;
-  std::vector<double> steps(s.size() - 1);
-  for (std::size_t i = 1; i < s.size(); ++i) steps[i - 1] = s.t_s[i] - s.t_s[i - 1];
-  const auto mid = steps.begin() + static_cast<std::ptrdiff_t>(steps.size() / 2);
-  std::nth_element(steps.begin(), mid, steps.end());
-  return *mid;
-}
-
-double ResolvePhiMax(const std::vector<RigSeries>& data, const IdentifyOptions& options) {
-  if (options.phi_max_v > 0.0) return options.phi_max_v;
-  const std::vector<const RigSeries*> all = SeriesPointers(data);
-  double p = CommandPercentile(all, kRobustCommandFraction);
-  if (options.negative_command == NegativeCommand::kAbs) {
-    p = std::max(p, -CommandPercentile(all, 1.0 - kRobustCommandFraction));
-  }
-  return p > 0.0 ? p : MrDamperParams{}.phi_max_v;
-}
-
 double CurveFit::StdErrorAt(double phi_v) const {
   const std::array<double, 3> b{1.0, phi_v, phi_v * phi_v};
   double var = 0.0;
@@ -641,26 +592,6 @@ std::vector<double> ModelForce(const TanhVoltageParams& p, const RigSeries& s) {
     f[i] = RigForce(p, s.x_m[i], s.xd_m_per_s[i], s.xdd_m_per_s2[i]);
   }
   return f;
-}
-
-FitQuality CompareForces(const std::vector<double>& measured, const std::vector<double>& model) {
-  if (measured.size() != model.size()) throw std::invalid_argument("CompareForces: size mismatch");
-  FitQuality q;
-  q.samples = measured.size();
-  if (measured.empty()) return q;
-  const double n = static_cast<double>(measured.size());
-  const double mean = std::accumulate(measured.begin(), measured.end(), 0.0) / n;
-  double sse = 0.0, sst = 0.0;
-  for (std::size_t i = 0; i < measured.size(); ++i) {
-    const double e = measured[i] - model[i];
-    sse += e * e;
-    sst += (measured[i] - mean) * (measured[i] - mean);
-    q.max_abs_error_n = std::max(q.max_abs_error_n, std::abs(e));
-  }
-  q.rmse_n = std::sqrt(sse / n);
-  q.nrmse = sst > 0.0 ? std::sqrt(sse / sst) : kInfinity;
-  q.r2 = sst > 0.0 ? 1.0 - sse / sst : -kInfinity;
-  return q;
 }
 
 void IdentifyOptions::Validate() const {

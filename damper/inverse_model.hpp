@@ -1,5 +1,5 @@
 #pragma once
-// Inverse MR damper models: the command voltage for a desired force (SPEC §3.2).
+// Inverse MR damper models: the command voltage for a desired force (docs/model.md §3.2).
 //   paper_quadratic — eq. 34–36 taken literally: with v = ẋ + λ1 sgn(ẍ),
 //     a = k_d2 x + c_po2 ẋ + m_f2 ẍ + f_y2 tanh(v λ2_2), b likewise with index 1,
 //     c likewise with index 0 minus F_des (plus f0 when the offset force is included),

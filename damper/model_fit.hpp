@@ -16,7 +16,7 @@
 //   and ≥ 0 at both ends, hence over [0, φ_max]; u is the lagged command (CommandTrack).
 // The force offset f0 is the rig's (load cell, gas preload): it is reported and added to the
 // predicted force but not written into the plant damper's parameters (x0 = 0, f0_n = 0), as
-// the tanh model's f0 is balanced by the static deflection (SPEC §1).
+// the tanh model's f0 is balanced by the static deflection (docs/model.md §1).
 #include <string>
 #include <vector>
 

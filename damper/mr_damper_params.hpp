@@ -1,10 +1,10 @@
 #pragma once
-// Modified hyperbolic tangent MR damper (paper eq. 7, 27–33, Table 1; SPEC §3.1):
+// Modified hyperbolic tangent MR damper (paper eq. 7, 27–33, Table 1; docs/model.md §3.1):
 //   F_d = f0 + k_d x + c_po ẋ + m_f ẍ + f_y tanh((ẋ + λ1 sgn(ẍ)) λ2)
 // with every p ∈ {k_d, c_po, m_f, f_y, λ2} a quadratic in the command voltage φ:
 //   p(φ) = p2 φ² + p1 φ + p0.
 // Table 1 is in kN; the values here are SI (×1000 where kN). As a plant damper, φ may pass
-// through the command filter u̇ = −η (u − φ) first (SPEC §3.5; η = 0: none, eq. 7 as the paper).
+// through the command filter u̇ = −η (u − φ) first (docs/model.md §3.5; η = 0: none, eq. 7 as the paper).
 #include "plant/parameter.hpp"
 
 namespace seatbench::damper {
@@ -32,17 +32,17 @@ struct MrDamperParams {
   double lambda1_m_per_s = 1.6e-5;
   double f0_n = 80.0;
   double phi_max_v = 2.5;
-  // the plant's command filter u̇ = −η (u − φ) (SPEC §3.5); the control model and the inverse
+  // the plant's command filter u̇ = −η (u − φ) (docs/model.md §3.5); the control model and the inverse
   // model ignore it (they assume no lag)
   double eta_per_s = 0.0;
-  // the offset force f0 is a preload balanced by the static deflection (SPEC §1)
+  // the offset force f0 is a preload balanced by the static deflection (docs/model.md §1)
   bool include_offset_force = false;
 
   template <class V>
   void VisitFields(V& v) {
     constexpr auto P = Provenance::kPaper;
     auto c = [](std::string_view unit, std::string_view doc) {
-      return FieldMeta{unit, Provenance::kPaper, -kInf, kInf, false, false, doc};
+      return FieldMeta{.unit = unit, .provenance = Provenance::kPaper, .min = -kInf, .max = kInf, .doc = doc};
     };
     v("kd2_n_per_m_v2", kd2_n_per_m_v2, c("N/(m*V^2)", "Table 1 k_d quadratic coefficient"));
     v("kd1_n_per_m_v", kd1_n_per_m_v, c("N/(m*V)", "Table 1 k_d linear coefficient"));
@@ -60,18 +60,28 @@ struct MrDamperParams {
     v("lambda2_1_s_per_m_v", lambda2_1_s_per_m_v, c("s/(m*V)", "Table 1 lambda2 linear"));
     v("lambda2_0_s_per_m", lambda2_0_s_per_m, c("s/m", "Table 1 lambda2 constant"));
     v("lambda1_m_per_s", lambda1_m_per_s,
-      FieldMeta{"m/s", P, 0.0, kInf, false, false, "velocity offset of the tanh"});
+      FieldMeta{.unit = "m/s", .provenance = P, .min = 0.0, .max = kInf, .doc = "velocity offset of the tanh"});
     v("f0_n", f0_n, c("N", "force offset (preload)"));
     v("phi_max_v", phi_max_v,
-      FieldMeta{"V", Provenance::kAssumed, 0.0, 24.0, true, false,
-                "highest command voltage (Fig. 7(b))"});
+      FieldMeta{.unit = "V",
+                .provenance = Provenance::kAssumed,
+                .min = 0.0,
+                .max = 24.0,
+                .min_open = true,
+                .doc = "highest command voltage (Fig. 7(b))"});
     v("eta_per_s", eta_per_s,
-      FieldMeta{"1/s", Provenance::kAssumed, 0.0, kInf, false, false,
-                "first-order command filter rate; 0: no lag (the field follows the command at once); "
+      FieldMeta{.unit = "1/s",
+                .provenance = Provenance::kAssumed,
+                .min = 0.0,
+                .max = kInf,
+                .doc = "first-order command filter rate; 0: no lag (the field follows the command at once); "
                 "the control model and its inverse assume no lag"});
     v("include_offset_force", include_offset_force,
-      FieldMeta{"", Provenance::kAssumed, 0, 1, false, false,
-                "add f0 to the dynamic force (default: balanced by static deflection)"});
+      FieldMeta{.unit = "",
+                .provenance = Provenance::kAssumed,
+                .min = 0,
+                .max = 1,
+                .doc = "add f0 to the dynamic force (default: balanced by static deflection)"});
   }
 
   // range checks plus: m_f(φ) + masses stay positive and f_y(φ), c_po(φ), λ2(φ) ≥ 0 over

@@ -6,8 +6,7 @@
 namespace seatbench::damper {
 
 void MrDamperParams::Validate() const {
-  auto copy = *this;
-  plant::ValidateFields(copy, "damper.");
+  plant::ValidateFields(*this, "damper.");
   // coefficient curves must stay physical over the whole voltage range
   auto check = [this](double phi) {
     const TanhCoefficients c = CoefficientsAt(*this, phi);

@@ -1,5 +1,5 @@
 #pragma once
-// Forward model of the modified hyperbolic tangent MR damper (eq. 7, SPEC §3.1).
+// Forward model of the modified hyperbolic tangent MR damper (eq. 7, docs/model.md §3.1).
 #include <cmath>
 
 #include "damper/force_range.hpp"

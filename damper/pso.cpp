@@ -9,8 +9,7 @@
 namespace seatbench::damper {
 
 void PsoOptions::Validate() const {
-  auto copy = *this;
-  plant::ValidateFields(copy, "pso.");
+  plant::ValidateFields(*this, "pso.");
 }
 
 PsoResult MinimizePso(const std::function<double(const Eigen::VectorXd&)>& objective,

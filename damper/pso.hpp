@@ -1,7 +1,7 @@
 #pragma once
 // Bounded, seeded particle swarm optimisation (Kennedy & Eberhart 1995; constriction
 // coefficients of Clerc & Kennedy 2002). The paper fits its damper model with it (eq. 26);
-// it is written for any bounded minimisation (the later plant calibration, SPEC §10).
+// it is written for any bounded minimisation (the later plant calibration, docs/model.md §10).
 //
 // Global-best topology, asynchronous update (the swarm's best moves as soon as a particle
 // improves on it). Per dimension d:
@@ -47,17 +47,17 @@ struct PsoOptions {
   void VisitFields(V& v) {
     using plant::FieldMeta;
     constexpr auto A = plant::Provenance::kAssumed;
-    v("swarm_size", swarm_size, FieldMeta{"", A, 2, 100000, false, false, "particles"});
-    v("iterations", iterations, FieldMeta{"", A, 0, 10000000, false, false, "swarm updates"});
-    v("inertia", inertia, FieldMeta{"", A, 0.0, 1.0, false, true, "inertia weight w"});
-    v("cognitive", cognitive, FieldMeta{"", A, 0.0, 4.0, false, false, "pull to own best c1"});
-    v("social", social, FieldMeta{"", A, 0.0, 4.0, false, false, "pull to swarm best c2"});
+    v("swarm_size", swarm_size, FieldMeta{.unit = "", .provenance = A, .min = 2, .max = 100000, .doc = "particles"});
+    v("iterations", iterations, FieldMeta{.unit = "", .provenance = A, .min = 0, .max = 10000000, .doc = "swarm updates"});
+    v("inertia", inertia, FieldMeta{.unit = "", .provenance = A, .min = 0.0, .max = 1.0, .max_open = true, .doc = "inertia weight w"});
+    v("cognitive", cognitive, FieldMeta{.unit = "", .provenance = A, .min = 0.0, .max = 4.0, .doc = "pull to own best c1"});
+    v("social", social, FieldMeta{.unit = "", .provenance = A, .min = 0.0, .max = 4.0, .doc = "pull to swarm best c2"});
     v("max_velocity_fraction", max_velocity_fraction,
-      FieldMeta{"", A, 0.0, 1.0, true, false, "velocity limit per step, fraction of bound width"});
+      FieldMeta{.unit = "", .provenance = A, .min = 0.0, .max = 1.0, .min_open = true, .doc = "velocity limit per step, fraction of bound width"});
     v("stall_iterations", stall_iterations,
-      FieldMeta{"", A, 0, 10000000, false, false, "early stop window (0: off)"});
+      FieldMeta{.unit = "", .provenance = A, .min = 0, .max = 10000000, .doc = "early stop window (0: off)"});
     v("stall_tolerance", stall_tolerance,
-      FieldMeta{"", A, 0.0, 1.0, false, false, "relative improvement that resets the window"});
+      FieldMeta{.unit = "", .provenance = A, .min = 0.0, .max = 1.0, .doc = "relative improvement that resets the window"});
   }
   void Validate() const;
 };

@@ -1,6 +1,6 @@
 #include "damper/rig_data.hpp"
 
-#include "damper/csv_fields.hpp"
+#include "io/csv.hpp"
 
 #include <algorithm>
 #include <charconv>
@@ -98,78 +98,6 @@ std::vector<std::size_t> AnalyseTiming(const std::vector<double>& t, RigImportRe
 
 }  // namespace
 
-CsvColumns ReadCsvColumns(std::istream& file, const std::string& path,
-                          const std::vector<CsvColumnRequest>& columns, bool skip_bad_rows) {
-  CsvColumns out;
-  std::string line;
-  std::size_t line_number = 0;
-  bool has_header = false;
-  while (std::getline(file, line)) {
-    ++line_number;
-    if (line_number == 1 && line.starts_with("\xEF\xBB\xBF")) line.erase(0, 3);
-    const std::string_view trimmed = Trim(line);
-    if (trimmed.empty() || trimmed.front() == '#') continue;
-    has_header = true;
-    break;
-  }
-  if (!has_header) throw std::invalid_argument(path + ": no header line");
-  for (const auto field : SplitFields(Trim(line))) out.header.emplace_back(field);
-
-  // requested column → field index
-  std::vector<std::size_t> index(columns.size(), 0);
-  out.present.assign(columns.size(), false);
-  out.values.resize(columns.size());
-  std::size_t needed = 0;
-  for (std::size_t c = 0; c < columns.size(); ++c) {
-    const auto it = std::find(out.header.begin(), out.header.end(), columns[c].name);
-    if (it == out.header.end()) {
-      if (!columns[c].required) continue;
-      std::string list;
-      for (const auto& h : out.header) list += (list.empty() ? "'" : ", '") + h + "'";
-      throw std::invalid_argument(CsvWhere(path, line_number) + ": no column '" +
-                                  columns[c].name + "'; the header has " + Shorten(list, 400));
-    }
-    index[c] = static_cast<std::size_t>(it - out.header.begin());
-    out.present[c] = true;
-    needed = std::max(needed, index[c] + 1);
-  }
-
-  std::vector<double> row(columns.size());
-  while (std::getline(file, line)) {
-    ++line_number;
-    const std::string_view trimmed = Trim(line);
-    if (trimmed.empty() || trimmed.front() == '#') continue;
-    const std::vector<std::string_view> fields = SplitFields(trimmed);
-    std::string problem;
-    if (fields.size() < needed) {
-      problem = "expected at least " + std::to_string(needed) + " fields, found " +
-                std::to_string(fields.size());
-    } else {
-      for (std::size_t c = 0; c < columns.size() && problem.empty(); ++c) {
-        if (!out.present[c]) continue;
-        if (!ParseNumber(fields[index[c]], row[c])) {
-          problem = "column '" + columns[c].name + "': '" + Shorten(fields[index[c]]) +
-                    "' is not a finite number";
-        }
-      }
-    }
-    if (!problem.empty()) {
-      if (!skip_bad_rows) {
-        throw std::invalid_argument(CsvWhere(path, line_number) + ": " + problem +
-                                    " (or skip such rows with --skip-bad-rows)");
-      }
-      ++out.skipped_rows;
-      if (out.skipped_lines.size() < CsvColumns::kMaxListedLines) out.skipped_lines.push_back(line_number);
-      continue;
-    }
-    for (std::size_t c = 0; c < columns.size(); ++c) {
-      if (out.present[c]) out.values[c].push_back(row[c]);
-    }
-    out.lines.push_back(line_number);
-  }
-  return out;
-}
-
 double ToSi(TimeUnit u) { return u == TimeUnit::kMs ? 1e-3 : 1.0; }
 double ToSi(LengthUnit u) {
   return u == LengthUnit::kCm ? 1e-2 : (u == LengthUnit::kMm ? 1e-3 : 1.0);
@@ -203,7 +131,7 @@ double RigSeries::MeanVoltage() const {
 }
 
 RigSeries ReadRigCsv(const std::string& path, const RigCsvOptions& options) {
-  std::ifstream file = OpenCsv(path);
+  std::istringstream file = io::OpenCsv(path);
   return ReadRigCsv(file, path, options);
 }
 
@@ -213,14 +141,14 @@ RigSeries ReadRigCsv(std::istream& file, const std::string& path, const RigCsvOp
     throw std::invalid_argument("rig CSV: the constant voltage must be finite");
   }
   enum { kTime, kDisp, kForce, kVoltage, kVel, kAcc };
-  const std::vector<CsvColumnRequest> requests{
+  const std::vector<io::CsvColumnRequest> requests{
       {o.time_col, true},
       {o.disp_col, true},
       {o.force_col, true},
       {o.voltage_col, !has_constant},
       {o.vel_col.empty() ? kDefaultVelocityColumn : o.vel_col, !o.vel_col.empty()},
       {o.acc_col.empty() ? kDefaultAccelerationColumn : o.acc_col, !o.acc_col.empty()}};
-  CsvColumns csv = ReadCsvColumns(file, path, requests, o.skip_bad_rows);
+  io::CsvColumns csv = io::ReadCsvColumns(file, path, requests, o.skip_bad_rows, " (or skip such rows with --skip-bad-rows)");
 
   RigSeries raw;
   raw.source = path;
@@ -238,26 +166,42 @@ RigSeries ReadRigCsv(std::istream& file, const std::string& path, const RigCsvOp
   std::size_t previous_line = 0;
   for (std::size_t r = 0; r < csv.lines.size(); ++r) {
     const double t = csv.values[kTime][r] * time_scale;
+    const double x = csv.values[kDisp][r] * length_scale;
+    const double f = csv.values[kForce][r] * force_scale;
+    const double v = has_vel ? csv.values[kVel][r] * length_scale : 0.0;
+    const double a = has_acc ? csv.values[kAcc][r] * length_scale : 0.0;
+    // time must increase; magnitudes no damper rig records mean a wrong column or unit, said
+    // here rather than as a fit that overflows (limits Assumed, README "Inputs and errors")
+    std::ostringstream problem;
     if (!raw.t_s.empty() && !(t > raw.t_s.back())) {
+      problem << "column '" << o.time_col << "': " << csv.values[kTime][r] << " does not increase (previous row at line "
+              << previous_line << ")";
+    }
+    for (const auto& [what, value, limit, unit] :
+         {std::tuple{"displacement", x, kMaxRigStrokeM, "m"}, std::tuple{"force", f, kMaxRigForceN, "N"},
+          std::tuple{"velocity", v, kMaxRigVelocityMPerS, "m/s"},
+          std::tuple{"acceleration", a, kMaxRigAccelMPerS2, "m/s^2"}}) {
+      if (problem.tellp() > 0 || std::abs(value) <= limit) continue;
+      problem << what << " " << value << " " << unit << " is beyond the " << limit << " " << unit
+              << " of any damper rig; check the column and its unit (--disp-unit, --force-unit)";
+    }
+    if (problem.tellp() > 0) {
       if (!o.skip_bad_rows) {
-        std::ostringstream out;
-        out << CsvWhere(path, csv.lines[r]) << ": column '" << o.time_col << "': "
-            << csv.values[kTime][r] << " does not increase (previous row at line " << previous_line
-            << ") (or skip such rows with --skip-bad-rows)";
-        throw std::invalid_argument(out.str());
+        throw std::invalid_argument(io::CsvWhere(path, csv.lines[r]) + ": " + problem.str() +
+                                    " (or skip such rows with --skip-bad-rows)");
       }
       ++report.skipped_rows;
-      if (report.skipped_lines.size() < CsvColumns::kMaxListedLines) {
+      if (report.skipped_lines.size() < io::CsvColumns::kMaxListedLines) {
         report.skipped_lines.push_back(csv.lines[r]);
       }
       continue;
     }
     raw.t_s.push_back(t);
-    raw.x_m.push_back(csv.values[kDisp][r] * length_scale);
-    raw.force_n.push_back(csv.values[kForce][r] * force_scale);
+    raw.x_m.push_back(x);
+    raw.force_n.push_back(f);
     raw.phi_v.push_back(csv.present[kVoltage] ? csv.values[kVoltage][r] : *o.constant_voltage_v);
-    raw.xd_m_per_s.push_back(has_vel ? csv.values[kVel][r] * length_scale : 0.0);
-    raw.xdd_m_per_s2.push_back(has_acc ? csv.values[kAcc][r] * length_scale : 0.0);
+    raw.xd_m_per_s.push_back(v);
+    raw.xdd_m_per_s2.push_back(a);
     raw.line.push_back(csv.lines[r]);
     previous_line = csv.lines[r];
   }
@@ -268,6 +212,13 @@ RigSeries ReadRigCsv(std::istream& file, const std::string& path, const RigCsvOp
   }
   std::optional<OffGrid> off_grid;
   const std::vector<std::size_t> starts = AnalyseTiming(raw.t_s, report, off_grid);
+  if (!(report.sample_rate_hz >= kMinRigRateHz && report.sample_rate_hz <= kMaxRigRateHz)) {
+    std::ostringstream out;
+    out << path << ": the time column '" << o.time_col << "' steps by " << 1.0 / report.sample_rate_hz
+        << " s, a sample rate of " << report.sample_rate_hz << " Hz, outside the " << kMinRigRateHz << " Hz to "
+        << kMaxRigRateHz << " Hz a rig records at; check the column and --time-unit";
+    throw std::invalid_argument(out.str());
+  }
   const auto [vmin, vmax] = std::minmax_element(raw.phi_v.begin(), raw.phi_v.end());
   report.voltage_min_v = *vmin;
   report.voltage_max_v = *vmax;
@@ -310,7 +261,7 @@ RigSeries ReadRigCsv(std::istream& file, const std::string& path, const RigCsvOp
       const std::size_t i = off_grid->index, begin = off_grid->begin;
       const double grid_t = raw.t_s[begin] + static_cast<double>(i - begin) * off_grid->step_s;
       std::ostringstream out;
-      out << CsvWhere(path, raw.line[i]) << ": time " << raw.t_s[i] << " s is "
+      out << io::CsvWhere(path, raw.line[i]) << ": time " << raw.t_s[i] << " s is "
           << std::round(100.0 * std::abs(raw.t_s[i] - grid_t) / off_grid->step_s) / 100.0
           << " steps off the uniform grid of its segment (lines " << raw.line[begin] << " to "
           << raw.line[off_grid->end - 1] << ", step " << off_grid->step_s

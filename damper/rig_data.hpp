@@ -1,5 +1,5 @@
 #pragma once
-// Damper test-rig data (SPEC §3.4): a CSV file with a header, one row per sample, read into
+// Damper test-rig data (docs/model.md §3.4): a CSV file with a header, one row per sample, read into
 // SI units. Columns are found by name (defaults time_s, displacement_m, force_n, voltage_v,
 // and velocity_m_per_s / acceleration_m_per_s2 when present). Velocity and acceleration are
 // taken from columns when there are any, else derived from the displacement by a
@@ -36,35 +36,19 @@
 #include <vector>
 
 #include "damper/savitzky_golay.hpp"
+#include "io/csv.hpp"
 #include "plant/parameter.hpp"
 
 namespace seatbench::damper {
 
-// ---- a small strict CSV reader (numeric columns by header name) ----
-
-struct CsvColumnRequest {
-  std::string name;
-  bool required = true;
-};
-
-struct CsvColumns {
-  std::vector<std::string> header;
-  // one vector per request, in request order; empty for an absent optional column
-  std::vector<std::vector<double>> values;
-  std::vector<bool> present;
-  std::vector<std::size_t> lines;  // file line number (1-based) of each kept row
-  std::size_t skipped_rows = 0;
-  std::vector<std::size_t> skipped_lines;  // the first kMaxListedLines skipped
-  static constexpr std::size_t kMaxListedLines = 20;
-};
-
-// Reads the requested numeric columns of comma-separated text. The header is the first line
-// that is neither blank nor a '#' comment (a UTF-8 BOM and surrounding double quotes are
-// stripped); blank and comment lines are ignored. A row with too few fields or a value that
-// is not a finite number throws std::invalid_argument "<source>: line N: …", or is skipped
-// and counted when skip_bad_rows.
-CsvColumns ReadCsvColumns(std::istream& in, const std::string& source,
-                          const std::vector<CsvColumnRequest>& columns, bool skip_bad_rows);
+// what a damper rig records, at most (Assumed; beyond it a column or unit is wrong): strokes of
+// 1 m, forces of 10 MN, 100 m/s, 1e6 m/s^2, sampled at 1 Hz to 10 MHz
+inline constexpr double kMaxRigStrokeM = 1.0;
+inline constexpr double kMaxRigForceN = 1e7;
+inline constexpr double kMaxRigVelocityMPerS = 100.0;
+inline constexpr double kMaxRigAccelMPerS2 = 1e6;
+inline constexpr double kMinRigRateHz = 1.0;
+inline constexpr double kMaxRigRateHz = 1e7;
 
 // ---- units ----
 

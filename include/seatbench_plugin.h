@@ -38,7 +38,7 @@ typedef struct seatbench_observation {
   double time_s;
   double dt_s;                  /* control period */
   double plant[6];              /* the measured plant state */
-  double reference[6];          /* the skyhook reference model's state (SPEC eq. 8) */
+  double reference[6];          /* the skyhook reference model's state (eq. 8, docs/model.md §4) */
   double c_sh_n_s_per_m;        /* the reference's skyhook coefficient now (eq. 9) */
   double e1_m_s;                /* integral of (z_s - z_rs) dt (eq. 11) */
   double stroke_accel_m_per_s2; /* stroke acceleration at the previous sample */

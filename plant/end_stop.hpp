@@ -1,12 +1,12 @@
 #pragma once
-// Travel limits of the seat suspension (SPEC §12.1): a free stroke |x| ≤ x_free and,
+// Travel limits of the seat suspension (docs/model.md §12.1): a free stroke |x| ≤ x_free and,
 // beyond it, an elastomer bump stop that pushes back on the stroke like the damper:
 //   δ = |x| − x_free > 0:  F_es = sign(x) · max(0, k δ + k3 δ³ + c · r(δ) · δ̇),  δ̇ = sign(x) ẋ
 //   r(δ) = min(1, δ / δ_r)   (δ_r = damping_ramp_m; r = 1 when δ_r = 0)
-// It only pushes (the max). SPEC §12.1 writes the damping as c δ̇ and asks for a force that
+// It only pushes (the max). docs/model.md §12.1 writes the damping as c δ̇ and asks for a force that
 // is zero and continuous at contact; c δ̇ alone jumps to c times the entry speed at δ = 0⁺,
 // so the damping is ramped in over the first δ_r of penetration (as Hunt–Crossley's δⁿ δ̇
-// does): the force is then continuous everywhere. damping_ramp_m = 0 gives SPEC's literal
+// does): the force is then continuous everywhere. damping_ramp_m = 0 gives docs/model.md's literal
 // form. Off by default: the paper models no travel limit.
 #include "plant/parameter.hpp"
 
@@ -24,23 +24,36 @@ struct EndStopParams {
   void VisitFields(V& v) {
     constexpr auto A = Provenance::kAssumed;
     v("enabled", enabled,
-      FieldMeta{"", A, 0.0, 1.0, false, false,
-                "end stops beyond the free stroke (off: no travel limit, as in the paper)"});
+      FieldMeta{.unit = "",
+                .provenance = A,
+                .min = 0.0,
+                .max = 1.0,
+                .doc = "end stops beyond the free stroke (off: no travel limit, as in the paper)"});
     v("free_stroke_m", free_stroke_m,
-      FieldMeta{"m", A, 0.0, 1.0, true, false,
-                "free stroke each way before a bump stop (SPEC 12.1; mechanical seat suspensions "
+      FieldMeta{.unit = "m",
+                .provenance = A,
+                .min = 0.0,
+                .max = 1.0,
+                .min_open = true,
+                .doc = "free stroke each way before a bump stop (docs/model.md §12.1; mechanical seat suspensions "
                 "have 75-100 mm total travel)"});
     v("k_n_per_m", k_n_per_m,
-      FieldMeta{"N/m", A, 0.0, kInf, false, false, "bump-stop linear stiffness (SPEC 12.1)"});
+      FieldMeta{.unit = "N/m", .provenance = A, .min = 0.0, .max = kInf, .doc = "bump-stop linear stiffness (docs/model.md §12.1)"});
     v("k3_n_per_m3", k3_n_per_m3,
-      FieldMeta{"N/m^3", A, 0.0, kInf, false, false,
-                "bump-stop cubic stiffness, the elastomer's progression (SPEC 12.1)"});
+      FieldMeta{.unit = "N/m^3",
+                .provenance = A,
+                .min = 0.0,
+                .max = kInf,
+                .doc = "bump-stop cubic stiffness, the elastomer's progression (docs/model.md §12.1)"});
     v("c_n_s_per_m", c_n_s_per_m,
-      FieldMeta{"N*s/m", A, 0.0, kInf, false, false, "bump-stop contact damping (SPEC 12.1)"});
+      FieldMeta{.unit = "N*s/m", .provenance = A, .min = 0.0, .max = kInf, .doc = "bump-stop contact damping (docs/model.md §12.1)"});
     v("damping_ramp_m", damping_ramp_m,
-      FieldMeta{"m", A, 0.0, 1.0, false, false,
-                "penetration over which the contact damping ramps in, keeping the force continuous "
-                "at contact (0: SPEC 12.1's c*ddelta/dt from the first contact)"});
+      FieldMeta{.unit = "m",
+                .provenance = A,
+                .min = 0.0,
+                .max = 1.0,
+                .doc = "penetration over which the contact damping ramps in, keeping the force continuous "
+                "at contact (0: docs/model.md §12.1's c*ddelta/dt from the first contact)"});
   }
 
   void Validate() const;

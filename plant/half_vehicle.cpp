@@ -3,8 +3,7 @@
 namespace seatbench::plant {
 
 void HalfVehicleParams::Validate() const {
-  auto copy = *this;
-  ValidateFields(copy, "half_vehicle.");
+  ValidateFields(*this, "half_vehicle.");
 }
 
 MassDistribution DistributeMass(const HalfVehicleParams& params) {

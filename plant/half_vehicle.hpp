@@ -19,10 +19,10 @@ struct HalfVehicleParams {
   template <class V>
   void VisitFields(V& v) {
     constexpr auto A = Provenance::kAssumed;
-    v("m_kg", m_kg, FieldMeta{"kg", A, 0.0, kInf, true, false, "body mass"});
-    v("rho_y_m", rho_y_m, FieldMeta{"m", A, 0.0, kInf, true, false, "pitch radius of gyration"});
-    v("l1_m", l1_m, FieldMeta{"m", A, 0.0, kInf, true, false, "centre of mass to front axle"});
-    v("l2_m", l2_m, FieldMeta{"m", A, 0.0, kInf, true, false, "centre of mass to rear axle"});
+    v("m_kg", m_kg, FieldMeta{.unit = "kg", .provenance = A, .min = 0.0, .max = kInf, .min_open = true, .doc = "body mass"});
+    v("rho_y_m", rho_y_m, FieldMeta{.unit = "m", .provenance = A, .min = 0.0, .max = kInf, .min_open = true, .doc = "pitch radius of gyration"});
+    v("l1_m", l1_m, FieldMeta{.unit = "m", .provenance = A, .min = 0.0, .max = kInf, .min_open = true, .doc = "centre of mass to front axle"});
+    v("l2_m", l2_m, FieldMeta{.unit = "m", .provenance = A, .min = 0.0, .max = kInf, .min_open = true, .doc = "centre of mass to rear axle"});
   }
   void Validate() const;
 };

@@ -17,7 +17,7 @@
 
 namespace seatbench::plant {
 
-// where a parameter value comes from (SPEC.md, provenance labels)
+// where a parameter value comes from (docs/model.md: the provenance words)
 enum class Provenance { kPaper, kDerived, kAssumed, kCalibrated };
 
 std::string_view ToString(Provenance p);
@@ -97,11 +97,13 @@ class RangeValidator {
   std::string prefix_;
 };
 
-// range-checks every field of `params`; `prefix` names the struct in messages ("plant.")
+// range-checks every field of `params`; `prefix` names the struct in messages ("plant.").
+// VisitFields hands out references to the fields, so it runs on a copy.
 template <class Params>
-void ValidateFields(Params& params, std::string prefix) {
+void ValidateFields(const Params& params, std::string prefix) {
+  Params copy = params;
   RangeValidator validator(std::move(prefix));
-  params.VisitFields(validator);
+  copy.VisitFields(validator);
 }
 
 }  // namespace seatbench::plant

@@ -5,18 +5,15 @@
 namespace seatbench::plant {
 
 void PlantParams::Validate() const {
-  auto copy = *this;
-  ValidateFields(copy, "plant.");
+  ValidateFields(*this, "plant.");
 }
 
 void EndStopParams::Validate() const {
-  auto copy = *this;
-  ValidateFields(copy, "end_stops.");
+  ValidateFields(*this, "end_stops.");
 }
 
 void ReferenceParams::Validate() const {
-  auto copy = *this;
-  ValidateFields(copy, "reference.");
+  ValidateFields(*this, "reference.");
 }
 
 }  // namespace seatbench::plant

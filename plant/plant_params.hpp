@@ -1,12 +1,12 @@
 #pragma once
-// Parameters of the 3-DOF quarter-vehicle-seat model (SPEC §2, §10) and of the
-// approximate skyhook reference model (SPEC §4, eq. 8–9).
+// Parameters of the 3-DOF quarter-vehicle-seat model (docs/model.md §2, §10) and of the
+// approximate skyhook reference model (docs/model.md §4, eq. 8–9).
 #include "plant/parameter.hpp"
 
 namespace seatbench::plant {
 
 // masses, springs and dampers of eq. 5; Table 2 is missing from the paper, so the
-// defaults are Assumed from common 3-DOF seat/quarter-car literature (SPEC §10)
+// defaults are Assumed from common 3-DOF seat/quarter-car literature (docs/model.md §10)
 struct PlantParams {
   double m_s_kg = 80.0;
   double k_s_n_per_m = 10000.0;
@@ -20,17 +20,17 @@ struct PlantParams {
   template <class V>
   void VisitFields(V& v) {
     constexpr auto A = Provenance::kAssumed;
-    v("m_s_kg", m_s_kg, FieldMeta{"kg", A, 0.0, kInf, true, false, "seat mass incl. occupant"});
-    v("k_s_n_per_m", k_s_n_per_m, FieldMeta{"N/m", A, 0.0, kInf, false, false, "seat spring"});
+    v("m_s_kg", m_s_kg, FieldMeta{.unit = "kg", .provenance = A, .min = 0.0, .max = kInf, .min_open = true, .doc = "seat mass incl. occupant"});
+    v("k_s_n_per_m", k_s_n_per_m, FieldMeta{.unit = "N/m", .provenance = A, .min = 0.0, .max = kInf, .doc = "seat spring"});
     v("c_s_n_s_per_m", c_s_n_s_per_m,
-      FieldMeta{"N*s/m", A, 0.0, kInf, false, false, "seat passive damper"});
-    v("m_v_kg", m_v_kg, FieldMeta{"kg", A, 0.0, kInf, true, false, "quarter body mass"});
+      FieldMeta{.unit = "N*s/m", .provenance = A, .min = 0.0, .max = kInf, .doc = "seat passive damper"});
+    v("m_v_kg", m_v_kg, FieldMeta{.unit = "kg", .provenance = A, .min = 0.0, .max = kInf, .min_open = true, .doc = "quarter body mass"});
     v("k_v_n_per_m", k_v_n_per_m,
-      FieldMeta{"N/m", A, 0.0, kInf, true, false, "primary suspension spring"});
+      FieldMeta{.unit = "N/m", .provenance = A, .min = 0.0, .max = kInf, .min_open = true, .doc = "primary suspension spring"});
     v("c_v_n_s_per_m", c_v_n_s_per_m,
-      FieldMeta{"N*s/m", A, 0.0, kInf, false, false, "primary suspension damper"});
-    v("m_t_kg", m_t_kg, FieldMeta{"kg", A, 0.0, kInf, true, false, "unsprung (tyre) mass"});
-    v("k_t_n_per_m", k_t_n_per_m, FieldMeta{"N/m", A, 0.0, kInf, true, false, "tyre stiffness"});
+      FieldMeta{.unit = "N*s/m", .provenance = A, .min = 0.0, .max = kInf, .doc = "primary suspension damper"});
+    v("m_t_kg", m_t_kg, FieldMeta{.unit = "kg", .provenance = A, .min = 0.0, .max = kInf, .min_open = true, .doc = "unsprung (tyre) mass"});
+    v("k_t_n_per_m", k_t_n_per_m, FieldMeta{.unit = "N/m", .provenance = A, .min = 0.0, .max = kInf, .min_open = true, .doc = "tyre stiffness"});
   }
 
   // throws std::invalid_argument naming the field, its value and the allowed range
@@ -44,8 +44,11 @@ struct ReferenceParams {
   template <class V>
   void VisitFields(V& v) {
     v("c_sky_n_s_per_m", c_sky_n_s_per_m,
-      FieldMeta{"N*s/m", Provenance::kAssumed, 0.0, kInf, false, false,
-                "skyhook damping of the reference model"});
+      FieldMeta{.unit = "N*s/m",
+                .provenance = Provenance::kAssumed,
+                .min = 0.0,
+                .max = kInf,
+                .doc = "skyhook damping of the reference model"});
   }
 
   void Validate() const;

@@ -1,5 +1,5 @@
 #pragma once
-// 3-DOF quarter-vehicle-seat model (paper eq. 5, SPEC §2):
+// 3-DOF quarter-vehicle-seat model (paper eq. 5, docs/model.md §2):
 //   m_s z̈_s = −c_s(ż_s − ż_v) − k_s(z_s − z_v) − F_d + F_seat
 //   m_v z̈_v =  c_s(ż_s − ż_v) + k_s(z_s − z_v) + F_d − c_v(ż_v − ż_t) − k_v(z_v − z_t)
 //   m_t z̈_t =  c_v(ż_v − ż_t) + k_v(z_v − z_t) − k_t(z_t − z_0)
@@ -8,7 +8,7 @@
 // moved into the mass matrix [[m_s+m_f, −m_f], [−m_f, m_v+m_f]] (exact, no loop).
 // F_seat is an external force on the seat alone (the skyhook of the reference model).
 // With end stops enabled (plant/end_stop.hpp) their force F_es acts on the stroke like F_d.
-// On a seat test rig (Base::kPlatform, SPEC §12.3) the body row is the prescribed platform
+// On a seat test rig (Base::kPlatform, docs/model.md §12.3) the body row is the prescribed platform
 // acceleration a_p and the tyre rows are 0: in stroke coordinates m_s ẍ = −F_susp − m_s a_p.
 #include <Eigen/Core>
 

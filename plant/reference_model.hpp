@@ -1,5 +1,5 @@
 #pragma once
-// Approximate skyhook reference model (paper eq. 8–9, SPEC §4): the plant's three
+// Approximate skyhook reference model (paper eq. 8–9, docs/model.md §4): the plant's three
 // masses, springs and dampers without the MR damper, plus a skyhook damper on the seat
 //   m_s z̈_rs = −c_s(ż_rs − ż_rv) − k_s(z_rs − z_rv) − c_sh ż_rs,
 //   c_sh = c_sky if ż_rs(ż_rs − ż_rv) ≥ 0, else 0.
@@ -38,7 +38,7 @@ class ReferenceModel {
   // one RK4 step with the road interpolated linearly from z0_start to z0_end and c_sh
   // held. The simulation loop holds c_sh over each controller period, switched at the
   // sample like everything else the controller sees, so that the N of the tracking laws
-  // (SPEC §5) carries the reference's actual skyhook force.
+  // (docs/model.md §5) carries the reference's actual skyhook force.
   State Step(const State& zr, double z0_start_m, double z0_end_m, double dt_s,
              double c_sh_n_s_per_m) const noexcept {
     return Rk4Step<6>(zr, dt_s, [&](const State& s, double tau) {

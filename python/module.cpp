@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "bench/cli/cli.hpp"
+#include "bench/jobs/matrix_job.hpp"
 #include "bench/engine/damper_model.hpp"
 #include "bench/engine/preset.hpp"
 #include "bench/engine/scenario_catalog.hpp"
@@ -109,11 +110,7 @@ class PythonLaw final : public sc::Controller {
              "; it must return a float: the " + (cls_->voltage ? "voltage in V" : "force in N"));
         return {};
       }
-      const double value = result.cast<double>();
-      if (!std::isfinite(value)) {
-        Fail(cls_->name + ".step() returned " + std::to_string(value) + "; it must be finite");
-        return {};
-      }
+      const double value = result.cast<double>();  // a non-finite one fails in Controller::Step
       sc::Command cmd;
       cmd.force_based = !cls_->voltage;
       (cls_->voltage ? cmd.voltage_v : cmd.force_n) = value;
@@ -278,10 +275,7 @@ std::pair<sb::Config, sb::MatrixDefinition> BuildJob(const JobArgs& a) {
     matrix = sb::ParseMatrix(ToJson(a.matrix, "matrix"), "matrix", config);
   }
   config = ApplyOptions(std::move(config), a);
-  std::optional<std::vector<sc::ActuationLayer>> layers;
-  if (!a.layers.empty()) layers = sb::ParseLayers(a.layers);
-  sb::FilterMatrix(matrix, a.controllers, a.scenarios, layers, a.repetitions);
-  sb::AddControllers(matrix, a.add_controllers);
+  sb::SelectRuns(matrix, {a.controllers, a.add_controllers, a.scenarios, a.layers}, a.repetitions);
   return {std::move(config), std::move(matrix)};
 }
 

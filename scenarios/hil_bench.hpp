@@ -1,5 +1,5 @@
 #pragma once
-// Emulated hardware-in-the-loop bench (paper Fig. 15–16, SPEC §7.3). The control model
+// Emulated hardware-in-the-loop bench (paper Fig. 15–16, docs/model.md §7.3). The control model
 // (plant + reference + controller) computes the seat stroke; a servo-hydraulic cylinder
 // with a second-order position loop drives a separate damper instance whose Table 1
 // coefficients differ from the controller's inverse model; the coil current lags the
@@ -33,29 +33,28 @@ struct HilParams {
     constexpr auto A = plant::Provenance::kAssumed;
     constexpr auto P = plant::Provenance::kPaper;
     v("cylinder_enabled", cylinder_enabled,
-      FieldMeta{"", A, 0, 1, false, false, "servo cylinder position loop (off: the damper follows the model stroke exactly)"});
+      FieldMeta{.unit = "", .provenance = A, .min = 0, .max = 1, .doc = "servo cylinder position loop (off: the damper follows the model stroke exactly)"});
     v("cylinder_bandwidth_hz", cylinder_bandwidth_hz,
-      FieldMeta{"Hz", A, 0.0, 1e3, true, false, "natural frequency of the 2nd-order cylinder position loop"});
+      FieldMeta{.unit = "Hz", .provenance = A, .min = 0.0, .max = 1e3, .min_open = true, .doc = "natural frequency of the 2nd-order cylinder position loop"});
     v("cylinder_damping_ratio", cylinder_damping_ratio,
-      FieldMeta{"", A, 0.0, 10.0, true, false, "damping ratio of the cylinder position loop"});
+      FieldMeta{.unit = "", .provenance = A, .min = 0.0, .max = 10.0, .min_open = true, .doc = "damping ratio of the cylinder position loop"});
     v("damper_mismatch_fraction", damper_mismatch_fraction,
-      FieldMeta{"", A, 0.0, 0.5, false, false, "each Table 1 coefficient of the bench damper scaled by 1 + U(-f, f)"});
+      FieldMeta{.unit = "", .provenance = A, .min = 0.0, .max = 0.5, .doc = "each Table 1 coefficient of the bench damper scaled by 1 + U(-f, f)"});
     v("current_lag_s", current_lag_s,
-      FieldMeta{"s", A, 0.0, 1.0, false, false, "first-order coil current/field lag tau (0: none)"});
+      FieldMeta{.unit = "s", .provenance = A, .min = 0.0, .max = 1.0, .doc = "first-order coil current/field lag tau (0: none)"});
     v("computation_delay_samples", computation_delay_samples,
-      FieldMeta{"", P, 0.0, 10.0, false, false, "controller samples between computing and applying a command"});
+      FieldMeta{.unit = "", .provenance = P, .min = 0.0, .max = 10.0, .doc = "controller samples between computing and applying a command"});
     v("force_noise_rms_n", force_noise_rms_n,
-      FieldMeta{"N", A, 0.0, 1e4, false, false, "white noise of the force sensor"});
+      FieldMeta{.unit = "N", .provenance = A, .min = 0.0, .max = 1e4, .doc = "white noise of the force sensor"});
     v("force_adc_bits", force_adc_bits,
-      FieldMeta{"", A, 0.0, 32.0, false, false, "ADC resolution over +-force_range_n (0: no quantisation)"});
+      FieldMeta{.unit = "", .provenance = A, .min = 0.0, .max = 32.0, .doc = "ADC resolution over +-force_range_n (0: no quantisation)"});
     v("force_range_n", force_range_n,
-      FieldMeta{"N", A, 0.0, 1e6, true, false, "force sensor full scale (readings clip at +-range)"});
+      FieldMeta{.unit = "N", .provenance = A, .min = 0.0, .max = 1e6, .min_open = true, .doc = "force sensor full scale (readings clip at +-range)"});
     v("sampled_force_feedback", sampled_force_feedback,
-      FieldMeta{"", P, 0, 1, false, false, "feed the measured force back at the controller rate (off: continuously, noise-free)"});
+      FieldMeta{.unit = "", .provenance = P, .min = 0, .max = 1, .doc = "feed the measured force back at the controller rate (off: continuously, noise-free)"});
   }
   void Validate() const {
-    auto copy = *this;
-    plant::ValidateFields(copy, "hil.");
+    plant::ValidateFields(*this, "hil.");
   }
 
   // every element switched off: the bench is then the mr layer
@@ -93,7 +92,7 @@ inline double LaggedVoltage(double lag_s, double phi_start_v, double phi_cmd_v, 
 }
 
 // the bench damper's field state u after a time t when the lagged voltage above also passes
-// its command filter u̇ = −η (u − φ_eff) (SPEC §3.5; η = 0: none, u = φ_eff), from u_start:
+// its command filter u̇ = −η (u − φ_eff) (docs/model.md §3.5; η = 0: none, u = φ_eff), from u_start:
 //   u = φ_cmd + (u_start − φ_cmd) e^(−ηt) + η (φ_start − φ_cmd) (e^(−t/τ) − e^(−ηt)) / (η − 1/τ)
 // (the last fraction → t e^(−ηt) at η τ = 1; expm1 keeps it accurate near there)
 inline double FilteredVoltage(double eta_per_s, double lag_s, double u_start_v, double phi_start_v,

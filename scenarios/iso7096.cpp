@@ -13,7 +13,7 @@
 namespace seatbench::scenarios {
 namespace {
 
-// SPEC §12.3, values as coded in HVLab's hvtestsignal.m
+// docs/model.md §12.3, values as coded in HVLab's hvtestsignal.m
 constexpr std::array<EmClassSpec, 9> kEmClassTable{{
     {4, 1.5, 4, 2.5, 2.82, 1.71, 11.22, std::nullopt},
     {4, 1.5, 4, 3.0, 2.72, 2.05, 11.22, std::nullopt},

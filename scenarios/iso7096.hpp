@@ -1,5 +1,5 @@
 #pragma once
-// ISO 7096 seat-test inputs EM1–EM9: platform acceleration of a seat test rig (SPEC.md §12.3).
+// ISO 7096 seat-test inputs EM1–EM9: platform acceleration of a seat test rig (docs/model.md §12.3).
 //
 // The platform acceleration a_p is Gaussian white noise through a Butterworth high-pass and a
 // Butterworth low-pass, scaled so that its rms measured through an 8-pole band-pass (4-pole
@@ -25,7 +25,7 @@ enum class EmClass { kEm1, kEm2, kEm3, kEm4, kEm5, kEm6, kEm7, kEm8, kEm9 };
 /// Lower edge of every class's rms band, Hz.
 inline constexpr double kEmRmsBandLowHz = 0.89;
 
-/// One row of the SPEC §12.3 table (provenance Assumed: HVLab values).
+/// One row of the docs/model.md §12.3 table (provenance Assumed: HVLab values).
 struct EmClassSpec {
   int high_pass_order = 0;
   double high_pass_hz = 0.0;
@@ -34,7 +34,7 @@ struct EmClassSpec {
   double plateau_m2_per_s4_per_hz = 0.0;  // one-sided PSD plateau, (m/s²)²/Hz
   double rms_m_per_s2 = 0.0;              // rms target through the band-pass
   double rms_band_high_hz = 0.0;          // 11.22 or 17.78
-  std::optional<double> seat_limit;       // SEAT limit of the class, if the SPEC gives one
+  std::optional<double> seat_limit;       // SEAT limit of the class, if docs/model.md §12.3 gives one
 };
 
 /// The table row of `em_class`:
@@ -64,11 +64,18 @@ struct Iso7096Params {
   void VisitFields(V& v) {
     using enum plant::Provenance;
     v("em_class", em_class,
-      plant::FieldMeta{"", kAssumed, -plant::kInf, plant::kInf, false, false,
-                       "ISO 7096 input class EM1-EM9 (HVLab values)"});
+      plant::FieldMeta{.unit = "",
+                       .provenance = kAssumed,
+                       .min = -plant::kInf,
+                       .max = plant::kInf,
+                       .doc = "ISO 7096 input class EM1-EM9 (HVLab values)"});
     v("rms_scale", rms_scale,
-      plant::FieldMeta{"", kAssumed, 0.0, 100.0, true, false,
-                       "factor on the class's rms target (1: the class input)"});
+      plant::FieldMeta{.unit = "",
+                       .provenance = kAssumed,
+                       .min = 0.0,
+                       .max = 100.0,
+                       .min_open = true,
+                       .doc = "factor on the class's rms target (1: the class input)"});
   }
 
   /// Throws std::invalid_argument naming the out-of-range field ("iso7096.rms_scale = ...").

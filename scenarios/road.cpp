@@ -1,6 +1,6 @@
 #include "scenarios/road.hpp"
 
-#include "damper/csv_fields.hpp"
+#include "io/csv.hpp"
 
 #include <algorithm>
 #include <charconv>
@@ -30,7 +30,7 @@ void ValidateParams(const Params& params, const char* prefix) {
 void CheckPositive(std::string_view name, double value, std::string_view unit) {
   plant::CheckRange(
       "", name, value,
-      plant::FieldMeta{unit, plant::Provenance::kAssumed, 0.0, plant::kInf, true, false, ""});
+      plant::FieldMeta{.unit = unit, .provenance = plant::Provenance::kAssumed, .min = 0.0, .max = plant::kInf, .min_open = true, .doc = ""});
 }
 
 void CheckBelowNyquist(std::string_view what, double frequency_hz, double dt_s) {
@@ -352,48 +352,24 @@ RoadProfile GenerateBumpRoad(const BumpParams& params, double duration_s, double
 // CSV
 
 RoadProfile ReadRoadCsv(const std::string& path, double dt_s, std::optional<double> speed_m_per_s) {
-  std::ifstream file = damper::OpenCsv(path);
+  std::istringstream file = io::OpenCsv(path);
   return ReadRoadCsv(file, path, dt_s, speed_m_per_s);
 }
 
 RoadProfile ReadRoadCsv(std::istream& file, const std::string& path, double dt_s,
                         std::optional<double> speed_m_per_s) {
   CheckPositive("dt_s", dt_s, "s");
-
-  // header: first line that is neither blank nor a comment
-  std::string line;
-  std::size_t line_number = 0;
-  bool has_header = false;
-  while (std::getline(file, line)) {
-    ++line_number;
-    if (line_number == 1 && line.starts_with("\xEF\xBB\xBF")) line.erase(0, 3);
-    const std::string_view trimmed = damper::Trim(line);
-    if (trimmed.empty() || trimmed.front() == '#') continue;
-    has_header = true;
-    break;
+  enum { kTime, kDistance, kZ };
+  const io::CsvColumns csv =
+      io::ReadCsvColumns(file, path, {{"time_s", false}, {"distance_m", false}, {"z0_m", true}}, false);
+  if (!csv.present[kTime] && !csv.present[kDistance]) {
+    std::string header;
+    for (const auto& h : csv.header) header += (header.empty() ? "" : ",") + h;
+    throw std::invalid_argument(io::CsvWhere(path, csv.header_line) +
+                                ": header has neither column 'time_s' nor 'distance_m' (header: " +
+                                io::Shorten(header, 400) + ")");
   }
-  if (!has_header) throw std::invalid_argument(path + ": no header line");
-  const std::vector<std::string_view> header = damper::SplitFields(line);
-  const auto find_column = [&](std::string_view name) -> std::optional<std::size_t> {
-    const auto it = std::find(header.begin(), header.end(), name);
-    if (it == header.end()) return std::nullopt;
-    return static_cast<std::size_t>(it - header.begin());
-  };
-  const std::optional<std::size_t> time_column = find_column("time_s");
-  const std::optional<std::size_t> distance_column = find_column("distance_m");
-  const std::optional<std::size_t> z_column = find_column("z0_m");
-  const std::string header_text = damper::Shorten(damper::Trim(line), 400);
-  if (!z_column) {
-    throw std::invalid_argument(damper::CsvWhere(path, line_number) + ": header has no column 'z0_m' (" +
-                                "header: " + header_text + ")");
-  }
-  if (!time_column && !distance_column) {
-    throw std::invalid_argument(damper::CsvWhere(path, line_number) +
-                                ": header has neither column 'time_s' nor 'distance_m' (" +
-                                "header: " + header_text + ")");
-  }
-  const bool by_time = time_column.has_value();
-  const std::size_t abscissa_column = by_time ? *time_column : *distance_column;
+  const bool by_time = csv.present[kTime];
   const std::string_view abscissa_name = by_time ? "time_s" : "distance_m";
   if (!by_time) {
     if (!speed_m_per_s) {
@@ -401,42 +377,21 @@ RoadProfile ReadRoadCsv(std::istream& file, const std::string& path, double dt_s
     }
     CheckPositive("speed_m_per_s", *speed_m_per_s, "m/s");
   }
-  const std::size_t needed_fields = std::max(abscissa_column, *z_column) + 1;
 
-  // data rows
+  // the profile in time, which must increase
+  const std::vector<double>& abscissa = csv.values[by_time ? kTime : kDistance];
+  const std::vector<double>& z_m = csv.values[kZ];
   std::vector<double> t_s;
-  std::vector<double> z_m;
-  std::size_t previous_line = 0;
-  const auto parse = [&](std::string_view text, std::string_view column) {
-    double value = 0.0;
-    if (!damper::ParseNumber(text, value)) {
-      throw std::invalid_argument(damper::CsvWhere(path, line_number) + ": column '" + std::string(column) +
-                                  "': '" + damper::Shorten(text) + "' is not a finite number");
-    }
-    return value;
-  };
-  while (std::getline(file, line)) {
-    ++line_number;
-    const std::string_view trimmed = damper::Trim(line);
-    if (trimmed.empty() || trimmed.front() == '#') continue;
-    const std::vector<std::string_view> fields = damper::SplitFields(trimmed);
-    if (fields.size() < needed_fields) {
-      throw std::invalid_argument(damper::CsvWhere(path, line_number) + ": expected at least " +
-                                  std::to_string(needed_fields) + " fields, found " +
-                                  std::to_string(fields.size()));
-    }
-    double abscissa = parse(fields[abscissa_column], abscissa_name);
-    const double z = parse(fields[*z_column], "z0_m");
-    if (!by_time) abscissa /= *speed_m_per_s;
-    if (!t_s.empty() && !(abscissa > t_s.back())) {
+  t_s.reserve(abscissa.size());
+  for (std::size_t r = 0; r < abscissa.size(); ++r) {
+    const double t = by_time ? abscissa[r] : abscissa[r] / *speed_m_per_s;
+    if (!t_s.empty() && !(t > t_s.back())) {
       std::ostringstream out;
-      out << damper::CsvWhere(path, line_number) << ": " << abscissa_name << " " << fields[abscissa_column]
-          << " does not increase (previous row at line " << previous_line << ")";
+      out << io::CsvWhere(path, csv.lines[r]) << ": " << abscissa_name << " " << abscissa[r]
+          << " does not increase (previous row at line " << csv.lines[r - 1] << ")";
       throw std::invalid_argument(out.str());
     }
-    t_s.push_back(abscissa);
-    z_m.push_back(z);
-    previous_line = line_number;
+    t_s.push_back(t);
   }
   if (t_s.size() < 2) {
     throw std::invalid_argument(path + ": needs at least two data rows, found " +

@@ -1,5 +1,5 @@
 #pragma once
-// Road excitation z0(t) for the seat-suspension plant (SPEC.md §7).
+// Road excitation z0(t) for the seat-suspension plant (docs/model.md §7).
 //
 // Every generator returns a `RoadProfile` sampled at a fixed step before the simulation loop
 // starts (DESIGN.md: excitation is generated before the loop). The plant runs at 1e-4 s and
@@ -42,11 +42,11 @@ struct RoadProfile {
 std::size_t RoadSampleCount(double duration_s, double dt_s);
 
 // ---------------------------------------------------------------------------------------------
-// paper random road (SPEC §7.1)
+// paper random road (docs/model.md §7.1)
 
 /// Random road of the paper's simulation (Sec. 5): first-order filtered white noise in time,
 ///   ż0 = −2π f0 z0 + 2π n0 √(G_q(n0) v) · w(t),   f0 = n_low · v,
-/// w white noise of two-sided intensity q. q = 1 reproduces the text (SPEC default); the
+/// w white noise of two-sided intensity q. q = 1 reproduces the text (the default, docs/model.md §7.1); the
 /// one-sided spatial PSD is then 2 q G_q n0² / (n² + n_low²), i.e. q = ½ is ISO-consistent.
 struct PaperRoadParams {
   double speed_m_per_s = 20.0;
@@ -60,18 +60,30 @@ struct PaperRoadParams {
   void VisitFields(V& v) {
     using enum plant::Provenance;
     v("speed_m_per_s", speed_m_per_s,
-      plant::FieldMeta{"m/s", kPaper, 0.0, 200.0, true, false, "vehicle speed v"});
+      plant::FieldMeta{.unit = "m/s", .provenance = kPaper, .min = 0.0, .max = 200.0, .min_open = true, .doc = "vehicle speed v"});
     v("n0_per_m", n0_per_m,
-      plant::FieldMeta{"1/m", kPaper, 0.0, 10.0, true, false,
-                       "reference spatial frequency n0 of G_q"});
+      plant::FieldMeta{.unit = "1/m",
+                       .provenance = kPaper,
+                       .min = 0.0,
+                       .max = 10.0,
+                       .min_open = true,
+                       .doc = "reference spatial frequency n0 of G_q"});
     v("gq_n0_m3", gq_n0_m3,
-      plant::FieldMeta{"m^3", kPaper, 0.0, 1.0, true, false, "road roughness coefficient G_q(n0)"});
+      plant::FieldMeta{.unit = "m^3", .provenance = kPaper, .min = 0.0, .max = 1.0, .min_open = true, .doc = "road roughness coefficient G_q(n0)"});
     v("n_low_per_m", n_low_per_m,
-      plant::FieldMeta{"1/m", kPaper, 0.0, 10.0, true, false,
-                       "lower cut-off spatial frequency: f0 = n_low * v (paper: 0.011 v Hz)"});
+      plant::FieldMeta{.unit = "1/m",
+                       .provenance = kPaper,
+                       .min = 0.0,
+                       .max = 10.0,
+                       .min_open = true,
+                       .doc = "lower cut-off spatial frequency: f0 = n_low * v (paper: 0.011 v Hz)"});
     v("intensity_q", intensity_q,
-      plant::FieldMeta{"", kAssumed, 0.0, 1e3, true, false,
-                       "two-sided intensity of w(t) (1: as printed; 0.5: ISO-consistent)"});
+      plant::FieldMeta{.unit = "",
+                       .provenance = kAssumed,
+                       .min = 0.0,
+                       .max = 1e3,
+                       .min_open = true,
+                       .doc = "two-sided intensity of w(t) (1: as printed; 0.5: ISO-consistent)"});
   }
 
   /// Throws std::invalid_argument naming the field ("paper_road.speed_m_per_s = -1 is outside
@@ -92,7 +104,7 @@ RoadProfile GeneratePaperRoad(const PaperRoadParams& params, double duration_s, 
                               std::uint64_t seed);
 
 // ---------------------------------------------------------------------------------------------
-// sine (SPEC §7.3, HIL bench input)
+// sine (docs/model.md §7.3, HIL bench input)
 
 /// Harmonic road z0 = A sin(2π f t); the defaults are the paper's HIL input 0.03 sin(4π t) m.
 struct SineRoadParams {
@@ -104,9 +116,9 @@ struct SineRoadParams {
   void VisitFields(V& v) {
     using enum plant::Provenance;
     v("amplitude_m", amplitude_m,
-      plant::FieldMeta{"m", kPaper, 0.0, 1.0, false, false, "displacement amplitude A"});
+      plant::FieldMeta{.unit = "m", .provenance = kPaper, .min = 0.0, .max = 1.0, .doc = "displacement amplitude A"});
     v("frequency_hz", frequency_hz,
-      plant::FieldMeta{"Hz", kPaper, 0.0, 1e3, true, false, "frequency f (4π rad/s = 2 Hz)"});
+      plant::FieldMeta{.unit = "Hz", .provenance = kPaper, .min = 0.0, .max = 1e3, .min_open = true, .doc = "frequency f (4π rad/s = 2 Hz)"});
   }
 
   /// Throws std::invalid_argument naming the out-of-range field ("sine_road.").
@@ -118,7 +130,7 @@ struct SineRoadParams {
 RoadProfile GenerateSineRoad(const SineRoadParams& params, double duration_s, double dt_s);
 
 // ---------------------------------------------------------------------------------------------
-// ISO 8608 roads (SPEC §7.2)
+// ISO 8608 roads (docs/model.md §7.2)
 
 /// ISO 8608 road class; the class value is the geometric mean of its G_d(n0) band.
 enum class IsoClass { kA, kB, kC, kD, kE, kF, kG, kH };
@@ -152,22 +164,35 @@ struct IsoRoadParams {
   void VisitFields(V& v) {
     using enum plant::Provenance;
     v("iso_class", iso_class,
-      plant::FieldMeta{"", kAssumed, -plant::kInf, plant::kInf, false, false,
-                       "ISO 8608 class A-H (geometric-mean G_d(n0))"});
+      plant::FieldMeta{.unit = "",
+                       .provenance = kAssumed,
+                       .min = -plant::kInf,
+                       .max = plant::kInf,
+                       .doc = "ISO 8608 class A-H (geometric-mean G_d(n0))"});
     v("speed_m_per_s", speed_m_per_s,
-      plant::FieldMeta{"m/s", kAssumed, 0.0, 200.0, true, false, "vehicle speed v"});
+      plant::FieldMeta{.unit = "m/s", .provenance = kAssumed, .min = 0.0, .max = 200.0, .min_open = true, .doc = "vehicle speed v"});
     v("n_low_cycle_per_m", n_low_cycle_per_m,
       plant::FieldMeta{
-          "cycle/m", kAssumed, 0.0, 10.0, true, false,
-          "low spatial-frequency cut-off (filtered noise) / lowest harmonic band edge"});
+          .unit = "cycle/m",
+          .provenance = kAssumed,
+          .min = 0.0,
+          .max = 10.0,
+          .min_open = true,
+          .doc = "low spatial-frequency cut-off (filtered noise) / lowest harmonic band edge"});
     v("n_high_cycle_per_m", n_high_cycle_per_m,
-      plant::FieldMeta{"cycle/m", kAssumed, 0.0, 100.0, true, false, "highest harmonic band edge"});
+      plant::FieldMeta{.unit = "cycle/m", .provenance = kAssumed, .min = 0.0, .max = 100.0, .min_open = true, .doc = "highest harmonic band edge"});
     v("harmonic_count", harmonic_count,
-      plant::FieldMeta{"", kAssumed, 1.0, 100000.0, false, false,
-                       "number of harmonics of the superposition generator"});
+      plant::FieldMeta{.unit = "",
+                       .provenance = kAssumed,
+                       .min = 1.0,
+                       .max = 100000.0,
+                       .doc = "number of harmonics of the superposition generator"});
     v("log_spacing", log_spacing,
-      plant::FieldMeta{"", kAssumed, -plant::kInf, plant::kInf, false, false,
-                       "harmonics log-spaced (true) or linearly spaced (false)"});
+      plant::FieldMeta{.unit = "",
+                       .provenance = kAssumed,
+                       .min = -plant::kInf,
+                       .max = plant::kInf,
+                       .doc = "harmonics log-spaced (true) or linearly spaced (false)"});
   }
 
   /// Throws std::invalid_argument naming the out-of-range field ("iso_road."), or when
@@ -210,7 +235,7 @@ IsoHarmonicGrid MakeIsoHarmonicGrid(const IsoRoadParams& params);
 /// Variance of GenerateIsoRoadHarmonic in m² over a long record: Σ G_d(n_i) Δn_i.
 double IsoRoadHarmonicVariance(const IsoRoadParams& params);
 
-/// ISO road as a harmonic superposition (SPEC §7.2):
+/// ISO road as a harmonic superposition (docs/model.md §7.2):
 ///   z0(t) = Σ_i √(2 G_d(n_i) Δn_i) cos(2π n_i x + φ_i),   x = v t,
 /// n_i, Δn_i from MakeIsoHarmonicGrid, φ_i = Rng(seed).Uniform(0, 2π) drawn in order of i.
 /// Evaluated by rotating phasors: each harmonic's complex amplitude is multiplied by
@@ -221,7 +246,7 @@ RoadProfile GenerateIsoRoadHarmonic(const IsoRoadParams& params, double duration
                                     std::uint64_t seed);
 
 // ---------------------------------------------------------------------------------------------
-// chirp (SPEC §7.3, transmissibility)
+// chirp (docs/model.md §7.3, transmissibility)
 
 /// Swept sine z0 = A sin(θ(t)) from f_start to f_end over the profile duration T.
 /// logarithmic: f(t) = f_s (f_e/f_s)^{t/T}; linear: f(t) = f_s + (f_e − f_s) t/T.
@@ -236,14 +261,17 @@ struct ChirpParams {
   void VisitFields(V& v) {
     using enum plant::Provenance;
     v("amplitude_m", amplitude_m,
-      plant::FieldMeta{"m", kAssumed, 0.0, 1.0, false, false, "displacement amplitude A"});
+      plant::FieldMeta{.unit = "m", .provenance = kAssumed, .min = 0.0, .max = 1.0, .doc = "displacement amplitude A"});
     v("f_start_hz", f_start_hz,
-      plant::FieldMeta{"Hz", kAssumed, 0.0, 1e3, true, false, "frequency at t = 0"});
+      plant::FieldMeta{.unit = "Hz", .provenance = kAssumed, .min = 0.0, .max = 1e3, .min_open = true, .doc = "frequency at t = 0"});
     v("f_end_hz", f_end_hz,
-      plant::FieldMeta{"Hz", kAssumed, 0.0, 1e3, true, false, "frequency at t = duration"});
+      plant::FieldMeta{.unit = "Hz", .provenance = kAssumed, .min = 0.0, .max = 1e3, .min_open = true, .doc = "frequency at t = duration"});
     v("logarithmic", logarithmic,
-      plant::FieldMeta{"", kAssumed, -plant::kInf, plant::kInf, false, false,
-                       "exponential sweep (true) or linear sweep (false)"});
+      plant::FieldMeta{.unit = "",
+                       .provenance = kAssumed,
+                       .min = -plant::kInf,
+                       .max = plant::kInf,
+                       .doc = "exponential sweep (true) or linear sweep (false)"});
   }
 
   /// Throws std::invalid_argument naming the out-of-range field ("chirp_road.").
@@ -260,7 +288,7 @@ double ChirpInstantaneousFrequencyHz(const ChirpParams& params, double duration_
 RoadProfile GenerateChirpRoad(const ChirpParams& params, double duration_s, double dt_s);
 
 // ---------------------------------------------------------------------------------------------
-// single bump (SPEC §7.3, transient)
+// single bump (docs/model.md §7.3, transient)
 
 /// One cosine bump driven over at constant speed, starting at start_s:
 ///   z0 = h/2 (1 − cos(2π x/L)) for 0 ≤ x = v (t − start_s) ≤ L, else 0,
@@ -276,14 +304,17 @@ struct BumpParams {
   void VisitFields(V& v) {
     using enum plant::Provenance;
     v("height_m", height_m,
-      plant::FieldMeta{"m", kAssumed, -1.0, 1.0, false, false, "bump height h (< 0: pothole)"});
+      plant::FieldMeta{.unit = "m", .provenance = kAssumed, .min = -1.0, .max = 1.0, .doc = "bump height h (< 0: pothole)"});
     v("length_m", length_m,
-      plant::FieldMeta{"m", kAssumed, 0.0, 1e3, true, false, "bump length L along the road"});
+      plant::FieldMeta{.unit = "m", .provenance = kAssumed, .min = 0.0, .max = 1e3, .min_open = true, .doc = "bump length L along the road"});
     v("speed_m_per_s", speed_m_per_s,
-      plant::FieldMeta{"m/s", kAssumed, 0.0, 200.0, true, false, "vehicle speed v"});
+      plant::FieldMeta{.unit = "m/s", .provenance = kAssumed, .min = 0.0, .max = 200.0, .min_open = true, .doc = "vehicle speed v"});
     v("start_s", start_s,
-      plant::FieldMeta{"s", kAssumed, 0.0, plant::kInf, false, false,
-                       "time at which the tyre reaches the bump"});
+      plant::FieldMeta{.unit = "s",
+                       .provenance = kAssumed,
+                       .min = 0.0,
+                       .max = plant::kInf,
+                       .doc = "time at which the tyre reaches the bump"});
   }
 
   /// Throws std::invalid_argument naming the out-of-range field ("bump_road.").

@@ -41,11 +41,12 @@ if(TARGET _seatbench)
 endif()
 
 # the include graph stays one-way (tests/layers_test.cmake); the fixture tree
-# tests/data/layers_upward holds two upward includes, so the check is seen to fail on them
+# tests/data/layers_upward holds two upward includes, one between sibling rooms and a command
+# reaching past the jobs, so the check is seen to fail on each
 add_test(NAME "layers: includes go one way"
          COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/layers_test.cmake)
 add_test(NAME "layers: an upward include fails the check"
          COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR}/tests/data/layers_upward
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/layers_test.cmake)
 set_tests_properties("layers: an upward include fails the check" PROPERTIES
-  PASS_REGULAR_EXPRESSION "plant/upward.hpp: includes damper/mr_tanh_damper.hpp.*bench/engine/upward.hpp: includes bench/cli/cli.hpp")
+  PASS_REGULAR_EXPRESSION "plant/upward.hpp: includes damper/mr_tanh_damper.hpp.*bench/engine/upward.hpp: includes bench/cli/cli.hpp.*bench/results/sideways.hpp: includes bench/studies/matrix.hpp.*bench/cli/cmd_fixture.cpp: includes bench/engine/simulation.hpp \\(a command file")

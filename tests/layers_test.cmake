@@ -8,19 +8,23 @@ if(NOT ROOT)
 endif()
 
 # each folder, lowest first, with the project folders it may include besides itself
-set(layer_folders plant damper controllers scenarios analysis
-    bench/engine bench/realtime bench/report bench/studies bench/results bench/regression bench/cli)
+set(layer_folders io plant damper controllers scenarios analysis
+    bench/engine bench/realtime bench/studies bench/results bench/report bench/jobs bench/regression bench/cli)
+set(allowed_io "")
 set(allowed_plant "")
-set(allowed_damper plant)
-set(allowed_controllers plant damper)
-set(allowed_scenarios plant damper analysis)
+set(allowed_damper plant io)
+set(allowed_controllers plant damper io)
+set(allowed_scenarios plant damper analysis io)
 set(allowed_analysis "")
-set(allowed_bench/engine plant damper controllers scenarios analysis)
+set(allowed_bench/engine plant damper controllers scenarios analysis io)
+# the bench rooms branch: realtime, studies and results each sit on engine alone; report
+# renders studies and realtime; jobs orchestrate report and results; regression and cli on top
 set(allowed_bench/realtime ${allowed_bench/engine} bench/engine)
-set(allowed_bench/report ${allowed_bench/realtime} bench/realtime)
-set(allowed_bench/studies ${allowed_bench/report} bench/report)
-set(allowed_bench/results ${allowed_bench/studies} bench/studies)
-set(allowed_bench/regression ${allowed_bench/results} bench/results)
+set(allowed_bench/studies ${allowed_bench/engine} bench/engine)
+set(allowed_bench/results ${allowed_bench/engine} bench/engine)
+set(allowed_bench/report ${allowed_bench/engine} bench/engine bench/realtime bench/studies)
+set(allowed_bench/jobs ${allowed_bench/report} bench/report bench/results)
+set(allowed_bench/regression ${allowed_bench/jobs} bench/jobs)
 set(allowed_bench/cli ${allowed_bench/regression} bench/regression)
 
 set(violations "")
@@ -48,6 +52,20 @@ foreach(folder IN LISTS layer_folders)
         list(APPEND violations "${rel}: includes ${header} (${folder} may include ${may})")
       endif()
     endforeach()
+  endforeach()
+endforeach()
+
+# a command file declares options and calls one function below: it includes the command line's
+# own headers, the jobs and the regression tools, nothing deeper
+file(GLOB commands ${ROOT}/bench/cli/cmd_*.cpp)
+foreach(source IN LISTS commands)
+  file(STRINGS ${source} lines REGEX "^#include \"")
+  foreach(line IN LISTS lines)
+    string(REGEX REPLACE "^#include \"([^\"]+)\".*" "\\1" header "${line}")
+    if(NOT header MATCHES "^bench/(cli|jobs|regression)/")
+      file(RELATIVE_PATH rel ${ROOT} ${source})
+      list(APPEND violations "${rel}: includes ${header} (a command file includes bench/cli, bench/jobs and bench/regression only)")
+    endif()
   endforeach()
 endforeach()
 

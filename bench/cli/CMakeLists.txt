@@ -1,6 +1,6 @@
 # The command line as a library (the seatbench binary and the Python module both run it) and
 # the binary itself.
-add_library(seatbench_cli STATIC cli_main.cpp cli_common.cpp cli_study.cpp interrupt.cpp
+add_library(seatbench_cli STATIC cli_main.cpp cli_common.cpp cli_study.cpp
   cmd_baseline.cpp cmd_calibrate.cpp cmd_compare.cpp cmd_damper.cpp cmd_history.cpp cmd_identify.cpp
   cmd_list.cpp cmd_merge.cpp cmd_realtime.cpp cmd_robust.cpp cmd_run.cpp cmd_tune.cpp)
 add_library(seatbench::cli ALIAS seatbench_cli)

@@ -4,6 +4,7 @@
 #include <cstdint>
 #include <cstdio>
 #include <iostream>
+#include <sstream>
 #include <thread>
 
 #include "bench/results/atomic_output.hpp"
@@ -11,6 +12,7 @@
 #include "bench/engine/parallel.hpp"
 #include "bench/engine/preset.hpp"
 #include "bench/results/results_io.hpp"
+#include "io/format.hpp"
 
 namespace seatbench::bench {
 
@@ -27,10 +29,27 @@ CLI::Validator SeedValidator() {
       "SEED >= 0");
 }
 
+CLI::Validator NumberIn(double min, double max, bool min_open) {
+  std::ostringstream range;
+  range << (min_open ? "(" : "[") << min << ", " << max << "]";
+  return CLI::Validator(
+      [min, max, min_open, text = range.str()](std::string& input) {
+        double v = 0.0;
+        const bool ok = CLI::detail::lexical_cast(input, v) && !std::isnan(v) && (min_open ? v > min : v >= min) &&
+                        v <= max;
+        return ok ? std::string() : "expected a number in " + text + ", got " + io::Shorten(input);
+      },
+      "NUMBER in " + range.str());
+}
+
+void AddPresetOption(CLI::App& cmd, std::string& preset) {
+  cmd.add_option("--preset", preset,
+                 "parameter preset applied before --params: " + PresetNames() + ", or a preset file (.json)");
+}
+
 void AddJobOptions(CLI::App& cmd, JobOptions& o, const std::string& default_out) {
   o.out_dir = default_out;
-  cmd.add_option("--preset", o.preset,
-                 "parameter preset applied before --params: " + PresetNames() + ", or a preset file (.json)");
+  AddPresetOption(cmd, o.preset);
   cmd.add_option("--params", o.params_file,
                  "JSON parameter file overriding the embedded defaults (see `seatbench list parameters`)")
       ->check(CLI::ExistingFile);
@@ -52,135 +71,27 @@ void AddJobOptions(CLI::App& cmd, JobOptions& o, const std::string& default_out)
   cmd.add_option("--series-rate", o.series_rate_hz,
                  "rate of the saved series (Hz): every k-th control sample, k = control rate / this, "
                  "without a filter (default: the control rate; a 10 s run at 1 kHz is about 3 MB)")
-      ->check(CLI::PositiveNumber);
+      ->check(NumberIn(0.0, 1e9, true));
   o.jobs = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   cmd.add_option("--jobs", o.jobs, "runs simulated in parallel (results do not depend on it)")
       ->check(CLI::Range(1, 256))
       ->capture_default_str();
 }
 
-Config ApplyJobSettings(Config base, const JobSettings& s) {
-  Config config = s.preset.empty() ? std::move(base) : ApplyPreset(FindPreset(s.preset), std::move(base));
-  if (!s.params_file.empty()) config = LoadConfigFile(s.params_file, std::move(config));
-  if (s.params != nullptr) {
-    config = ParseConfig(*s.params, std::move(config), {plant::Provenance::kAssumed, s.params_source});
-  }
-  if (s.seed) config.seed = *s.seed;
-  if (s.duration_s != 0.0) {  // also nan, which CLI11's PositiveNumber lets through
-    config.spec.sim.duration_s = s.duration_s;
-    try {
-      config.spec.Validate();
-    } catch (const std::invalid_argument& e) {
-      throw std::invalid_argument(s.duration_name + ": " + e.what());
-    }
-    config.origins["simulation.duration_s"] = {plant::Provenance::kAssumed, s.duration_source};
-  }
-  return config;
-}
-
-Config LoadJobConfig(const JobOptions& o, Config base) {
-  // refuse a folder of the user's before the job runs, not after
-  if (!o.out_dir.empty()) CheckResultsDirReplaceable(o.out_dir);
-  JobSettings settings;
-  settings.preset = o.preset;
-  settings.params_file = o.params_file;
-  settings.seed = o.seed;
-  settings.duration_s = o.duration_s;
-  Config config = ApplyJobSettings(std::move(base), settings);
-  const double control_hz = 1.0 / config.spec.sim.dt_ctrl_s;
-  if (o.series_rate_hz > control_hz * (1.0 + 1e-9)) {
-    throw std::invalid_argument("--series-rate " + std::to_string(o.series_rate_hz) +
-                                " Hz is above the control rate " + std::to_string(control_hz) +
-                                " Hz (simulation.dt_ctrl_s); give at most that");
-  }
-  const std::string short_window = AnalysisWindowWarning(config.spec.sim, config.analysis);
-  if (!short_window.empty()) std::cerr << "warning: " << short_window << "\n";
-  return config;
-}
-
-std::vector<sc::ActuationLayer> ParseLayers(const std::vector<std::string>& names) {
-  std::vector<sc::ActuationLayer> layers;
-  for (const auto& n : names) {
-    sc::ActuationLayer layer{};
-    if (!plant::EnumFromString(n, layer)) {
-      throw std::invalid_argument("unknown actuation layer '" + n +
-                                  "'; known layers: " + plant::EnumChoices<sc::ActuationLayer>());
-    }
-    layers.push_back(layer);
-  }
-  return layers;
-}
-
-ProgressFn StderrProgress() {
-  const auto start = std::chrono::steady_clock::now();
-  return [start, remaining = RemainingTime()](std::size_t done, std::size_t total, const RunRecord& r) mutable {
-    const double elapsed =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    const double eta = remaining(done, total, elapsed);
-    std::fprintf(stderr, "[%zu/%zu] %s on %s (%s, seed %llu): %.2f s%s | elapsed %.1f s, ~%.1f s left\n",
-                 done, total, r.controller.c_str(), r.scenario.c_str(),
-                 std::string(plant::EnumToString(r.layer)).c_str(),
-                 static_cast<unsigned long long>(r.seed), r.wall_s,
-                 r.status == RunStatus::kOk ? "" : (" DIVERGED: " + r.message).c_str(), elapsed,
-                 eta);
-  };
-}
-
-Json JobParameters(const JobOptions& o, const Config& config, const MatrixSpec& matrix,
-                   const std::vector<RunRecord>& records) {
-  std::vector<std::string> controllers = o.controller_order;
-  for (const auto& r : records) {
-    if (std::find(controllers.begin(), controllers.end(), r.controller) == controllers.end()) {
-      controllers.push_back(r.controller);
-    }
-  }
-  return DescribeConfig(config, controllers, matrix.scenarios);
-}
-
-int WriteJob(const JobOptions& o, const Config& config, const MatrixSpec& matrix,
-             const std::vector<RunRecord>& records, const std::map<std::string, std::string>& extra,
-             const std::vector<MatrixSpec>& blocks) {
-  const Json parameters = JobParameters(o, config, matrix, records);
-  std::map<std::string, std::string> files = extra;
-  Json summary = SummaryJson(parameters, records);
-  if (!o.shard.is_null()) summary["shard"] = o.shard;
-  // blocks with parameters of their own: their runs are described with them
-  const std::map<int, Json> own = OwnBlockParameters(config, blocks, records);
-  AddOwnBlocks(summary, blocks);
-  files["summary.json"] = summary.dump(2) + "\n";
-  files["metrics.csv"] = MetricsCsv(records);
-  files["runs.csv"] = RunsCsv(records);
-  // the saved series' decimation (checked against the control rate by LoadJobConfig)
-  const double control_hz = 1.0 / config.spec.sim.dt_ctrl_s;
-  const auto every = static_cast<std::size_t>(
-      o.series_rate_hz > 0.0 ? std::max(1.0, std::round(control_hz / o.series_rate_hz)) : 1.0);
-  // one JSON (and CSV) per run, formatted on o.jobs threads
-  std::vector<std::string> run_json(records.size()), series_csv(records.size());
-  ParallelFor(records.size(), o.jobs, [&](std::size_t i) {
-    const RunRecord& r = records[i];
-    if (r.missing) return;
-    const auto block = own.find(r.block);
-    run_json[i] = RunJson(r, block == own.end() ? parameters : block->second).dump(2) + "\n";
-    // a run kept from an interrupted job has its series in `extra`
-    if (o.save_series && r.series.size() > 0) series_csv[i] = SeriesCsv(r.series, every);
-  });
-  int diverged = 0;
-  std::size_t done = 0;
-  for (std::size_t i = 0; i < records.size(); ++i) {
-    const RunRecord& r = records[i];
-    if (r.missing) continue;
-    ++done;
-    const std::string stem = RunFileStem(r);
-    files["runs/" + stem + ".json"] = std::move(run_json[i]);
-    if (!series_csv[i].empty()) files["series/" + stem + ".csv"] = std::move(series_csv[i]);
-    diverged += r.status == RunStatus::kOk ? 0 : 1;
-  }
-  WriteResultsDir(o.out_dir, files);
-  std::cerr << "wrote " << o.out_dir << " (" << done << " runs";
-  if (done < records.size()) std::cerr << "; " << records.size() - done << " not run, listed in summary.json";
-  std::cerr << ")\n";
-  if (diverged > 0) std::cerr << diverged << " run(s) diverged; see their message in summary.json\n";
-  return diverged;
+void AddPlantOptions(CLI::App& cmd, PlantOptions& o) {
+  o.settings.duration_s = 10.0;
+  AddPresetOption(cmd, o.settings.preset);
+  cmd.add_option("--params", o.settings.params_file, "JSON parameter file over the embedded defaults")
+      ->check(CLI::ExistingFile);
+  cmd.add_option("--scenario", o.scenario, "the excitation (seatbench list scenarios); a random one's road is "
+                 "repetition 0 of a matrix with the same --seed")
+      ->capture_default_str();
+  cmd.add_option("--layer", o.layer, "actuation layer: ideal_active, ideal_semiactive, mr, hil")->capture_default_str();
+  cmd.add_option("--duration", o.settings.duration_s, "simulated seconds (one control period of plant per cycle)")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  cmd.add_option("--seed", o.settings.seed, "base seed of the random roads (default: 1, or the file's)")
+      ->check(SeedValidator());
 }
 
 }  // namespace seatbench::bench

@@ -8,6 +8,7 @@
 #include "bench/engine/build_info.hpp"
 #include "bench/cli/cli.hpp"
 #include "controllers/plugin.hpp"
+#include "io/format.hpp"
 
 namespace seatbench::bench {
 
@@ -110,7 +111,8 @@ int Main(int argc, char** argv) {
       if (c.app->parsed()) return c.action();
     }
   } catch (const std::exception& e) {
-    std::cerr << "error: " << e.what() << "\n";
+    // a message quotes inputs, each shortened where it is quoted; this bounds the whole
+    std::cerr << "error: " << io::Shorten(e.what(), 3000) << "\n";
     return 2;
   }
   return 0;

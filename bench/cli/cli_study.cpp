@@ -11,6 +11,7 @@ void AddStudyOptions(CLI::App& cmd, StudyOptions& o, const std::string& default_
                      const std::string& jobs_doc) {
   o.job.out_dir = default_out;
   o.job.duration_s = 20.0;
+  AddPresetOption(cmd, o.job.preset);
   cmd.add_option("--params", o.job.params_file, "JSON parameter file (the nominal parameters and gains)")
       ->check(CLI::ExistingFile);
   cmd.add_option("--matrix", o.matrix_file, "matrix file whose scenario definitions may be named")
@@ -28,16 +29,6 @@ void AddStudyOptions(CLI::App& cmd, StudyOptions& o, const std::string& default_
       ->capture_default_str();
   cmd.add_option("--out", o.job.out_dir, "results folder (replaced atomically when the job completes)")
       ->capture_default_str();
-}
-
-Config LoadStudyConfig(const StudyOptions& o) {
-  Config config;
-  if (o.matrix_file.empty()) {
-    DefaultMatrixDefinition(config);
-  } else {
-    LoadMatrixFile(o.matrix_file, config);
-  }
-  return LoadJobConfig(o.job, std::move(config));
 }
 
 }  // namespace seatbench::bench

@@ -1,34 +1,12 @@
 // seatbench baseline run | update | check: the committed regression baseline and the CI
 // gate. The CI matrix is defined once, in bench/baseline.cpp.
-#include <filesystem>
-#include <iostream>
+#include <algorithm>
 #include <memory>
 #include <thread>
 
-#include "bench/results/atomic_output.hpp"
-#include "bench/regression/baseline.hpp"
 #include "bench/cli/cli.hpp"
-#include "bench/regression/compare.hpp"
 
 namespace seatbench::bench {
-
-namespace {
-
-// runs the baseline jobs; a diverged run makes the results unusable as a baseline
-BaselineRun RunJobsOrThrow(bool quiet, int jobs) {
-  BaselineRun run = RunBaseline(quiet ? ProgressFn{} : StderrProgress(), jobs);
-  if (run.diverged > 0) {
-    std::cerr << run.diverged << " run(s) diverged; their messages:\n";
-    for (const auto& [job, doc] : run.results) {
-      for (const auto& r : doc.runs) {
-        if (r.status != "ok") std::cerr << "  " << job << ": " << r.key.Label() << ": " << r.message << "\n";
-      }
-    }
-  }
-  return run;
-}
-
-}  // namespace
 
 CliCommand AddBaselineCommand(CLI::App& app) {
   struct State {
@@ -72,43 +50,9 @@ CliCommand AddBaselineCommand(CLI::App& app) {
   }
 
   return {cmd, [st, run, update]() -> int {
-            // the repository's baseline when run from another folder
-            if (st->baseline_dir == kDefaultBaselineDir) st->baseline_dir = RepositoryPath(st->baseline_dir);
-            if (run->parsed()) {
-              const BaselineRun r = RunJobsOrThrow(st->quiet, st->jobs);
-              WriteResultsDir(st->out_dir, r.files);
-              std::cerr << "wrote " << st->out_dir << "\n";
-              return r.diverged > 0 ? 1 : 0;
-            }
-            if (update->parsed()) {
-              const Tolerances tolerances = LoadComparisonTolerances(st->options);
-              const BaselineRun r = RunJobsOrThrow(st->quiet, st->jobs);
-              if (r.diverged > 0) {
-                std::cerr << "baseline not written: a baseline must not contain diverged runs\n";
-                return 1;
-              }
-              std::error_code ec;
-              if (std::filesystem::exists(st->baseline_dir, ec) && !std::filesystem::is_empty(st->baseline_dir, ec)) {
-                const Comparison changes = Compare(LoadResultSet(st->baseline_dir), r.results, tolerances);
-                std::cout << "changes against the previous baseline:\n\n" << ComparisonText(changes);
-              } else {
-                std::cout << "no previous baseline at " << st->baseline_dir << "\n";
-              }
-              WriteResultsDir(st->baseline_dir, r.files);
-              std::cerr << "wrote " << st->baseline_dir << "; review the changes and commit it\n";
-              return 0;
-            }
-            // check
-            const Tolerances tolerances = LoadComparisonTolerances(st->options);
-            const ResultSet baseline = LoadResultSet(st->baseline_dir);
-            const BaselineRun r = RunJobsOrThrow(st->quiet, st->jobs);
-            if (!st->out_dir.empty()) WriteResultsDir(st->out_dir, r.files);
-            const int status = ReportComparison(Compare(baseline, r.results, tolerances), st->options);
-            if (status != 0 && !st->options.json) {
-              std::cout << "\nIf the change is intended: seatbench baseline update, review, commit "
-                        << st->baseline_dir << ".\n";
-            }
-            return status;
+            if (run->parsed()) return RunBaselineJob(st->out_dir, st->quiet, st->jobs);
+            if (update->parsed()) return UpdateBaselineJob(st->baseline_dir, st->options, st->quiet, st->jobs);
+            return CheckBaselineJob(st->baseline_dir, st->out_dir, st->options, st->quiet, st->jobs);
           }};
 }
 

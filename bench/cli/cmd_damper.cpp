@@ -1,18 +1,11 @@
 // seatbench damper synth: synthetic damper rig data (any forward model, sinusoidal or
 // band-limited random stroke, constant, stepped or random voltage, sensor noise, seeded)
 // written as a rig CSV that `seatbench identify` reads.
-#include <fstream>
-#include <iostream>
 #include <memory>
-#include <sstream>
+#include <stdexcept>
 
-#include "bench/results/atomic_output.hpp"
 #include "bench/cli/cli.hpp"
-#include "bench/engine/config.hpp"
-#include "bench/engine/damper_model.hpp"
-#include "controllers/param_json.hpp"
-#include "damper/rig_synth.hpp"
-#include "scenarios/rng.hpp"
+#include "bench/jobs/damper_job.hpp"
 
 namespace seatbench::bench {
 
@@ -20,40 +13,30 @@ namespace dm = damper;
 
 namespace {
 
+// the request, with what the command line gives as text beside it
 struct SynthCli {
-  std::string model = "tanh";
-  std::string model_params;
+  SynthRequest request;
   std::string excitation = "sine";
   std::vector<double> band_hz;
   double voltage_v = 0.0;
   std::vector<double> voltage_steps;
   std::vector<double> voltage_random;
   double step_s = 1.0;
-  std::uint64_t seed = 1;
-  bool with_derivatives = false;
-  std::string out;
-  dm::SynthExcitation exc;
-  dm::SynthNoise noise;
 };
 
-// the model's parameters: defaults, or a JSON file (bench/damper_model.hpp)
-dm::DamperModelParams ModelParams(const SynthCli& c) {
-  if (c.model_params.empty()) return ParseDamperModel(Json::object(), c.model, "defaults");
-  return ParseDamperModel(ReadJsonFile(c.model_params), c.model, c.model_params);
-}
-
-int RunSynth(SynthCli& c) {
-  const dm::DamperModelParams model = ModelParams(c);
-  if (!plant::EnumFromString(c.excitation, c.exc.kind)) {
+// the options as a request: the excitation and voltage parsed
+SynthRequest Request(const SynthCli& c) {
+  SynthRequest r = c.request;
+  if (!plant::EnumFromString(c.excitation, r.excitation.kind)) {
     throw std::invalid_argument("--excitation '" + c.excitation + "': expected one of " +
                                 plant::EnumChoices<dm::ExcitationKind>());
   }
   if (!c.band_hz.empty()) {
     if (c.band_hz.size() != 2) throw std::invalid_argument("--band expects LOW,HIGH in Hz");
-    c.exc.band_low_hz = c.band_hz[0];
-    c.exc.band_high_hz = c.band_hz[1];
+    r.excitation.band_low_hz = c.band_hz[0];
+    r.excitation.band_high_hz = c.band_hz[1];
   }
-  dm::SynthVoltage voltage;
+  dm::SynthVoltage& voltage = r.voltage;
   voltage.step_s = c.step_s;
   if (!c.voltage_steps.empty()) {
     voltage.kind = dm::VoltageKind::kSteps;
@@ -66,17 +49,7 @@ int RunSynth(SynthCli& c) {
   } else {
     voltage.levels_v = {c.voltage_v};
   }
-  scenarios::Rng rng(scenarios::DeriveSeed(c.seed, "damper_synth", 0));
-  const dm::RigSeries s = dm::SynthesizeRig(model, c.exc, voltage, c.noise, dm::RandomSourceOf(rng));
-  const std::string text = dm::RigCsvText(s, c.with_derivatives);
-  if (c.out.empty() || c.out == "-") {
-    std::cout << text;
-  } else {
-    WriteFileAtomic(c.out, text);
-    std::cerr << "wrote " << c.out << " (" << s.size() << " samples, model " << dm::ModelName(model)
-              << ")\n";
-  }
-  return 0;
+  return r;
 }
 
 }  // namespace
@@ -90,21 +63,21 @@ CliCommand AddDamperCommand(CLI::App& app) {
       "Synthetic rig data from a forward model (tanh = Table 1, bouc_wen = Spencer 1997, bingham) "
       "as a CSV with time_s, displacement_m, force_n, voltage_v (and exact velocity_m_per_s, "
       "acceleration_m_per_s2 with --with-derivatives).");
-  synth->add_option("--model", c->model, "tanh | bouc_wen | bingham")->capture_default_str();
-  synth->add_option("--model-params", c->model_params,
+  synth->add_option("--model", c->request.model, "tanh | bouc_wen | bingham")->capture_default_str();
+  synth->add_option("--model-params", c->request.model_params,
                     "JSON object of the model's parameters, or identify's damper.json (a \"damper\" "
                     "section for tanh, a \"plant_damper\" section for the others)")
       ->check(CLI::ExistingFile);
   synth->add_option("--excitation", c->excitation, "sine | random (band-limited)")
       ->capture_default_str();
-  synth->add_option("--amplitude", c->exc.amplitude_m, "sine amplitude, or random RMS (m)")
+  synth->add_option("--amplitude", c->request.excitation.amplitude_m, "sine amplitude, or random RMS (m)")
       ->capture_default_str();
-  synth->add_option("--frequency", c->exc.frequency_hz, "sine frequency (Hz)")->capture_default_str();
+  synth->add_option("--frequency", c->request.excitation.frequency_hz, "sine frequency (Hz)")->capture_default_str();
   synth->add_option("--band", c->band_hz, "random: LOW,HIGH band of the stroke spectrum (Hz)")
       ->delimiter(',');
-  synth->add_option("--duration", c->exc.duration_s, "record length (s)")->capture_default_str();
-  synth->add_option("--rate", c->exc.sample_rate_hz, "sample rate (Hz)")->capture_default_str();
-  synth->add_option("--warmup", c->exc.warmup_s, "simulated before t = 0 and dropped (s)")
+  synth->add_option("--duration", c->request.excitation.duration_s, "record length (s)")->capture_default_str();
+  synth->add_option("--rate", c->request.excitation.sample_rate_hz, "sample rate (Hz)")->capture_default_str();
+  synth->add_option("--warmup", c->request.excitation.warmup_s, "simulated before t = 0 and dropped (s)")
       ->capture_default_str();
   auto* constant = synth->add_option("--voltage", c->voltage_v, "constant voltage (V)")
                        ->capture_default_str();
@@ -117,20 +90,20 @@ CliCommand AddDamperCommand(CLI::App& app) {
   constant->excludes(steps)->excludes(random);
   steps->excludes(random);
   synth->add_option("--step", c->step_s, "hold time of a voltage level (s)")->capture_default_str();
-  synth->add_option("--force-noise", c->noise.force_fraction,
+  synth->add_option("--force-noise", c->request.noise.force_fraction,
                     "force noise sigma as a fraction of the force RMS (0.01 = 1 %)")
       ->capture_default_str();
-  synth->add_option("--force-noise-n", c->noise.force_n, "additional absolute force noise sigma (N)")
+  synth->add_option("--force-noise-n", c->request.noise.force_n, "additional absolute force noise sigma (N)")
       ->capture_default_str();
-  synth->add_option("--disp-noise", c->noise.displacement_m, "displacement noise sigma (m)")
+  synth->add_option("--disp-noise", c->request.noise.displacement_m, "displacement noise sigma (m)")
       ->capture_default_str();
-  synth->add_option("--seed", c->seed, "seed of the random excitation, voltage and noise")
+  synth->add_option("--seed", c->request.seed, "seed of the random excitation, voltage and noise")
       ->check(SeedValidator())
       ->capture_default_str();
-  synth->add_flag("--with-derivatives", c->with_derivatives,
+  synth->add_flag("--with-derivatives", c->request.with_derivatives,
                   "also write the exact velocity and acceleration columns");
-  synth->add_option("--out", c->out, "CSV file to write (default or '-': standard output)");
-  return {damper, [c] { return RunSynth(*c); }};
+  synth->add_option("--out", c->request.out, "CSV file to write (default or '-': standard output)");
+  return {damper, [c] { return RunDamperSynthJob(Request(*c)); }};
 }
 
 }  // namespace seatbench::bench

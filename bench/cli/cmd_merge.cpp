@@ -3,7 +3,7 @@
 #include <memory>
 
 #include "bench/cli/cli.hpp"
-#include "bench/results/shard.hpp"
+#include "bench/jobs/shard.hpp"
 
 namespace seatbench::bench {
 

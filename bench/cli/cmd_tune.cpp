@@ -1,12 +1,9 @@
 // seatbench tune: every controller's gains tuned by the same swarm and budget on training
 // seeds, compared with the defaults on held-out seeds.
-#include <iostream>
 #include <memory>
 
-#include "bench/results/atomic_output.hpp"
 #include "bench/cli/cli.hpp"
-#include "bench/results/results_io.hpp"
-#include "bench/studies/tune.hpp"
+#include "bench/jobs/study_jobs.hpp"
 
 namespace seatbench::bench {
 
@@ -34,44 +31,18 @@ CliCommand AddTuneCommand(CLI::App& app) {
   cmd->add_option("--holdout-seeds", s.holdout_seeds, "held-out roads per scenario")->capture_default_str();
   cmd->add_option("--objective", s.objective.metric, "metric minimised (mean over the training runs)")
       ->capture_default_str();
+  cmd->add_flag("--relative", s.objective.relative_to_passive,
+                "minimise the mean of the metric over 0 V passive's on the same road (the block-mean ratio) "
+                "instead of the metric's mean");
   cmd->add_option("--max-stroke", s.objective.max_stroke_m, "working-space limit on stroke_max_abs_m, m")
       ->capture_default_str();
   cmd->add_option("--max-saturation", s.objective.max_saturation_ratio,
                   "limit on voltage_saturation_ratio (fraction of time at phi_max)")
       ->capture_default_str();
   cmd->add_option("--penalty-weight", s.objective.penalty_weight,
-                  "objective x (1 + weight x relative constraint excess)")
+                  "objective x (1 + weight x (relative constraint excess + end-stop impacts per run))")
       ->capture_default_str();
-  return {cmd, [st] {
-            const Config config = LoadStudyConfig(st->study);
-            TuneSpec spec = st->spec;
-            spec.layer = ParseLayers({st->study.layer}).front();
-            spec.seed = config.seed;
-            spec.jobs = st->study.job.jobs;
-            const TuneResult result = Tune(config, spec, [](const std::string& line) { std::cerr << line << "\n"; });
-            const std::string tables = TuneTables(result, spec);
-            std::cout << tables;
-            std::vector<std::string> names;
-            for (const auto& t : result.controllers) names.push_back(t.name);
-            int diverged = 0;
-            for (const auto* records : {&result.default_holdout, &result.tuned_holdout}) {
-              for (const auto& r : *records) diverged += r.status == RunStatus::kOk ? 0 : 1;
-            }
-            auto summary = [&](const Config& c, const std::vector<RunRecord>& records) {
-              return SummaryJson(DescribeConfig(c, names, spec.scenarios), records).dump(2) + "\n";
-            };
-            WriteResultsDir(st->study.job.out_dir,
-                            {{"tune.json", TuneJson(result, spec).dump(2) + "\n"},
-                             {"tuned_params.json", TunedParamsJson(result).dump(2) + "\n"},
-                             {"tuned_preset.json", PresetJson(TunedPreset(result, spec)).dump(2) + "\n"},
-                             {"tables.md", "# seatbench tune\n\n" + tables},
-                             {"holdout_default/summary.json", summary(config, result.default_holdout)},
-                             {"holdout_tuned/summary.json", summary(result.tuned_config, result.tuned_holdout)}});
-            std::cerr << "wrote " << st->study.job.out_dir
-                      << " (seatbench run --params tuned_params.json, or --preset tuned_preset.json)\n";
-            if (diverged > 0) std::cerr << diverged << " held-out run(s) diverged; see the summaries\n";
-            return diverged > 0 ? 1 : 0;
-          }};
+  return {cmd, [st] { return RunTuneJob(st->study, st->spec); }};
 }
 
 }  // namespace seatbench::bench

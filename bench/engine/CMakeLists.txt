@@ -29,7 +29,6 @@ add_library(seatbench_bench_engine STATIC
   build_info.cpp
   config.cpp
   damper_model.cpp
-  frontier.cpp
   memory.cpp
   metrics.cpp
   parallel.cpp

@@ -10,6 +10,8 @@
 #include <stdexcept>
 
 #include "bench/engine/damper_model.hpp"
+#include "io/format.hpp"
+#include "io/input_file.hpp"
 #include "controllers/registry.hpp"
 
 namespace seatbench::bench {
@@ -36,7 +38,7 @@ const ScenarioDef& Config::Scenario(std::string_view name) const {
     if (s.name == name) return s;
     known += (known.empty() ? "" : ", ") + s.name;
   }
-  throw std::invalid_argument("unknown scenario '" + std::string(name) +
+  throw std::invalid_argument("unknown scenario '" + io::Shorten(name) +
                               "'; known scenarios: " + known);
 }
 
@@ -46,12 +48,21 @@ ControllerLabel ParseControllerLabel(std::string_view label) {
   const std::string law(label.substr(0, at));
   const std::string setting(label.substr(at + 1));
   auto bad = [&](const std::string& why) {
-    return std::invalid_argument("controller label '" + std::string(label) + "': " + why +
-                                 " (a label is a controller name, or passive@<voltage>V as in passive@1.25V)");
+    return std::invalid_argument("controller label '" + io::Shorten(label) + "': " + why +
+                                 " (a label is a controller name, passive@<voltage>V as in passive@1.25V, or "
+                                 "<law>@tuned as in smc@tuned)");
   };
-  if (law != "passive") throw bad("only passive takes a setting after '@'");
+  if (label.substr(at) == kTunedSuffix) {
+    if (law == "passive") throw bad("passive has no tuned label: a block's passive seat is its tuned setting");
+    return {law, Json::object(), true};
+  }
+  if (law != "passive") throw bad("only passive takes a voltage after '@'");
   if (setting.size() < 2 || setting.back() != 'V') throw bad("the setting must be a voltage ending in V");
   const std::string number = setting.substr(0, setting.size() - 1);
+  // a decimal number only (stod would also take leading blanks and hexadecimal)
+  if (number.size() > 24 || number.find_first_not_of("0123456789.eE+-") != std::string::npos) {
+    throw bad("'" + io::Shorten(number) + "' is not a decimal voltage of at most 24 characters");
+  }
   std::size_t used = 0;
   double v = 0.0;
   try {
@@ -61,6 +72,14 @@ ControllerLabel ParseControllerLabel(std::string_view label) {
   }
   if (used != number.size() || !std::isfinite(v) || v < 0.0) throw bad("'" + number + "' is not a voltage >= 0");
   return {law, Json{{"voltage_v", v}}};
+}
+
+std::vector<std::string> UntunedTwins(const std::vector<std::string>& labels) {
+  std::vector<std::string> out;
+  for (const std::string& label : labels) {
+    if (std::find(labels.begin(), labels.end(), label + std::string(kTunedSuffix)) != labels.end()) out.push_back(label);
+  }
+  return out;
 }
 
 std::string PassiveLabel(double voltage_v) {
@@ -78,10 +97,26 @@ Json Config::ControllerParams(std::string_view label) const {
   const auto it = controller_params.find(parsed.law);
   Json params = it == controller_params.end() ? Json::object() : it->second;
   params.update(parsed.params);
+  if (parsed.tuned) {
+    const auto tuned = tuned_params.find(parsed.law);
+    if (tuned == tuned_params.end()) {
+      throw std::invalid_argument("controller label '" + io::Shorten(label) + "': the parameters hold no tuned gains for " +
+                                  parsed.law + " (a section tuned." + parsed.law +
+                                  ", as `seatbench tune --preset P` writes into preset_with_tuned.json)");
+    }
+    params.update(tuned->second);
+  }
   return params;
 }
 
 std::unique_ptr<controllers::Controller> Config::MakeController(std::string_view label) const {
+  const ControllerLabel parsed = ParseControllerLabel(label);
+  if (parsed.params.contains("voltage_v") && parsed.params["voltage_v"].get<double>() > spec.damper.phi_max_v) {
+    std::ostringstream phi;
+    phi << spec.damper.phi_max_v;
+    throw std::invalid_argument("controller label '" + io::Shorten(label) + "': the voltage is above damper.phi_max_v = " +
+                                phi.str() + " V; give a voltage from 0 to phi_max");
+  }
   return controllers::FindController(ParseControllerLabel(label).law)
       .make(spec.plant, ControllerParams(label), "$.controllers." + std::string(label));
 }
@@ -97,7 +132,7 @@ std::vector<std::string> ParameterPaths(const Json& j) {
       continue;
     }
     // controllers and scenarios hold one object of fields per name
-    const bool named = section.key() == "controllers" || section.key() == "scenarios";
+    const bool named = section.key() == "controllers" || section.key() == "tuned" || section.key() == "scenarios";
     for (const auto& item : section.value().items()) {
       const std::string path = section.key() + "." + item.key();
       if (!named) {
@@ -116,7 +151,7 @@ Config ParseConfig(const Json& j, Config base, const ParamOrigin& origin, const 
   controllers::RejectUnknownKeys(
       j, root,
       {"plant", "end_stops", "reference", "damper", "plant_damper", "actuation", "hil", "simulation",
-       "controllers", "scenarios", "analysis", "seed"});
+       "controllers", "tuned", "scenarios", "analysis", "seed"});
   if (j.contains("plant")) base.spec.plant = ReadParams(j["plant"], JsonPath(root, "plant"), base.spec.plant);
   if (j.contains("end_stops")) {
     base.spec.end_stops = ReadParams(j["end_stops"], JsonPath(root, "end_stops"), base.spec.end_stops);
@@ -141,22 +176,29 @@ Config ParseConfig(const Json& j, Config base, const ParamOrigin& origin, const 
     }
     base.seed = j["seed"].get<std::uint64_t>();
   }
-  if (j.contains("controllers")) {
-    const Json& c = j["controllers"];
-    controllers::RequireObject(c, JsonPath(root, "controllers"));
+  // controllers.<law>: the law's own gains; tuned.<law>: the gains of "<law>@tuned", over them
+  for (const char* key : {"controllers", "tuned"}) {
+    if (!j.contains(key)) continue;
+    const bool tuned = std::string_view(key) == "tuned";
+    const Json& c = j[key];
+    controllers::RequireObject(c, JsonPath(root, key));
     for (const auto& item : c.items()) {
-      const std::string path = JsonPath(JsonPath(root, "controllers"), item.key());
+      const std::string path = JsonPath(JsonPath(root, key), item.key());
       try {
         controllers::FindController(item.key());
+        if (tuned) ParseControllerLabel(item.key() + std::string(kTunedSuffix));
       } catch (const std::invalid_argument& e) {
         controllers::ThrowAtPath(path, e.what());
       }
-      Json merged = base.ControllerParams(item.key());
       controllers::RequireObject(item.value(), path);
-      merged.update(item.value());
+      Json own = tuned && base.tuned_params.count(item.key()) ? base.tuned_params[item.key()] : Json::object();
+      if (!tuned) own = base.ControllerParams(item.key());
+      own.update(item.value());
+      Json merged = base.ControllerParams(item.key());
+      merged.update(own);
       // build once so that a bad value fails now, with its path
       controllers::FindController(item.key()).make(base.spec.plant, merged, path);
-      base.controller_params[item.key()] = merged;
+      (tuned ? base.tuned_params : base.controller_params)[item.key()] = own;
     }
   }
   if (j.contains("scenarios")) {
@@ -184,7 +226,10 @@ Config ParseConfig(const Json& j, Config base, const ParamOrigin& origin, const 
   } catch (const std::invalid_argument& e) {
     controllers::ThrowAtPath(root, e.what());
   }
-  for (const auto& path : ParameterPaths(j)) base.origins[path] = origin;
+  // a tuned gain is the result of a search wherever it is written down: Calibrated
+  for (const auto& path : ParameterPaths(j)) {
+    base.origins[path] = path.rfind("tuned.", 0) == 0 ? ParamOrigin{plant::Provenance::kCalibrated, origin.source} : origin;
+  }
   return base;
 }
 
@@ -217,32 +262,29 @@ Json ParseJsonText(const std::string& text, const std::string& source) {
       Frame& f = open.back();
       f.last_key = parsed.get<std::string>();
       if (!f.keys.insert(f.last_key).second) {
-        throw std::invalid_argument(source + ": " + path() + ": the key \"" + f.last_key +
+        throw std::invalid_argument(source + ": " + path() + ": the key \"" + io::Shorten(f.last_key) +
                                     "\" appears twice in one object; keep one (JSON would silently use the last)");
       }
     }
     return true;
   };
+  // the parser would stop at a NUL and ignore what follows
+  if (const std::size_t nul = text.find('\0'); nul != std::string::npos) {
+    throw std::invalid_argument(source + ": not valid JSON (byte " + std::to_string(nul + 1) +
+                                "): a NUL character; JSON text has none (is this a binary file?)");
+  }
+  // the parser's messages quote the token they stopped at, which can be megabytes long
   try {
     return Json::parse(text, bounded);
   } catch (const Json::parse_error& e) {
     throw std::invalid_argument(source + ": not valid JSON (byte " + std::to_string(e.byte) +
-                                "): " + e.what());
+                                "): " + io::Shorten(e.what(), 300));
   } catch (const Json::exception& e) {  // a number beyond the double range (1e999)
-    throw std::invalid_argument(source + ": not valid JSON: " + e.what());
+    throw std::invalid_argument(source + ": not valid JSON: " + io::Shorten(e.what(), 300));
   }
 }
 
-std::string ReadTextFile(const std::string& path) {
-  std::error_code ec;
-  if (std::filesystem::is_directory(path, ec)) throw std::invalid_argument(path + ": is a folder, expected a file");
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw std::invalid_argument(path + ": cannot open the file");
-  std::ostringstream text;
-  text << in.rdbuf();
-  if (in.bad()) throw std::invalid_argument(path + ": cannot read the file");
-  return text.str();
-}
+std::string ReadTextFile(const std::string& path) { return io::ReadInputFile(path); }
 
 Json ReadJsonFile(const std::string& path) { return ParseJsonText(ReadTextFile(path), path); }
 
@@ -270,7 +312,11 @@ Json DescribeConfig(const Config& config, const std::vector<std::string>& contro
   out["analysis"] = DescribeAnalysisParams(config.analysis);
   out["seed"] = config.seed;
   for (const auto& name : controllers) {
-    out["controllers"][name] = controllers::FindController(ParseControllerLabel(name).law)
+    // a tuned label is described by the blocks whose parameters hold its gains (a job's
+    // top-level description spans blocks that do not)
+    const ControllerLabel label = ParseControllerLabel(name);
+    if (label.tuned && config.tuned_params.count(label.law) == 0) continue;
+    out["controllers"][name] = controllers::FindController(label.law)
                                    .describe(config.ControllerParams(name), "$.controllers." + name);
   }
   for (const auto& name : scenarios) {
@@ -282,6 +328,11 @@ Json DescribeConfig(const Config& config, const std::vector<std::string>& contro
     std::string pointer = "/" + path;
     std::replace(pointer.begin(), pointer.end(), '.', '/');
     if (path.rfind("scenarios.", 0) == 0) pointer.insert(pointer.rfind('/'), "/params");
+    // "tuned.<law>.<gain>" is a gain of the label "<law>@tuned"
+    if (path.rfind("tuned.", 0) == 0) {
+      pointer.replace(0, std::string_view("/tuned").size(), "/controllers");
+      pointer.insert(pointer.rfind('/'), kTunedSuffix);
+    }
     const Json::json_pointer at(pointer);
     if (!out.contains(at)) continue;  // a controller or scenario this job does not describe
     out[at]["provenance"] = std::string(plant::ToString(origin.provenance));

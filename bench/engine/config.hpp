@@ -1,5 +1,5 @@
 #pragma once
-// The resolved configuration of a seatbench job: embedded defaults (SPEC §10),
+// The resolved configuration of a seatbench job: embedded defaults (docs/model.md §10),
 // optionally overridden by a JSON parameter file read strictly:
 //   { "plant": {...}, "end_stops": {...}, "reference": {...}, "damper": {...},
 //     "plant_damper": {"model": "bouc_wen", "params": {...}}, "actuation": {...}, "hil": {...},
@@ -25,12 +25,19 @@ struct ParamOrigin {
   std::string source;
 };
 
-// A controller label names a registry law, or "passive@<voltage>V": the passive law held at
-// that voltage (a point of the passive trade-off frontier, SPEC §12.4), e.g. passive@1.25V.
+// A controller label names a registry law; "passive@<voltage>V": the passive law held at
+// that voltage (a point of the passive trade-off frontier, docs/model.md §12.4), e.g. passive@1.25V;
+// or "<law>@tuned": the law at the gains of the parameters' `tuned` section (written by
+// `seatbench tune`, docs/model.md §12.7), beside the law at its own gains.
 struct ControllerLabel {
   std::string law;              // the registry name
   Json params = Json::object();  // parameters the label itself sets
+  bool tuned = false;            // "<law>@tuned"
 };
+inline constexpr std::string_view kTunedSuffix = "@tuned";
+// the labels that have a "<law>@tuned" twin among `labels` (the headline and the figures show
+// such a law once, tuned; tables.md has both)
+std::vector<std::string> UntunedTwins(const std::vector<std::string>& labels);
 // throws std::invalid_argument naming the label when it is malformed (the law itself is
 // checked when the controller is made)
 ControllerLabel ParseControllerLabel(std::string_view label);
@@ -40,6 +47,7 @@ std::string PassiveLabel(double voltage_v);
 struct Config {
   RunSpec spec;
   std::map<std::string, Json> controller_params;  // per controller, validated overrides
+  std::map<std::string, Json> tuned_params;       // per controller, the gains of "<law>@tuned"
   std::vector<ScenarioDef> scenarios = BuiltinScenarios();
   AnalysisParams analysis;  // PSD segment, reported bands, chattering cut-off
   std::uint64_t seed = 1;
@@ -50,7 +58,8 @@ struct Config {
   // the scenario of that name; throws listing the known ones
   const ScenarioDef& Scenario(std::string_view name) const;
   // the JSON overrides of one controller label (an empty object when there are none): the
-  // law's overrides, then what the label sets (passive@1.25V: voltage_v 1.25)
+  // law's overrides, then what the label sets (passive@1.25V: voltage_v 1.25; smc@tuned: the
+  // tuned gains, or std::invalid_argument when the parameters hold none for smc)
   Json ControllerParams(std::string_view label) const;
   // the controller of that label built with its overrides; throws listing the known ones
   std::unique_ptr<controllers::Controller> MakeController(std::string_view label) const;
@@ -81,7 +90,8 @@ std::vector<std::string> ParameterPaths(const Json& j);
 // the JSON document of a file; messages name the file (and the parse position)
 Json ReadJsonFile(const std::string& path);
 
-// the text of a file; throws naming it when it cannot be read
+// the text of a file (a regular file of bounded size: io::ReadInputFile); throws naming it
+// when it cannot be read
 std::string ReadTextFile(const std::string& path);
 
 // parses JSON text; a syntax error names `source` and the byte position

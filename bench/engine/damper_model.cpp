@@ -21,7 +21,16 @@ damper::DamperModelParams ParseModel(const Json& j, const std::string& path,
 // tanh also reads a parameter file with a "damper" section (identify's damper.json)
 damper::DamperModelParams ParseTanh(const Json& j, const std::string& path,
                                     const damper::DamperModelParams& base) {
-  if (j.is_object() && j.contains("damper")) return ParseConfig(j, {}, {}, path).spec.damper;
+  if (j.is_object() && j.contains("damper")) {
+    // only that section: a plant, seed or simulation here would be dropped without a word
+    for (const auto& item : j.items()) {
+      if (item.key() == "damper") continue;
+      controllers::ThrowAtPath(controllers::JsonPath(path, item.key()),
+                               "a damper model file holds its \"damper\" section only; give the rest of a parameter "
+                               "file with --params where the command takes one");
+    }
+    return ParseConfig(j, {}, {}, path).spec.damper;
+  }
   return ParseModel<damper::MrDamperParams>(j, path, base);
 }
 
@@ -34,14 +43,14 @@ Json DescribeModel(const damper::DamperModelParams& params) {
 const std::array kDamperRegistry{
     DamperModelEntry{"bingham", "Coulomb plus viscous force, linear in the voltage (Stanway 1987); "
                      "eta_per_s > 0: behind the voltage filter du/dt = -eta (u - phi), u integrated with the plant",
-                     ParseModel<damper::BinghamParams>, DescribeModel<damper::BinghamParams>},
+                     ParseModel<damper::BinghamParams>, DescribeModel<damper::BinghamParams>, damper::FitBinghamModel, 2},
     DamperModelEntry{"bouc_wen",
                      "modified Bouc-Wen with the voltage filter du/dt = -eta (u - phi) (Spencer 1997); "
                      "internal state (z, y, u) integrated with the plant",
-                     ParseModel<damper::BoucWenParams>, DescribeModel<damper::BoucWenParams>},
+                     ParseModel<damper::BoucWenParams>, DescribeModel<damper::BoucWenParams>, damper::FitBoucWenModel, 1},
     DamperModelEntry{"tanh", "modified hyperbolic tangent, quadratic in the voltage (eq. 7, Table 1); "
                      "eta_per_s > 0: behind the voltage filter du/dt = -eta (u - phi), u integrated with the plant",
-                     ParseTanh, DescribeModel<damper::MrDamperParams>},
+                     ParseTanh, DescribeModel<damper::MrDamperParams>, damper::FitTanhModel, 0},
 };
 
 }  // namespace

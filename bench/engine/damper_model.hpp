@@ -1,8 +1,8 @@
 #pragma once
 // The damper model registry: one row per forward model (tanh, bouc_wen, bingham) with its
-// name, description and the parse/describe of its JSON parameter block. Used by `seatbench
-// damper synth --model-params`, the config's "plant_damper" section, `seatbench list dampers`
-// and the damper fuzz target. Adding a model is one file pair in damper/, one alternative of
+// name, description, the parse/describe of its JSON parameter block and its fit to rig data.
+// Used by `seatbench damper synth --model-params`, the config's "plant_damper" section,
+// `seatbench list dampers`, `seatbench identify` and the damper fuzz target. Adding a model is one file pair in damper/, one alternative of
 // damper::DamperModelParams and one row in damper_model.cpp.
 #include <span>
 #include <string>
@@ -10,6 +10,7 @@
 
 #include "controllers/param_json.hpp"
 #include "damper/damper_model_params.hpp"
+#include "damper/model_selection.hpp"
 
 namespace seatbench::bench {
 
@@ -22,6 +23,10 @@ struct DamperModelEntry {
                                      const damper::DamperModelParams& base);
   // every parameter with value, unit, range, provenance and doc
   controllers::Json (*describe)(const damper::DamperModelParams& params);
+  // its fit to rig data (`seatbench identify`), and the fit's place: the order `--model all`
+  // fits in and the index of its random stream, DeriveSeed(seed, "identify", fit_order)
+  damper::FitFn fit;
+  int fit_order;
 };
 
 // alphabetical

@@ -70,8 +70,7 @@ double ForceLag(std::span<const double> demanded, std::span<const double> produc
 }  // namespace
 
 void AnalysisParams::Validate() const {
-  auto copy = *this;
-  plant::ValidateFields(copy, "analysis.");
+  plant::ValidateFields(*this, "analysis.");
   if (bands_hz.size() > 32) {
     throw std::invalid_argument("analysis.bands_hz has " + std::to_string(bands_hz.size()) +
                                 " bands; at most 32 are allowed");
@@ -166,7 +165,7 @@ const std::vector<std::string>& ReductionKeys() {
 
 namespace {
 
-// travel limits (SPEC §12.1) from the stroke at the controller rate: entries into a stop,
+// travel limits (docs/model.md §12.1) from the stroke at the controller rate: entries into a stop,
 // the largest stop force, the peak stroke against the free stroke, the time in contact
 void AddEndStopMetrics(Metrics& m, std::span<const double> stroke, std::span<const double> rate,
                        const plant::EndStopParams& stops) {

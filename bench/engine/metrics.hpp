@@ -1,5 +1,5 @@
 #pragma once
-// Per-run metrics over t ≥ settle_s (SPEC §8). Every metric name carries its unit
+// Per-run metrics over t ≥ settle_s (docs/model.md §8). Every metric name carries its unit
 // suffix; dimensionless ones end in _ratio, _pct or _count. seat_comfort_class_count
 // counts the ISO 2631-1 Annex C class boundaries a_w reaches (analysis::ComfortClassIndex:
 // 0 "not uncomfortable" … 5 "extremely uncomfortable").
@@ -38,10 +38,14 @@ struct AnalysisParams {
   void VisitFields(V& v) {
     constexpr auto A = plant::Provenance::kAssumed;
     v("psd_segment_length", psd_segment_length,
-      plant::FieldMeta{"samples", A, 16.0, 1048576.0, false, false, "Welch segment length (Hann, 50 % overlap)"});
+      plant::FieldMeta{.unit = "samples", .provenance = A, .min = 16.0, .max = 1048576.0, .doc = "Welch segment length (Hann, 50 % overlap)"});
     v("chattering_cutoff_hz", chattering_cutoff_hz,
-      plant::FieldMeta{"Hz", A, 0.0, plant::kInf, true, false,
-                       "high-pass corner of the damper-force chattering index (below fs/2)"});
+      plant::FieldMeta{.unit = "Hz",
+                       .provenance = A,
+                       .min = 0.0,
+                       .max = plant::kInf,
+                       .min_open = true,
+                       .doc = "high-pass corner of the damper-force chattering index (below fs/2)"});
   }
   // ranges; every band finite with 0 <= lo_hz < hi_hz; at most 32 bands
   void Validate() const;

@@ -282,7 +282,7 @@ void TimeRuns(benchmark::State& state, bench::RunSpec spec, const std::string& n
 void BM_PaperRoadAllLaws(benchmark::State& state, bool batched, const std::string& kernel, bench::SeriesLog log,
                          bool seat) {
   // seat: the realistic seat's plant (preset seat: Bouc–Wen plant damper, end stops)
-  bench::RunSpec spec = seat ? bench::ApplyPreset(bench::FindPreset("seat"), bench::Config{}).spec : DefaultConfig().spec;
+  bench::RunSpec spec = seat ? bench::ApplyPreset(bench::FindPreset("car_corner_seat"), bench::Config{}).spec : DefaultConfig().spec;
   spec.actuation.layer = controllers::ActuationLayer::kMr;
   spec.sim.duration_s = 50.0;
   const scenarios::RoadProfile road = PaperRoad(spec.sim.duration_s);
@@ -330,7 +330,7 @@ void BM_PlantDamperRun(benchmark::State& state, const std::string& plant_damper,
   if (plant_damper == "bingham_eta190") spec.plant_damper = damper::BinghamParams{.eta_per_s = 190.0};
   if (plant_damper == "bouc_wen") spec.plant_damper = damper::BoucWenParams{};
   if (plant_damper == "seat_bouc_wen") {
-    spec.plant_damper = bench::ApplyPreset(bench::FindPreset("seat"), bench::Config{}).spec.plant_damper;
+    spec.plant_damper = bench::ApplyPreset(bench::FindPreset("car_corner_seat"), bench::Config{}).spec.plant_damper;
   }
   TimeRuns(state, spec, name);
 }

@@ -60,7 +60,7 @@ class BinghamPlantDamper {
   double phi_v_ = 0.0;
 };
 
-// a stateless plant damper (tanh, Bingham) behind the command filter u̇ = −η (u − φ) (SPEC §3.5):
+// a stateless plant damper (tanh, Bingham) behind the command filter u̇ = −η (u − φ) (docs/model.md §3.5):
 // the filtered voltage u rides in x[6], driven by the held command; the force takes the
 // coefficients at u. The tanh fluid inertia enters the mass matrix, factored once per control
 // sample: it takes m_f at the u of the sample (the period start), not at u(t).

@@ -4,7 +4,7 @@
 //   {"preset": "paper_calibrated", "doc": "...", "parameters": {"plant": {"m_s_kg": 95}},
 //    "provenance": {"plant.m_s_kg": "Calibrated"}, "fit": {...}}
 // The embedded presets are the files of bench/engine/presets/ (compiled in; no file is needed at
-// run time): `paper` (the embedded defaults, SPEC §10) and `paper_calibrated` (written by
+// run time): `paper` (the embedded defaults, docs/model.md §10) and `paper_calibrated` (written by
 // `seatbench calibrate`). A preset is applied before `--params`.
 #include <map>
 #include <string>

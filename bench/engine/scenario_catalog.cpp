@@ -1,10 +1,13 @@
 #include "bench/engine/scenario_catalog.hpp"
 
+#include <algorithm>
 #include <array>
+#include <cstdio>
 #include <optional>
 #include <stdexcept>
 #include <string>
 
+#include "io/format.hpp"
 #include "scenarios/iso7096.hpp"
 
 namespace seatbench::bench {
@@ -21,16 +24,21 @@ struct CsvRoadParams {
   template <class V>
   void VisitFields(V& v) {
     constexpr auto A = plant::Provenance::kAssumed;
-    v("path", path, plant::FieldMeta{"", A, -plant::kInf, plant::kInf, false, false,
-                                     "CSV with columns time_s,z0_m or distance_m,z0_m"});
+    v("path", path, plant::FieldMeta{.unit = "",
+                                     .provenance = A,
+                                     .min = -plant::kInf,
+                                     .max = plant::kInf,
+                                     .doc = "CSV with columns time_s,z0_m or distance_m,z0_m"});
     v("speed_m_per_s", speed_m_per_s,
-      plant::FieldMeta{"m/s", A, 0.0, 200.0, false, false,
-                       "vehicle speed for a distance_m profile (0: the file has time_s)"});
+      plant::FieldMeta{.unit = "m/s",
+                       .provenance = A,
+                       .min = 0.0,
+                       .max = 200.0,
+                       .doc = "vehicle speed for a distance_m profile (0: the file has time_s)"});
   }
   void Validate() const {
     if (path.empty()) throw std::invalid_argument("csv road: path is required");
-    auto copy = *this;
-    plant::ValidateFields(copy, "csv_road.");
+    plant::ValidateFields(*this, "csv_road.");
   }
 };
 
@@ -82,7 +90,7 @@ const std::array kGenerators{
                    true, Seeded<IsoRoadParams, GenerateIsoRoadFilteredNoise>, Describe<IsoRoadParams>},
     GeneratorEntry{"iso_harmonic", "ISO 8608 class A-H, harmonic superposition 0.011-2.83 cycle/m",
                    true, Seeded<IsoRoadParams, GenerateIsoRoadHarmonic>, Describe<IsoRoadParams>},
-    GeneratorEntry{"paper_ou", "the paper's filtered white noise road, exact OU steps (SPEC 7.1)",
+    GeneratorEntry{"paper_ou", "the paper's filtered white noise road, exact OU steps (docs/model.md §7.1)",
                    true, Seeded<PaperRoadParams, GeneratePaperRoad>, Describe<PaperRoadParams>},
     GeneratorEntry{"sine", "z0 = A sin(2 pi f t)", false,
                    Deterministic<SineRoadParams, GenerateSineRoad>, Describe<SineRoadParams>},
@@ -145,6 +153,39 @@ Json DescribeScenario(const ScenarioDef& def) {
 }
 
 bool IsRandom(const ScenarioDef& def) { return FindGenerator(def.generator).random; }
+
+void CheckScenarioName(const std::string& name) {
+  const auto alnum = [](char c) { return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9'); };
+  const auto allowed = [&](char c) { return alnum(c) || c == '_' || c == '.' || c == '+' || c == '-'; };
+  std::string why;
+  if (name.empty()) {
+    why = "is empty";
+  } else if (name.size() > kMaxScenarioName) {
+    why = "is " + std::to_string(name.size()) + " characters long, above " + std::to_string(kMaxScenarioName);
+  } else if (!alnum(name.front())) {
+    why = "must start with a letter or a digit";
+  } else if (!std::all_of(name.begin(), name.end(), allowed)) {
+    why = "may hold only A-Z a-z 0-9 _ . + -";
+  } else if (name.find("__") != std::string::npos) {
+    why = "may not hold \"__\", which separates the parts of a run's file name";
+  }
+  if (!why.empty()) {
+    // a NUL or a control character shown as an escape, not written to the terminal
+    std::string shown;
+    for (const char c : io::Shorten(name, 60)) {
+      if (static_cast<unsigned char>(c) < 0x20) {
+        char buf[8];
+        std::snprintf(buf, sizeof buf, "\\x%02x", static_cast<unsigned char>(c));
+        shown += buf;
+      } else {
+        shown += c;
+      }
+    }
+    throw std::invalid_argument("scenario name '" + shown + "' " + why + " (a scenario's name names its runs' files: 1 to " +
+                                std::to_string(kMaxScenarioName) +
+                                " characters of A-Z a-z 0-9 _ . + -, a letter or digit first, no \"__\")");
+  }
+}
 
 std::optional<double> SeatLimitPct(const ScenarioDef& def) {
   if (def.generator != "iso7096") return std::nullopt;

@@ -39,8 +39,8 @@ struct ScenarioDef {
   std::string params_path;
 };
 
-// the built-in scenarios: hil_sine (SPEC §7.3), paper_road (SPEC §7.1), the ISO 7096
-// seat-rig inputs em1 ... em9 (SPEC §12.3), the ISO 8608 roads iso_C_20, iso_D_20,
+// the built-in scenarios: hil_sine (docs/model.md §7.3), paper_road (docs/model.md §7.1), the ISO 7096
+// seat-rig inputs em1 ... em9 (docs/model.md §12.3), the ISO 8608 roads iso_C_20, iso_D_20,
 // iso_E_20, paper_hil (the HIL sine, for the hil layer), chirp and bump (their generators'
 // defaults). Every one can be named in a matrix file; a file's own definition of the name
 // replaces it.
@@ -55,8 +55,17 @@ Json DescribeScenario(const ScenarioDef& def);
 
 bool IsRandom(const ScenarioDef& def);
 
+// the longest scenario name: with a controller name (at most 64) it keeps a run's file
+// names below the file system's 255 bytes
+inline constexpr std::size_t kMaxScenarioName = 120;
+
+// throws std::invalid_argument unless `name` can name a scenario, and so a run's files: 1 to
+// kMaxScenarioName characters of A-Z a-z 0-9 _ . + -, a letter or digit first, no "__" (the
+// separator of a run's file name, README "Output")
+void CheckScenarioName(const std::string& name);
+
 // the SEAT limit (%) a seat must meet on this input, where one is given (ISO 7096 EM6:
-// 70 %, SPEC §12.3); none for other scenarios
+// 70 %, docs/model.md §12.3); none for other scenarios
 std::optional<double> SeatLimitPct(const ScenarioDef& def);
 
 }  // namespace seatbench::bench

@@ -41,8 +41,7 @@ double CommandFilterStableStep(double eta_per_s) {
 }  // namespace
 
 void SimulationParams::Validate() const {
-  auto copy = *this;
-  plant::ValidateFields(copy, "simulation.");
+  plant::ValidateFields(*this, "simulation.");
   if (!IsWholeMultiple(dt_ctrl_s, dt_plant_s)) {
     std::ostringstream out;
     out << "simulation.dt_ctrl_s = " << dt_ctrl_s << " must be a whole multiple of dt_plant_s = "
@@ -130,6 +129,14 @@ void RunSpec::Validate() const {
   actuation.Validate();
   hil.Validate();
   sim.Validate();
+  plant::ValidateFields(actuation, "actuation.");
+  const double periods = actuation.delay_s / sim.dt_ctrl_s;
+  if (std::abs(periods - std::round(periods)) > 1e-9 * std::max(1.0, periods)) {
+    std::ostringstream out;
+    out << "actuation.delay_s = " << actuation.delay_s << " s must be a whole number of control periods (simulation.dt_ctrl_s = "
+        << sim.dt_ctrl_s << " s)";
+    throw std::invalid_argument(out.str());
+  }
   const double limit = StiffestStableStep(plant, PlantDamper(), end_stops);
   // keep a margin: the pre-yield slope is a linearisation
   if (sim.dt_plant_s > 0.5 * limit) {

@@ -1,7 +1,7 @@
 #pragma once
 // The simulation loop of one run: plant (RK4 at dt_plant), skyhook reference model
 // (same road, same step), controller sampled at dt_ctrl with zero-order hold, and the
-// actuation path. Signals are logged at the controller rate (SPEC §1).
+// actuation path. Signals are logged at the controller rate (docs/model.md §1).
 #include <array>
 #include <atomic>
 #include <cstdint>
@@ -38,17 +38,22 @@ struct SimulationParams {
   void VisitFields(V& v) {
     constexpr auto P = plant::Provenance::kPaper;
     constexpr auto A = plant::Provenance::kAssumed;
-    v("dt_plant_s", dt_plant_s, plant::FieldMeta{"s", A, 0.0, 1e-2, true, false, "RK4 step of plant and reference"});
-    v("dt_ctrl_s", dt_ctrl_s, plant::FieldMeta{"s", A, 0.0, 1.0, true, false, "controller period (zero-order hold)"});
-    v("duration_s", duration_s, plant::FieldMeta{"s", P, 0.0, 3600.0, true, false, "simulated time"});
-    v("settle_s", settle_s, plant::FieldMeta{"s", A, 0.0, plant::kInf, false, false, "metrics use t >= settle_s"});
+    v("dt_plant_s", dt_plant_s, plant::FieldMeta{.unit = "s", .provenance = A, .min = 0.0, .max = 1e-2, .min_open = true, .doc = "RK4 step of plant and reference"});
+    v("dt_ctrl_s", dt_ctrl_s, plant::FieldMeta{.unit = "s", .provenance = A, .min = 0.0, .max = 1.0, .min_open = true, .doc = "controller period (zero-order hold)"});
+    v("duration_s", duration_s, plant::FieldMeta{.unit = "s", .provenance = P, .min = 0.0, .max = 3600.0, .min_open = true, .doc = "simulated time"});
+    v("settle_s", settle_s, plant::FieldMeta{.unit = "s", .provenance = A, .min = 0.0, .max = plant::kInf, .doc = "metrics use t >= settle_s"});
     v("initial_seat_disp_m", initial_seat_disp_m,
-      plant::FieldMeta{"m", A, -1.0, 1.0, false, false, "seat displacement at t = 0"});
+      plant::FieldMeta{.unit = "m", .provenance = A, .min = -1.0, .max = 1.0, .doc = "seat displacement at t = 0"});
     v("initial_seat_vel_m_per_s", initial_seat_vel_m_per_s,
-      plant::FieldMeta{"m/s", A, -10.0, 10.0, false, false, "seat velocity at t = 0"});
+      plant::FieldMeta{.unit = "m/s", .provenance = A, .min = -10.0, .max = 10.0, .doc = "seat velocity at t = 0"});
     v("divergence_bound_si", divergence_bound_si,
-      plant::FieldMeta{"m, m/s", A, 0.0, plant::kInf, true, true,
-                       "a run stops as diverged when a state (m, m/s) exceeds it in magnitude"});
+      plant::FieldMeta{.unit = "m, m/s",
+                       .provenance = A,
+                       .min = 0.0,
+                       .max = plant::kInf,
+                       .min_open = true,
+                       .max_open = true,
+                       .doc = "a run stops as diverged when a state (m, m/s) exceeds it in magnitude"});
   }
   // ranges, plus dt_ctrl a whole multiple of dt_plant and settle_s < duration_s
   void Validate() const;
@@ -63,7 +68,7 @@ struct RunSpec {
   plant::EndStopParams end_stops;  // travel limits of the plant's stroke (off: none)
   plant::ReferenceParams reference;
   damper::MrDamperParams damper;  // the model damper: what the laws, gate and inverse model assume
-  // the damper the seat feels (SPEC §12.5); unset: the model damper. The hil layer's bench
+  // the damper the seat feels (docs/model.md §12.5); unset: the model damper. The hil layer's bench
   // damper stays the (mismatched) model damper.
   std::optional<damper::DamperModelParams> plant_damper;
   controllers::ActuationParams actuation;
@@ -221,9 +226,9 @@ struct BatchRun {
 };
 
 // whether SimulateBatch takes the run: the direct path (ideal_active, ideal_semiactive, mr)
-// with the stateless tanh plant damper (the model damper, or a tanh plant damper without
-// command filter). Every other run (hil, Bingham, Bouc–Wen, a command filter) goes through
-// Simulate.
+// with a stateless tanh plant damper (the model damper, or a tanh plant damper without command
+// filter) or a Bouc–Wen plant damper with n = 2. Every other run (hil, Bingham, a tanh command
+// filter, Bouc–Wen with another n) goes through Simulate.
 bool Batchable(const RunSpec& spec);
 // whether two batchable runs may share a batch: the same time grid (dt_plant, dt_ctrl,
 // duration), base and end stops on or off

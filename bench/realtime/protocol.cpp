@@ -1,4 +1,5 @@
 #include "bench/realtime/protocol.hpp"
+#include "io/format.hpp"
 
 #include <bit>
 #include <cmath>
@@ -44,12 +45,6 @@ std::size_t Length(Type t) noexcept {
 
 [[noreturn]] void Bad(Type t, std::uint32_t seq, const std::string& field, const std::string& what) {
   throw ProtocolError(std::string(TypeName(t)) + " datagram " + std::to_string(seq) + ": field '" + field + "' " + what);
-}
-
-std::string Number(double v) {
-  char text[32];
-  std::snprintf(text, sizeof text, "%.17g", v);
-  return text;
 }
 
 // the observation's values in wire order (time, plant[6], reference[6], c_sh, e1, stroke and seat acceleration)
@@ -161,8 +156,13 @@ Hello DecodeHello(std::span<const unsigned char> d) {
   m.samples = Get<std::uint32_t>(d, 24);
   m.period_us = Get<std::uint32_t>(d, 28);
   m.plant_id = Get<std::uint64_t>(d, 32);
-  if (m.period_us == 0) Bad(Type::kHello, 0, "period_us", "is 0");
-  if (!(std::isfinite(m.dt_ctrl_s) && m.dt_ctrl_s > 0.0)) Bad(Type::kHello, 0, "dt_ctrl_s", "is " + Number(m.dt_ctrl_s) + ", not a period");
+  // the periods `seatbench realtime` accepts (--period): a peer's wait is bounded by them
+  if (m.period_us < kMinPeriodUs || m.period_us > kMaxPeriodUs) {
+    Bad(Type::kHello, 0, "period_us",
+        "is " + std::to_string(m.period_us) + ", outside " + std::to_string(kMinPeriodUs) + " ... " +
+            std::to_string(kMaxPeriodUs) + " (10 us to 1 s)");
+  }
+  if (!(std::isfinite(m.dt_ctrl_s) && m.dt_ctrl_s > 0.0)) Bad(Type::kHello, 0, "dt_ctrl_s", "is " + io::FormatNumber(m.dt_ctrl_s, 17) + ", not a period");
   if (m.samples == 0) Bad(Type::kHello, 0, "samples", "is 0");
   return m;
 }
@@ -193,7 +193,7 @@ Measurement DecodeMeasurement(std::span<const unsigned char> d) {
   o.stroke_accel_m_per_s2 = get();
   o.seat_accel_m_per_s2 = get();
   for (double& v : m.row) v = get();
-  if ((m.flags & kFinal) == 0 && !std::isfinite(o.time_s)) Bad(Type::kMeasurement, m.seq, "time_s", "is " + Number(o.time_s));
+  if ((m.flags & kFinal) == 0 && !std::isfinite(o.time_s)) Bad(Type::kMeasurement, m.seq, "time_s", "is " + io::FormatNumber(o.time_s, 17));
   return m;
 }
 
@@ -210,8 +210,8 @@ Command DecodeCommand(std::span<const unsigned char> d) {
   m.act.force_n = Get<double>(d, 32);
   m.act.demanded_force_n = Get<double>(d, 40);
   m.sliding_surface = Get<double>(d, 48);
-  if (m.act.drives_damper && !std::isfinite(m.act.voltage_v)) Bad(Type::kCommand, m.seq, "voltage_v", "is " + Number(m.act.voltage_v));
-  if (!m.act.drives_damper && !std::isfinite(m.act.force_n)) Bad(Type::kCommand, m.seq, "force_n", "is " + Number(m.act.force_n));
+  if (m.act.drives_damper && !std::isfinite(m.act.voltage_v)) Bad(Type::kCommand, m.seq, "voltage_v", "is " + io::FormatNumber(m.act.voltage_v, 17));
+  if (!m.act.drives_damper && !std::isfinite(m.act.force_n)) Bad(Type::kCommand, m.seq, "force_n", "is " + io::FormatNumber(m.act.force_n, 17));
   return m;
 }
 

@@ -76,6 +76,11 @@ struct Command {
   double sliding_surface = 0.0;
 };
 
+// a hello's period_us must lie in [kMinPeriodUs, kMaxPeriodUs] (10 µs to 1 s, as `realtime
+// --period`): a peer never waits on a period longer than a second
+inline constexpr std::uint32_t kMinPeriodUs = 10;
+inline constexpr std::uint32_t kMaxPeriodUs = 1'000'000;
+
 enum class RejectReason : std::uint32_t { kDtCtrl = 1, kSamples = 2, kPlant = 3 };
 struct Reject {
   RejectReason reason = RejectReason::kDtCtrl;

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 
+#include "bench/jobs/job.hpp"
 #include "bench/studies/matrix_file.hpp"
 #include "bench/report/tables.hpp"
 #include "controllers/registry.hpp"
@@ -25,7 +26,7 @@ const std::vector<BaselineJob>& BaselineJobs() {
     }
     // the realistic seat of the default matrix, reduced: two ISO 7096 inputs, a 3-point frontier
     MatrixSpec seat = mr;
-    seat.preset = "seat";
+    seat.preset = "car_corner_seat";
     seat.frontier_points = 3;
     seat.controllers = {"passive", "skyhook_continuous", "backstepping_smc", "lqr_clipped"};
     seat.scenarios = {"em3", "em6"};
@@ -71,8 +72,7 @@ BaselineRun RunBaseline(const ProgressFn& progress, int jobs) {
       }
       out.diverged += r.status == RunStatus::kOk ? 0 : 1;
     }
-    Json summary = SummaryJson(DescribeConfig(config, controllers, scenarios), records);
-    AddOwnBlocks(summary, job.parts);
+    const Json summary = MatrixSummaryJson(DescribeConfig(config, controllers, scenarios), records, job.parts);
     const std::string dir = job.name + "/";
     out.files[dir + "summary.json"] = summary.dump(2) + "\n";
     out.files[dir + "tables.md"] = "# seatbench baseline: " + job.name + "\n\n" + PaperTables(records);

@@ -11,6 +11,7 @@
 
 #include "bench/engine/config.hpp"
 #include "bench/report/text_table.hpp"
+#include "io/format.hpp"
 
 namespace seatbench::bench {
 
@@ -318,12 +319,12 @@ struct Section {
 };
 
 std::string ToleranceText(const ToleranceRule& r) {
-  return "abs " + FormatNumber(r.abs, 3) + ", rel " + FormatNumber(r.rel, 3) + " (" + r.name + ")";
+  return "abs " + io::FormatNumber(r.abs, 3) + ", rel " + io::FormatNumber(r.rel, 3) + " (" + r.name + ")";
 }
 
 std::string RelChange(double b, double c) {
   if (b == 0.0 || std::isnan(b) || std::isnan(c)) return "n/a";
-  return FormatNumber(100.0 * (c - b) / std::abs(b), 3) + " %";
+  return io::FormatNumber(100.0 * (c - b) / std::abs(b), 3) + " %";
 }
 
 // the moved metrics by run group (the run label without its repetition): runs, metrics
@@ -363,8 +364,8 @@ std::vector<Section> Sections(const Comparison& c, bool all) {
     Section s{"metrics beyond tolerance (" + std::to_string(c.moved.size()) + ")",
               {{"run", "metric", "baseline", "current", "change", "change %", "tolerance", "direction"}, {}}};
     for (const auto& m : c.moved) {
-      s.table.rows.push_back({m.run, m.metric, FormatNumber(m.baseline), FormatNumber(m.current),
-                              FormatNumber(m.current - m.baseline, 3), RelChange(m.baseline, m.current),
+      s.table.rows.push_back({m.run, m.metric, io::FormatNumber(m.baseline), io::FormatNumber(m.current),
+                              io::FormatNumber(m.current - m.baseline, 3), RelChange(m.baseline, m.current),
                               ToleranceText(m.rule), m.Direction()});
     }
     out.push_back(std::move(s));
@@ -388,7 +389,7 @@ std::string DriftText(const Comparison& c) {
     return c.moved.empty() ? "all compared metrics bitwise identical"
                            : "the metrics within tolerance are bitwise identical";
   }
-  return "largest drift within tolerance " + FormatNumber(c.largest_rel_within, 3) +
+  return "largest drift within tolerance " + io::FormatNumber(c.largest_rel_within, 3) +
          " relative (" + c.largest_within + ")";
 }
 

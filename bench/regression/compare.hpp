@@ -1,5 +1,5 @@
 #pragma once
-// Regression comparison of two result sets (SPEC §11): runs are matched by (job,
+// Regression comparison of two result sets (docs/model.md §11): runs are matched by (job,
 // scenario, controller, layer, repetition, seed) and every metric is checked against a
 // per-metric relative and absolute tolerance read from a tolerance file
 // (results/tolerances.json, README "Regression tracking").

@@ -7,7 +7,8 @@
 #include "bench/report/headline.hpp"
 #include "bench/report/html_report.hpp"
 #include "bench/report/text_table.hpp"
-#include "bench/results/shard.hpp"
+#include "bench/jobs/shard.hpp"
+#include "io/format.hpp"
 
 namespace seatbench::bench {
 
@@ -66,8 +67,8 @@ std::string SideBySide(const HeadlineGroup* base, const HeadlineGroup* cur) {
       const auto hw = [](const HeadlineCell* x) { return std::isfinite(x->figure.half_width) ? x->figure.half_width : 0.0; };
       // beyond the intervals, and beyond the 0.1 the cells show (one run: no interval)
       const bool moved = std::abs(delta) > std::max(std::hypot(hw(b), hw(c)), 0.05);
-      h << "<td" << (moved ? " class=\"moved\"" : "") << ">" << FormatWith("%+.1f", b->figure.mean) << " → "
-        << FormatWith("%+.1f", c->figure.mean) << "<br><small>(" << FormatWith("%+.1f", delta) << ")</small></td>";
+      h << "<td" << (moved ? " class=\"moved\"" : "") << ">" << io::FormatWith("%+.1f", b->figure.mean) << " → "
+        << io::FormatWith("%+.1f", c->figure.mean) << "<br><small>(" << io::FormatWith("%+.1f", delta) << ")</small></td>";
     }
     h << "</tr>\n";
   }

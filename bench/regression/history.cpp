@@ -11,6 +11,8 @@
 #include "bench/regression/compare.hpp"
 #include "bench/engine/config.hpp"
 #include "bench/report/text_table.hpp"
+#include "io/input_file.hpp"
+#include "io/format.hpp"
 
 namespace seatbench::bench {
 
@@ -105,8 +107,7 @@ HistoryEntry ParseHistoryEntry(const Json& j, const std::string& where) {
 std::vector<HistoryEntry> LoadHistory(const std::string& path) {
   std::vector<HistoryEntry> entries;
   if (!fs::exists(path)) return entries;
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw std::invalid_argument(path + ": cannot open the history file");
+  std::istringstream in = io::OpenInputStream(path);
   std::string line;
   for (int number = 1; std::getline(in, line); ++number) {
     if (line.empty()) continue;
@@ -166,13 +167,13 @@ std::string HistoryTable(const std::vector<HistoryEntry>& entries, const std::st
           continue;
         }
         const double value = r->second.at(metric);
-        row.push_back(FormatNumber(value, 6));
+        row.push_back(io::FormatNumber(value, 6));
         if (std::isnan(first_value)) first_value = value;
         last_value = value;
       }
       row.push_back(first_value == 0.0 || std::isnan(first_value)
                         ? "n/a"
-                        : FormatNumber(100.0 * (last_value - first_value) / std::abs(first_value), 3));
+                        : io::FormatNumber(100.0 * (last_value - first_value) / std::abs(first_value), 3));
       table.rows.push_back(std::move(row));
     }
   }

@@ -179,4 +179,24 @@ std::string Base64(std::string_view bytes) {
   return out;
 }
 
+std::string FigureStart(FigureFormat format, const std::string& file, int width, int height) {
+  return std::string("set terminal ") + (format == FigureFormat::kSvg ? "svg" : "pngcairo") + " size " +
+         std::to_string(width) + "," + std::to_string(height) + " noenhanced font 'sans,9'\nset output " +
+         GnuplotQuote(file) + "\nset grid\n";
+}
+
+std::string GnuplotQuote(std::string_view text) {
+  std::string out = "'";
+  for (const char c : text) {
+    if (c == '\'') {
+      out += "''";
+    } else if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) {
+      out += ' ';
+    } else {
+      out += c;
+    }
+  }
+  return out + "'";
+}
+
 }  // namespace seatbench::bench

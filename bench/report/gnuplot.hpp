@@ -34,6 +34,24 @@ GnuplotResult RunGnuplot(const std::string& gnuplot, const std::string& script,
                          const std::map<std::string, std::string>& files,
                          const std::vector<std::string>& outputs);
 
+// The one style of every figure seatbench draws (the report's, identify's loops, the
+// real-time histogram): the terminal line, a grid, the palette and the reference colours.
+enum class FigureFormat { kSvg, kPng };
+// "set terminal svg size W,H noenhanced font 'sans,9'\nset output 'FILE'\nset grid\n" (pngcairo
+// for kPng)
+std::string FigureStart(FigureFormat format, const std::string& file, int width, int height);
+// the lines of the laws (or models), in order: ten colours that stay apart in print
+inline constexpr const char* kFigurePalette[] = {"#1f77b4", "#ff7f0e", "#2ca02c", "#d62728", "#9467bd",
+                                                 "#8c564b", "#e377c2", "#bcbd22", "#17becf", "#7f7f7f"};
+inline constexpr const char* kFigureReference = "#000000";  // what the others are read against: passive, measured
+inline constexpr const char* kFigureLimit = "#d62728";      // a limit or budget drawn across a plot
+inline constexpr const char* kFigureShade = "#eeeeee";      // a band shaded behind a plot
+
+// `text` as a gnuplot string literal: single quotes, a quote doubled, and every control
+// character (a newline would end the command and start another) a blank; inside single
+// quotes gnuplot expands nothing else
+std::string GnuplotQuote(std::string_view text);
+
 // RFC 4648 base64 with padding (for data: URIs)
 std::string Base64(std::string_view bytes);
 

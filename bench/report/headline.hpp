@@ -1,107 +1,33 @@
 #pragma once
-// The headline of a matrix job: per scenario group (a matrix block under one layer), one
-// compact table that says which controller is best and whether any beats doing nothing.
-// What the terminal prints after the progress lines, what tables.md and report.html open
-// with.
-//
-// A group holds the blocks that run under the same parameters (the paper's blocks on the
-// mr and the hil layers together). Rows are the controllers (the passive settings of a
-// frontier excepted), ranked by the mean of their figures over the columns every law of the
-// group ran on;
-// columns are the (scenario, layer) pairs. A cell is
-//   frontier gain (%) on a scenario with a passive frontier (SPEC §12.4): a_w below the
-//                  passive frontier at the same stroke RMS;
-//   a_w reduction vs 0 V passive (%) on the others;
-// each the mean over roads ± its 95 % half-width, paired by road (positive: better). The
-// best mean of a column (of at least two laws) is in [brackets]; "≈" marks a cell whose interval includes zero:
-// indistinguishable from passive. Each group's notes say why for the ≈ cells, from the
-// runs' own metrics:
-//   locked   0 V passive's damper force RMS below half the 0 V yield force f_y(0) of the
-//            block's model damper (the force exceeds f_y(0) only at rare peaks: the damper
-//            stays in its pre-yield branch): no voltage makes it softer than 0 V passive,
-//            so no law can do better than passive (noted on every such column);
-//   idle     the law's mean command is below 2.5 % of φ_max (it acts as 0 V passive);
-//   spread   otherwise: the difference is within the spread over the roads.
-// A scenario run once (a deterministic input) has no interval, and no ≈.
+// The headline of a matrix job as text: the groups ComputeHeadline ranks
+// (bench/studies/headline_ranking.hpp) as aligned plain text for the terminal and as Markdown
+// for tables.md and report.html, and the control-cycle latency line and table.
 #include <string>
 #include <vector>
 
-#include "bench/engine/config.hpp"
-#include "bench/engine/frontier.hpp"
-#include "bench/engine/run_record.hpp"
+#include "bench/report/text_table.hpp"
+#include "bench/studies/headline_ranking.hpp"
 
 namespace seatbench::bench {
-
-// what the headline knows of a matrix block beyond its runs
-struct HeadlineBlock {
-  std::string name;               // "paper", "seat"; empty: "block <index>"
-  std::string detail;             // e.g. "preset seat"; may be empty
-  double yield_force_0v_n = 0.0;  // f_y(0) of the block's model damper
-  std::string parameters;         // blocks with equal text share a group (JSON of preset and parameters)
-};
-
-struct HeadlineCell {
-  bool present = false;
-  PairedFigure figure;         // % (positive: better)
-  double a_w_m_per_s2 = 0.0;   // mean over roads
-  double stroke_rms_m = 0.0;   // mean over roads
-  bool best = false;           // the best mean of its column (when it has two laws or more)
-  bool indistinguishable = false;
-};
-
-struct HeadlineColumn {
-  std::string label;  // the scenario, "/layer" added where the group has more than one layer
-  std::string scenario;
-  controllers::ActuationLayer layer = controllers::ActuationLayer::kMr;
-  int roads = 0;
-  bool frontier = false;
-  double passive_a_w_m_per_s2 = 0.0;  // 0 V passive, mean over roads
-  std::string best_passive;           // frontier columns: the best passive setting
-  double best_passive_a_w_m_per_s2 = 0.0;
-  std::string locked;  // "stroke RMS …, damper force RMS …" of a locked damper, empty when it moves
-  std::string impacts;  // why the best passive setting is not 0 V passive when that has less a_w
-};
-
-struct HeadlineRow {
-  std::string controller;
-  std::vector<HeadlineCell> cells;  // one per column
-  double score = 0.0;               // the mean of the cells' means over the columns every row has
-};
-
-struct HeadlineGroup {
-  std::vector<int> blocks;
-  std::string title;  // "seat (preset seat) — layer mr"
-  std::vector<HeadlineColumn> columns;
-  std::vector<HeadlineRow> rows;    // ranked, best first
-  std::vector<std::string> notes;   // the causes of the ≈ cells, one line each
-};
-
-// per group of blocks in record order; `blocks` by block index (missing entries: no name,
-// the yield force of `config`'s model damper, one group)
-std::vector<HeadlineGroup> ComputeHeadline(const std::vector<RunRecord>& records, const Config& config,
-                                           const std::vector<HeadlineBlock>& blocks);
 
 // "+6.0±1.5", "≈-0.5±7.2", "[+6.0±1.5]", "+1.2" (one road), "—" (absent)
 std::string HeadlineCellText(const HeadlineCell& cell);
 
-// aligned plain text for the terminal: a legend line, then per group a caption, the table
-// with the reference rows (0 V passive a_w, best passive a_w) and the notes (one per cause,
-// and one per column whose 0 V passive hits the end stops); 38 lines for the default matrix
+// a group's caption: its title, what its cells are against, the most roads of a column
+std::string HeadlineCaption(const HeadlineGroup& g);
+
+// a group's table: the reference rows (0 V passive a_w; where a column has a frontier, the
+// passive seat's and the per-input best passive a_w with their settings), then a row per law
+// in the order of g.rows; every renderer of the headline draws this one
+TextTable HeadlineTable(const HeadlineGroup& g);
+
+// aligned plain text for the terminal: a legend line, then per group its caption, its table
+// and the notes (one per cause, one per column whose 0 V passive hits the end stops, the
+// passive seat, the sign changes between references); 41 lines for the default matrix
 std::string HeadlineText(const std::vector<HeadlineGroup>& groups);
 
 // the same as Markdown (tables.md, report.html)
 std::string HeadlineMarkdown(const std::vector<HeadlineGroup>& groups);
-
-// the control-cycle latency per controller over every run: the median of the runs' p50,
-// the largest p99 and the largest maximum, in µs, against the 1 ms control period
-struct LatencyRow {
-  std::string controller;
-  double p50_us = 0.0;
-  double p99_us = 0.0;
-  double max_us = 0.0;
-  int runs = 0;
-};
-std::vector<LatencyRow> ControlCycleLatency(const std::vector<RunRecord>& records);
 
 // one line: the worst p99 and the worst maximum, with their controllers, against the period
 std::string LatencyHeadline(const std::vector<LatencyRow>& rows, double budget_s);

@@ -6,15 +6,16 @@
 #include "bench/report/gnuplot.hpp"
 #include "bench/report/html_report.hpp"
 #include "bench/report/text_table.hpp"
+#include "io/format.hpp"
 
 namespace seatbench::bench {
 
 namespace {
 
-std::string Us(double seconds) { return FormatWith("%.1f", seconds * 1e6); }
+std::string Us(double seconds) { return io::FormatWith("%.1f", seconds * 1e6); }
 
 std::string Pct(std::int64_t part, std::int64_t whole) {
-  return FormatWith("%.3f", whole > 0 ? 100.0 * static_cast<double>(part) / static_cast<double>(whole) : 0.0) + " %";
+  return io::FormatWith("%.3f", whole > 0 ? 100.0 * static_cast<double>(part) / static_cast<double>(whole) : 0.0) + " %";
 }
 
 double MetricOr(const Metrics& m, const std::string& key) {
@@ -28,8 +29,8 @@ std::string RealtimeHeadline(const RealtimeRunInfo& info, const RealtimeOutput& 
   const DeadlineStats& d = out.deadlines;
   std::ostringstream s;
   s << "realtime: " << info.controller << " on " << info.scenario << " (" << info.layer << "), "
-    << FormatNumber(info.duration_s, 6) << " s of plant, the plant in " << info.plant << "\n";
-  s << "  period " << Us(d.period_s) << " µs (mean " << FormatWith("%.2f", d.mean_period_s * 1e6) << " µs over "
+    << io::FormatNumber(info.duration_s, 6) << " s of plant, the plant in " << info.plant << "\n";
+  s << "  period " << Us(d.period_s) << " µs (mean " << io::FormatWith("%.2f", d.mean_period_s * 1e6) << " µs over "
     << d.cycles << " cycles); " << out.grant.scheduler;
   if (out.grant.priority > 0) s << " priority " << out.grant.priority;
   s << ", memory " << (out.grant.memory_locked ? "locked" : "not locked") << ", "
@@ -59,9 +60,9 @@ std::string RealtimeHeadline(const RealtimeRunInfo& info, const RealtimeOutput& 
   }
   if (out.run.status == RunStatus::kDiverged) s << "  DIVERGED: " << out.run.message << "\n";
   if (out.run.stopped) s << "  stopped early: " << out.run.series.size() << " samples\n";
-  s << "  comfort: a_w " << FormatNumber(MetricOr(metrics, "seat_a_w_m_per_s2"), 4) << " m/s², seat acceleration RMS "
-    << FormatNumber(MetricOr(metrics, "seat_accel_rms_m_per_s2"), 4) << " m/s², peak stroke "
-    << FormatNumber(MetricOr(metrics, "stroke_max_abs_m") * 1e3, 4) << " mm\n";
+  s << "  comfort: a_w " << io::FormatNumber(MetricOr(metrics, "seat_a_w_m_per_s2"), 4) << " m/s², seat acceleration RMS "
+    << io::FormatNumber(MetricOr(metrics, "seat_accel_rms_m_per_s2"), 4) << " m/s², peak stroke "
+    << io::FormatNumber(MetricOr(metrics, "stroke_max_abs_m") * 1e3, 4) << " mm\n";
   return s.str();
 }
 
@@ -71,7 +72,7 @@ std::string DeadlineHistogramCsv(const DeadlineStats& stats) {
   std::ostringstream s;
   s << "response_us,count\n";
   for (std::size_t i = 0; i < used; ++i) {
-    s << FormatNumber(static_cast<double>(i) * stats.histogram_bin_us, 10) << "," << stats.histogram[i] << "\n";
+    s << io::FormatNumber(static_cast<double>(i) * stats.histogram_bin_us, 10) << "," << stats.histogram[i] << "\n";
   }
   return s.str();
 }
@@ -92,16 +93,16 @@ std::string RealtimeReportHtml(const RealtimeRunInfo& info, const RealtimeOutput
   const double period_us = d.period_s * 1e6;
   const double x_max = std::max(last_us, period_us) * 1.05;
   std::ostringstream script;
-  script << "set encoding utf8\nset terminal svg size 900,420 noenhanced font 'sans,10'\nset output 'histogram.svg'\n"
-         << "set grid\nset logscale y\nset yrange [0.8:*]\nset xrange [0:" << x_max << "]\n"
+  script << "set encoding utf8\n" << FigureStart(FigureFormat::kSvg, "histogram.svg", 900, 420)
+         << "set logscale y\nset yrange [0.8:*]\nset xrange [0:" << x_max << "]\n"
          << "set xlabel 'response time: command ready after the release (µs)'\nset ylabel 'cycles'\n"
          << "set style fill solid 0.6 noborder\nset boxwidth " << d.histogram_bin_us << "\n"
          << "set arrow from " << period_us << ", graph 0 to " << period_us
-         << ", graph 1 nohead lw 2 lc rgb '#c0392b'\n"
-         << "set label 'budget: the period, " << FormatNumber(period_us, 6) << " µs' at " << period_us
-         << ", graph 0.92 right offset -1,0 tc rgb '#c0392b'\n"
-         << "plot 'hist.dat' using 1:2 with boxes lc rgb '#2e86c1' title 'cycles per " << FormatNumber(d.histogram_bin_us, 3)
-         << " µs bin (the last bin: " << FormatNumber(static_cast<double>(d.histogram.size() - 1) * d.histogram_bin_us, 6)
+         << ", graph 1 nohead lw 2 lc rgb '" << kFigureLimit << "'\n"
+         << "set label 'budget: the period, " << io::FormatNumber(period_us, 6) << " µs' at " << period_us
+         << ", graph 0.92 right offset -1,0 tc rgb '" << kFigureLimit << "'\n"
+         << "plot 'hist.dat' using 1:2 with boxes lc rgb '" << kFigurePalette[0] << "' title 'cycles per " << io::FormatNumber(d.histogram_bin_us, 3)
+         << " µs bin (the last bin: " << io::FormatNumber(static_cast<double>(d.histogram.size() - 1) * d.histogram_bin_us, 6)
          << " µs and beyond)'\n";
   const GnuplotResult g = RunGnuplot(GnuplotCommand(gnuplot), script.str(), {{"hist.dat", data.str()}}, {"histogram.svg"});
   body << "<h2>Response time</h2>\n";
@@ -115,7 +116,7 @@ std::string RealtimeReportHtml(const RealtimeRunInfo& info, const RealtimeOutput
   }
   body << "<h2>Metrics</h2>\n<table>\n<tr><th>metric</th><th>value</th></tr>\n";
   for (const auto& [key, value] : metrics) {
-    body << "<tr><td>" << HtmlEscape(key) << "</td><td>" << FormatNumber(value, 6) << "</td></tr>\n";
+    body << "<tr><td>" << HtmlEscape(key) << "</td><td>" << io::FormatNumber(value, 6) << "</td></tr>\n";
   }
   body << "</table>\n";
   return HtmlPage("seatbench realtime: " + info.controller + " on " + info.scenario, body.str());

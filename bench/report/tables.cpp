@@ -9,20 +9,15 @@
 #include <stdexcept>
 #include <tuple>
 
-#include "bench/engine/frontier.hpp"
+#include "bench/studies/frontier.hpp"
 #include "bench/report/text_table.hpp"
+#include "bench/studies/passive_seat.hpp"
 #include "controllers/registry.hpp"
+#include "io/format.hpp"
 
 namespace seatbench::bench {
 
 namespace {
-
-std::string Fixed(double v, int digits) {
-  if (!std::isfinite(v)) return "n/a";
-  std::ostringstream out;
-  out << std::fixed << std::setprecision(digits) << v;
-  return out.str();
-}
 
 double Get(const Metrics& m, const std::string& key) {
   const auto it = m.find(key);
@@ -99,11 +94,11 @@ std::string PaperTables(const std::vector<RunRecord>& records) {
       const std::string u = std::string("_") + t.unit_suffix;
       for (const auto& c : OrderedControllers(groups, scenario, layer)) {
         const Metrics& m = groups.at(GroupKey{scenario, layer, c});
-        out << "| " << c << " | " << Fixed(Get(m, p + "max" + u), t.digits) << " | "
-            << Fixed(Get(m, p + "min" + u), t.digits) << " | "
-            << Fixed(Get(m, p + "mean_abs" + u), t.digits) << " | "
-            << Fixed(Get(m, p + "rms" + u), t.digits) << " | "
-            << Fixed(Get(m, p + "rms" + u + "_reduction_pct"), 1) << " |\n";
+        out << "| " << c << " | " << TableNumber(Get(m, p + "max" + u), t.digits) << " | "
+            << TableNumber(Get(m, p + "min" + u), t.digits) << " | "
+            << TableNumber(Get(m, p + "mean_abs" + u), t.digits) << " | "
+            << TableNumber(Get(m, p + "rms" + u), t.digits) << " | "
+            << TableNumber(Get(m, p + "rms" + u + "_reduction_pct"), 1) << " |\n";
       }
       out << "\n";
     }
@@ -113,130 +108,14 @@ std::string PaperTables(const std::vector<RunRecord>& records) {
 
 namespace {
 
-constexpr PaperRow kPaperRows[] = {
-    {"passive", 0.4705, -0.3863, 0.1333, 0.1642, 0.0, 0.0, 0.0},
-    {"smc", 0.3253, -0.3208, 0.0857, 0.1126, 31.4, 31.0, 26.3},
-    {"fuzzy_smc", 0.2498, -0.2539, 0.0756, 0.0973, 40.7, 44.7, 28.2},
-    {"skyhook_backstepping", 0.2356, -0.2053, 0.0755, 0.0946, 42.4, 51.0, 30.0},
-    {"backstepping_smc", 0.2176, -0.2064, 0.0727, 0.0913, 44.4, 52.6, 30.3},
-};
-
-}  // namespace
-
-std::span<const PaperRow> PaperRows() { return kPaperRows; }
-
-namespace {
-
 std::string GapPct(double ours, double paper) {
   if (!std::isfinite(ours) || paper == 0.0) return "n/a";
-  return Fixed(100.0 * (ours - paper) / std::abs(paper), 1);
+  return TableNumber(100.0 * (ours - paper) / std::abs(paper), 1);
 }
 
 std::string GapPoints(double ours, double paper) {
   if (!std::isfinite(ours)) return "n/a";
-  return Fixed(ours - paper, 1);
-}
-
-}  // namespace
-
-std::vector<PaperValue> PaperValues() {
-  std::vector<PaperValue> out;
-  for (const PaperRow& row : kPaperRows) out.push_back({row.controller, "seat_vel_rms_m_per_s", row.vel_rms});
-  for (const PaperRow& row : kPaperRows) {
-    if (std::string_view(row.controller) == "passive") continue;
-    out.push_back({row.controller, "seat_accel_rms_m_per_s2_reduction_pct", row.acc_red});
-    out.push_back({row.controller, "seat_vel_rms_m_per_s_reduction_pct", row.vel_red});
-    out.push_back({row.controller, "seat_disp_rms_m_reduction_pct", row.disp_red});
-  }
-  return out;
-}
-
-bool IsReductionMetric(std::string_view metric) { return metric.ends_with("_reduction_pct"); }
-
-double PaperGap(std::string_view metric, double paper, double ours) {
-  return IsReductionMetric(metric) ? ours - paper : 100.0 * (ours - paper) / std::abs(paper);
-}
-
-bool WithinPaperTolerance(std::string_view metric, double paper, double ours) {
-  return std::isfinite(ours) && std::abs(PaperGap(metric, paper, ours)) <=
-                                    (IsReductionMetric(metric) ? kPaperReductionTolerancePts : kPaperRmsTolerancePct);
-}
-
-namespace {
-
-// the paper's signals, ranked passive > smc > fuzzy_smc > skyhook_backstepping > backstepping_smc
-constexpr std::pair<const char*, const char*> kRankedSignals[] = {{"acceleration", "seat_accel_rms_m_per_s2"},
-                                                                  {"velocity", "seat_vel_rms_m_per_s"},
-                                                                  {"displacement", "seat_disp_rms_m"}};
-
-// whether each controller's RMS lies below the previous one's in the paper's order; false
-// with *missing set when a controller did not run
-bool RankingHolds(const std::map<GroupKey, Metrics>& groups, const std::string& scenario,
-                  controllers::ActuationLayer layer, const std::string& key, std::string* missing) {
-  bool holds = true;
-  double previous = std::numeric_limits<double>::infinity();
-  for (const PaperRow& row : kPaperRows) {
-    const auto it = groups.find(GroupKey{scenario, layer, row.controller});
-    if (it == groups.end()) {
-      *missing = row.controller;
-      return false;
-    }
-    const double v = Get(it->second, key);
-    if (!(v < previous)) holds = false;
-    previous = v;
-  }
-  return holds;
-}
-
-std::vector<controllers::ActuationLayer> LayersOf(const std::map<GroupKey, Metrics>& groups,
-                                                  const std::string& scenario) {
-  std::vector<controllers::ActuationLayer> layers;
-  for (const auto& [key, m] : groups) {
-    if (key.scenario == scenario && std::find(layers.begin(), layers.end(), key.layer) == layers.end()) {
-      layers.push_back(key.layer);
-    }
-  }
-  return layers;
-}
-
-}  // namespace
-
-std::vector<ReproduceScore> ScoreReproduction(const std::vector<RunRecord>& records, const std::string& scenario) {
-  const auto groups = MeanOverRepetitions(records);
-  std::vector<ReproduceScore> out;
-  for (const auto layer : LayersOf(groups, scenario)) {
-    ReproduceScore s;
-    s.layer = layer;
-    for (const PaperValue& v : PaperValues()) {
-      const auto it = groups.find(GroupKey{scenario, layer, v.controller});
-      if (it == groups.end()) continue;
-      ++s.values;
-      const double ours = Get(it->second, v.metric);
-      if (WithinPaperTolerance(v.metric, v.value, ours)) ++s.within;
-      const double tolerance = IsReductionMetric(v.metric) ? kPaperReductionTolerancePts : kPaperRmsTolerancePct;
-      const double gap = std::isfinite(ours) ? PaperGap(v.metric, v.value, ours) / tolerance : 1e3;
-      s.objective += gap * gap;
-    }
-    for (const auto& [signal, key] : kRankedSignals) {
-      std::string missing;
-      if (RankingHolds(groups, scenario, layer, key, &missing)) ++s.rankings_held;
-    }
-    out.push_back(s);
-  }
-  return out;
-}
-
-namespace {
-
-// the layer that comes closest: most values within tolerance, then the least objective
-const ReproduceScore* Closest(const std::vector<ReproduceScore>& scores) {
-  const ReproduceScore* best = nullptr;
-  for (const ReproduceScore& s : scores) {
-    if (best == nullptr || s.within > best->within || (s.within == best->within && s.objective < best->objective)) {
-      best = &s;
-    }
-  }
-  return best;
+  return TableNumber(ours - paper, 1);
 }
 
 std::string ScoreText(const ReproduceScore& s) {
@@ -245,13 +124,42 @@ std::string ScoreText(const ReproduceScore& s) {
 
 }  // namespace
 
+std::string SeatRigSection(const std::vector<SeatRigScore>& scores, const std::string& parameters) {
+  std::ostringstream out;
+  out << "## Feng et al. 2025's seat rig: 0 A passive against on-off skyhook (docs/model.md §12.8)\n\n"
+      << parameters << ". Their figures are for their ISO 7096 random input; a relative change is met within ±"
+      << io::FormatNumber(kSeatRigTolerancePts, 3) << " points, of the rig or of their simulation (which differ).\n\n";
+  TextTable t{{"quantity", "ours passive → skyhook", "ours %", "rig passive → skyhook", "rig %", "simulation", "simulation %"},
+              {}};
+  for (const SeatRigScore& s : scores) {
+    const SeatRigFigure& f = *s.figure;
+    t.rows.push_back({f.quantity, TableNumber(s.passive, 3) + " → " + TableNumber(s.skyhook, 3),
+                      io::FormatWith("%+.1f", s.change_pct),
+                      TableNumber(f.rig_passive, 2) + " → " + TableNumber(f.rig_skyhook, 2),
+                      io::FormatWith("%+.1f", s.rig_change_pct),
+                      TableNumber(f.sim_passive, 2) + " → " + TableNumber(f.sim_skyhook, 2),
+                      io::FormatWith("%+.1f", s.sim_change_pct)});
+  }
+  out << t.Markdown() << "\n";
+  for (const SeatRigScore& s : scores) {
+    out << "- " << s.figure->quantity << ": ";
+    if (s.meets_rig || s.meets_sim) {
+      out << "REPRODUCED (" << (s.meets_rig && s.meets_sim ? "rig and simulation" : s.meets_rig ? "rig" : "simulation")
+          << ")";
+    } else {
+      out << "NOT REPRODUCED";
+    }
+    out << ": ours " << io::FormatWith("%+.1f", s.change_pct) << " %, "
+        << io::FormatWith("%+.1f", s.change_pct - s.rig_change_pct) << " points from the rig, "
+        << io::FormatWith("%+.1f", s.change_pct - s.sim_change_pct) << " from their simulation.\n";
+  }
+  return out.str() + "\n";
+}
+
 std::string ReproduceVerdict(const std::vector<ReproduceScore>& ours, const std::string& parameters,
                              const std::vector<std::pair<std::string, std::vector<ReproduceScore>>>& presets) {
   std::ostringstream out;
-  const bool reproduced = std::any_of(ours.begin(), ours.end(), [](const ReproduceScore& s) {
-    return s.values > 0 && s.within == s.values && s.rankings_held == 3;
-  });
-  out << (reproduced ? "REPRODUCED" : "NOT REPRODUCED") << " (" << parameters
+  out << (Reproduced(ours) ? "REPRODUCED" : "NOT REPRODUCED") << " (" << parameters
       << "): the paper's values within tolerance (velocity RMS ±" << kPaperRmsTolerancePct << " %, reductions ±"
       << kPaperReductionTolerancePts << " points) — ";
   for (std::size_t i = 0; i < ours.size(); ++i) out << (i ? ", " : "") << ScoreText(ours[i]);
@@ -260,16 +168,8 @@ std::string ReproduceVerdict(const std::vector<ReproduceScore>& ours, const std:
     out << (i ? ", " : "") << ours[i].rankings_held << " of 3 signals on " << LayerName(ours[i].layer);
   }
   out << ".";
-  const std::pair<std::string, std::vector<ReproduceScore>>* closest = nullptr;
-  for (const auto& p : presets) {
-    const ReproduceScore* s = Closest(p.second);
-    const ReproduceScore* c = closest == nullptr ? nullptr : Closest(closest->second);
-    if (s != nullptr && (c == nullptr || s->within > c->within || (s->within == c->within && s->objective < c->objective))) {
-      closest = &p;
-    }
-  }
-  if (closest != nullptr) {
-    out << " Closest preset: " << closest->first << " (" << ScoreText(*Closest(closest->second)) << ").";
+  if (const auto* closest = ClosestPreset(presets)) {
+    out << " Closest preset: " << closest->first << " (" << ScoreText(*ClosestLayer(closest->second)) << ").";
   }
   out << "\n\n";
   if (!presets.empty()) {
@@ -300,20 +200,20 @@ std::string ReproduceTables(const std::vector<RunRecord>& records, const std::st
     out << "### Table 4: seat velocity (m/s), ours / paper / gap %\n\n";
     out << "| controller | Max | Min | mean abs | RMS | RMS reduction % (gap in points) |\n";
     out << "|---|---|---|---|---|---|\n";
-    for (const PaperRow& row : kPaperRows) {
+    for (const PaperRow& row : PaperRows()) {
       const auto it = groups.find(GroupKey{scenario, layer, row.controller});
       if (it == groups.end()) continue;
       const Metrics& m = it->second;
       auto cell = [&](const std::string& key, double paper) {
         const double ours = Get(m, key);
-        return Fixed(ours, 4) + " / " + Fixed(paper, 4) + " / " + GapPct(ours, paper);
+        return TableNumber(ours, 4) + " / " + TableNumber(paper, 4) + " / " + GapPct(ours, paper);
       };
       const double red = Get(m, "seat_vel_rms_m_per_s_reduction_pct");
       out << "| " << row.controller << " | " << cell("seat_vel_max_m_per_s", row.vel_max) << " | "
           << cell("seat_vel_min_m_per_s", row.vel_min) << " | "
           << cell("seat_vel_mean_abs_m_per_s", row.vel_mean) << " | "
-          << cell("seat_vel_rms_m_per_s", row.vel_rms) << " | " << Fixed(red, 1) << " / "
-          << Fixed(row.vel_red, 1) << " / " << GapPoints(red, row.vel_red) << " |\n";
+          << cell("seat_vel_rms_m_per_s", row.vel_rms) << " | " << TableNumber(red, 1) << " / "
+          << TableNumber(row.vel_red, 1) << " / " << GapPoints(red, row.vel_red) << " |\n";
     }
     // Tables 3 and 5: the paper's text gives only the RMS reductions
     for (const auto& [title, prefix, unit_suffix, unit, digits, paper_of] :
@@ -325,18 +225,18 @@ std::string ReproduceTables(const std::vector<RunRecord>& records, const std::st
       out << "| controller | Max | Min | mean abs | RMS | RMS reduction % |\n|---|---|---|---|---|---|\n";
       const std::string p = std::string(prefix) + "_";
       const std::string u = std::string("_") + unit_suffix;
-      for (const PaperRow& row : kPaperRows) {
+      for (const PaperRow& row : PaperRows()) {
         const auto it = groups.find(GroupKey{scenario, layer, row.controller});
         if (it == groups.end()) continue;
         const Metrics& m = it->second;
         const double red = Get(m, p + "rms" + u + "_reduction_pct");
-        out << "| " << row.controller << " | " << Fixed(Get(m, p + "max" + u), digits) << " | "
-            << Fixed(Get(m, p + "min" + u), digits) << " | " << Fixed(Get(m, p + "mean_abs" + u), digits) << " | "
-            << Fixed(Get(m, p + "rms" + u), digits) << " | " << Fixed(red, 1) << " / " << Fixed(row.*paper_of, 1)
+        out << "| " << row.controller << " | " << TableNumber(Get(m, p + "max" + u), digits) << " | "
+            << TableNumber(Get(m, p + "min" + u), digits) << " | " << TableNumber(Get(m, p + "mean_abs" + u), digits) << " | "
+            << TableNumber(Get(m, p + "rms" + u), digits) << " | " << TableNumber(red, 1) << " / " << TableNumber(row.*paper_of, 1)
             << " / " << GapPoints(red, row.*paper_of) << " |\n";
       }
     }
-    for (const auto& [signal, key] : kRankedSignals) {
+    for (const auto& [signal, key] : RankedSignals()) {
       std::string missing;
       const bool holds = RankingHolds(groups, scenario, layer, key, &missing);
       out << "\n- Ranking passive > smc > fuzzy_smc > skyhook_backstepping > backstepping_smc by "
@@ -348,7 +248,7 @@ std::string ReproduceTables(const std::vector<RunRecord>& records, const std::st
       out << (holds ? "holds" : "does not hold");
       // the order we found, highest RMS first
       std::vector<std::pair<double, std::string>> ranked;
-      for (const PaperRow& row : kPaperRows) {
+      for (const PaperRow& row : PaperRows()) {
         ranked.emplace_back(Get(groups.at(GroupKey{scenario, layer, row.controller}), key), row.controller);
       }
       std::sort(ranked.begin(), ranked.end(), std::greater<>());
@@ -407,10 +307,10 @@ std::string MatrixSummaryTable(const std::vector<RunRecord>& records) {
       seeds = std::max(seeds, it->second.rms.size());
       const auto [m, sd] = mean_sd(it->second.rms);
       const auto [red, red_sd] = mean_sd(it->second.reduction);
-      row << " " << Fixed(m, 4);
-      if (it->second.rms.size() > 1) row << " ± " << Fixed(sd, 4);
-      row << " (" << Fixed(red, 1);
-      if (it->second.rms.size() > 1) row << " ± " << Fixed(red_sd, 1);
+      row << " " << TableNumber(m, 4);
+      if (it->second.rms.size() > 1) row << " ± " << TableNumber(sd, 4);
+      row << " (" << TableNumber(red, 1);
+      if (it->second.rms.size() > 1) row << " ± " << TableNumber(red_sd, 1);
       row << ") |";
     }
     out << "| " << scenario << " | " << LayerName(layer) << " | " << seeds << " |" << row.str() << "\n";
@@ -437,19 +337,19 @@ std::string HilTables(const std::vector<RunRecord>& records) {
     const auto passive = groups.find(GroupKey{key.scenario, key.layer, "passive"});
     out << "## " << key.scenario << " on the emulated HIL bench (paper Fig. 18–23)\n\n";
     out << "| quantity | ours | paper |\n|---|---|---|\n";
-    out << "| BSMC force produced − demanded, RMS (N) | " << Fixed(Get(m, "force_error_rms_n"), 1) << " | (Fig. 18, not tabulated) |\n";
-    out << "| BSMC force lag, produced behind demanded (s) | " << Fixed(Get(m, "force_lag_s"), 3) << " | — |\n";
-    out << "| BSMC cylinder − model stroke, RMS (m) | " << Fixed(Get(m, "cylinder_stroke_diff_rms_m"), 5) << " | 0.0021 |\n";
+    out << "| BSMC force produced − demanded, RMS (N) | " << TableNumber(Get(m, "force_error_rms_n"), 1) << " | (Fig. 18, not tabulated) |\n";
+    out << "| BSMC force lag, produced behind demanded (s) | " << TableNumber(Get(m, "force_lag_s"), 3) << " | — |\n";
+    out << "| BSMC cylinder − model stroke, RMS (m) | " << TableNumber(Get(m, "cylinder_stroke_diff_rms_m"), 5) << " | 0.0021 |\n";
     if (passive != groups.end()) {
       const Metrics& p = passive->second;
       out << "| seat acceleration RMS, passive − BSMC (m/s^2) | "
-          << Fixed(Get(p, "seat_accel_rms_m_per_s2") - Get(m, "seat_accel_rms_m_per_s2"), 4) << " | 0.3643 |\n";
+          << TableNumber(Get(p, "seat_accel_rms_m_per_s2") - Get(m, "seat_accel_rms_m_per_s2"), 4) << " | 0.3643 |\n";
       out << "| seat velocity RMS, passive − BSMC (m/s) | "
-          << Fixed(Get(p, "seat_vel_rms_m_per_s") - Get(m, "seat_vel_rms_m_per_s"), 4) << " | 0.0318 |\n";
+          << TableNumber(Get(p, "seat_vel_rms_m_per_s") - Get(m, "seat_vel_rms_m_per_s"), 4) << " | 0.0318 |\n";
     }
-    out << "| BSMC e1 / e2 / e3 / s RMS | " << Fixed(Get(m, "e1_rms_m_s"), 6) << " m·s / "
-        << Fixed(Get(m, "e2_rms_m"), 6) << " m / " << Fixed(Get(m, "e3_rms_m_per_s"), 5) << " m/s / "
-        << Fixed(Get(m, "s_rms_si"), 5) << " | (Fig. 22–23) |\n\n";
+    out << "| BSMC e1 / e2 / e3 / s RMS | " << TableNumber(Get(m, "e1_rms_m_s"), 6) << " m·s / "
+        << TableNumber(Get(m, "e2_rms_m"), 6) << " m / " << TableNumber(Get(m, "e3_rms_m_per_s"), 5) << " m/s / "
+        << TableNumber(Get(m, "s_rms_si"), 5) << " | (Fig. 22–23) |\n\n";
   }
   return out.str();
 }
@@ -490,7 +390,7 @@ std::string FrontierSection(const Frontier& f, const Config& config) {
   for (const ScenarioDef& s : config.scenarios) {
     if (s.name == f.scenario) seat_limit = SeatLimitPct(s);
   }
-  if (seat_limit) out << "SEAT limit on this input: " << Fixed(*seat_limit, 0) << " % (ISO 7096).\n\n";
+  if (seat_limit) out << "SEAT limit on this input: " << TableNumber(*seat_limit, 0) << " % (ISO 7096).\n\n";
   std::vector<const ControllerVerdict*> order;
   for (const ControllerVerdict& c : f.controllers) order.push_back(&c);
   std::stable_sort(order.begin(), order.end(), [](const ControllerVerdict* a, const ControllerVerdict* b) {
@@ -500,9 +400,9 @@ std::string FrontierSection(const Frontier& f, const Config& config) {
   t.header = {"controller", "a_w m/s^2", "SEAT %", "stroke RMS mm", "stroke peak mm", "impacts/run",
               "vs 0 V passive %", "vs best passive %", "frontier gain %"};
   for (const ControllerVerdict* c : order) {
-    t.rows.push_back({c->controller, Fixed(c->mean.a_w_m_per_s2, 3), Fixed(c->seat_pct, 1),
-                      Fixed(1e3 * c->mean.stroke_rms_m, 2),
-                      Fixed(1e3 * c->stroke_peak_m, 1), Fixed(c->impacts, 1), FigureText(c->reduction_vs_passive_pct),
+    t.rows.push_back({c->controller, TableNumber(c->mean.a_w_m_per_s2, 3), TableNumber(c->seat_pct, 1),
+                      TableNumber(1e3 * c->mean.stroke_rms_m, 2),
+                      TableNumber(1e3 * c->stroke_peak_m, 1), TableNumber(c->impacts, 1), FigureText(c->reduction_vs_passive_pct),
                       FigureText(c->reduction_vs_best_pct),
                       FigureText(c->frontier_gain_pct) + (c->clipped ? " (clipped)" : "")});
   }
@@ -511,11 +411,72 @@ std::string FrontierSection(const Frontier& f, const Config& config) {
   p.header = {"passive setting", "a_w m/s^2", "SEAT %", "stroke RMS mm", "stroke peak mm", "impacts/run",
               "on the frontier"};
   for (const PassiveSetting& s : f.passive) {
-    p.rows.push_back({s.controller, Fixed(s.mean.a_w_m_per_s2, 3), Fixed(s.seat_pct, 1),
-                      Fixed(1e3 * s.mean.stroke_rms_m, 2),
-                      Fixed(1e3 * s.stroke_peak_m, 1), Fixed(s.impacts, 1), s.on_frontier ? "yes" : "no"});
+    p.rows.push_back({s.controller, TableNumber(s.mean.a_w_m_per_s2, 3), TableNumber(s.seat_pct, 1),
+                      TableNumber(1e3 * s.mean.stroke_rms_m, 2),
+                      TableNumber(1e3 * s.stroke_peak_m, 1), TableNumber(s.impacts, 1), s.on_frontier ? "yes" : "no"});
   }
   out << p.Markdown() << "\n";
+  return out.str();
+}
+
+std::string PassiveSeatTables(const std::vector<RunRecord>& records, const std::vector<HeadlineBlock>& blocks) {
+  const std::vector<PassiveSeat> seats = ComputePassiveSeats(records, ComputeFrontiers(records));
+  if (seats.empty()) return "";
+  std::ostringstream out;
+  out << "## Against the three passive references\n\n"
+         "Per block with a frontier, each law's seat a_w reduction (%, positive: better; mean over roads ± the 95 % "
+         "interval paired by road, * where it excludes zero) against: **0 V** passive (what most papers report); the "
+         "block's **passive seat**, one constant voltage chosen once for every input (the least block-mean a_w "
+         "ratio to 0 V among the settings without end-stop impacts on any input: the seat a buyer compares "
+         "against); and the per-input **frontier** (its gain: the passive seat rebuilt for each input, an "
+         "oracle). Cells read 0 V / seat / frontier. The block mean averages the inputs (its interval combines "
+         "theirs).\n\n";
+  for (const PassiveSeat& seat : seats) {
+    const std::string name = seat.block >= 0 && static_cast<std::size_t>(seat.block) < blocks.size() &&
+                                     !blocks[static_cast<std::size_t>(seat.block)].name.empty()
+                                 ? blocks[static_cast<std::size_t>(seat.block)].name
+                                 : "block " + std::to_string(seat.block);
+    out << "### " << name << " — layer " << LayerName(seat.layer) << ": passive seat " << seat.setting << "\n\n";
+    TextTable choice{{"passive setting", "block-mean a_w / a_w(0 V)", "end-stop impacts per run (all inputs)",
+                      "chosen"},
+                     {}};
+    for (const SeatCandidate& c : seat.candidates) {
+      choice.rows.push_back({c.controller, TableNumber(c.mean_ratio, 3), TableNumber(c.impacts, 2),
+                             c.controller == seat.setting ? "yes" : ""});
+    }
+    out << choice.Markdown() << "\n";
+    TextTable t{{"controller"}, {}};
+    for (const std::string& in : seat.inputs) t.header.push_back(in);
+    t.header.emplace_back("block mean");
+    std::vector<std::string> seat_row{"passive seat a_w (m/s^2)"};
+    std::vector<std::string> best_row{"per-input best passive a_w (m/s^2)"};
+    for (std::size_t i = 0; i < seat.inputs.size(); ++i) {
+      seat_row.push_back(TableNumber(seat.seat_a_w_m_per_s2[i], 3) + " (0 V " + TableNumber(seat.zero_v_a_w_m_per_s2[i], 3) +
+                         ")");
+      best_row.push_back(TableNumber(seat.frontier_best_a_w_m_per_s2[i], 3) + " " + seat.frontier_best[i]);
+    }
+    seat_row.push_back(seat.setting);
+    best_row.emplace_back("");
+    t.rows.push_back(seat_row);
+    t.rows.push_back(best_row);
+    const auto cell = [](const ReferenceFigures& r) {
+      return FigureText(r.vs_zero_v_pct) + " / " + FigureText(r.vs_seat_pct) + " / " + FigureText(r.frontier_gain_pct);
+    };
+    for (const LawReferences& law : seat.laws) {
+      std::vector<std::string> row{law.controller};
+      for (const ReferenceFigures& r : law.inputs) row.push_back(cell(r));
+      row.push_back(cell(law.block_mean));
+      t.rows.push_back(row);
+    }
+    out << t.Markdown() << "\n";
+    if (!seat.sign_changes.empty()) {
+      out << "Where the references disagree in sign (both intervals exclude zero): a law that beats the one passive "
+             "seat but not the seat rebuilt for that input (the frontier), or that beats 0 V but not the passive "
+             "seat:\n\n";
+      for (const std::string& c : seat.sign_changes) out << "- " << c << "\n";
+      out << "\n";
+    }
+  }
   return out.str();
 }
 

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <cstdio>
 
+#include "io/format.hpp"
+
 namespace seatbench::bench {
 
 namespace {
@@ -59,18 +61,8 @@ std::string TextTable::Markdown(std::size_t max_rows) const {
   return out;
 }
 
-std::string FormatNumber(double value, int digits) {
-  if (std::isnan(value)) return "nan";
-  if (std::isinf(value)) return value > 0 ? "inf" : "-inf";
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.*g", digits, value);
-  return buf;
-}
-
-std::string FormatWith(const char* printf_format, double value) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, printf_format, value);
-  return buf;
+std::string TableNumber(double value, int decimals) {
+  return std::isfinite(value) ? io::FormatFixed(value, decimals) : "n/a";
 }
 
 }  // namespace seatbench::bench

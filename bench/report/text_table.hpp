@@ -17,10 +17,8 @@ struct TextTable {
   std::string Markdown(std::size_t max_rows = static_cast<std::size_t>(-1)) const;
 };
 
-// `value` with `digits` significant digits ("%.*g"); "nan"/"inf" spelt out
-std::string FormatNumber(double value, int digits = 10);
-
-// `value` through one printf conversion of a double ("%+.1f", "%.2f")
-std::string FormatWith(const char* printf_format, double value);
+// a table cell of a number: `decimals` after the point (io::FormatFixed), "n/a" for a value
+// that is not available (not finite)
+std::string TableNumber(double value, int decimals);
 
 }  // namespace seatbench::bench

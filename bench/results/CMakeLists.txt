@@ -1,8 +1,6 @@
 add_library(seatbench_bench_results STATIC
   atomic_output.cpp
-  resume.cpp
   results_io.cpp
-  shard.cpp
 )
 add_library(seatbench::bench_results ALIAS seatbench_bench_results)
-target_link_libraries(seatbench_bench_results PUBLIC seatbench::bench_studies PRIVATE seatbench_warnings seatbench_cold)
+target_link_libraries(seatbench_bench_results PUBLIC seatbench::bench_engine PRIVATE seatbench_warnings seatbench_cold)

@@ -14,7 +14,6 @@
 
 #include "bench/engine/config.hpp"
 #include "bench/engine/build_info.hpp"
-#include "bench/engine/frontier.hpp"
 
 namespace seatbench::bench {
 
@@ -180,6 +179,7 @@ const std::vector<Migration>& SchemaMigrations() {
       {0, AddBuildHost, "1.0 -> 1.1: build.host (\"unknown\" for 1.0 files); runs[].timing optional"},
       {1, MarkComplete, "1.1 -> 1.2: complete (true for 1.1 files), missing_runs, failed_runs; runs[].failure"},
       {2, NothingToAdd, "1.2 -> 1.3: optional frontiers (derived from the runs) and blocks (their own parameters)"},
+      {3, NothingToAdd, "1.3 -> 1.4: optional passive_seats (derived from the runs: each block's passive seat)"},
   };
   return kMigrations;
 }
@@ -242,7 +242,7 @@ ResultsDoc ParseResults(const Json& raw, const std::string& source) {
     out.kind = RequiredString(doc, "kind", "$");
     if (out.kind == "matrix") {
       RejectUnknownKeys(doc, "$", {"schema_version", "build", "kind", "parameters", "runs", "shard",
-                                   "complete", "missing_runs", "failed_runs", "frontiers", "blocks"});
+                                   "complete", "missing_runs", "failed_runs", "frontiers", "passive_seats", "blocks"});
       const Json& complete = Required(doc, "complete", "$");
       if (!complete.is_boolean()) ThrowAtPath("$.complete", "expected true or false, got " + controllers::ValueText(complete));
       out.complete = complete.get<bool>();
@@ -349,60 +349,22 @@ std::string RunFileStem(const RunRecord& r) {
 Json RunJson(const RunRecord& record, const Json& parameters) {
   Json j = Header();
   j["kind"] = "run";
-  j["parameters"] = parameters;
+  // the job's parameters with the run's own controller and scenario only: a file per run
+  // that listed every law of a large frontier would grow with it (runs × laws in all)
+  Json& own = j["parameters"] = Json::object();
+  for (const auto& [key, value] : parameters.items()) {
+    if (key != "controllers" && key != "scenarios") own[key] = value;
+  }
+  for (const auto& [key, name] : {std::pair{"controllers", &record.controller}, std::pair{"scenarios", &record.scenario}}) {
+    const auto section = parameters.find(key);
+    if (section == parameters.end() || !section->contains(*name)) continue;
+    own[key][*name] = section->at(*name);
+  }
   j["run"] = RunCore(record);
   return j;
 }
 
 namespace {
-
-Json FigureJson(const PairedFigure& f) {
-  auto number = [](double v) { return std::isfinite(v) ? Json(v) : Json(nullptr); };
-  return {{"mean", number(f.mean)}, {"half_width_95", number(f.half_width)}, {"roads", f.n},
-          {"distinguishable", f.distinguishable}};
-}
-
-Json PointJson(const TradeOffPoint& p) {
-  return {{"stroke_rms_m", p.stroke_rms_m}, {"seat_a_w_m_per_s2", p.a_w_m_per_s2}};
-}
-
-Json OperatingPointJson(const OperatingPoint& o) {
-  Json j = PointJson(o.mean);
-  j["controller"] = o.controller;
-  j["seat_vdv_m_per_s1_75"] = o.vdv_m_per_s1_75;
-  j["stroke_max_abs_m"] = o.stroke_peak_m;
-  j["end_stop_impact_count"] = o.impacts;
-  j["seat_seat_pct"] = o.seat_pct;
-  return j;
-}
-
-// SPEC §12.4 per scenario and layer with a frontier (derived from the runs: a reader
-// recomputes it, it is not read back)
-Json FrontiersJson(const std::vector<RunRecord>& records) {
-  Json out = Json::array();
-  for (const Frontier& f : ComputeFrontiers(records)) {
-    Json j = {{"scenario", f.scenario}, {"layer", std::string(plant::EnumToString(f.layer))},
-              {"roads", f.roads}, {"best_passive", f.best_passive}, {"curve", Json::array()},
-              {"passive", Json::array()}, {"controllers", Json::array()}};
-    for (const TradeOffPoint& p : f.curve) j["curve"].push_back(PointJson(p));
-    for (const PassiveSetting& s : f.passive) {
-      Json p = OperatingPointJson(s);
-      p["voltage_v"] = s.voltage_v;
-      p["on_frontier"] = s.on_frontier;
-      j["passive"].push_back(p);
-    }
-    for (const ControllerVerdict& c : f.controllers) {
-      Json v = OperatingPointJson(c);
-      v["a_w_reduction_vs_passive_pct"] = FigureJson(c.reduction_vs_passive_pct);
-      v["a_w_reduction_vs_best_passive_pct"] = FigureJson(c.reduction_vs_best_pct);
-      v["frontier_gain_pct"] = FigureJson(c.frontier_gain_pct);
-      v["frontier_gain_clipped"] = c.clipped;
-      j["controllers"].push_back(v);
-    }
-    out.push_back(j);
-  }
-  return out;
-}
 
 }  // namespace
 
@@ -424,34 +386,7 @@ Json SummaryJson(const Json& parameters, const std::vector<RunRecord>& records) 
   j["complete"] = missing.empty();
   if (!missing.empty()) j["missing_runs"] = missing;
   j["failed_runs"] = failed;
-  const Json frontiers = FrontiersJson(records);
-  if (!frontiers.empty()) j["frontiers"] = frontiers;
   return j;
-}
-
-std::map<int, Json> OwnBlockParameters(const Config& job, const std::vector<MatrixSpec>& blocks,
-                                       const std::vector<RunRecord>& records) {
-  std::map<int, Json> own;
-  for (std::size_t b = 0; b < blocks.size(); ++b) {
-    if (!blocks[b].HasOwnParameters()) continue;
-    std::vector<std::string> controllers;
-    for (const RunRecord& r : records) {
-      if (r.block == static_cast<int>(b) &&
-          std::find(controllers.begin(), controllers.end(), r.controller) == controllers.end()) {
-        controllers.push_back(r.controller);
-      }
-    }
-    own[static_cast<int>(b)] = DescribeConfig(BlockConfig(job, blocks[b]), controllers, blocks[b].scenarios);
-  }
-  return own;
-}
-
-void AddOwnBlocks(Json& summary, const std::vector<MatrixSpec>& blocks) {
-  for (std::size_t b = 0; b < blocks.size(); ++b) {
-    if (!blocks[b].HasOwnParameters()) continue;
-    summary["blocks"].push_back({{"block", b}, {"preset", blocks[b].preset}, {"parameters", blocks[b].parameters},
-                                 {"scenarios", blocks[b].scenarios}});
-  }
 }
 
 std::string_view MetricUnit(std::string_view metric) {

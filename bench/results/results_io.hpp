@@ -10,7 +10,6 @@
 
 #include "bench/engine/metrics.hpp"
 #include "bench/engine/run_record.hpp"
-#include "bench/studies/matrix.hpp"
 #include "controllers/param_json.hpp"
 
 namespace seatbench::bench {
@@ -20,7 +19,7 @@ using Json = controllers::Json;
 // results schema (README "Results schema"); a new key is a minor bump with a migration
 // in bench/results/results_io.cpp, a changed meaning a major bump
 inline constexpr int kSchemaVersionMajor = 1;
-inline constexpr int kSchemaVersionMinor = 3;
+inline constexpr int kSchemaVersionMinor = 4;
 
 // "paper_road__smc__mr__rep0": the name of its files in runs/ and series/
 std::string RunFileStem(const RunRecord& record);
@@ -32,14 +31,7 @@ Json RunJson(const RunRecord& record, const Json& parameters);
 // when runs are missing, listed in "missing_runs") and "failed_runs" (the diverged ones)
 Json SummaryJson(const Json& parameters, const std::vector<RunRecord>& records);
 
-// the blocks that set parameters of their own (MatrixSpec::HasOwnParameters): each one's
-// resolved parameters described like the job's (DescribeConfig over its controllers and
-// scenarios), by block index, for its runs' JSON
-std::map<int, Json> OwnBlockParameters(const Config& job, const std::vector<MatrixSpec>& blocks,
-                                       const std::vector<RunRecord>& records);
-// summary.json's "blocks": each such block's index, preset, parameters and scenarios
-// (nothing is added when no block has its own)
-void AddOwnBlocks(Json& summary, const std::vector<MatrixSpec>& blocks);
+
 
 // one CSV of a run's series (time, road, states, reference, errors, forces, voltage), every
 // `every`-th sample from the first (decimated without a filter: for plotting, not for spectra)

@@ -6,7 +6,7 @@
 #include <stdexcept>
 
 #include "bench/studies/matrix.hpp"
-#include "bench/report/tables.hpp"
+#include "bench/studies/paper_reference.hpp"
 #include "scenarios/rng.hpp"
 
 namespace seatbench::bench {
@@ -190,6 +190,43 @@ CalibrationResult Calibrate(const CalibrationSetup& setup, int budget, int swarm
     out.sensitivity.push_back(s);
   }
   return out;
+}
+
+CalibrationAgreement Agreement(const CalibrationSweep& s) {
+  CalibrationAgreement a;
+  const auto& values = s.setup.target.values;
+  a.values = values.size();
+  for (std::size_t i = 0; i < values.size(); ++i) {
+    a.within += WithinPaperTolerance(values[i].metric, values[i].value, s.result.at_best.ours[i]) ? 1 : 0;
+  }
+  for (int n : s.result.at_best.ranking_inversions) a.inversions += n;
+  a.reproduced = a.within == a.values && a.inversions == 0;
+  return a;
+}
+
+Json CalibrationSweepJson(const CalibrationSweep& s) {
+  Json j{{"layer", s.layer}, {"switching", s.switching}, {"objective", s.result.at_best.objective},
+         {"evaluations", s.result.evaluations}, {"iterations", s.result.iterations}};
+  for (std::size_t i = 0; i < s.setup.dims.size(); ++i) {
+    const auto& d = s.setup.dims[i];
+    j["parameters"].push_back({{"path", d.path}, {"best", s.result.best[i]}, {"lower", d.lower}, {"upper", d.upper},
+                               {"log_scale", d.log_scale}, {"at_bound", static_cast<bool>(s.result.at_bound[i])},
+                               {"objective_minus_5pct", s.result.sensitivity[i].minus},
+                               {"objective_plus_5pct", s.result.sensitivity[i].plus},
+                               {"normalised_gradient", s.result.sensitivity[i].normalised_gradient}});
+  }
+  const auto& values = s.setup.target.values;
+  for (std::size_t i = 0; i < values.size(); ++i) {
+    const double ours = s.result.at_best.ours[i];
+    j["residuals"].push_back({{"controller", values[i].controller}, {"metric", values[i].metric},
+                              {"ours", std::isfinite(ours) ? Json(ours) : Json()}, {"paper", values[i].value},
+                              {"gap", PaperGap(values[i].metric, values[i].value, ours)}, {"gap_unit", IsReductionMetric(values[i].metric) ? "points" : "%"},
+                              {"weight", values[i].weight}, {"within", WithinPaperTolerance(values[i].metric, values[i].value, ours)}});
+  }
+  for (std::size_t k = 0; k < s.setup.target.ranking_metrics.size(); ++k) {
+    j["ranking_inversions"][s.setup.target.ranking_metrics[k]] = s.result.at_best.ranking_inversions[k];
+  }
+  return j;
 }
 
 }  // namespace seatbench::bench

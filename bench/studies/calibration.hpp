@@ -1,5 +1,5 @@
 #pragma once
-// Calibration of the Assumed parameters against reported values (SPEC §9-10): a bounded
+// Calibration of the Assumed parameters against reported values (docs/model.md §9-10): a bounded
 // particle swarm (damper/pso.hpp, the identification's optimiser) over fields of the
 // parameter JSON, minimising a weighted sum of squared relative residuals
 //   J(θ) = Σ_i w_i ((ours_i(θ) − target_i) / |target_i|)² + w_rank · (pairs out of order)
@@ -25,7 +25,7 @@ struct CalibrationDim {
   bool log_scale = false;  // searched in log10 (the bounds span decades)
 };
 
-// the Assumed parameters of SPEC §10 within its literature bounds, the road intensity q
+// the Assumed parameters of docs/model.md §10 within its literature bounds, the road intensity q
 // (G_q enters the road only through the product q·G_q, so it stays fixed) and the
 // controller gains (Assumed bounds around the paper's values)
 std::vector<CalibrationDim> PaperCalibrationSpace();
@@ -45,7 +45,7 @@ struct CalibrationTarget {
   double ranking_weight = 0.0;               // per adjacent pair out of order
 };
 
-// SPEC §9: Table 4 velocity RMS per controller, the velocity, acceleration and displacement
+// docs/model.md §9: Table 4 velocity RMS per controller, the velocity, acceleration and displacement
 // RMS reductions, and the ranking by the three RMS values (weight 0.1 per inverted pair)
 CalibrationTarget PaperCalibrationTarget();
 
@@ -99,5 +99,24 @@ using CalibrationProgressFn = std::function<void(std::int64_t done, std::int64_t
 // ±5 % sensitivity at the best point. Deterministic for a given seed, any jobs.
 CalibrationResult Calibrate(const CalibrationSetup& setup, int budget, int swarm_size, std::uint64_t seed,
                             const CalibrationProgressFn& progress = {});
+
+// one search of `seatbench calibrate`: a layer and a switching function, its setup and result
+struct CalibrationSweep {
+  std::string layer, switching;
+  CalibrationSetup setup;
+  CalibrationResult result;
+};
+
+// how the best point of a sweep meets the paper (docs/model.md §9 tolerances): values within
+// tolerance, ranking pairs out of order; reproduced when every value is within and none is
+struct CalibrationAgreement {
+  std::size_t within = 0, values = 0;
+  int inversions = 0;
+  bool reproduced = false;
+};
+CalibrationAgreement Agreement(const CalibrationSweep& s);
+
+// the sweep's best parameters with their sensitivity and its residuals, as JSON
+Json CalibrationSweepJson(const CalibrationSweep& s);
 
 }  // namespace seatbench::bench

@@ -11,6 +11,7 @@
 #include <tuple>
 
 #include "bench/engine/batch_kernel.hpp"
+#include "bench/studies/frontier.hpp"
 #include "bench/engine/parallel.hpp"
 #include "controllers/registry.hpp"
 #include "scenarios/rng.hpp"
@@ -52,7 +53,8 @@ Config BlockConfig(const Config& job, const MatrixSpec& block) {
 
 std::vector<std::string> FrontierLabels(int points, double phi_max_v) {
   std::vector<std::string> labels;
-  for (int i = 1; i < points; ++i) labels.push_back(PassiveLabel(phi_max_v * i / (points - 1)));
+  // the last point is phi_max itself, not phi_max·(N−1)/(N−1), which may round one ulp above it
+  for (int i = 1; i < points; ++i) labels.push_back(PassiveLabel(i == points - 1 ? phi_max_v : phi_max_v * i / (points - 1)));
   return labels;
 }
 
@@ -69,9 +71,9 @@ MatrixSpec Checked(const Config& config, MatrixSpec spec) {
     throw std::invalid_argument("shard " + std::to_string(spec.shard_index) + "/" +
                                 std::to_string(spec.shard_count) + " is not K/N with 0 <= K < N");
   }
-  if (spec.frontier_points == 1 || spec.frontier_points < 0) {
-    throw std::invalid_argument("frontier: " + std::to_string(spec.frontier_points) +
-                                " points; use 0 (none) or N >= 2 voltages from 0 to phi_max");
+  if (spec.frontier_points == 1 || spec.frontier_points < 0 || spec.frontier_points > kMaxFrontierPoints) {
+    throw std::invalid_argument("frontier: " + std::to_string(spec.frontier_points) + " points; use 0 (none) or 2 to " +
+                                std::to_string(kMaxFrontierPoints) + " voltages from 0 to phi_max");
   }
   if (spec.frontier_points >= 2 && !spec.passive_reference) {
     throw std::invalid_argument("a frontier needs passive (0 V) as its first point");
@@ -271,9 +273,13 @@ std::vector<RunRecord> RunBlocks(const Config& config, std::vector<MatrixSpec> b
         std::call_once(road.made, [&] { road.profile = MakeRoad(*road.def, sim.duration_s, sim.dt_plant_s, road.seed); });
         specs.push_back(spec_of(i));
         laws.push_back(run_config.MakeController(records[i].controller));
-        // the first repetition may be plotted (CollectRunPlots): it logs every signal
-        const SeriesLog log =
-            slots[i].block->keep_series || records[i].repetition == 0 ? SeriesLog::kAll : SeriesLog::kMetrics;
+        // the first repetition may be plotted (CollectRunPlots): it logs every signal, but for
+        // a passive setting of a frontier (never plotted), so that memory does not grow with
+        // the frontier's size
+        double setting_v = 0.0;
+        const bool plotted = records[i].repetition == 0 && (records[i].controller == "passive" ||
+                                                            !PassiveVoltage(records[i].controller, &setting_v));
+        const SeriesLog log = slots[i].block->keep_series || plotted ? SeriesLog::kAll : SeriesLog::kMetrics;
         runs.push_back({&specs.back(), laws.back().get(), &*road.profile, log});
       }
       const auto start = std::chrono::steady_clock::now();

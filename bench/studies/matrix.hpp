@@ -15,6 +15,10 @@
 
 namespace seatbench::bench {
 
+// the largest frontier a block may ask for: 10 mV steps on a 2 V damper, far finer than a
+// seat can be built to; a job's memory grows linearly with it (README "Output")
+inline constexpr int kMaxFrontierPoints = 201;
+
 struct MatrixSpec {
   std::vector<std::string> controllers;
   std::vector<std::string> scenarios;
@@ -29,9 +33,9 @@ struct MatrixSpec {
   // add passive when missing, as the reference of every reduction; false runs only the
   // listed controllers (no reductions unless passive is among them)
   bool passive_reference = true;
-  // the passive trade-off frontier (SPEC §12.4): with N >= 2, passive also runs at the
+  // the passive trade-off frontier (docs/model.md §12.4): with N >= 2, passive also runs at the
   // constant voltages i·φ_max/(N−1), i = 1 … N−1, labelled passive@<voltage>V (0 V is
-  // passive itself); 0: no frontier
+  // passive itself); 0: no frontier; at most kMaxFrontierPoints
   int frontier_points = 0;
   // this block's own parameters over the job's: a preset (name or file), then a parameter
   // JSON in the --params format. Two blocks with different parameters may not share a

@@ -37,6 +37,19 @@ std::string OptionalString(const Json& obj, const char* key, const std::string& 
   return v.get<std::string>();
 }
 
+// a block's name: printed in headings, tables and figure titles, so printable and short
+std::string BlockName(const Json& block, const std::string& path, std::string fallback) {
+  std::string name = OptionalString(block, "name", path, std::move(fallback));
+  const bool printable = std::all_of(name.begin(), name.end(), [](char c) {
+    return static_cast<unsigned char>(c) >= 0x20 && c != 0x7f;
+  });
+  if (name.empty() || name.size() > 80 || !printable) {
+    ThrowAtPath(JsonPath(path, "name"), "a block's name is 1 to 80 printable characters (no line breaks or control "
+                                        "characters), got " + controllers::ValueText(block["name"]));
+  }
+  return name;
+}
+
 std::vector<std::string> StringList(const Json& j, const std::string& path) {
   if (!j.is_array() || j.empty()) ThrowAtPath(path, "expected a non-empty array of names");
   std::vector<std::string> out;
@@ -109,6 +122,12 @@ std::map<std::string, std::vector<std::string>> AddScenarios(const Json& j, cons
       }
     }
     for (const Member& m : members) {
+      try {
+        CheckScenarioName(m.name);
+      } catch (const std::invalid_argument& e) {
+        // a swept name names the sweep that made it
+        ThrowAtPath(m.swept.empty() ? p : JsonPath(p, "sweep"), e.what());
+      }
       // a built-in of the name gives way; a name the file defines twice is an error
       for (auto it = config.scenarios.begin(); it != config.scenarios.end(); ++it) {
         if (it->name != m.name) continue;
@@ -155,12 +174,22 @@ MatrixSpec ParseBlock(const Json& b, const std::string& path, const Config& conf
   } catch (const std::invalid_argument& e) {
     ThrowAtPath(path, e.what());
   }
-  if (b.contains("frontier")) spec.frontier_points = PositiveInt(b["frontier"], JsonPath(path, "frontier"));
+  if (b.contains("frontier")) {
+    const Json& f = b["frontier"];
+    if (!f.is_number_integer() || (f.get<long long>() != 0 && (f.get<long long>() < 2 || f.get<long long>() > kMaxFrontierPoints))) {
+      ThrowAtPath(JsonPath(path, "frontier"), "expected 0 (no frontier) or an integer in [2, " +
+                                                  std::to_string(kMaxFrontierPoints) + "] (passive voltages from 0 to phi_max), got " +
+                                                  controllers::ValueText(f));
+    }
+    spec.frontier_points = f.get<int>();
+  }
   for (const char* key : {"controllers", "scenarios", "layers"}) {
     if (!b.contains(key)) ThrowAtPath(JsonPath(path, key), "required");
   }
   spec.controllers = StringList(b["controllers"], JsonPath(path, "controllers"));
   for (std::size_t i = 0; i < spec.controllers.size(); ++i) {
+    // the label and the law; a passive voltage is checked against the damper when the job's
+    // parameters are known (RunBlocks), as --params may still change it
     try {
       controllers::FindController(ParseControllerLabel(spec.controllers[i]).law);
     } catch (const std::invalid_argument& e) {
@@ -235,7 +264,23 @@ MatrixDefinition ParseMatrix(const Json& j, const std::string& source, Config& c
       for (std::size_t i = 0; i < blocks.size(); ++i) {
         const std::string path = "$.blocks[" + std::to_string(i) + "]";
         m.blocks.push_back(ParseBlock(blocks[i], path, config, groups, repetitions));
-        m.block_names.push_back(OptionalString(blocks[i], "name", path, "block" + std::to_string(i)));
+        m.block_names.push_back(BlockName(blocks[i], path, "block" + std::to_string(i)));
+      }
+      // results are keyed by scenario, controller and layer: a scenario runs under one set of
+      // parameters in a job
+      std::map<std::string, std::size_t> first_block;
+      for (std::size_t i = 0; i < m.blocks.size(); ++i) {
+        const MatrixSpec& b = m.blocks[i];
+        for (const std::string& s : b.scenarios) {
+          const auto [it, fresh] = first_block.try_emplace(s, i);
+          const MatrixSpec& other = m.blocks[it->second];
+          if (fresh || (other.preset == b.preset && other.parameters == b.parameters)) continue;
+          ThrowAtPath("$.blocks[" + std::to_string(i) + "].scenarios",
+                      "scenario '" + s + "' also runs in $.blocks[" + std::to_string(it->second) + "] ('" +
+                          m.block_names[it->second] + "') under other parameters (preset or \"parameters\"); "
+                          "results are keyed by scenario, so give one of them a scenario of its own name "
+                          "(a definition under \"scenarios\" with the same generator)");
+        }
       }
     } else {
       Json block = Json::object();
@@ -276,9 +321,11 @@ const char* DefaultMatrixJson() {
      "preset": "seat",
      "frontier": 11,
      "repetitions": 5,
-     "controllers": ["passive", "smc", "fuzzy_smc", "skyhook_backstepping", "backstepping_smc",
-                     "skyhook_onoff", "skyhook_continuous", "groundhook", "hybrid_skyhook_groundhook",
-                     "add", "sh_add", "lqr_clipped"],
+     "controllers": ["passive", "smc", "smc@tuned", "fuzzy_smc", "fuzzy_smc@tuned", "skyhook_backstepping",
+                     "backstepping_smc", "backstepping_smc@tuned", "skyhook_onoff", "skyhook_onoff@tuned",
+                     "skyhook_continuous", "skyhook_continuous@tuned", "groundhook", "groundhook@tuned",
+                     "hybrid_skyhook_groundhook", "hybrid_skyhook_groundhook@tuned", "add", "add@tuned",
+                     "sh_add", "sh_add@tuned", "lqr_clipped", "lqr_clipped@tuned"],
      "scenarios": ["em1", "em3", "em5", "em6", "em8", "iso_C_20", "iso_D_20", "iso_E_20"],
      "layers": ["mr"]}
   ]

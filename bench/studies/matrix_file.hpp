@@ -19,7 +19,7 @@
 #include <vector>
 
 #include "bench/engine/config.hpp"
-#include "bench/report/headline.hpp"
+#include "bench/studies/headline_ranking.hpp"
 #include "bench/studies/matrix.hpp"
 
 namespace seatbench::bench {

@@ -9,9 +9,9 @@
 
 #include "analysis/inference.hpp"
 #include "bench/engine/parallel.hpp"
-#include "bench/report/text_table.hpp"
 #include "controllers/registry.hpp"
 #include "scenarios/rng.hpp"
+#include "io/format.hpp"
 
 namespace seatbench::bench {
 
@@ -190,48 +190,6 @@ RobustResult RunRobust(const Config& config, const RobustSpec& spec_in,
     }
   }
   return result;
-}
-
-std::string RobustTables(const RobustResult& r, const RobustSpec& spec) {
-  std::ostringstream out;
-  out << "## Robustness on " << spec.scenario << " (" << plant::EnumToString(spec.layer) << "): "
-      << r.samples.size() << " parameter samples, " << r.failed_samples << " rejected\n\n";
-  TextTable table{{"controller", "metric", "median", "5 %", "95 %", "worst", "worst sample", "runs", "diverged"}, {}};
-  std::vector<int> worst_samples;
-  for (const auto& c : r.controllers) {
-    bool first = true;
-    for (const auto& m : HeadlineMetrics()) {
-      const MetricSpread& s = r.spread.at(c).at(m);
-      table.rows.push_back({first ? c : "", m, FormatNumber(s.median, 4), FormatNumber(s.p05, 4),
-                            FormatNumber(s.p95, 4), FormatNumber(s.worst, 4),
-                            s.worst_sample < 0 ? "-" : std::to_string(s.worst_sample), std::to_string(s.n),
-                            first ? std::to_string(r.diverged.at(c)) : ""});
-      if (s.worst_sample >= 0 &&
-          std::find(worst_samples.begin(), worst_samples.end(), s.worst_sample) == worst_samples.end()) {
-        worst_samples.push_back(s.worst_sample);
-      }
-      first = false;
-    }
-  }
-  out << table.Markdown() << "\n";
-  std::sort(worst_samples.begin(), worst_samples.end());
-  out << "Worst-case samples (plant parameters; damper coefficients in robust.json):\n\n";
-  TextTable params{{"sample"}, {}};
-  for (const auto& d : r.distributions) {
-    if (d.section == "plant") params.header.push_back(d.key);
-  }
-  for (const int i : worst_samples) {
-    std::vector<std::string> row{std::to_string(i)};
-    for (const auto& d : r.distributions) {
-      if (d.section == "plant") row.push_back(FormatNumber(r.samples[static_cast<std::size_t>(i)].parameters[d.section][d.key].get<double>(), 5));
-    }
-    params.rows.push_back(std::move(row));
-  }
-  out << params.Markdown() << "\n";
-  for (const auto& s : r.samples) {
-    if (s.failed) out << "- sample " << s.index << " rejected: " << s.message << "\n";
-  }
-  return out.str();
 }
 
 Json RobustJson(const RobustResult& r, const RobustSpec& spec) {

@@ -80,8 +80,8 @@ RobustResult RunRobust(const Config& config, const RobustSpec& spec,
                        const std::vector<ParameterDistribution>& distributions,
                        const RobustProgressFn& progress = {});
 
-// the spread table and the worst-case samples' parameters (Markdown)
-std::string RobustTables(const RobustResult& result, const RobustSpec& spec);
+// the whole result as one JSON document (robust.json); the tables are the report's
+// (bench/report/study_tables.hpp)
 Json RobustJson(const RobustResult& result, const RobustSpec& spec);
 
 }  // namespace seatbench::bench

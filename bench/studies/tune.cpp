@@ -12,29 +12,56 @@
 
 #include "analysis/inference.hpp"
 #include "bench/engine/parallel.hpp"
-#include "bench/report/text_table.hpp"
 #include "controllers/registry.hpp"
 #include "damper/pso.hpp"
 #include "scenarios/rng.hpp"
+#include "io/format.hpp"
 
 namespace seatbench::bench {
 
 namespace sc = controllers;
 
-double ObjectiveValue(const std::vector<RunRecord>& runs, const TuneObjective& objective) {
+namespace {
+
+double ObjectiveMetric(const RunRecord& r, const std::string& metric) {
+  const auto it = r.metrics.find(metric);
+  if (it == r.metrics.end()) {
+    std::string known;
+    for (const auto& [key, value] : r.metrics) known += (known.empty() ? "" : ", ") + key;
+    throw std::invalid_argument("objective: the runs have no metric '" + metric + "'; metrics: " + known);
+  }
+  return it->second;
+}
+
+// 0 V passive's `metric` on the road of `r`
+double PassiveMetric(const RunRecord& r, const std::vector<RunRecord>& passive, const std::string& metric) {
+  for (const RunRecord& p : passive) {
+    if (p.scenario != r.scenario || p.repetition != r.repetition || p.layer != r.layer) continue;
+    const double value = p.status == RunStatus::kOk ? ObjectiveMetric(p, metric) : 0.0;
+    if (!(value > 0.0) || !std::isfinite(value)) {
+      throw std::invalid_argument("objective: 0 V passive's " + metric + " on " + r.scenario + " (repetition " +
+                                  std::to_string(r.repetition) + ") is not a positive number: no ratio to it");
+    }
+    return value;
+  }
+  throw std::logic_error("objective: no 0 V passive run on " + r.scenario + " (repetition " +
+                         std::to_string(r.repetition) + ")");
+}
+
+}  // namespace
+
+double ObjectiveValue(const std::vector<RunRecord>& runs, const TuneObjective& objective,
+                      const std::vector<RunRecord>& passive) {
   double sum = 0.0;
   double worst_stroke = 0.0;
   double worst_saturation = 0.0;
+  double impacts = 0.0;
   for (const auto& r : runs) {
     if (r.status != RunStatus::kOk) return std::numeric_limits<double>::infinity();
-    const auto it = r.metrics.find(objective.metric);
-    if (it == r.metrics.end()) {
-      std::string known;
-      for (const auto& [key, value] : r.metrics) known += (known.empty() ? "" : ", ") + key;
-      throw std::invalid_argument("objective: the runs have no metric '" + objective.metric +
-                                  "'; metrics: " + known);
-    }
-    sum += it->second;
+    const double value = ObjectiveMetric(r, objective.metric);
+    sum += objective.relative_to_passive ? value / PassiveMetric(r, passive, objective.metric) : value;
+    const auto impact = r.metrics.find("end_stop_impact_count");
+    if (impact != r.metrics.end()) impacts += impact->second;
     const auto stroke = r.metrics.find("stroke_max_abs_m");
     if (stroke != r.metrics.end()) worst_stroke = std::max(worst_stroke, stroke->second);
     const auto saturation = r.metrics.find("voltage_saturation_ratio");
@@ -42,7 +69,8 @@ double ObjectiveValue(const std::vector<RunRecord>& runs, const TuneObjective& o
   }
   if (runs.empty()) throw std::invalid_argument("objective: no runs");
   const double violation = std::max(0.0, worst_stroke / objective.max_stroke_m - 1.0) +
-                           std::max(0.0, worst_saturation / objective.max_saturation_ratio - 1.0);
+                           std::max(0.0, worst_saturation / objective.max_saturation_ratio - 1.0) +
+                           impacts / static_cast<double>(runs.size());
   return sum / static_cast<double>(runs.size()) * (1.0 + objective.penalty_weight * violation);
 }
 
@@ -97,7 +125,8 @@ double Decode(const sc::GainBox& box, double u) {
 // `particle_jobs`: threads for the particles of one swarm iteration (the swarm is updated
 // synchronously for any count, so the result does not depend on it)
 TunedController TuneOne(const Config& config, const std::string& name, const TuneSpec& spec,
-                        const EvaluationSet& training, int particle_jobs, const TuneProgressFn& progress) {
+                        const EvaluationSet& training, const std::vector<RunRecord>& passive, int particle_jobs,
+                        const TuneProgressFn& progress) {
   TunedController t;
   t.name = name;
   const sc::ControllerEntry& entry = sc::FindController(name);
@@ -114,7 +143,7 @@ TunedController TuneOne(const Config& config, const std::string& name, const Tun
     start[d] = Encode(box, std::clamp(value, box.min, box.max));
   }
   auto evaluate = [&](const Json& gains_json) {
-    return ObjectiveValue(Evaluate(WithGains(config, name, gains_json), {name}, training), spec.objective);
+    return ObjectiveValue(Evaluate(WithGains(config, name, gains_json), {name}, training), spec.objective, passive);
   };
   t.default_objective = evaluate(t.default_gains);
   t.tuned_gains = t.default_gains;
@@ -150,7 +179,7 @@ TunedController TuneOne(const Config& config, const std::string& name, const Tun
         if (!progress) return;
         std::ostringstream line;
         line << "tune " << name << ": iteration " << p.iteration << "/" << p.iterations
-             << ", best objective " << FormatNumber(p.best_value, 6) << " (" << p.evaluations
+             << ", best objective " << io::FormatNumber(p.best_value, 6) << " (" << p.evaluations
              << " evaluations)";
         progress(line.str());
       },
@@ -187,6 +216,7 @@ TuneResult Tune(const Config& config, const TuneSpec& spec_in, const TuneProgres
   TuneSpec spec = spec_in;
   CheckSpec(config, spec);
   TuneResult result;
+  result.duration_s = config.spec.sim.duration_s;
   std::tie(result.training, result.holdout) = TuneSets(config, spec);
   result.training_road_seeds = RoadSeeds(config, result.training);
   result.holdout_road_seeds = RoadSeeds(config, result.holdout);
@@ -201,8 +231,13 @@ TuneResult Tune(const Config& config, const TuneSpec& spec_in, const TuneProgres
   // on 2 threads: its particles in pairs)
   const int controller_jobs = std::max(1, std::min(spec.jobs, static_cast<int>(spec.controllers.size())));
   const int particle_jobs = std::max(1, spec.jobs / controller_jobs);
+  if (spec.objective.relative_to_passive) {
+    locked("tune: 0 V passive on the training roads (the objective's reference)");
+    result.training_passive = Evaluate(config, {"passive"}, result.training, spec.jobs);
+  }
   ParallelFor(spec.controllers.size(), controller_jobs, [&](std::size_t i) {
-    result.controllers[i] = TuneOne(config, spec.controllers[i], spec, result.training, particle_jobs, locked);
+    result.controllers[i] = TuneOne(config, spec.controllers[i], spec, result.training, result.training_passive,
+                                    particle_jobs, locked);
   });
 
   result.tuned_config = ApplyPreset(TunedPreset(result, spec), config);
@@ -221,35 +256,148 @@ Json TunedParamsJson(const TuneResult& result) {
   return {{"controllers", controllers}};
 }
 
+namespace {
+
+// how the tuned gains were found
+Json TuningRecord(const TuneResult& result, const TuneSpec& spec) {
+  Json objectives = Json::object();
+  for (const auto& t : result.controllers) {
+    objectives[t.name] = {{"default", t.default_objective}, {"tuned", t.tuned_objective}};
+  }
+  return {{"command", spec.command.empty() ? "seatbench tune" : spec.command},
+          {"duration_s", result.duration_s},
+          {"training_seeds", spec.training_seeds},
+          {"holdout_seeds", spec.holdout_seeds},
+          {"objective", spec.objective.metric},
+          {"relative_to_passive", spec.objective.relative_to_passive},
+          {"max_stroke_m", spec.objective.max_stroke_m},
+          {"max_saturation_ratio", spec.objective.max_saturation_ratio},
+          {"penalty_weight", spec.objective.penalty_weight},
+          {"budget_evaluations", spec.budget},
+          {"swarm_size", std::min(spec.swarm_size, spec.budget)},
+          {"seed", spec.seed},
+          {"layer", std::string(plant::EnumToString(spec.layer))},
+          {"scenarios", spec.scenarios},
+          {"training_road_seeds", result.training_road_seeds},
+          {"training_objective", objectives}};
+}
+
+}  // namespace
+
 Preset TunedPreset(const TuneResult& result, const TuneSpec& spec) {
   Preset p;
   p.name = "tuned";
   p.doc = "controller gains tuned by seatbench tune (same swarm and budget for every law)";
   p.parameters = TunedParamsJson(result);
-  Json objectives = Json::object();
   for (const auto& t : result.controllers) {
     for (const auto& item : t.tuned_gains.items()) {
       p.provenance["controllers." + t.name + "." + item.key()] = plant::Provenance::kCalibrated;
     }
-    objectives[t.name] = {{"default", t.default_objective}, {"tuned", t.tuned_objective}};
   }
-  p.fit = {{"command", "seatbench tune"},
-           {"objective", spec.objective.metric},
-           {"budget_evaluations", spec.budget},
-           {"seed", spec.seed},
-           {"scenarios", spec.scenarios},
-           {"training_road_seeds", result.training_road_seeds},
-           {"training_objective", objectives}};
+  p.fit = TuningRecord(result, spec);
   return p;
 }
 
-namespace {
+Json TunedSectionJson(const TuneResult& result) {
+  Json tuned = Json::object();
+  for (const auto& t : result.controllers) {
+    if (t.boxes.empty() || t.name == "passive") continue;  // no gains; passive: the block's passive seat
+    tuned[t.name] = t.tuned_gains;
+  }
+  return {{"tuned", tuned}};
+}
 
-struct PairComparison {
-  std::string a, b;  // controller names (or "default"/"tuned" of one controller)
-  analysis::PairedTest test{};
-  double holm_p = std::numeric_limits<double>::quiet_NaN();
-};
+Preset WithTunedSection(Preset base, const TuneResult& result, const TuneSpec& spec) {
+  Json& tuned = base.parameters["tuned"];
+  if (!tuned.is_object()) tuned = Json::object();
+  const Json section = TunedSectionJson(result);
+  for (const auto& [name, gains] : section["tuned"].items()) {
+    tuned[name] = gains;
+    for (const auto& item : gains.items()) {
+      base.provenance["tuned." + name + "." + item.key()] = plant::Provenance::kCalibrated;
+    }
+  }
+  if (!base.fit.is_object()) base.fit = Json::object();
+  Json& tuning = base.fit["tuning"];
+  if (!tuning.is_object()) tuning = Json::object();
+  Json record = TuningRecord(result, spec);
+  const Json objectives = record["training_objective"];
+  record.erase("training_objective");
+  for (const auto& t : result.controllers) {
+    if (!tuned.contains(t.name)) continue;
+    tuning[t.name] = record;
+    tuning[t.name]["training_objective"] = objectives[t.name];
+  }
+  return base;
+}
+
+std::vector<std::string> TuneMatrixBlocks(const Config& job, MatrixDefinition& matrix, int budget, int jobs,
+                                          const TuneProgressFn& progress) {
+  std::vector<std::string> lines;
+  for (std::size_t b = 0; b < matrix.blocks.size(); ++b) {
+    MatrixSpec& block = matrix.blocks[b];
+    if (block.frontier_points == 0) continue;  // judged against 0 V passive: nothing to be fair to
+    Config config = BlockConfig(job, block);
+    TuneSpec spec;
+    spec.scenarios = block.scenarios;
+    spec.layer = block.layers.front();
+    spec.budget = budget;
+    spec.swarm_size = 12;
+    spec.training_seeds = 2;
+    spec.holdout_seeds = 2;
+    spec.objective.relative_to_passive = true;
+    spec.seed = config.seed;
+    spec.jobs = jobs;
+    double duration_s = 30.0;
+    int committed_budget = 0;
+    // the committed laws' settings (any one record: they were tuned by one command)
+    const Preset preset = block.preset.empty() ? Preset{} : FindPreset(block.preset);
+    if (preset.fit.is_object() && preset.fit.contains("tuning") && !preset.fit["tuning"].empty()) {
+      const Json& r = preset.fit["tuning"].begin().value();
+      committed_budget = r.value("budget_evaluations", 0);
+      spec.swarm_size = r.value("swarm_size", spec.swarm_size);
+      spec.training_seeds = r.value("training_seeds", spec.training_seeds);
+      spec.holdout_seeds = r.value("holdout_seeds", spec.holdout_seeds);
+      duration_s = r.value("duration_s", duration_s);
+      spec.objective.relative_to_passive = r.value("relative_to_passive", true);
+      spec.objective.max_stroke_m = r.value("max_stroke_m", spec.objective.max_stroke_m);
+      spec.objective.max_saturation_ratio = r.value("max_saturation_ratio", spec.objective.max_saturation_ratio);
+      spec.objective.penalty_weight = r.value("penalty_weight", spec.objective.penalty_weight);
+    }
+    config.spec.sim.duration_s = duration_s;
+    config.spec.Validate();
+    for (const std::string& label : block.controllers) {
+      const ControllerLabel parsed = ParseControllerLabel(label);
+      if (parsed.tuned || parsed.law != label || label == "passive") continue;
+      if (sc::FindController(label).gains.empty() || config.tuned_params.count(label) > 0) continue;
+      spec.controllers.push_back(label);
+    }
+    const std::string name = b < matrix.block_names.size() && !matrix.block_names[b].empty()
+                                 ? matrix.block_names[b]
+                                 : "block " + std::to_string(b);
+    if (spec.controllers.empty()) continue;
+    if (progress) progress("tune (block " + name + "): " + std::to_string(spec.controllers.size()) + " law(s)");
+    const Json section = TunedSectionJson(Tune(config, spec, progress));
+    std::string tuned;
+    for (const auto& [law, gains] : section["tuned"].items()) {
+      block.parameters["tuned"][law] = gains;
+      const auto at = std::find(block.controllers.begin(), block.controllers.end(), law);
+      block.controllers.insert(at + 1, law + std::string(kTunedSuffix));
+      tuned += (tuned.empty() ? "" : ", ") + law + std::string(kTunedSuffix);
+    }
+    lines.push_back("block " + name + ": tuned " + tuned + " (" + std::to_string(budget) + " evaluations each, " +
+                    std::to_string(spec.training_seeds) + " training roads per input × " + io::FormatNumber(duration_s, 6) +
+                    " s)");
+    if (committed_budget > 0 && committed_budget != budget) {
+      lines.push_back("warning: block " + name + "'s committed tuned laws had " + std::to_string(committed_budget) +
+                      " evaluations each, these " + std::to_string(budget) + ": give --tune " +
+                      std::to_string(committed_budget) + " to compare on equal terms");
+    }
+  }
+  return lines;
+}
+
+namespace {
 
 bool AllFinite(const std::vector<double>& v) {
   return std::all_of(v.begin(), v.end(), [](double x) { return std::isfinite(x); });
@@ -277,7 +425,21 @@ analysis::PairedTest TestOrNan(const std::vector<double>& a, const std::vector<d
   return analysis::PairedTTest(a, b);
 }
 
-// every pair of tuned controllers, on the same held-out roads
+Json IntervalJson(const analysis::MeanInterval& ci) {
+  auto num = [](double x) { return std::isfinite(x) ? Json(x) : Json(nullptr); };
+  return {{"mean", num(ci.mean)}, {"ci95_half_width", num(ci.half_width)},
+          {"ci95_lower", num(ci.lower)}, {"ci95_upper", num(ci.upper)}, {"n", ci.n}};
+}
+
+Json PairJson(const PairComparison& c) {
+  auto num = [](double x) { return std::isfinite(x) ? Json(x) : Json(nullptr); };
+  return {{"a", c.a}, {"b", c.b}, {"mean_difference", num(c.test.mean_difference)},
+          {"t", num(c.test.t)}, {"dof", num(c.test.dof)}, {"p_value", num(c.test.p_value)},
+          {"holm_p_value", num(c.holm_p)}, {"significant_5pct", c.holm_p <= 0.05}};
+}
+
+}  // namespace
+
 std::vector<PairComparison> BetweenControllers(const TuneResult& r, const std::string& scenario,
                                                const std::string& metric) {
   std::vector<PairComparison> family;
@@ -293,7 +455,6 @@ std::vector<PairComparison> BetweenControllers(const TuneResult& r, const std::s
   return family;
 }
 
-// tuned vs default gains of each controller with tunable gains
 std::vector<PairComparison> TunedVsDefault(const TuneResult& r, const std::string& scenario,
                                            const std::string& metric) {
   std::vector<PairComparison> family;
@@ -306,100 +467,9 @@ std::vector<PairComparison> TunedVsDefault(const TuneResult& r, const std::strin
   return family;
 }
 
-analysis::MeanInterval Interval(const std::vector<RunRecord>& records, const std::string& controller,
-                                const std::string& scenario, const std::string& metric) {
+analysis::MeanInterval HoldoutInterval(const std::vector<RunRecord>& records, const std::string& controller,
+                                       const std::string& scenario, const std::string& metric) {
   return analysis::MeanConfidenceInterval(MetricValues(records, controller, scenario, metric), 0.95);
-}
-
-std::string Cell(const analysis::MeanInterval& ci) {
-  return FormatNumber(ci.mean, 4) + " ± " + FormatNumber(ci.half_width, 2);
-}
-
-Json IntervalJson(const analysis::MeanInterval& ci) {
-  auto num = [](double x) { return std::isfinite(x) ? Json(x) : Json(nullptr); };
-  return {{"mean", num(ci.mean)}, {"ci95_half_width", num(ci.half_width)},
-          {"ci95_lower", num(ci.lower)}, {"ci95_upper", num(ci.upper)}, {"n", ci.n}};
-}
-
-Json PairJson(const PairComparison& c) {
-  auto num = [](double x) { return std::isfinite(x) ? Json(x) : Json(nullptr); };
-  return {{"a", c.a}, {"b", c.b}, {"mean_difference", num(c.test.mean_difference)},
-          {"t", num(c.test.t)}, {"dof", num(c.test.dof)}, {"p_value", num(c.test.p_value)},
-          {"holm_p_value", num(c.holm_p)}, {"significant_5pct", c.holm_p <= 0.05}};
-}
-
-std::string Significance(double holm_p) {
-  if (std::isnan(holm_p)) return "n/a";
-  return holm_p <= 0.05 ? "yes" : "no";
-}
-
-std::string BoxText(const sc::GainBox& box) {
-  return "[" + FormatNumber(box.min, 4) + ", " + FormatNumber(box.max, 4) + "] " +
-         (box.scale == sc::GainScale::kLog ? "log" : "linear");
-}
-
-}  // namespace
-
-std::string TuneTables(const TuneResult& r, const TuneSpec& spec) {
-  std::ostringstream out;
-  out << "## Tuned gains (objective: mean " << spec.objective.metric << " on the training seeds, "
-      << "penalised above stroke " << FormatNumber(spec.objective.max_stroke_m, 4)
-      << " m and saturation " << FormatNumber(spec.objective.max_saturation_ratio, 4) << ")\n\n";
-  TextTable gains{{"controller", "gain", "box", "default", "tuned", "objective default", "objective tuned",
-                   "evaluations"},
-                  {}};
-  for (const auto& t : r.controllers) {
-    if (t.boxes.empty()) {
-      gains.rows.push_back({t.name, "(none)", "", "", "", FormatNumber(t.default_objective, 6),
-                            FormatNumber(t.tuned_objective, 6), "0"});
-    }
-    for (std::size_t i = 0; i < t.boxes.size(); ++i) {
-      const std::string key(t.boxes[i].key);
-      gains.rows.push_back({i == 0 ? t.name : "", key, BoxText(t.boxes[i]),
-                            FormatNumber(t.default_gains[key].get<double>(), 6),
-                            FormatNumber(t.tuned_gains[key].get<double>(), 6),
-                            i == 0 ? FormatNumber(t.default_objective, 6) : "",
-                            i == 0 ? FormatNumber(t.tuned_objective, 6) : "",
-                            i == 0 ? std::to_string(t.evaluations) : ""});
-    }
-  }
-  out << gains.Markdown() << "\n";
-  const auto& metrics = HeadlineMetrics();
-  for (const auto& scenario : spec.scenarios) {
-    const int n = static_cast<int>(MetricValues(r.tuned_holdout, r.controllers.front().name, scenario,
-                                                metrics.front()).size());
-    out << "## " << scenario << ", held-out seeds: mean ± 95 % CI half-width (t, n = " << n << ")\n\n";
-    TextTable table{{"controller", "gains"}, {}};
-    for (const auto& m : metrics) table.header.push_back(m);
-    for (const auto& t : r.controllers) {
-      for (const bool tuned : {false, true}) {
-        if (tuned && t.boxes.empty()) continue;
-        std::vector<std::string> row{t.name, t.boxes.empty() ? "fixed" : (tuned ? "tuned" : "default")};
-        for (const auto& m : metrics) {
-          row.push_back(Cell(Interval(tuned ? r.tuned_holdout : r.default_holdout, t.name, scenario, m)));
-        }
-        table.rows.push_back(std::move(row));
-      }
-    }
-    out << table.Markdown() << "\n";
-    const std::string& m = spec.objective.metric;
-    out << "Paired t-tests on " << m << " over the same held-out roads, Holm-corrected within each "
-        << "table, significant when the adjusted p <= 0.05:\n\n";
-    TextTable pairs{{"a (tuned)", "b (tuned)", "mean a - b", "t", "p", "Holm p", "significant"}, {}};
-    for (const auto& c : BetweenControllers(r, scenario, m)) {
-      pairs.rows.push_back({c.a, c.b, FormatNumber(c.test.mean_difference, 4), FormatNumber(c.test.t, 4),
-                            FormatNumber(c.test.p_value, 3), FormatNumber(c.holm_p, 3),
-                            Significance(c.holm_p)});
-    }
-    out << pairs.Markdown() << "\n";
-    TextTable own{{"controller", "mean tuned - default", "t", "p", "Holm p", "significant"}, {}};
-    for (const auto& c : TunedVsDefault(r, scenario, m)) {
-      own.rows.push_back({c.a, FormatNumber(c.test.mean_difference, 4), FormatNumber(c.test.t, 4),
-                          FormatNumber(c.test.p_value, 3), FormatNumber(c.holm_p, 3), Significance(c.holm_p)});
-    }
-    out << own.Markdown() << "\n";
-  }
-  return out.str();
 }
 
 Json TuneJson(const TuneResult& r, const TuneSpec& spec) {
@@ -412,7 +482,9 @@ Json TuneJson(const TuneResult& r, const TuneSpec& spec) {
                    {"seed", spec.seed},
                    {"objective",
                     {{"metric", spec.objective.metric},
+                     {"relative_to_passive", spec.objective.relative_to_passive},
                      {"max_stroke_m", spec.objective.max_stroke_m},
+          {"max_saturation_ratio", spec.objective.max_saturation_ratio},
                      {"max_saturation_ratio", spec.objective.max_saturation_ratio},
                      {"penalty_weight", spec.objective.penalty_weight}}},
                    {"confidence", "95 % Student-t interval of the mean over held-out seeds"},
@@ -435,8 +507,8 @@ Json TuneJson(const TuneResult& r, const TuneSpec& spec) {
     c["evaluations"] = t.evaluations;
     for (const auto& scenario : spec.scenarios) {
       for (const auto& m : HeadlineMetrics()) {
-        c["holdout"][scenario][m] = {{"default", IntervalJson(Interval(r.default_holdout, t.name, scenario, m))},
-                                     {"tuned", IntervalJson(Interval(r.tuned_holdout, t.name, scenario, m))}};
+        c["holdout"][scenario][m] = {{"default", IntervalJson(HoldoutInterval(r.default_holdout, t.name, scenario, m))},
+                                     {"tuned", IntervalJson(HoldoutInterval(r.tuned_holdout, t.name, scenario, m))}};
       }
     }
     j["controllers"][t.name] = c;

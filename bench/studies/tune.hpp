@@ -8,25 +8,35 @@
 #include <string>
 #include <vector>
 
+#include <limits>
+
+#include "analysis/inference.hpp"
 #include "bench/studies/evaluation.hpp"
+#include "bench/studies/matrix_file.hpp"
 #include "bench/engine/preset.hpp"
 #include "controllers/registry.hpp"
 
 namespace seatbench::bench {
 
-// what the search minimises: the mean of `metric` over the training runs, times
-// 1 + penalty_weight · Σ max(0, worst/limit − 1) over the two constraints (worst = the
-// largest value over the training runs); a diverged run makes it +inf
+// what the search minimises: the mean of `metric` over the training runs (with
+// `relative_to_passive`: the mean of metric / 0 V passive's metric on the same road, the
+// block-mean ratio of docs/model.md §12.7), times
+// 1 + penalty_weight · (Σ max(0, worst/limit − 1) over the two constraints (worst = the
+// largest value over the training runs) + the mean end-stop impacts per run); a diverged run
+// makes it +inf
 struct TuneObjective {
   std::string metric = "seat_a_w_m_per_s2";
+  bool relative_to_passive = false;
   double max_stroke_m = 0.05;           // on stroke_max_abs_m (seat suspension travel ±5 cm)
   double max_saturation_ratio = 0.6;    // on voltage_saturation_ratio (time at φ_max; the
                                         // two-state laws sit there about half the time)
   double penalty_weight = 10.0;
 };
 
-// the objective of a set of training runs (all runs of one controller)
-double ObjectiveValue(const std::vector<RunRecord>& runs, const TuneObjective& objective);
+// the objective of a set of training runs (all runs of one controller); `passive`: 0 V
+// passive's runs on the same roads (needed when objective.relative_to_passive)
+double ObjectiveValue(const std::vector<RunRecord>& runs, const TuneObjective& objective,
+                      const std::vector<RunRecord>& passive = {});
 
 struct TuneSpec {
   std::vector<std::string> controllers;  // empty: every registered controller
@@ -39,6 +49,7 @@ struct TuneSpec {
   int swarm_size = 8;      // particles (capped at the budget)
   TuneObjective objective;
   int jobs = 1;            // threads: controllers tuned in parallel, then each swarm's particles (results do not depend on it)
+  std::string command;     // the command line, recorded with the tuned gains (empty: "seatbench tune")
 };
 
 struct TunedController {
@@ -56,7 +67,9 @@ struct TuneResult {
   EvaluationSet training, holdout;
   std::vector<std::uint64_t> training_road_seeds, holdout_road_seeds;
   std::vector<RunRecord> default_holdout, tuned_holdout;  // the same held-out roads
+  std::vector<RunRecord> training_passive;  // 0 V passive on the training roads (relative objective only)
   Config tuned_config;  // `config` with the tuned gains (labelled Calibrated, TunedPreset)
+  double duration_s = 0.0;  // of the training and held-out runs
 };
 
 // one progress line (a controller's swarm iteration, or a held-out evaluation)
@@ -72,14 +85,47 @@ std::pair<EvaluationSet, EvaluationSet> TuneSets(const Config& config, const Tun
 
 // {"controllers": {name: tuned gains}}: a parameter file for `seatbench run --params`
 Json TunedParamsJson(const TuneResult& result);
+// {"tuned": {name: tuned gains}} for the laws with gains (passive excepted): a parameter file
+// under which "<law>@tuned" runs beside "<law>" (a block's preset keeps it: tuned gains merge)
+Json TunedSectionJson(const TuneResult& result);
 
 // the tuned gains as a preset named `tuned`: every gain labelled Calibrated, the search
 // recorded under "fit" (`seatbench run --preset tuned_preset.json`)
 Preset TunedPreset(const TuneResult& result, const TuneSpec& spec);
 
-// tables: tuned gains; mean ± 95 % CI of every headline metric over the held-out seeds,
-// default and tuned, per scenario; paired t-tests between the tuned controllers (Holm)
-std::string TuneTables(const TuneResult& result, const TuneSpec& spec);
+// `base` (the preset the study ran on) with a `tuned` section holding the tuned gains, every
+// one labelled Calibrated, and the search recorded under fit.tuning: a block on that preset
+// runs "<law>@tuned" beside "<law>" (gains of laws not tuned now are kept from `base`)
+Preset WithTunedSection(Preset base, const TuneResult& result, const TuneSpec& spec);
+
+// a paired t-test over the same held-out roads, Holm-adjusted within its family (one metric
+// on one scenario); NaN where a run diverged or fewer than two roads ran
+struct PairComparison {
+  std::string a, b;  // controller names (or "default"/"tuned" of one controller)
+  analysis::PairedTest test{};
+  double holm_p = std::numeric_limits<double>::quiet_NaN();
+};
+
+// every pair of tuned controllers on `metric` and `scenario`
+std::vector<PairComparison> BetweenControllers(const TuneResult& r, const std::string& scenario,
+                                               const std::string& metric);
+// tuned vs default gains of each controller with tunable gains
+std::vector<PairComparison> TunedVsDefault(const TuneResult& r, const std::string& scenario,
+                                           const std::string& metric);
+// mean and 95 % Student-t interval of `metric` over the held-out runs of one controller
+analysis::MeanInterval HoldoutInterval(const std::vector<RunRecord>& records, const std::string& controller,
+                                       const std::string& scenario, const std::string& metric);
+
+// `run --tune BUDGET` (docs/model.md §12.7): in each block with a passive frontier, every law with
+// gains (passive excepted) whose block parameters hold no tuned gains is tuned there and runs as
+// "<law>@tuned" beside "<law>". The swarm, the training roads, the duration and the objective are
+// those the block preset's fit.tuning records for its committed tuned laws (else: 12 particles,
+// 2 training roads per input, 30 s, the block-mean ratio with the end-stop penalty), so a new law
+// meets them on equal terms; only the budget is the caller's. The gains go into the block's
+// parameters (Calibrated). Returns a line per block that tuned something, and a warning when
+// `budget` is not the committed laws'.
+std::vector<std::string> TuneMatrixBlocks(const Config& job, MatrixDefinition& matrix, int budget, int jobs,
+                                          const TuneProgressFn& progress = {});
 
 // everything above as one JSON document
 Json TuneJson(const TuneResult& result, const TuneSpec& spec);

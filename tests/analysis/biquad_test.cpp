@@ -36,7 +36,7 @@ TEST_CASE("Butterworth sections have the maximally flat magnitude 1/(1 + (f/fc)^
 }
 
 TEST_CASE("Butterworth Q values are those of the pole angles", "[analysis][biquad]") {
-  // SPEC §12.3: 2-pole 0.7071; 4-pole 0.541, 1.306; 8-pole 0.510, 0.601, 0.900, 2.563
+  // docs/model.md §12.3: 2-pole 0.7071; 4-pole 0.541, 1.306; 8-pole 0.510, 0.601, 0.900, 2.563
   const auto q_values = [](int order) {
     std::vector<double> q;
     for (const AnalogBiquad& s : ButterworthSections(order, 1.0, FilterType::kLowPass)) {

@@ -21,7 +21,7 @@ struct TableValue {
   double magnitude;
 };
 
-// ISO 2631-1 Table 3 (SPEC §8 oracles for Wk)
+// ISO 2631-1 Table 3 (docs/model.md §8 oracles for Wk)
 constexpr TableValue kWkTable[] = {{1.0, 0.482}, {2.0, 0.531}, {4.0, 0.967},
                                    {6.3, 1.054}, {12.5, 0.902}, {31.5, 0.405}};
 constexpr TableValue kWdTable[] = {{1.0, 1.011}, {2.0, 0.890}, {4.0, 0.512}, {8.0, 0.253}};

@@ -1,25 +1,38 @@
 # One suite per bench/ sub-folder; CLI: the suite runs the real binary too.
 seatbench_test_suite(bench/engine CLI
-  SOURCES engine/batch_test.cpp engine/config_test.cpp engine/end_stop_run_test.cpp engine/frontier_covariance_test.cpp
-          engine/frontier_test.cpp engine/metrics_test.cpp engine/plant_damper_test.cpp engine/preset_test.cpp
+  SOURCES engine/batch_test.cpp engine/config_test.cpp engine/end_stop_run_test.cpp
+          engine/loop_delay_test.cpp engine/metrics_test.cpp engine/plant_damper_test.cpp engine/preset_test.cpp
           engine/scenario_catalog_test.cpp
   LIBS seatbench::bench_engine)
 seatbench_test_suite(bench/report CLI
   SOURCES report/headline_test.cpp report/html_report_test.cpp report/reproduce_test.cpp
-  LIBS seatbench::bench_studies)  # the matrix makes the records the report is drawn from
+  LIBS seatbench::bench_report)
 seatbench_test_suite(bench/studies CLI
-  SOURCES studies/calibration_test.cpp studies/hil_test.cpp studies/matrix_file_test.cpp
+  SOURCES studies/calibration_test.cpp studies/frontier_covariance_test.cpp studies/frontier_test.cpp
+          studies/frontier_rig_test.cpp studies/passive_seat_test.cpp
+          studies/hil_test.cpp studies/matrix_file_test.cpp
           studies/matrix_test.cpp studies/tune_test.cpp
-  LIBS seatbench::bench_studies)
+  LIBS seatbench::bench_report)  # tune_test checks the tune tables too
 seatbench_test_suite(bench/results CLI
-  SOURCES results/resume_test.cpp results/shard_test.cpp results/tidy_csv_test.cpp
+  SOURCES results/tidy_csv_test.cpp
   LIBS seatbench::bench_results)
+seatbench_test_suite(bench/jobs CLI
+  SOURCES jobs/resume_test.cpp jobs/shard_test.cpp
+  LIBS seatbench::bench_jobs)
 seatbench_test_suite(bench/regression CLI
   SOURCES regression/compare_test.cpp regression/history_test.cpp
   LIBS seatbench::bench_regression)
 seatbench_test_suite(bench/cli CLI
-  SOURCES cli/bad_input_test.cpp cli/cli_test.cpp
+  SOURCES cli/bad_input_test.cpp cli/cli_test.cpp cli/user_data_test.cpp
   LIBS seatbench_root)
+# renameat2 without its flags, preloaded into seatbench by the user-data tests
+add_library(test_no_renameat2 MODULE cli/no_renameat2.c)
+set_target_properties(test_no_renameat2 PROPERTIES PREFIX "" C_STANDARD 11 C_STANDARD_REQUIRED ON)
+# never instrumented: it is preloaded into `timeout` too, which has no sanitizer runtime
+target_compile_options(test_no_renameat2 PRIVATE -fno-sanitize=all)
+target_link_options(test_no_renameat2 PRIVATE -fno-sanitize=all)
+add_dependencies(seatbench_tests_bench_cli test_no_renameat2)
+target_compile_definitions(seatbench_tests_bench_cli PRIVATE SEATBENCH_NO_RENAMEAT2="$<TARGET_FILE:test_no_renameat2>")
 seatbench_test_suite(bench/realtime CLI
   SOURCES realtime/protocol_test.cpp realtime/realtime_test.cpp
   LIBS seatbench::bench_realtime)

@@ -16,8 +16,12 @@ struct CliResult {
   std::string output;  // stdout and stderr
 };
 
-inline CliResult RunCli(const std::string& args) {
-  const std::string cmd = std::string(SEATBENCH_CLI) + " " + args + " 2>&1";
+// runs `seatbench ARGS` (with the environment assignments `env`, "NAME=value ..."); killed
+// after `limit_s` seconds (exit code 137), so that a command that would hang fails its test
+// instead of holding the suite
+inline CliResult RunCli(const std::string& args, int limit_s = 600, const std::string& env = "") {
+  const std::string cmd = (env.empty() ? "" : "env " + env + " ") + "timeout -s KILL " + std::to_string(limit_s) +
+                          " " + std::string(SEATBENCH_CLI) + " " + args + " 2>&1";
   FILE* pipe = ::popen(cmd.c_str(), "r");
   REQUIRE(pipe != nullptr);
   std::string out;

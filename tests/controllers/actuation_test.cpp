@@ -1,4 +1,4 @@
-// The one actuation path (SPEC §6) and the semi-active gate (eq. 22).
+// The one actuation path (docs/model.md §6) and the semi-active gate (eq. 22).
 #include "controllers/actuation.hpp"
 
 #include <catch2/catch.hpp>

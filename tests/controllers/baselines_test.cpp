@@ -1,4 +1,4 @@
-// The extra baselines of SPEC §5 (beyond the paper): each law against its defining condition
+// The extra baselines of docs/model.md §5 (beyond the paper): each law against its defining condition
 // or force, written out here from the literature, on a deterministic spread of observations.
 #include <Eigen/Dense>
 #include <Eigen/Eigenvalues>

@@ -1,7 +1,7 @@
 #pragma once
-// Test helpers for the closed-loop checks of SPEC §5: a controller decorator that records
+// Test helpers for the closed-loop checks of docs/model.md §5: a controller decorator that records
 // what the simulation loop passes through it, an evaluation of the tracking errors and of N
-// written out from SPEC §5 (independent of controllers/tracking.cpp), and one run with the
+// written out from docs/model.md §5 (independent of controllers/tracking.cpp), and one run with the
 // ideal force actuator and the semi-active gate off.
 #include <algorithm>
 #include <cmath>

@@ -1,4 +1,4 @@
-// SPEC §5 force laws on one hand-built observation, the expected forces worked out by hand.
+// docs/model.md §5 force laws on one hand-built observation, the expected forces worked out by hand.
 #include <catch2/catch.hpp>
 #include <cmath>
 

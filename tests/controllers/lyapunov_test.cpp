@@ -1,4 +1,4 @@
-// SPEC §5: "with an ideal force actuator and no gating, each law's Lyapunov derivative must
+// docs/model.md §5: "with an ideal force actuator and no gating, each law's Lyapunov derivative must
 // hold along simulated trajectories". Each run: ideal_active, gate off, the HIL sine road
 // 0.03 sin(4πt) m, seat started 1 cm off, 5 s, controller period h = 1 ms.
 //
@@ -182,7 +182,7 @@ TEST_CASE(
     "[lyapunov]") {
   const double c_sky = GENERATE(0.0, 2000.0);
   const std::string switching = GENERATE(as<std::string>{}, "sgn", "sat");
-  constexpr double c1 = 10.0, eta = 3.0, phi = 0.01;  // registry defaults (SPEC §10)
+  constexpr double c1 = 10.0, eta = 3.0, phi = 0.01;  // registry defaults (docs/model.md §10)
   const ClosedLoopRun r =
       RunIdealActive("backstepping_smc", Json{{"switching", switching}, {"boundary_layer", phi}},
                      kDuration, c_sky);
@@ -248,7 +248,7 @@ TEST_CASE(
 // and outside the band V_{k+1} − V_k ≤ h (−ε min|s| + max|s| D_k).
 TEST_CASE("smc: s^2/2 is non-increasing outside the sampling band", "[lyapunov]") {
   const double c_sky = GENERATE(0.0, 2000.0);
-  constexpr double c1 = 25.0, c2 = 10.0, eps = 3.0;  // registry defaults (SPEC §10)
+  constexpr double c1 = 25.0, c2 = 10.0, eps = 3.0;  // registry defaults (docs/model.md §10)
   const ClosedLoopRun r = RunIdealActive("smc", Json::object(), kDuration, c_sky);
   RequireCleanRun(r);
   INFO("c_sky = " << c_sky);
@@ -292,7 +292,7 @@ TEST_CASE("smc: s^2/2 is non-increasing outside the sampling band", "[lyapunov]"
 // h² |L̈_p| / (12 m_s) is the O(h²) left: tolerance 2e-4 m/s² (measured ≤ 7e-5, i.e.
 // |L̈_p| ≈ 7e4 N/s²). The first-order residual itself, (e3_{k+1} − e3_k)/h − ė3*_k, is the mean
 // of (N(t) − N_k)/m_s and so within Δ_N,k: O(h) (≈ h |Ṅ| / (2 m_s)) with c_sky = 0, plus σ̄_k
-// (up to ≈ 3 m/s²) with the on-off reference. The law's ė3* is written out from SPEC §5, and
+// (up to ≈ 3 m/s²) with the on-off reference. The law's ė3* is written out from docs/model.md §5, and
 // the command must equal N_k − m_s ė3*_k with N computed here, at every sample.
 TEST_CASE("closed loop: held-force e3 follows each law's target de3*/dt within O(h)",
           "[lyapunov]") {
@@ -306,7 +306,7 @@ TEST_CASE("closed loop: held-force e3 follows each law's target de3*/dt within O
   const double h = r.h;
   const FuzzyGain fuzzy(6.0);  // fuzzy_smc defaults: ε_max 6, s scale 0.05, ṡ scale 1
   double previous_s = 0.0;
-  auto target = [&](std::size_t k) {  // ė3*_k of SPEC §5
+  auto target = [&](std::size_t k) {  // ė3*_k of docs/model.md §5
     const Errors& e = r.err[k];
     const double z1 = e.e1;
     const double z2 = e.e2 + e.e1;
@@ -329,7 +329,7 @@ TEST_CASE("closed loop: held-force e3 follows each law's target de3*/dt within O
   double t_k = target(0);
   for (std::size_t k = 0; k + 1 < r.obs.size(); ++k) {
     const double t_next = target(k + 1);
-    // the command is the SPEC force for the observation the loop passed
+    // the command is the docs/model.md §5 force for the observation the loop passed
     const double force = r.err[k].n - m * t_k;
     worst_force =
         std::max(worst_force, std::abs(r.cmd[k].force_n - force) / (1.0 + std::abs(force)));

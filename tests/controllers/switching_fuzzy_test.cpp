@@ -1,4 +1,4 @@
-// The switching function of the sliding-mode laws (sgn or sat(s/Φ), SPEC §5) and the
+// The switching function of the sliding-mode laws (sgn or sat(s/Φ), docs/model.md §5) and the
 // Mamdani gain of fuzzy_smc (eq. 24, Assumed system of controllers/fuzzy_smc.hpp).
 #include <catch2/catch.hpp>
 #include <cmath>

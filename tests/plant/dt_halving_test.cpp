@@ -1,4 +1,4 @@
-// SPEC §1: halving dt_plant must change every reported RMS by < 0.1 %. The plant runs the full
+// docs/model.md §1: halving dt_plant must change every reported RMS by < 0.1 %. The plant runs the full
 // simulation loop (MR damper at 0 V, passive baseline) at dt_plant = 1e-4 s and 5e-5 s.
 #include <catch2/catch.hpp>
 #include <cmath>
@@ -20,7 +20,7 @@ double SettledRms(const std::vector<double>& x, double dt_ctrl_s, double settle_
   return analysis::ComputeStats(analysis::SettledTail(x, 1.0 / dt_ctrl_s, settle_s)).rms;
 }
 
-TEST_CASE("Halving dt_plant changes every RMS by < 0.1 % (SPEC 1)", "[plant][rk4][dt_halving]") {
+TEST_CASE("Halving dt_plant changes every RMS by < 0.1 % (docs/model.md §1)", "[plant][rk4][dt_halving]") {
   constexpr double kDuration = 15.0;
   constexpr double kFine = 5e-5;
   constexpr double kCoarse = 1e-4;
@@ -45,7 +45,7 @@ TEST_CASE("Halving dt_plant changes every RMS by < 0.1 % (SPEC 1)", "[plant][rk4
   REQUIRE(coarse.status == bench::RunStatus::kOk);
 
   // the fine run sees either the fine road (the coarse road plus the OU detail at the
-  // midpoints: the SPEC's check) or the coarse road refined linearly (the same continuous
+  // midpoints: the docs/model.md's check) or the coarse road refined linearly (the same continuous
   // input: the integrator's own error, which is far smaller)
   scenarios::RoadProfile refined_road{kFine, {}};
   for (std::size_t i = 0; i + 1 < coarse_road.z0_m.size(); ++i) {

@@ -1,4 +1,4 @@
-// End stops (SPEC §12.1): zero in the free stroke, continuous at contact, pushing only,
+// End stops (docs/model.md §12.1): zero in the free stroke, continuous at contact, pushing only,
 // and a drop onto a stop gives back its energy less the contact damping's work.
 #include "plant/end_stop.hpp"
 
@@ -46,7 +46,7 @@ TEST_CASE("end stop: the force is continuous at contact, at any entry speed", "[
       CHECK(std::abs(EndStopForce(p, -p.free_stroke_m - eps, -v)) <= bound);
     }
   }
-  // with no ramp the literal SPEC form jumps to c·v at the first contact
+  // with no ramp the literal form of docs/model.md §12.1 jumps to c·v at the first contact
   EndStopParams literal = p;
   literal.damping_ramp_m = 0.0;
   CHECK_THAT(EndStopForce(literal, p.free_stroke_m + 1e-12, 1.0), WithinRel(p.c_n_s_per_m, 1e-6));

@@ -1,7 +1,7 @@
 // The linear plant's simulated RMS against the Lyapunov covariance (DESIGN.md, Tests).
 //
 // The plant with a linear dashpot in place of the MR damper, driven by the paper road
-// (SPEC §7.1: ż0 = −a z0 + b w, w of two-sided intensity q), is a linear system driven
+// (docs/model.md §7.1: ż0 = −a z0 + b w, w of two-sided intensity q), is a linear system driven
 // by white noise. Its stationary covariance P of the augmented state X = [Z; z0] solves
 //   A_aug P + P A_augᵀ + G q Gᵀ = 0,
 // and each output y = c X has variance c P cᵀ. The RK4 simulation must reproduce it.
@@ -27,7 +27,7 @@ using Eigen::MatrixXd;
 using Eigen::VectorXd;
 
 TEST_CASE("Lyapunov solver: scalar OU road variance", "[plant][covariance]") {
-  // the road state alone: P = b² q / (2a) = π q n0² G_q v / f0 (SPEC §7.1)
+  // the road state alone: P = b² q / (2a) = π q n0² G_q v / f0 (docs/model.md §7.1)
   const QuarterSeatModel model(PlantParams{});
   const scenarios::PaperRoadParams road;
   const LinearSystem s = lyapunov::PlantOnPaperRoad(model, 1000.0, road);

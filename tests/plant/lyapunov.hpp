@@ -80,7 +80,7 @@ inline double RmsRelativeStandardError(const Eigen::VectorXd& c, const Eigen::Ma
 }
 
 // The plant with a linear dashpot c_d in place of the MR damper, driven by the paper road
-// (SPEC §7.1: ż0 = −a z0 + b w, w of two-sided intensity q): X = [Z; z0], 7 states.
+// (docs/model.md §7.1: ż0 = −a z0 + b w, w of two-sided intensity q): X = [Z; z0], 7 states.
 inline LinearSystem PlantOnPaperRoad(const QuarterSeatModel& model, double c_d_n_s_per_m,
                                      const scenarios::PaperRoadParams& road) {
   const double v = road.speed_m_per_s;

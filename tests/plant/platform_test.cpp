@@ -1,4 +1,4 @@
-// The seat on a test-rig platform (Base::kPlatform, SPEC §12.3): m_s ẍ = −F_susp − m_s a_p
+// The seat on a test-rig platform (Base::kPlatform, docs/model.md §12.3): m_s ẍ = −F_susp − m_s a_p
 // in stroke coordinates, the platform's displacement and velocity integrated from a_p.
 #include <catch2/catch.hpp>
 #include <cmath>

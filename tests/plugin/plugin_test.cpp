@@ -119,6 +119,15 @@ TEST_CASE("a plug-in that rejects its parameters or fails a step stops the run w
   m.passive_reference = false;
   CHECK_THROWS_WITH(RunMatrix(c, m), Contains("controller 'checked_gain' failed at t = 0.5 s") &&
                                          Contains("step returned 7: asked to fail at 0.5 s"));
+  // a NaN force with a success status is the law's failure too, not a law at 0 V (nor a
+  // divergence of the plant), on the batched path as on the single run
+  c.controller_params["checked_gain"] = Json{{"nan_at_s", 0.25}};
+  CHECK_THROWS_WITH(RunMatrix(c, m), Contains("controller 'checked_gain' failed at t = 0.25 s") &&
+                                         Contains("its step returned the force nan N"));
+  m.repetitions = 3;
+  m.scenarios = {"paper_road"};
+  CHECK_THROWS_WITH(RunMatrix(c, m), Contains("controller 'checked_gain' failed at t = 0.25 s") &&
+                                         Contains("its step returned the force nan N"));
 }
 
 TEST_CASE("run, list and tune take --plugin, and bad plug-ins exit 2 naming the problem", "[plugin][cli]") {

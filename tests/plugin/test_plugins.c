@@ -1,6 +1,7 @@
 /* Plug-ins for the loader's tests, one per PLUGIN_VARIANT: each bad one breaks the contract of
  * include/seatbench_plugin.h in one way; "checks" is a good plug-in whose law rejects some
- * parameters in create() and fails its step on request. */
+ * parameters in create(), fails its step on request (fail_at_s), and answers a NaN force with a
+ * success status on request (nan_at_s). */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -17,10 +18,11 @@
 typedef struct {
   double gain;
   double fail_at_s;
+  double nan_at_s;
 } law_state;
 
 static void* create(const char* params_json, const char* model_json, char* error, size_t error_size) {
-  law_state s = {0.0, INFINITY};
+  law_state s = {0.0, INFINITY, INFINITY};
   double m_s = 0.0;
   if (!seatbench_param_number(model_json, "m_s_kg", &m_s) || !(m_s > 0.0)) {
     snprintf(error, error_size, "no seat mass in the model %s", model_json);
@@ -35,6 +37,7 @@ static void* create(const char* params_json, const char* model_json, char* error
     return NULL;
   }
   seatbench_param_number(params_json, "fail_at_s", &s.fail_at_s);
+  seatbench_param_number(params_json, "nan_at_s", &s.nan_at_s);
   law_state* p = malloc(sizeof *p);
   if (p != NULL) *p = s;
   return p;
@@ -47,7 +50,7 @@ static int step(void* law, const seatbench_observation* obs, seatbench_command* 
     snprintf(error, error_size, "asked to fail at %g s", s->fail_at_s);
     return 7;
   }
-  cmd->force_n = s->gain * obs->plant[SEATBENCH_SEAT_VEL];
+  cmd->force_n = obs->time_s >= s->nan_at_s ? NAN : s->gain * obs->plant[SEATBENCH_SEAT_VEL];
   return 0;
 }
 
@@ -72,7 +75,7 @@ static void destroy(void* law) { free(law); }
 #if PLUGIN_VARIANT == VARIANT_BAD_JSON
 #define PARAMS "{\"gain_n_s_per_m\": 1000,}"
 #else
-#define PARAMS "{\"gain_n_s_per_m\": {\"value\": 1000, \"min\": 0, \"max\": 1e6}, \"fail_at_s\": 1e9}"
+#define PARAMS "{\"gain_n_s_per_m\": {\"value\": 1000, \"min\": 0, \"max\": 1e6}, \"fail_at_s\": 1e9, \"nan_at_s\": 1e9}"
 #endif
 
 static const seatbench_law kLaws[] = {

@@ -111,7 +111,7 @@ def test_a_wrong_return_type_stops_the_run_naming_it():
             return float("nan")
 
     seatbench.register_controller(NotFinite, name="nan_law", replace=True)
-    with pytest.raises(seatbench.ControllerError, match="must be finite"):
+    with pytest.raises(seatbench.ControllerError, match="nan_law' failed at t = .* returned the force -?nan N; a law's command must be a finite number"):
         seatbench.run("nan_law", scenario="hil_sine", duration_s=2.0)
 
 

@@ -70,7 +70,7 @@ double ExpectedRmsScatter(const Iso7096Params& params, double t_s) {
   return 0.5 / std::sqrt(t_s * sum * sum / sum_sq);
 }
 
-TEST_CASE("the EM class table is SPEC 12.3's", "[scenarios][iso7096]") {
+TEST_CASE("the EM class table is docs/model.md §12.3's", "[scenarios][iso7096]") {
   const EmClassSpec& em5 = GetEmClassSpec(EmClass::kEm5);
   CHECK(em5.high_pass_order == 4);
   CHECK(em5.high_pass_hz == 1.5);

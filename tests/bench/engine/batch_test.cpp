@@ -43,7 +43,7 @@ struct Case {
 
 // the realistic seat: a Bouc–Wen plant damper (its three states in the plant's RK4), end stops
 Config Seat() {
-  Config c = ApplyPreset(FindPreset("seat"), Config{});
+  Config c = ApplyPreset(FindPreset("car_corner_seat"), Config{});
   c.spec.sim.duration_s = 3.0;
   return c;
 }

@@ -1,4 +1,4 @@
-// End stops in a whole run (SPEC §12.1): a soft seat on the 2 Hz HIL sine with a 10 mm free
+// End stops in a whole run (docs/model.md §12.1): a soft seat on the 2 Hz HIL sine with a 10 mm free
 // stroke hits its stops; the metrics count the impacts, and the stroke stays within the
 // free stroke plus the elastomer's compression. Off, the run is the run without stops.
 #include <catch2/catch.hpp>

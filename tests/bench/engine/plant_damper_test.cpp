@@ -1,4 +1,4 @@
-// The plant damper (SPEC §12.5): the damper the seat feels, chosen apart from the model damper
+// The plant damper (docs/model.md §12.5): the damper the seat feels, chosen apart from the model damper
 // the laws and the inverse model assume. Plant = model is today's run bit for bit; a Bouc–Wen
 // plant damper carries its state (z, y, u) in the plant's RK4 and matches the standalone
 // integration `damper synth` uses; its runs converge in dt_plant; bad sections name their path.
@@ -27,7 +27,7 @@ namespace {
 using Catch::Matchers::Contains;
 using Catch::Matchers::WithinRel;
 
-Config SeatPreset() { return ApplyPreset(FindPreset("seat"), Config{}); }
+Config SeatPreset() { return ApplyPreset(FindPreset("car_corner_seat"), Config{}); }
 
 double SettledRms(const std::vector<double>& x, const SimulationParams& sim) {
   return analysis::ComputeStats(analysis::SettledTail(x, 1.0 / sim.dt_ctrl_s, sim.settle_s)).rms;
@@ -202,7 +202,7 @@ double PeakVelocityForce(const damper::DamperModelParams& model, double v, doubl
   return s.force_n[k];
 }
 
-TEST_CASE("the seat preset's Bouc-Wen meets SPEC 12.2: slope, yield and on/off ratio at 0.1 m/s",
+TEST_CASE("the seat preset's Bouc-Wen meets docs/model.md §12.2: slope, yield and on/off ratio at 0.1 m/s",
           "[plant_damper][seat]") {
   const Config c = SeatPreset();
   const damper::DamperModelParams& bw = *c.spec.plant_damper;
@@ -250,7 +250,7 @@ TEST_CASE("Validate covers a Bouc-Wen plant damper's state", "[plant_damper][bou
   CHECK_NOTHROW(spec.Validate());
 }
 
-// the command filter u̇ = −η (u − φ) of the tanh and Bingham plant dampers (SPEC §3.5)
+// the command filter u̇ = −η (u − φ) of the tanh and Bingham plant dampers (docs/model.md §3.5)
 
 damper::DamperModelParams WithEta(damper::DamperModelParams p, double eta_per_s) {
   std::visit([&](auto& q) { q.eta_per_s = eta_per_s; }, p);

@@ -2,9 +2,12 @@
 // the preset's label, one set by a parameter file shows Assumed and the file, and results
 // and `list` no longer show the default's label for either.
 #include <catch2/catch.hpp>
+#include <cmath>
 #include <filesystem>
 
 #include "bench/engine/preset.hpp"
+#include "damper/rig_synth.hpp"
+#include "scenarios/rng.hpp"
 #include "tests/bench/cli_runner.hpp"
 
 using namespace seatbench::bench;
@@ -90,7 +93,7 @@ TEST_CASE("an unknown preset exits 2 naming the known ones and writes nothing", 
   const auto dir = Scratch("preset_unknown");
   const auto r = RunCli("reproduce --preset paper_typo --duration 2 --out " + (dir / "out").string());
   CHECK(r.exit_code == 2);
-  CHECK_THAT(r.output, Contains("unknown preset 'paper_typo'; known presets: paper"));
+  CHECK_THAT(r.output, Contains("unknown preset 'paper_typo'; known presets: car_corner_seat, paper"));
   CHECK_FALSE(std::filesystem::exists(dir / "out"));
 }
 
@@ -102,4 +105,48 @@ TEST_CASE("list shows the provenance of a preset's and a file's fields", "[prese
   REQUIRE(r.exit_code == 0);
   CHECK_THAT(r.output, Contains("m_s_kg = 95.0 kg in (0, inf) [Calibrated, preset test_fit]"));
   CHECK_THAT(r.output, Contains("k_s_n_per_m = 12000.0 N/m in [0, inf) [Assumed, params file " + params + "]"));
+}
+
+TEST_CASE("the seat preset is Feng et al. 2025's rig: its damper's published forces, a 2 Hz seat, no second damper",
+          "[preset][seat]") {
+  const Preset seat = FindPreset("seat");
+  const Config c = ApplyPreset(seat, Config{});
+  // the published peak forces on the damper's axis at +-8 mm, 2 Hz (216.61 N at 0 A, 1151.91 N
+  // at 2 A), from the seat-coordinate damper: seat stroke 8 mm / r, force x 1/r
+  const double r = seat.fit.at("linkage_ratio").get<double>();
+  for (const auto& [current_a, published_n] : {std::pair{0.0, 216.61}, std::pair{2.0, 1151.91}}) {
+    seatbench::damper::SynthExcitation sine;
+    sine.amplitude_m = 0.008 / r;
+    sine.frequency_hz = 2.0;
+    sine.duration_s = 2.0;
+    sine.sample_rate_hz = 10000.0;
+    seatbench::damper::SynthVoltage constant;
+    constant.levels_v = {current_a};
+    seatbench::scenarios::Rng rng(1);
+    const auto s = seatbench::damper::SynthesizeRig(c.spec.damper, sine, constant, {},
+                                                    seatbench::damper::RandomSourceOf(rng));
+    double peak = 0.0;
+    for (const double f : s.force_n) peak = std::max(peak, std::abs(f));
+    INFO(current_a << " A: " << peak / r << " N on the damper's axis");
+    CHECK_THAT(peak / r, Catch::Matchers::WithinRel(published_n, 0.05));
+  }
+  // saturating above 1.6 A: within 5 % of the 2 A force
+  CHECK(seat.fit.at("force_at_1_6_a_over_2_a").get<double>() > 0.95);
+  // the 0 A seat's resonance: the air spring and the 60 kg load (the damper adds no stiffness)
+  CHECK(c.spec.plant.m_s_kg == 60.0);
+  CHECK(c.spec.damper.kd0_n_per_m == 0.0);
+  const double f_n = std::sqrt(c.spec.plant.k_s_n_per_m / c.spec.plant.m_s_kg) / (2.0 * M_PI);
+  CHECK(f_n >= 2.0);
+  CHECK(f_n <= 2.1);
+  // no parallel viscous damper but the air spring's own: c_s below 0.1 of critical
+  CHECK(c.spec.plant.c_s_n_s_per_m < 0.1 * 2.0 * std::sqrt(c.spec.plant.k_s_n_per_m * c.spec.plant.m_s_kg));
+  CHECK_FALSE(c.spec.plant_damper.has_value());  // the plant's damper is the model's
+  CHECK(c.spec.damper.eta_per_s > 0.0);          // behind the command lag
+  CHECK(c.origins.at("plant.m_s_kg").provenance == seatbench::plant::Provenance::kPaper);
+}
+
+TEST_CASE("the car-corner damper set stays a preset under a name that says what it is", "[preset][seat]") {
+  const Preset corner = FindPreset("car_corner_seat");
+  CHECK_THAT(corner.doc, Contains("a passenger-car corner"));
+  CHECK(ApplyPreset(corner, Config{}).spec.plant_damper.has_value());
 }

@@ -143,6 +143,16 @@ TEST_CASE("a malformed datagram names the field that is wrong") {
   Encode(Hello{1e-3, 0, 1000}, b);
   CHECK_THAT(ErrorOf(View(b, kHelloBytes)), Catch::Contains("hello datagram 0: field 'samples' is 0"));
   CHECK(ErrorOf(View(b, kHelloBytes + 1)).find("field 'length'") != std::string::npos);
+  // the periods `realtime --period` takes, and no other: a peer never waits on a longer one
+  for (const std::uint32_t period : {0u, 9u, 1'000'001u, 0xFFFFFFFFu}) {
+    Encode(Hello{1e-3, 10, period}, b);
+    CHECK_THAT(ErrorOf(View(b, kHelloBytes)),
+               Catch::Contains("field 'period_us' is " + std::to_string(period) + ", outside 10 ... 1000000"));
+  }
+  for (const std::uint32_t period : {10u, 1'000'000u}) {
+    Encode(Hello{1e-3, 10, period}, b);
+    CHECK(ErrorOf(View(b, kHelloBytes)).empty());
+  }
 }
 
 }  // namespace

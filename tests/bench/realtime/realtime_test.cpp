@@ -14,6 +14,7 @@
 #include <atomic>
 #include <future>
 #include <memory>
+#include <mutex>
 #include <string>
 #include <thread>
 #include <vector>
@@ -313,6 +314,61 @@ TEST_CASE("plant-server stops on a malformed command, naming the field") {
   b[16] = 3;  // drives_damper 3
   REQUIRE(controller.Send({b.data(), n}));
   CHECK_THROWS_WITH(server.sessions.get(), Catch::Contains("command datagram 0: field 'drives_damper' is 3 (0 or 1)"));
+}
+
+TEST_CASE("plant-server ignores a hello that asks for an absurd period, and ends a session when idle or stopped") {
+  const Plant p = MakePlant(0.3);
+  const auto seconds_since = [](std::int64_t t0) { return static_cast<double>(MonotonicNs() - t0) * 1e-9; };
+  auto lines = std::make_shared<std::vector<std::string>>();
+  auto lines_mutex = std::make_shared<std::mutex>();
+  PlantServerOptions so;
+  so.timeout_periods = 1e6;  // with a 1 s period, the longest a command may be waited for (capped at 1000 s)
+  so.idle_timeout_s = 0.3;
+  so.log = [lines, lines_mutex](const std::string& line) {
+    const std::lock_guard lock(*lines_mutex);
+    lines->push_back(line);
+  };
+  link::Buffer b{};
+  link::RxBuffer rx{};
+  {
+    Server server(p, so);
+    link::UdpSocket controller;
+    controller.Bind({"127.0.0.1", 0});
+    controller.SetPeer(link::Endpoint{"127.0.0.1", server.bound});
+    // 2^32 - 1 us (71 minutes) per period: not a session, said and dropped
+    REQUIRE(controller.Send({b.data(), link::Encode(link::Hello{p.spec.sim.dt_ctrl_s, 300, 0xFFFFFFFFu}, b)}));
+    const std::int64_t t0 = MonotonicNs();
+    bool said = false;
+    while (!said && seconds_since(t0) < 5.0) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+      const std::lock_guard lock(*lines_mutex);
+      for (const auto& l : *lines) said = said || l.find("field 'period_us' is 4294967295, outside 10 ... 1000000") != std::string::npos;
+    }
+    CHECK(said);
+    // a session at the longest period: the controller goes silent after the first measurement,
+    // and the idle timeout ends it, not the 1000 s command timeout
+    REQUIRE(controller.Send({b.data(), link::Encode(link::Hello{p.spec.sim.dt_ctrl_s, 300, 1'000'000}, b)}));
+    REQUIRE(controller.Receive(rx, MonotonicNs() + 5'000'000'000));
+    const std::int64_t t1 = MonotonicNs();
+    const std::vector<PlantSession> sessions = server.sessions.get();
+    CHECK(seconds_since(t1) < 3.0);
+    REQUIRE(sessions.size() == 1);
+    CHECK(sessions[0].ended == "nothing from the controller for 0.3 s");
+  }
+  // a signal (the stop flag) ends a session waiting for a command at once
+  so.idle_timeout_s = 3600.0;
+  Server server(p, so);
+  link::UdpSocket controller;
+  controller.Bind({"127.0.0.1", 0});
+  controller.SetPeer(link::Endpoint{"127.0.0.1", server.bound});
+  REQUIRE(controller.Send({b.data(), link::Encode(link::Hello{p.spec.sim.dt_ctrl_s, 300, 1'000'000}, b)}));
+  REQUIRE(controller.Receive(rx, MonotonicNs() + 5'000'000'000));
+  const std::int64_t t2 = MonotonicNs();
+  server.stop = 1;
+  const std::vector<PlantSession> sessions = server.sessions.get();
+  CHECK(seconds_since(t2) < 1.0);
+  REQUIRE(sessions.size() == 1);
+  CHECK(sessions[0].ended == "interrupted");
 }
 
 TEST_CASE("refused real-time privileges are said, once each, and the loop runs at normal priority") {

@@ -7,6 +7,7 @@
 #include <string>
 
 #include "bench/studies/matrix_file.hpp"
+#include "io/format.hpp"
 
 using namespace seatbench::bench;
 using Catch::Matchers::Contains;
@@ -102,7 +103,8 @@ TEST_CASE("headline cells: paired reduction, best mark, ≈ with its cause", "[h
   CHECK_THAT(HeadlineMarkdown(groups), Contains("| smc | [+5.0±") && Contains("## Headline"));
 }
 
-TEST_CASE("headline: blocks with the same parameters share a group, a frontier column shows the gain",
+TEST_CASE("headline: blocks with the same parameters share a group, a frontier column shows the gain over the "
+          "passive seat with its block mean",
           "[headline]") {
   std::vector<RunRecord> records;
   AddLaw(records, "smc", "road_a", 0, 5.0, 0.5, 300.0, 1.0);
@@ -136,21 +138,65 @@ TEST_CASE("headline: blocks with the same parameters share a group, a frontier c
   CHECK(HeadlineCellText(CellOf(groups[0], "smc", 1)) == "-3.0");
   const HeadlineGroup& seat = groups[1];
   CHECK(seat.title == "seat (preset seat) — layer mr");
-  REQUIRE(seat.columns.size() == 1);
+  REQUIRE(seat.columns.size() == 2);  // em1 and the block mean
   CHECK(seat.columns[0].frontier);
   CHECK(seat.columns[0].best_passive == "passive");
+  CHECK(seat.columns[0].seat == "passive");  // 0 V has the least a_w on the one input
+  CHECK(seat.columns[1].block_mean);
   const std::vector<Frontier> frontiers = ComputeFrontiers(records);
   REQUIRE(frontiers.size() == 1);
-  // the cell is the frontier gain: at 2 mm the frontier from (1 mm, 1.2) to (3 mm, 1.0) is
-  // at 1.1 (+ the road's offset), smc at 0.95
-  CHECK_THAT(CellOf(seat, "smc", 0).figure.mean, WithinAbs(frontiers[0].controllers[0].frontier_gain_pct.mean, 1e-12));
-  CHECK_THAT(CellOf(seat, "smc", 0).figure.mean, WithinAbs(100.0 * 0.15 / 1.11, 0.02));
+  // the cell is the a_w reduction against the passive seat (0 V here: smc at 0.95 + d against
+  // 0.90 + d), not the frontier gain (at 2 mm the frontier from (1 mm, 1.2) to (3 mm, 1.0) is at
+  // 1.1 + d: +13.5 %), and the two disagree in sign
+  double expected = 0.0;
+  for (int rep = 0; rep < 3; ++rep) expected += 100.0 * -0.05 / (0.9 + 0.01 * rep) / 3.0;
+  CHECK_THAT(CellOf(seat, "smc", 0).figure.mean, WithinAbs(expected, 1e-9));
+  CHECK_THAT(frontiers[0].controllers[0].frontier_gain_pct.mean, WithinAbs(100.0 * 0.15 / 1.11, 0.02));
+  // one input: the block mean is that input's figure
+  CHECK_THAT(CellOf(seat, "smc", 1).figure.mean, WithinAbs(expected, 1e-9));
+  CHECK(seat.rows.front().score == CellOf(seat, "smc", 0).figure.mean);  // the block mean is not scored twice
   const std::string text = HeadlineText(groups);
   INFO(text);
-  CHECK_THAT(text, Contains("best passive a_w m/s²  0.910 0V"));
+  CHECK_THAT(text, Contains("per-input best passive a_w m/s²") && Contains("0.910 0V"));
+  CHECK_THAT(text, Contains("passive seat a_w m/s² (one setting)") && Contains("0V for all"));
+  CHECK_THAT(text, Contains("change sign between references") && Contains("smc on em1"));
 }
 
-TEST_CASE("the default matrix's headline fits in 40 lines", "[headline]") {
+TEST_CASE("headline: a law run at its own and at tuned gains shows once, tuned, its own block mean in a note, "
+          "impacts above the passive seat's named",
+          "[headline][tune]") {
+  std::vector<RunRecord> records;
+  for (int rep = 0; rep < 3; ++rep) {
+    const double d = 0.01 * rep;
+    for (const auto& [label, a_w] : {std::pair<std::string, double>{"passive", 1.0 + d},
+                                     {"passive@1V", 1.1 + d},
+                                     {"smc", 0.98 + d},
+                                     {"smc@tuned", 0.90 + d},
+                                     {"add", 0.95 + d}}) {
+      // add hits the end stops (3 a run), the others not
+      records.push_back(Run(label, "em1", rep, 0,
+                            {{"seat_a_w_m_per_s2", a_w}, {"stroke_rms_m", 2e-3}, {"damper_force_rms_n", 300.0},
+                             {"voltage_mean_v", 1.0}, {"end_stop_impact_count", label == "add" ? 3.0 : 0.0}}));
+    }
+  }
+  const auto groups = ComputeHeadline(records, Config{}, {{"seat", "preset seat", 60.0, "seat"}});
+  REQUIRE(groups.size() == 1);
+  const HeadlineGroup& g = groups[0];
+  std::vector<std::string> rows;
+  for (const HeadlineRow& r : g.rows) rows.push_back(r.controller);
+  // add has no tuned twin and stays; smc is shown by smc@tuned alone, ranked first
+  CHECK(rows == std::vector<std::string>{"smc@tuned", "add"});
+  double own = 0.0;  // smc's own gains against the passive seat (0 V): 0.98 + d against 1.0 + d
+  for (int rep = 0; rep < 3; ++rep) own += 100.0 * 0.02 / (1.0 + 0.01 * rep) / 3.0;
+  const std::string note = "smc " + seatbench::io::FormatWith("%+.1f", own) + " (tuned +";
+  INFO(HeadlineText(groups));
+  CHECK_THAT(g.notes.back(), Contains("@tuned: gains tuned for this block") && Contains("block mean: " + note));
+  // the stops the passive seat stays off, named with the law that hits them
+  CHECK_THAT(HeadlineText(groups), Contains("end-stop impacts per run, laws at least 0.5 above the passive seat") &&
+                                       Contains("em1 (passive seat 0.0): add 3.0."));
+}
+
+TEST_CASE("the default matrix's headline fits in 45 lines and names its three references", "[headline]") {
   // the default matrix's shape, every run present, without running it: the headline's
   // length depends on the groups, columns, laws and notes only
   Config config;
@@ -177,8 +223,10 @@ TEST_CASE("the default matrix's headline fits in 40 lines", "[headline]") {
   }
   const std::string text = HeadlineText(ComputeHeadline(records, config, HeadlineBlocks(config, m)));
   INFO(text);
-  CHECK(Lines(text) <= 40);
+  CHECK(Lines(text) <= 45);
   CHECK_THAT(text, Contains("paper, paper_hil — layers mr, hil") && Contains("seat (preset seat) — layer mr"));
+  CHECK_THAT(text, Contains("0 V passive a_w") && Contains("passive seat a_w m/s² (one setting)") &&
+                       Contains("per-input best passive a_w") && Contains("block mean"));
 }
 
 TEST_CASE("control-cycle latency per controller: median p50, worst p99 and maximum", "[headline]") {

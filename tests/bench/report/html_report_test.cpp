@@ -123,6 +123,14 @@ TEST_CASE("without gnuplot the report has every section and a note", "[report]")
   CHECK_THAT(r.html, !Contains("<img"));
 }
 
+TEST_CASE("a text reaches a gnuplot script as one string literal, whatever it holds", "[report][gnuplot]") {
+  CHECK(GnuplotQuote("em1, layer mr") == "'em1, layer mr'");
+  CHECK(GnuplotQuote("it's") == "'it''s'");
+  // a line break would end the command and start another (system(...)): a blank instead
+  CHECK(GnuplotQuote("a\nsystem('touch x')\r\tb") == "'a system(''touch x'')  b'");
+  CHECK(GnuplotQuote(std::string("nul\0x", 5)) == "'nul x'");
+}
+
 TEST_CASE("the gnuplot binary can be named by SEATBENCH_GNUPLOT", "[report]") {
   const ScopedEnv env(kGnuplotEnv, kMissingGnuplot);
   CHECK(GnuplotCommand() == kMissingGnuplot);
@@ -186,6 +194,11 @@ TEST_CASE("Markdown subset to HTML", "[report]") {
         "</tbody></table>\n"
         "<ul>\n<li>one</li>\n<li>two</li>\n</ul>\n"
         "<p>text</p>\n");
+  // **strong** spans in text, items and cells; an unpaired ** stays as written
+  CHECK(MarkdownToHtml("a **b** c\n\n- **x** & y\n\n| **h** |\n|---|\n| 2 ** 3 |\n", 0) ==
+        "<p>a <strong>b</strong> c</p>\n<ul>\n<li><strong>x</strong> &amp; y</li>\n</ul>\n"
+        "<table>\n<thead><tr><th><strong>h</strong></th></tr></thead>\n<tbody>\n<tr><td>2 ** 3</td></tr>\n"
+        "</tbody></table>\n");
 }
 
 TEST_CASE("base64 (RFC 4648 test vectors)", "[report]") {
@@ -261,13 +274,13 @@ TEST_CASE("the default matrix's report fits: headline first, at most 2 MB, at mo
   const auto r = RunCli(std::string("run --duration ") + kReportDuration + " --jobs 2 --out " + (dir / "out").string());
   INFO(r.output.substr(r.output.size() > 4000 ? r.output.size() - 4000 : 0));
   REQUIRE(r.exit_code == 0);
-  // the terminal: the headline after the progress, at most 40 lines, then the stages
+  // the terminal: the headline after the progress, at most 45 lines, then the stages
   const auto first = r.output.find("Headline (");
   const auto last = r.output.find("Control cycle (", first);
   REQUIRE(first != std::string::npos);
   REQUIRE(last != std::string::npos);
   CHECK(std::count(r.output.begin() + static_cast<std::ptrdiff_t>(first),
-                   r.output.begin() + static_cast<std::ptrdiff_t>(last), '\n') <= 40);
+                   r.output.begin() + static_cast<std::ptrdiff_t>(last), '\n') <= 45);
   CHECK_THAT(r.output, Contains("report.html: drawing the figures") && Contains("tables: headline"));
 
   const std::filesystem::path html = dir / "out" / "report.html";
@@ -278,7 +291,11 @@ TEST_CASE("the default matrix's report fits: headline first, at most 2 MB, at mo
   REQUIRE(headline != std::string::npos);
   CHECK(headline < page.find("<section id=\"verdict\">"));
   CHECK(headline < page.find("<details"));
-  CHECK_THAT(page, Contains("<h3>seat (preset seat) — layer mr</h3>") && Contains("class=\"best\""));
+  // the terminal's table, reference rows included (the passive seat's voltage depends on the
+  // duration), with the best cells marked
+  CHECK_THAT(page, Contains("<h3>seat (preset seat) — layer mr: a_w reduction % vs the block") &&
+                       Contains("<tr class=\"ref\"><td>passive seat a_w m/s² (one setting)</td>") &&
+                       Contains("V for all</td>") && Contains("class=\"best\""));
   if (GnuplotInstalled()) CHECK(page.find("<figure id=\"overview\">") < page.find("<details"));
 
   // in a real browser, where one is installed

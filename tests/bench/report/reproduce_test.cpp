@@ -11,7 +11,7 @@ using Catch::Matchers::StartsWith;
 
 namespace {
 
-// the paper's five controllers on paper_road with the paper's values (SPEC §9), the RMS of
+// the paper's five controllers on paper_road with the paper's values (docs/model.md §9), the RMS of
 // acceleration and displacement falling in the paper's order; `edit` changes them
 std::vector<RunRecord> PaperRecords(seatbench::controllers::ActuationLayer layer,
                                     const std::function<void(const std::string&, Metrics&)>& edit = {}) {
@@ -87,4 +87,43 @@ TEST_CASE("reproduce tables: Tables 3, 4 and 5 in full for every layer", "[repro
                     Contains("### Table 5: seat displacement"));
   CHECK_THAT(t, Contains("| smc | n/a | n/a | n/a | 0.9000 | 31.0 / 31.0 / 0.0 |"));
   CHECK_THAT(t, Contains("by displacement RMS: holds"));
+}
+
+TEST_CASE("the seat rig's verdict: a relative change within 5 points of the rig or of their simulation",
+          "[reproduce][seat-rig]") {
+  const double rig = RelativeChangePct(1.19, 0.99);  // their FW-RMS on the rig: -16.8 %
+  const double sim = RelativeChangePct(1.07, 1.04);  // in their simulation: -2.8 %
+  CHECK_THAT(rig, Catch::Matchers::WithinAbs(-16.81, 0.01));
+  CHECK_THAT(sim, Catch::Matchers::WithinAbs(-2.80, 0.01));
+  // passive at 1.0 and skyhook at 1 + change/100 on two roads, every figure's metric alike
+  auto records = [](double change_pct) {
+    std::vector<RunRecord> out;
+    for (int rep = 0; rep < 2; ++rep) {
+      for (const char* c : {"passive", "skyhook_onoff"}) {
+        RunRecord r;
+        r.controller = c;
+        r.scenario = kSeatRigScenario;
+        r.repetition = rep;
+        const double v = std::string(c) == "passive" ? 1.0 : 1.0 + change_pct / 100.0;
+        r.metrics = {{"seat_a_w_m_per_s2", v}, {"seat_vdv_m_per_s1_75", v}, {"stroke_rms_m", 1e-3 * v}};
+        out.push_back(r);
+      }
+    }
+    return out;
+  };
+  const auto at = [&](double change_pct) { return ScoreSeatRig(records(change_pct), kSeatRigScenario).front(); };
+  CHECK(at(rig + 4.99).meets_rig);
+  CHECK_FALSE(at(rig + 5.01).meets_rig);
+  CHECK(at(rig - 4.99).meets_rig);
+  CHECK_FALSE(at(rig - 5.01).meets_rig);
+  CHECK(at(sim + 4.99).meets_sim);
+  CHECK_FALSE(at(sim + 5.01).meets_sim);
+  CHECK_FALSE(at(sim + 4.99).meets_rig);
+  // the stroke is compared in mm
+  CHECK_THAT(ScoreSeatRig(records(-10.0), kSeatRigScenario)[2].passive, Catch::Matchers::WithinRel(1.0, 1e-12));
+  const std::string text = SeatRigSection(ScoreSeatRig(records(-5.0), kSeatRigScenario), "test");
+  CHECK_THAT(text, Contains("FW-RMS (Wk-weighted a_w, m/s²): REPRODUCED (simulation): ours -5.0 %"));
+  const std::string both = SeatRigSection(ScoreSeatRig(records(-40.0), kSeatRigScenario), "test");
+  CHECK_THAT(both, Contains("FW-RMS (Wk-weighted a_w, m/s²): NOT REPRODUCED: ours -40.0 %"));
+  CHECK_THROWS_WITH(ScoreSeatRig({}, kSeatRigScenario), Contains("no completed run of passive"));
 }

@@ -1,4 +1,4 @@
-// The emulated HIL bench (SPEC §7.3): with every element off it is the mr layer; with
+// The emulated HIL bench (docs/model.md §7.3): with every element off it is the mr layer; with
 // the default elements it is deterministic for a seed and differs across seeds; the bench
 // damper's command filter (eta_per_s) follows the current lag in closed form.
 #include <catch2/catch.hpp>

@@ -52,16 +52,30 @@ TEST_CASE("the default matrix: the paper's configuration, its HIL bench, and the
   CHECK(seat.preset == "seat");
   CHECK(seat.frontier_points == 11);
   CHECK(seat.repetitions == 5);
-  CHECK(seat.controllers == paper.controllers);
+  // the paper block's laws, and beside each with gains its tuned twin (the preset's tuned section)
+  std::vector<std::string> laws;
+  for (const std::string& c : seat.controllers) {
+    const ControllerLabel label = ParseControllerLabel(c);
+    if (!label.tuned) {
+      laws.push_back(c);
+      continue;
+    }
+    CHECK(c == laws.back() + "@tuned");
+    CHECK_NOTHROW(BlockConfig(config, seat).MakeController(c));
+  }
+  CHECK(laws == paper.controllers);
+  CHECK(seat.controllers.size() == 12 + 10);  // passive and skyhook_backstepping have no tuned twin
   CHECK(seat.scenarios ==
         std::vector<std::string>{"em1", "em3", "em5", "em6", "em8", "iso_C_20", "iso_D_20", "iso_E_20"});
   const Config seat_config = BlockConfig(config, seat);
   CHECK(seat_config.spec.end_stops.enabled);
-  CHECK(seat_config.spec.plant_damper.has_value());
+  // the seat of Feng et al. 2025: 60 kg, its damper (plant = model) behind the command lag
+  CHECK(seat_config.spec.plant.m_s_kg == 60.0);
+  CHECK(seat_config.spec.damper.eta_per_s > 0.0);
   CHECK_FALSE(config.spec.end_stops.enabled);
   CHECK(config.Scenario("iso_C_20").params.at("iso_class") == "C");
-  // 12 laws + 10 passive voltages beyond 0 V, on 8 random inputs × 5 seeds
-  CHECK(CountRuns(config, seat) == std::size_t{22} * 8 * 5);
+  // 12 laws, 10 tuned twins and 10 passive voltages beyond 0 V, on 8 random inputs × 5 seeds
+  CHECK(CountRuns(config, seat) == std::size_t{32} * 8 * 5);
   CHECK(config.spec.sim.duration_s == 50.0);
 }
 
@@ -234,7 +248,13 @@ TEST_CASE("block parameters, presets and frontiers are checked with their path",
   CHECK_THAT(ErrorOf(head + R"("parameters": {"plant": {"m_s_kg": -1}}}]})"),
              Contains("$.blocks[0]") && Contains("m_s_kg"));
   CHECK_THAT(ErrorOf(head + R"("parameters": {"plantt": {}}}]})"), Contains("plantt"));
-  CHECK_THAT(ErrorOf(head + R"("frontier": 0}]})"), Contains("$.blocks[0].frontier"));
+  // 0 is no frontier; 1 and beyond the top are refused with what is allowed
+  CHECK(ErrorOf(head + R"("frontier": 0}]})").empty());
+  for (const char* bad : {"1", "202", "-1", "2.5"}) {
+    INFO("frontier " << bad);
+    CHECK_THAT(ErrorOf(head + R"("frontier": )" + bad + "}]}"),
+               Contains("$.blocks[0].frontier") && Contains("0 (no frontier) or an integer in [2, 201]"));
+  }
   CHECK_THAT(ErrorOf(R"({"blocks": [{"controllers": ["passive@xV"], "scenarios": ["hil_sine"], "layers": ["mr"]}]})"),
              Contains("$.blocks[0].controllers[0]") && Contains("passive@xV"));
   // a frontier of one point, and one scenario under two parameter sets, are refused before any run

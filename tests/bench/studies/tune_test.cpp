@@ -6,6 +6,8 @@
 #include <filesystem>
 #include <string>
 
+#include "bench/engine/preset.hpp"
+#include "bench/report/study_tables.hpp"
 #include "bench/studies/matrix_file.hpp"
 #include "bench/studies/robust.hpp"
 #include "bench/studies/tune.hpp"
@@ -165,6 +167,12 @@ TEST_CASE("tune and robust: bad input exits 2 naming the problem, writes nothing
       {"tune --scenarios moon_road", "moon_road"},
       {"tune --holdout-seeds 1", "--holdout-seeds"},
       {"tune --controllers smc --budget 2 --duration 2 --objective no_metric", "no_metric"},
+      {"tune --preset nosuch", "unknown preset 'nosuch'"},
+      {"run --params " + testing::WriteFile(dir / "t1.json", R"({"tuned": {"smx": {}}})"), "$.tuned.smx"},
+      {"run --params " + testing::WriteFile(dir / "t2.json", R"({"tuned": {"smc": {"c1_per_s2": -1}}})"),
+       "$.tuned.smc.c1_per_s2"},
+      {"run --params " + testing::WriteFile(dir / "t3.json", R"({"tuned": {"passive": {"voltage_v": 1}}})"),
+       "passive has no tuned label"},
       {"robust --controllers no_such_law", "no_such_law"},
       {"robust --distributions " + testing::WriteFile(dir / "d1.json", R"({"plant": {"m_s_kgg": {"relative": 0.1}}})"),
        "$.plant.m_s_kgg"},
@@ -204,6 +212,138 @@ TEST_CASE("tune writes a parameter file that run accepts", "[bench][tune][cli]")
                                                     "--scenarios paper_road --repetitions 1 --duration 2 --out " +
                                                     (dir / "run_preset").string());
   CHECK(preset.exit_code == 0);
+}
+
+TEST_CASE("<law>@tuned runs the parameters' tuned gains beside the law's own, bad tuned sections named",
+          "[bench][tune][config]") {
+  const Config config = ParseConfig(Json::parse(R"({"tuned": {"smc": {"c1_per_s2": 50.0}}})"), Config{},
+                                    {plant::Provenance::kCalibrated, "preset seat"});
+  CHECK(config.ControllerParams("smc@tuned").at("c1_per_s2") == 50.0);
+  CHECK_FALSE(config.ControllerParams("smc").contains("c1_per_s2"));
+  CHECK(config.MakeController("smc@tuned")->Params().at("c1_per_s2").get<double>() == 50.0);
+  CHECK(config.MakeController("smc")->Params().at("c1_per_s2").get<double>() != 50.0);
+  // the tuned gain carries its own label in results; the law's own gain keeps the law's
+  const Json described = DescribeConfig(config, {"smc", "smc@tuned"}, {});
+  CHECK(described["controllers"]["smc@tuned"]["c1_per_s2"]["provenance"] == "Calibrated");
+  CHECK(described["controllers"]["smc@tuned"]["c1_per_s2"]["source"] == "preset seat");
+  CHECK(described["controllers"]["smc"]["c1_per_s2"]["provenance"] != "Calibrated");
+  // a later file's tuned gains go over the earlier ones, gain by gain
+  const Config both = ParseConfig(Json::parse(R"({"tuned": {"smc": {"c2_per_s": 7.0}}})"), config);
+  CHECK(both.ControllerParams("smc@tuned").at("c1_per_s2") == 50.0);
+  CHECK(both.ControllerParams("smc@tuned").at("c2_per_s") == 7.0);
+  // a tuned gain is Calibrated whatever file holds it (this one's origin says Assumed)
+  CHECK(DescribeConfig(both, {"smc@tuned"}, {})["controllers"]["smc@tuned"]["c2_per_s"]["provenance"] == "Calibrated");
+
+  CHECK_THROWS_WITH(config.ControllerParams("add@tuned"), Contains("no tuned gains for add"));
+  CHECK_THROWS_WITH(ParseControllerLabel("passive@tuned"), Contains("passive has no tuned label"));
+  CHECK_THROWS_WITH(ParseControllerLabel("smc@tuned2"), Contains("'smc@tuned2'"));
+  for (const auto& [text, where] :
+       std::vector<std::pair<std::string, std::string>>{{R"({"tuned": {"smx": {}}})", "$.tuned.smx"},
+                                                        {R"({"tuned": {"smc": {"c1_per_s2": -1}}})", "$.tuned.smc.c1_per_s2"},
+                                                        {R"({"tuned": {"smc": {"c9": 1}}})", "$.tuned.smc"},
+                                                        {R"({"tuned": {"passive": {"voltage_v": 1}}})", "$.tuned.passive"},
+                                                        {R"({"tuned": [1]})", "$.tuned"}}) {
+    INFO(text);
+    CHECK_THROWS_WITH(ParseConfig(Json::parse(text)), Contains(where));
+  }
+}
+
+TEST_CASE("the relative objective is the mean ratio to 0 V passive on the same road, impacts penalised",
+          "[bench][tune]") {
+  auto run = [](const std::string& scenario, int rep, double a_w, double impacts) {
+    RunRecord r;
+    r.controller = "law";
+    r.scenario = scenario;
+    r.repetition = rep;
+    r.metrics = {{"seat_a_w_m_per_s2", a_w}, {"stroke_max_abs_m", 0.01}, {"end_stop_impact_count", impacts}};
+    return r;
+  };
+  std::vector<RunRecord> passive{run("a", 0, 1.0, 0), run("a", 1, 2.0, 0), run("b", 0, 4.0, 0)};
+  for (auto& p : passive) p.controller = "passive";
+  const std::vector<RunRecord> law{run("b", 0, 2.0, 0), run("a", 1, 1.0, 0), run("a", 0, 0.9, 0)};
+  TuneObjective o;
+  CHECK_THAT(ObjectiveValue(law, o), Catch::Matchers::WithinRel((2.0 + 1.0 + 0.9) / 3.0, 1e-12));
+  o.relative_to_passive = true;
+  CHECK_THAT(ObjectiveValue(law, o, passive), Catch::Matchers::WithinRel((0.5 + 0.5 + 0.9) / 3.0, 1e-12));
+  // one impact per run on average: × (1 + weight · 1)
+  const std::vector<RunRecord> hitting{run("b", 0, 2.0, 3), run("a", 1, 1.0, 0), run("a", 0, 0.9, 0)};
+  CHECK_THAT(ObjectiveValue(hitting, o, passive),
+             Catch::Matchers::WithinRel((0.5 + 0.5 + 0.9) / 3.0 * (1.0 + o.penalty_weight), 1e-12));
+  CHECK_THROWS_WITH(ObjectiveValue({run("c", 0, 1.0, 0)}, o, passive), Contains("no 0 V passive run on c"));
+}
+
+TEST_CASE("tune on a preset: training roads apart from the matrix's, the preset written back with @tuned gains",
+          "[bench][tune][cli]") {
+  // the default matrix's seat block: the roads tune trains on are none of those it judges
+  Config config;
+  const MatrixDefinition m = DefaultMatrixDefinition(config);
+  const auto seat = std::find_if(m.blocks.begin(), m.blocks.end(), [](const MatrixSpec& b) { return b.preset == "seat"; });
+  REQUIRE(seat != m.blocks.end());
+  TuneSpec spec;
+  spec.scenarios = seat->scenarios;
+  spec.training_seeds = 4;
+  const auto training = RoadSeeds(config, TuneSets(config, spec).first);
+  const auto judged = RoadSeeds(config, {seat->scenarios, controllers::ActuationLayer::kMr, seat->repetitions, config.seed});
+  REQUIRE(training.size() == 4 * seat->scenarios.size());
+  REQUIRE(judged.size() == static_cast<std::size_t>(seat->repetitions) * seat->scenarios.size());
+  for (const auto s : training) CHECK(std::find(judged.begin(), judged.end(), s) == judged.end());
+
+  const fs::path dir = testing::Scratch("tune_preset");
+  const std::string out = (dir / "tune").string();
+  const testing::CliResult r = testing::RunCli(
+      "tune --preset seat --controllers smc,skyhook_backstepping --scenarios em3 --relative --budget 4 --swarm 2 "
+      "--training-seeds 1 --holdout-seeds 2 --duration 3 --jobs 2 --out " + out);
+  INFO(r.output);
+  REQUIRE(r.exit_code == 0);
+  const Preset written = FindPreset(out + "/preset_with_tuned.json");  // parses strictly: every field labelled
+  CHECK(written.name == "seat");
+  CHECK(written.parameters["plant"] == FindPreset("seat").parameters["plant"]);
+  CHECK(written.parameters["tuned"].contains("smc"));
+  CHECK_FALSE(written.parameters["tuned"].contains("skyhook_backstepping"));  // no gains to tune
+  CHECK(written.provenance.at("tuned.smc.c1_per_s2") == plant::Provenance::kCalibrated);
+  const Json& record = written.fit["tuning"]["smc"];
+  CHECK(record["budget_evaluations"] == 4);
+  CHECK(record["relative_to_passive"] == true);
+  CHECK_THAT(record["command"].get<std::string>(), Contains("seatbench tune --preset seat") && Contains("--relative"));
+  const testing::CliResult run = testing::RunCli("run --preset " + out + "/preset_with_tuned.json --controllers "
+                                                 "passive,smc,smc@tuned --scenarios em3 --repetitions 2 --duration 3 "
+                                                 "--out " + (dir / "run").string());
+  INFO(run.output);
+  CHECK(run.exit_code == 0);
+  CHECK_THAT(run.output, Contains("smc@tuned") && Contains("@tuned: gains tuned for this block"));
+  // the same gains as a parameter file under any preset
+  const testing::CliResult params = testing::RunCli("run --preset seat --params " + out + "/tuned_gains.json --controllers "
+                                                    "passive,smc,smc@tuned --scenarios em3 --repetitions 2 --duration 3 "
+                                                    "--out " + (dir / "run_params").string());
+  INFO(params.output);
+  CHECK(params.exit_code == 0);
+  CHECK(ReadJsonFile((dir / "run_params" / "summary.json").string())["parameters"]["controllers"]["smc@tuned"]["c1_per_s2"]["value"] ==
+        written.parameters["tuned"]["smc"]["c1_per_s2"]);
+  const std::string matrix = testing::WriteFile(
+      dir / "m.json", R"({"controllers": ["passive", "smc@tuned"], "scenarios": ["paper_road"], "layers": ["mr"]})");
+  const testing::CliResult missing =
+      testing::RunCli("run --matrix " + matrix + " --duration 3 --out " + (dir / "missing").string());
+  CHECK(missing.exit_code == 2);
+  CHECK_THAT(missing.output, Contains("no tuned gains for smc"));
+  CHECK_FALSE(fs::exists(dir / "missing"));
+}
+
+TEST_CASE("run --tune tunes a law without tuned gains in each frontier block and runs it as <law>@tuned",
+          "[bench][tune][cli]") {
+  const fs::path dir = testing::Scratch("run_tune");
+  const testing::CliResult r = testing::RunCli("run --tune 4 --controllers passive,linear_damper --scenarios em3 "
+                                               "--repetitions 2 --duration 3 --jobs 2 --out " + (dir / "out").string());
+  INFO(r.output);
+  REQUIRE(r.exit_code == 0);
+  CHECK_THAT(r.output, Contains("block seat: tuned linear_damper@tuned (4 evaluations each"));
+  // the seat preset's committed laws were tuned with another budget: said
+  CHECK_THAT(r.output, Contains("committed tuned laws had") && Contains("to compare on equal terms"));
+  CHECK(fs::exists(dir / "out" / "runs" / "em3__linear_damper@tuned__mr__rep1.json"));
+  const Json run = ReadJsonFile((dir / "out" / "runs" / "em3__linear_damper@tuned__mr__rep1.json").string());
+  CHECK(run["parameters"]["controllers"]["linear_damper@tuned"]["c_n_s_per_m"]["provenance"] == "Calibrated");
+  const testing::CliResult bad = testing::RunCli("run --tune 1 --out " + (dir / "bad").string());
+  CHECK(bad.exit_code == 2);
+  CHECK_THAT(bad.output, Contains("--tune"));
 }
 
 }  // namespace

@@ -1,6 +1,6 @@
-// The passive trade-off frontier and the frontier gain (SPEC §12.4) on records with known
+// The passive trade-off frontier and the frontier gain (docs/model.md §12.4) on records with known
 // metrics, and the controller labels that name the passive settings.
-#include "bench/engine/frontier.hpp"
+#include "bench/studies/frontier.hpp"
 
 #include <catch2/catch.hpp>
 #include <cmath>

@@ -1,4 +1,4 @@
-#include "bench/engine/frontier.hpp"
+#include "bench/studies/frontier.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -219,6 +219,56 @@ std::vector<Frontier> ComputeFrontiers(const std::vector<RunRecord>& records) {
       f.controllers.push_back(std::move(c));
     }
     out.push_back(std::move(f));
+  }
+  return out;
+}
+
+namespace {
+
+Json FigureJson(const PairedFigure& f) {
+  auto number = [](double v) { return std::isfinite(v) ? Json(v) : Json(nullptr); };
+  return {{"mean", number(f.mean)}, {"half_width_95", number(f.half_width)}, {"roads", f.n},
+          {"distinguishable", f.distinguishable}};
+}
+
+Json PointJson(const TradeOffPoint& p) {
+  return {{"stroke_rms_m", p.stroke_rms_m}, {"seat_a_w_m_per_s2", p.a_w_m_per_s2}};
+}
+
+Json OperatingPointJson(const OperatingPoint& o) {
+  Json j = PointJson(o.mean);
+  j["controller"] = o.controller;
+  j["seat_vdv_m_per_s1_75"] = o.vdv_m_per_s1_75;
+  j["stroke_max_abs_m"] = o.stroke_peak_m;
+  j["end_stop_impact_count"] = o.impacts;
+  j["seat_seat_pct"] = o.seat_pct;
+  return j;
+}
+
+}  // namespace
+
+Json FrontiersJson(const std::vector<Frontier>& frontiers) {
+  Json out = Json::array();
+  for (const Frontier& f : frontiers) {
+    Json j = {{"scenario", f.scenario}, {"layer", std::string(plant::EnumToString(f.layer))},
+              {"roads", f.roads}, {"best_passive", f.best_passive}, {"curve", Json::array()},
+              {"passive", Json::array()}, {"controllers", Json::array()}};
+    for (const TradeOffPoint& p : f.curve) j["curve"].push_back(PointJson(p));
+    for (const PassiveSetting& s : f.passive) {
+      Json p = OperatingPointJson(s);
+      p["voltage_v"] = s.voltage_v;
+      p["on_frontier"] = s.on_frontier;
+      j["passive"].push_back(p);
+    }
+    for (const ControllerVerdict& c : f.controllers) {
+      Json v = OperatingPointJson(c);
+      v["a_w_reduction_vs_passive_pct"] = FigureJson(c.reduction_vs_passive_pct);
+      v["a_w_reduction_vs_best_passive_pct"] = FigureJson(c.reduction_vs_best_pct);
+      v["frontier_gain_pct"] = FigureJson(c.frontier_gain_pct);
+      v["frontier_gain_clipped"] = c.clipped;
+      j["controllers"].push_back(v);
+    }
+    out.push_back(j);
   }
   return out;
 }

@@ -1,4 +1,4 @@
-// The passive trade-off frontier (SPEC §12.4) on a linear-damper plant against its closed form.
+// The passive trade-off frontier (docs/model.md §12.4) on a linear-damper plant against its closed form.
 //
 // With f_y ≡ 0, m_f ≡ 0, k_d ≡ 0 and c_po(φ) = c0 + c1 φ the MR model is a linear dashpot, so
 // passive at a constant voltage φ is a linear system driven by the paper road's white noise.
@@ -35,7 +35,7 @@
 
 #include "analysis/iso2631.hpp"
 #include "bench/engine/config.hpp"
-#include "bench/engine/frontier.hpp"
+#include "bench/studies/frontier.hpp"
 #include "bench/engine/metrics.hpp"
 #include "bench/engine/scenario_catalog.hpp"
 #include "tests/plant/lyapunov.hpp"

@@ -1,4 +1,4 @@
-#include "bench/results/shard.hpp"
+#include "bench/jobs/shard.hpp"
 
 #include <algorithm>
 #include <filesystem>
@@ -8,7 +8,8 @@
 
 #include "bench/results/atomic_output.hpp"
 #include "bench/report/html_report.hpp"
-#include "bench/results/resume.hpp"
+#include "bench/jobs/job.hpp"
+#include "bench/jobs/resume.hpp"
 #include "bench/results/results_io.hpp"
 #include "bench/engine/scenario_catalog.hpp"
 
@@ -197,6 +198,21 @@ std::vector<HeadlineBlock> ReportBlocks(const Config& settings, const ResultsDoc
 
 std::size_t MergeShardDirs(const std::vector<std::string>& dirs, const std::string& out_dir) {
   namespace fs = std::filesystem;
+  // the merged folder replaces --out whole: it may not be, hold or lie inside a shard
+  const fs::path out = fs::weakly_canonical(fs::absolute(out_dir));
+  const auto inside = [](const fs::path& a, const fs::path& b) {  // a is b or below it
+    return std::mismatch(a.begin(), a.end(), b.begin(), b.end()).second == b.end();
+  };
+  for (const auto& dir : dirs) {
+    const fs::path shard = fs::weakly_canonical(fs::absolute(dir));
+    if (inside(out, shard) || inside(shard, out)) {
+      const char* where = out == shard ? "the shard folder " : inside(out, shard) ? "inside the shard folder "
+                                                                                    : "a folder holding the shard ";
+      throw std::invalid_argument("--out " + out_dir + " is " + where + dir +
+                                  ": writing it would replace the shard's results; choose another --out");
+    }
+  }
+  CheckResultsDirReplaceable(out_dir);
   std::vector<Json> summaries;
   std::vector<std::string> sources;
   std::map<std::string, std::string> files;
@@ -215,8 +231,7 @@ std::size_t MergeShardDirs(const std::vector<std::string>& dirs, const std::stri
     }
   }
   std::vector<int> run_blocks;
-  const Json merged = MergeShardSummaries(summaries, sources, &run_blocks);
-  files["summary.json"] = merged.dump(2) + "\n";
+  Json merged = MergeShardSummaries(summaries, sources, &run_blocks);
   // tables.md and report.html as the unsharded run writes them, from the merged runs (no
   // figures: those need the time series of the runs)
   const ResultsDoc doc = ParseResults(merged, out_dir + "/summary.json");
@@ -225,6 +240,9 @@ std::size_t MergeShardDirs(const std::vector<std::string>& dirs, const std::stri
   const Config settings = ReportSettings(doc.parameters);
   std::vector<RunRecord> records = ReportRecords(doc);
   for (std::size_t i = 0; i < records.size() && i < run_blocks.size(); ++i) records[i].block = run_blocks[i];
+  // the frontiers and passive seats of all the shards' runs (each shard's own hold only its roads)
+  SetDerivedSummaryFields(merged, records);
+  files["summary.json"] = merged.dump(2) + "\n";
   files.merge(MakeMatrixReport(settings, records, {}, title, 1, ReportBlocks(settings, doc, records)).files);
   WriteResultsDir(out_dir, files);
   return merged.at("runs").size();

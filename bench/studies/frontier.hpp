@@ -1,5 +1,5 @@
 #pragma once
-// The passive trade-off frontier and the frontier gain (SPEC §12.4). Per scenario and
+// The passive trade-off frontier and the frontier gain (docs/model.md §12.4). Per scenario and
 // layer (a scenario runs under one set of parameters in a job, MatrixSpec): passive at constant voltages (passive = 0 V, passive@<v>V the others) maps
 // comfort J (seat a_w) against working space W (stroke RMS). The frontier J_f(W) is the
 // piecewise-linear curve through the non-dominated passive points (W ascending, J
@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "bench/engine/config.hpp"
 #include "bench/engine/run_record.hpp"
 
 namespace seatbench::bench {
@@ -78,5 +79,10 @@ std::vector<Frontier> ComputeFrontiers(const std::vector<RunRecord>& records);
 
 // the voltage of a passive label (passive: 0; passive@1.25V: 1.25); false for other laws
 bool PassiveVoltage(const std::string& controller, double* voltage_v);
+
+// summary.json's "frontiers": per frontier its scenario, layer, roads, best passive setting,
+// curve, passive settings and every controller's figures (derived from the runs: a reader
+// recomputes them, they are not read back)
+Json FrontiersJson(const std::vector<Frontier>& frontiers);
 
 }  // namespace seatbench::bench

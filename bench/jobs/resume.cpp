@@ -1,4 +1,4 @@
-#include "bench/results/resume.hpp"
+#include "bench/jobs/resume.hpp"
 
 #include <filesystem>
 #include <set>

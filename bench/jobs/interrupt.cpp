@@ -1,4 +1,4 @@
-#include "bench/cli/interrupt.hpp"
+#include "bench/jobs/interrupt.hpp"
 
 #include <csignal>
 

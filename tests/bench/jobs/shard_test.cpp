@@ -11,7 +11,8 @@
 #include "bench/report/html_report.hpp"
 #include "bench/studies/matrix_file.hpp"
 #include "bench/results/results_io.hpp"
-#include "bench/results/shard.hpp"
+#include "bench/jobs/job.hpp"
+#include "bench/jobs/shard.hpp"
 
 using namespace seatbench;
 using namespace seatbench::bench;
@@ -118,5 +119,47 @@ TEST_CASE("three shards merged equal the unsharded run exactly", "[shard][determ
     CHECK_THROWS_AS(MergeShardDirs({dirs[0], dirs[1]}, (tmp / "bad").string()), std::invalid_argument);
     CHECK_THROWS_AS(MergeShardDirs({dirs[0], dirs[0], dirs[1]}, (tmp / "bad").string()), std::invalid_argument);
   }
+  std::filesystem::remove_all(tmp);
+}
+
+TEST_CASE("merged shards carry the frontiers and passive seats of all their roads", "[shard][frontier]") {
+  const Config config = ShortConfig();
+  MatrixDefinition matrix;
+  matrix.name = "shard_frontier";
+  MatrixSpec seat;
+  seat.controllers = {"passive", "skyhook_continuous"};
+  seat.scenarios = {"paper_road"};
+  seat.layers = {controllers::ActuationLayer::kMr};
+  seat.repetitions = 4;  // two roads per shard
+  seat.frontier_points = 3;
+  matrix.block_names = {"seat"};
+  matrix.blocks = {seat};
+  const auto all = RunMatrixDefinition(config, matrix, false, 2);
+  const auto order = MatrixControllerOrder(matrix);
+  const Json parameters = DescribeConfig(config, order, Flatten(matrix).scenarios);
+  const Json unsharded = Json::parse(MatrixSummaryJson(parameters, all).dump());
+  REQUIRE(unsharded.contains("frontiers"));
+  REQUIRE(unsharded.contains("passive_seats"));
+
+  const auto tmp = std::filesystem::temp_directory_path() /
+                   ("seatbench_shard_frontier_" + std::to_string(::getpid()));
+  std::filesystem::remove_all(tmp);
+  std::vector<std::string> dirs;
+  for (int k : {0, 1}) {
+    MatrixDefinition m = matrix;
+    ApplyShard(m, {k, 2});
+    const auto records = RunMatrixDefinition(config, m, false, 1);
+    Json summary = Json::parse(MatrixSummaryJson(parameters, records).dump());
+    // each shard's own frontier holds its two roads only
+    CHECK(summary["frontiers"] != unsharded["frontiers"]);
+    summary["shard"] = ShardJson(config, m, {k, 2}, records);
+    dirs.push_back((tmp / ("shard" + std::to_string(k))).string());
+    WriteResultsDir(dirs.back(), {{"summary.json", summary.dump(2) + "\n"}});
+  }
+  const std::string out = (tmp / "merged").string();
+  MergeShardDirs(dirs, out);
+  const Json merged = Json::parse(ReadTextFile(out + "/summary.json"));
+  CHECK(merged["frontiers"] == unsharded["frontiers"]);
+  CHECK(merged["passive_seats"] == unsharded["passive_seats"]);
   std::filesystem::remove_all(tmp);
 }

@@ -119,7 +119,8 @@ TEST_CASE("SIGINT keeps the completed runs, and --resume finishes the job as if 
     CHECK_THAT(none.output, Contains("nowhere") && Contains("no such folder"));
     const CliResult not_results = RunCli("run --matrix " + matrix + " --resume " + dir.string());
     CHECK(not_results.exit_code == 2);
-    CHECK_THAT(not_results.output, Contains("no summary.json"));
+    // a folder of the user's is not seatbench's to resume (nor to write)
+    CHECK_THAT(not_results.output, Contains(dir.string()) && Contains("seatbench did not write"));
 
     // a fresh interrupted folder, then resumed by other jobs
     const std::string again = (dir / "again").string();

@@ -1,0 +1,101 @@
+#pragma once
+// A job's configuration and its results folder, for every command and the Python module:
+// the settings a job applies over the embedded defaults, the progress it prints, the
+// parameters block its results carry, and the folder it writes (summary, a JSON per run,
+// series, CSV tables). The orchestration layer: it calls the studies, the store and the
+// report, and the command line calls it.
+#include <cstdint>
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "bench/engine/config.hpp"
+#include "bench/studies/matrix.hpp"
+#include "bench/studies/matrix_file.hpp"
+
+namespace seatbench::bench {
+
+// options shared by the jobs that run a matrix (run, reproduce)
+struct JobOptions {
+  std::string preset;  // embedded preset name or preset file, applied before params_file
+  std::string params_file;
+  std::string out_dir;
+  std::optional<std::uint64_t> seed;  // else the configured seed
+  double duration_s = 0.0;            // 0: the configured duration
+  bool save_series = false;
+  double series_rate_hz = 0.0;  // --series-rate: the rate of the saved series (0: the control rate)
+  std::optional<int> repetitions;     // else the matrix's
+  int jobs = 1;                       // runs in parallel (set to the core count by AddJobOptions)
+  Json shard;                         // run --shard: written to summary.json as "shard"
+  std::vector<std::string> controller_order;  // else the records' order (shards: the matrix's)
+};
+
+// what a job sets over the embedded defaults, in this order: an embedded preset (name or file),
+// the parameters (a --params file, or the same JSON as `params`, labelled `params_source`), the
+// seed, and the duration (`duration_name` prefixes its errors; `duration_source` is its origin).
+// Shared by `run`'s options and the Python module's arguments.
+struct JobSettings {
+  std::string preset;
+  std::string params_file;
+  const Json* params = nullptr;
+  std::string params_source;
+  std::optional<std::uint64_t> seed;
+  double duration_s = 0.0;  // 0 (or NaN): the configured duration
+  std::string duration_name = "--duration";
+  std::string duration_source = "command line --duration";
+};
+Config ApplyJobSettings(Config base, const JobSettings& s);
+
+// `base` with the preset, the parameter file (if any) and the command-line overrides applied
+Config LoadJobConfig(const JobOptions& o, Config base = {});
+
+// "ideal_active,mr" → layers; throws naming an unknown layer
+std::vector<controllers::ActuationLayer> ParseLayers(const std::vector<std::string>& names);
+
+// one line per finished run on stderr, with elapsed time and an estimate of the rest
+ProgressFn StderrProgress();
+
+// the summary's fields derived from all its runs: "frontiers" and "passive_seats" (absent when
+// the runs have none), set or replaced
+void SetDerivedSummaryFields(Json& summary, const std::vector<RunRecord>& records);
+
+// the summary of a matrix job: SummaryJson (the runs), the passive frontiers and the passive
+// seats derived from them (docs/model.md §12.4, §12.6) and the blocks in `blocks` that set
+// parameters of their own
+Json MatrixSummaryJson(const Json& parameters, const std::vector<RunRecord>& records,
+                       const std::vector<MatrixSpec>& blocks = {});
+
+// the blocks that set parameters of their own (MatrixSpec::HasOwnParameters): each one's
+// resolved parameters (DescribeConfig over its controllers and scenarios), by block index
+std::map<int, Json> OwnBlockParameters(const Config& job, const std::vector<MatrixSpec>& blocks,
+                                       const std::vector<RunRecord>& records);
+
+// the results' parameters block: DescribeConfig over the job's controllers and scenarios
+Json JobParameters(const JobOptions& o, const Config& config, const MatrixSpec& matrix,
+                   const std::vector<RunRecord>& records);
+
+// writes the results folder (summary, one JSON per run, optional series, `extra` files)
+// and returns the number of diverged runs; missing runs (an interrupted job) are listed
+// in the summary only. The runs of a block in `blocks` that sets its own parameters are
+// described with them (and the summary lists those blocks under "blocks").
+int WriteJob(const JobOptions& o, const Config& config, const MatrixSpec& matrix,
+             const std::vector<RunRecord>& records, const std::map<std::string, std::string>& extra,
+             const std::vector<MatrixSpec>& blocks = {});
+
+// `seatbench list WHAT` with the job's preset and parameter file applied: prints the listing,
+// returns 0
+int RunListJob(const std::string& what, const JobOptions& job);
+
+// options shared by the studies over one configuration (tune, robust): --params, --matrix
+// (scenario definitions), --layer, --duration (default 20 s), --seed, --jobs, --out
+struct StudyOptions {
+  JobOptions job;
+  std::string matrix_file;
+  std::string layer = "mr";
+};
+// the default matrix's (or the --matrix file's) scenario definitions, then the parameter
+// file and the command-line overrides
+Config LoadStudyConfig(const StudyOptions& o);
+
+}  // namespace seatbench::bench

@@ -1,0 +1,37 @@
+#pragma once
+// The matrix jobs of `seatbench run` and `seatbench reproduce`, whole: the matrix and the
+// selection of its runs, an interrupted job resumed, a shard, the runs, the headline on
+// stdout, the report and the results folder.
+#include <string>
+#include <vector>
+
+#include "bench/jobs/job.hpp"
+
+namespace seatbench::bench {
+
+// which runs of a matrix a job keeps: --controllers (a registered law the matrix does not run
+// joins every block), --add-controllers (to every block), --scenarios, --layers (replace)
+struct MatrixSelection {
+  std::vector<std::string> controllers, add_controllers, scenarios, layers;
+};
+// applies the selection (and `repetitions`, when given) to `m`; throws naming an unknown name
+void SelectRuns(MatrixDefinition& m, const MatrixSelection& s, std::optional<int> repetitions = {});
+
+struct MatrixJobRequest {
+  JobOptions job;
+  std::string matrix_file;  // empty: the embedded default matrix
+  MatrixSelection selection;
+  std::string shard;       // "K/N", empty: the whole matrix
+  std::string resume_dir;  // an interrupted job's folder to finish
+  int tune_budget = 0;     // run --tune: tune the untuned laws of each frontier block first (0: no)
+};
+// runs the job; returns the exit status (0, 1 when a run diverged, 128 + signal when
+// interrupted); throws std::invalid_argument on unusable input before any run
+int RunMatrixJob(MatrixJobRequest r);
+
+// `seatbench reproduce`: the paper's five laws on the paper road under three layers, the
+// verdict and Tables 3–5 beside the paper's; `with_presets`: the same roads under every
+// embedded preset for the closest one
+int RunReproduceJob(const JobOptions& job, bool with_presets);
+
+}  // namespace seatbench::bench

@@ -1,0 +1,124 @@
+#include "bench/regression/regression_jobs.hpp"
+
+#include <filesystem>
+#include <iostream>
+
+#include "bench/engine/build_info.hpp"
+#include "bench/jobs/job.hpp"
+#include "bench/regression/baseline.hpp"
+#include "bench/results/atomic_output.hpp"
+
+namespace seatbench::bench {
+
+namespace {
+
+// runs the baseline jobs; a diverged run makes the results unusable as a baseline
+BaselineRun RunJobsOrThrow(bool quiet, int jobs) {
+  BaselineRun run = RunBaseline(quiet ? ProgressFn{} : StderrProgress(), jobs);
+  if (run.diverged > 0) {
+    std::cerr << run.diverged << " run(s) diverged; their messages:\n";
+    for (const auto& [job, doc] : run.results) {
+      for (const auto& r : doc.runs) {
+        if (r.status != "ok") std::cerr << "  " << job << ": " << r.key.Label() << ": " << r.message << "\n";
+      }
+    }
+  }
+  return run;
+}
+
+// the repository's baseline when run from another folder
+std::string BaselineDir(const std::string& dir) {
+  return dir == kDefaultBaselineDir ? RepositoryPath(dir) : dir;
+}
+
+}  // namespace
+
+std::string RepositoryPath(const std::string& relative) {
+  std::error_code ec;
+  if (std::filesystem::exists(relative, ec)) return relative;
+  const std::filesystem::path in_repository = std::filesystem::path(kSourceDir) / relative;
+  return std::filesystem::exists(in_repository, ec) ? in_repository.string() : relative;
+}
+
+Tolerances LoadComparisonTolerances(const ComparisonOptions& o) {
+  if (o.exact) return ExactTolerances();
+  return LoadTolerancesFile(o.tolerances_file == kDefaultTolerancesFile ? RepositoryPath(o.tolerances_file)
+                                                                        : o.tolerances_file);
+}
+
+int ReportComparison(const Comparison& c, const ComparisonOptions& o) {
+  if (o.json) {
+    std::cout << ComparisonJson(c).dump(2) << "\n";
+  } else {
+    std::cout << ComparisonText(c, o.all);
+  }
+  if (!o.markdown_file.empty()) {
+    WriteFileAtomic(o.markdown_file, ComparisonMarkdown(c));
+  }
+  return c.Regressed() ? 1 : 0;
+}
+
+int RunCompareJob(const std::string& baseline_path, const std::string& current_path,
+                  const ComparisonOptions& options, const std::string& html_file) {
+  // where the pages go, before anything is read
+  for (const std::string* file : {&html_file, &options.markdown_file}) {
+    if (!file->empty()) CheckOutputFile(*file);
+  }
+  // the folders first: a missing one is the likelier mistake
+  const ResultSet baseline = LoadResultSet(baseline_path);
+  const ResultSet current = LoadResultSet(current_path);
+  const Tolerances tolerances = LoadComparisonTolerances(options);
+  const Comparison c = Compare(baseline, current, tolerances);
+  if (!html_file.empty()) WriteFileAtomic(html_file, ComparisonHtml(baseline, current, c));
+  return ReportComparison(c, options);
+}
+
+int RunBaselineJob(const std::string& out_dir, bool quiet, int jobs) {
+  // where the results go, before the jobs run
+  CheckResultsDirReplaceable(out_dir);
+  const BaselineRun r = RunJobsOrThrow(quiet, jobs);
+  WriteResultsDir(out_dir, r.files);
+  std::cerr << "wrote " << out_dir << "\n";
+  return r.diverged > 0 ? 1 : 0;
+}
+
+int UpdateBaselineJob(std::string baseline_dir, const ComparisonOptions& options, bool quiet, int jobs) {
+  baseline_dir = BaselineDir(baseline_dir);
+  CheckResultsDirReplaceable(baseline_dir);
+  if (!options.markdown_file.empty()) CheckOutputFile(options.markdown_file);
+  const Tolerances tolerances = LoadComparisonTolerances(options);
+  const BaselineRun r = RunJobsOrThrow(quiet, jobs);
+  if (r.diverged > 0) {
+    std::cerr << "baseline not written: a baseline must not contain diverged runs\n";
+    return 1;
+  }
+  std::error_code ec;
+  if (std::filesystem::exists(baseline_dir, ec) && !std::filesystem::is_empty(baseline_dir, ec)) {
+    const Comparison changes = Compare(LoadResultSet(baseline_dir), r.results, tolerances);
+    std::cout << "changes against the previous baseline:\n\n" << ComparisonText(changes);
+  } else {
+    std::cout << "no previous baseline at " << baseline_dir << "\n";
+  }
+  WriteResultsDir(baseline_dir, r.files);
+  std::cerr << "wrote " << baseline_dir << "; review the changes and commit it\n";
+  return 0;
+}
+
+int CheckBaselineJob(std::string baseline_dir, const std::string& out_dir, const ComparisonOptions& options, bool quiet,
+                     int jobs) {
+  baseline_dir = BaselineDir(baseline_dir);
+  if (!out_dir.empty()) CheckResultsDirReplaceable(out_dir);
+  if (!options.markdown_file.empty()) CheckOutputFile(options.markdown_file);
+  const Tolerances tolerances = LoadComparisonTolerances(options);
+  const ResultSet baseline = LoadResultSet(baseline_dir);
+  const BaselineRun r = RunJobsOrThrow(quiet, jobs);
+  if (!out_dir.empty()) WriteResultsDir(out_dir, r.files);
+  const int status = ReportComparison(Compare(baseline, r.results, tolerances), options);
+  if (status != 0 && !options.json) {
+    std::cout << "\nIf the change is intended: seatbench baseline update, review, commit "
+              << baseline_dir << ".\n";
+  }
+  return status;
+}
+
+}  // namespace seatbench::bench

@@ -1,0 +1,69 @@
+#pragma once
+// `seatbench identify` computed: rig files read (and a tail held out), every chosen damper
+// model fitted (each registry entry's fit, bench/engine/damper_model.hpp), each fit's force on
+// every file, and the fits ranked (damper/model_selection.hpp). Rendering (identify.json, report.md, the loop figure) is the report's
+// (bench/report/identify_report.hpp); writing the folder is the job's.
+#include <cstdint>
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "bench/engine/damper_model.hpp"
+#include "damper/model_selection.hpp"
+#include "damper/rig_data.hpp"
+
+namespace seatbench::bench {
+
+struct IdentifyRequest {
+  std::vector<std::string> data_files;
+  std::vector<std::string> holdout_files;
+  double holdout_fraction = 0.0;  // of each data file's end, held out (0: none)
+  damper::RigCsvOptions csv;
+  damper::IdentifyOptions options;
+  std::string model = "tanh";  // a model of the damper registry, or "all"
+  std::uint64_t seed = 1;      // each model's stream: DeriveSeed(seed, "identify", its index)
+};
+
+// the registry entries `model` names ("all": every one), in their fit order; throws naming the
+// models when it is none of them
+std::vector<const DamperModelEntry*> ChosenModels(const std::string& model);
+
+// one file and every fit's force on it
+struct EvaluatedFile {
+  const damper::RigSeries* series = nullptr;
+  std::string set;  // "fitted" or "held_out"
+  std::vector<damper::FitQuality> quality;  // per fit
+  std::vector<std::vector<double>> forces;  // per fit, at every sample
+};
+
+struct IdentifyStudy {
+  IdentifyStudy() = default;
+  IdentifyStudy(const IdentifyStudy&) = delete;  // `evaluated` points into fitted and held_out
+  IdentifyStudy(IdentifyStudy&&) = default;
+  IdentifyStudy& operator=(const IdentifyStudy&) = delete;
+  IdentifyStudy& operator=(IdentifyStudy&&) = default;
+  ~IdentifyStudy() = default;
+
+  std::vector<damper::RigSeries> fitted, held_out;
+  std::optional<damper::IdentificationResult> tanh;  // when tanh was fitted
+  std::vector<damper::ModelFit> fits;                // in the chosen models' order
+  std::vector<EvaluatedFile> evaluated;              // the fitted files, then the held-out ones
+  std::vector<damper::RankedFit> ranking;            // best first
+  bool by_held_out() const { return !held_out.empty(); }
+  const damper::ModelFit& chosen() const { return fits[ranking.front().model]; }
+  bool usable() const { return chosen().validation_error.empty(); }
+};
+
+// one line per held channel of a file: what, where, and what --exclude-clipped does
+std::vector<std::string> HeldRunLines(const damper::RigSeries& s, bool excluded);
+
+using IdentifyLogFn = std::function<void(const std::string& line)>;
+
+// reads the files (`say` gets one line per file read and a "warning: " line per held channel),
+// fits every chosen model (each spreads its swarm over options.map), evaluates and ranks;
+// throws std::invalid_argument on unusable input
+IdentifyStudy RunIdentify(const IdentifyRequest& request, const IdentifyLogFn& say = {},
+                          const damper::IdentifyProgressFn& progress = {});
+
+}  // namespace seatbench::bench
