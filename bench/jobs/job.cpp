@@ -3,6 +3,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <iostream>
 
 #include "bench/engine/parallel.hpp"
@@ -12,8 +13,11 @@
 #include "bench/results/results_io.hpp"
 #include "bench/studies/frontier.hpp"
 #include "bench/studies/passive_seat.hpp"
+#include "io/format.hpp"
 
 namespace seatbench::bench {
+
+namespace fs = std::filesystem;
 
 namespace sc = controllers;
 
@@ -95,22 +99,75 @@ Json JobParameters(const JobOptions& o, const Config& config, const MatrixSpec& 
   return DescribeConfig(config, controllers, matrix.scenarios);
 }
 
+namespace {
+
+Json JobSummary(const Json& parameters, const JobOptions& o, const std::vector<RunRecord>& records,
+                const std::vector<MatrixSpec>& blocks) {
+  Json summary = MatrixSummaryJson(parameters, records, blocks);
+  if (!o.shard.is_null()) summary["shard"] = o.shard;
+  return summary;
+}
+
+}  // namespace
+
+std::size_t SeriesEvery(const JobOptions& o, const Config& config) {
+  // checked against the control rate by LoadJobConfig
+  const double control_hz = 1.0 / config.spec.sim.dt_ctrl_s;
+  return static_cast<std::size_t>(o.series_rate_hz > 0.0 ? std::max(1.0, std::round(control_hz / o.series_rate_hz))
+                                                         : 1.0);
+}
+
+void WriteJobStart(const JobOptions& o, const Config& config, const MatrixSpec& matrix,
+                   const std::vector<RunRecord>& plan, const std::vector<MatrixSpec>& blocks) {
+  const Json summary = JobSummary(JobParameters(o, config, matrix, plan), o, plan, blocks);
+  WriteResultsDir(o.out_dir, {{"summary.json", summary.dump(2) + "\n"}});
+}
+
+ProgressFn JournalRuns(RunJournal& journal, const JobOptions& o, const Config& config, ProgressFn next) {
+  const std::size_t every = SeriesEvery(o, config);
+  return [&journal, o, every, next = std::move(next)](std::size_t done, std::size_t total, const RunRecord& r) {
+    // the series first: a record in the journal is a run whose files are all there
+    if (o.save_series && r.series.size() > 0) {
+      WriteFileAtomic((std::filesystem::path(o.out_dir) / "series" / (RunFileStem(r) + ".csv")).string(),
+                      SeriesCsv(r.series, every));
+    }
+    journal.Append(RunEntryJson(r));
+    if (next) next(done, total, r);
+  };
+}
+
+std::string DiskFullAdvice(const std::string& dir, std::size_t runs) {
+  const JournalContents journal = ReadJournal(dir);
+  std::error_code ec;
+  const double journal_mb = static_cast<double>(journal.intact_bytes) / 1e6;
+  // a finished folder holds about kFolderPerJournalByte bytes per byte of journal (measured on
+  // the default job: run JSONs, CSV tables, summary), and the report
+  constexpr double kFolderPerJournalByte = 6.0, kReportMb = 2.0;
+  const double per_run_mb = journal.runs.empty() ? 0.005 : journal_mb / static_cast<double>(journal.runs.size());
+  const double rest_mb = per_run_mb * static_cast<double>(runs - std::min(runs, journal.runs.size()));
+  const double final_mb = per_run_mb * static_cast<double>(runs) * kFolderPerJournalByte + kReportMb;
+  const fs::space_info space = fs::space(fs::absolute(dir).parent_path(), ec);
+  const double free_mb = ec ? std::nan("") : static_cast<double>(space.available) / 1e6;
+  return dir + " keeps the " + std::to_string(journal.runs.size()) + " of " + std::to_string(runs) +
+         " runs that completed. " + (std::isnan(free_mb) ? std::string("The free space is unknown") :
+                                     io::FormatNumber(free_mb, 3) + " MB are free there") +
+         "; the rest of the job needs about " + io::FormatNumber(rest_mb + final_mb, 3) + " MB (" +
+         io::FormatNumber(rest_mb, 3) + " MB of run records, and the final results folder of about " +
+         io::FormatNumber(final_mb, 3) + " MB, written beside it before it is replaced). Free the space and finish "
+         "the job with the same command and --resume " + dir;
+}
+
 int WriteJob(const JobOptions& o, const Config& config, const MatrixSpec& matrix,
              const std::vector<RunRecord>& records, const std::map<std::string, std::string>& extra,
              const std::vector<MatrixSpec>& blocks) {
   const Json parameters = JobParameters(o, config, matrix, records);
   std::map<std::string, std::string> files = extra;
-  Json summary = MatrixSummaryJson(parameters, records, blocks);
-  if (!o.shard.is_null()) summary["shard"] = o.shard;
+  files["summary.json"] = JobSummary(parameters, o, records, blocks).dump(2) + "\n";
   // blocks with parameters of their own: their runs are described with them
   const std::map<int, Json> own = OwnBlockParameters(config, blocks, records);
-  files["summary.json"] = summary.dump(2) + "\n";
   files["metrics.csv"] = MetricsCsv(records);
   files["runs.csv"] = RunsCsv(records);
-  // the saved series' decimation (checked against the control rate by LoadJobConfig)
-  const double control_hz = 1.0 / config.spec.sim.dt_ctrl_s;
-  const auto every = static_cast<std::size_t>(
-      o.series_rate_hz > 0.0 ? std::max(1.0, std::round(control_hz / o.series_rate_hz)) : 1.0);
+  const std::size_t every = SeriesEvery(o, config);
   // one JSON (and CSV) per run, formatted on o.jobs threads
   std::vector<std::string> run_json(records.size()), series_csv(records.size());
   ParallelFor(records.size(), o.jobs, [&](std::size_t i) {

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "bench/engine/config.hpp"
+#include "bench/results/run_journal.hpp"
 #include "bench/studies/matrix.hpp"
 #include "bench/studies/matrix_file.hpp"
 
@@ -74,6 +75,23 @@ std::map<int, Json> OwnBlockParameters(const Config& job, const std::vector<Matr
 // the results' parameters block: DescribeConfig over the job's controllers and scenarios
 Json JobParameters(const JobOptions& o, const Config& config, const MatrixSpec& matrix,
                    const std::vector<RunRecord>& records);
+
+// the saved series' decimation: every how many control periods a row is written (--series-rate)
+std::size_t SeriesEvery(const JobOptions& o, const Config& config);
+
+// the job's identity, before its first run: the results folder o.out_dir holding only
+// summary.json ("complete": false, every run of `plan` missing), which `--resume` can finish
+void WriteJobStart(const JobOptions& o, const Config& config, const MatrixSpec& matrix,
+                   const std::vector<RunRecord>& plan, const std::vector<MatrixSpec>& blocks = {});
+
+// `next` after each completed run is made durable in o.out_dir: its series file (with
+// --save-series), then its record in `journal`. Throws what RunJournal::Append throws.
+ProgressFn JournalRuns(RunJournal& journal, const JobOptions& o, const Config& config, ProgressFn next);
+
+// what to do when a job of `runs` runs stopped on a full disk writing `dir`: the runs kept,
+// the free space there and the space the rest of the job needs (estimated from its journal),
+// and the --resume that finishes it
+std::string DiskFullAdvice(const std::string& dir, std::size_t runs);
 
 // writes the results folder (summary, one JSON per run, optional series, `extra` files)
 // and returns the number of diverged runs; missing runs (an interrupted job) are listed

@@ -7,6 +7,8 @@
 #include "bench/jobs/interrupt.hpp"
 #include "bench/jobs/resume.hpp"
 #include "bench/jobs/shard.hpp"
+#include "bench/results/atomic_output.hpp"
+#include "bench/results/folder_lock.hpp"
 #include "bench/report/html_report.hpp"
 #include "bench/report/tables.hpp"
 #include "bench/studies/tune.hpp"
@@ -40,41 +42,62 @@ int RunMatrixJob(MatrixJobRequest r) {
     ApplyShard(matrix, *shard);
     r.job.controller_order = MatrixControllerOrder(matrix);
   }
-  InterruptedJob resumed;
-  if (!r.resume_dir.empty()) {
-    // the job's runs without running any: every run missing
+  // one writer per folder, from here to the end
+  std::string took_over;
+  const FolderLock lock(r.job.out_dir, ProcessCommandLine(), &took_over);
+  if (!took_over.empty()) std::cerr << took_over << "\n";
+  // the job's runs without running any: every run missing
+  JobIdentity job;
+  {
     const std::atomic<int> stopped{1};
     RunControl none;
     none.stop = &stopped;
-    JobIdentity job;
     job.plan = RunMatrixDefinition(config, matrix, false, 1, {}, none);
-    job.save_series = r.job.save_series;
+  }
+  job.save_series = r.job.save_series;
+  if (shard) job.shard = ShardJson(config, matrix, *shard, job.plan);
+  InterruptedJob resumed;
+  if (!r.resume_dir.empty()) {
     job.parameters = JobParameters(r.job, config, Flatten(matrix), job.plan);
-    if (shard) job.shard = ShardJson(config, matrix, *shard, job.plan);
     resumed = LoadInterruptedJob(r.resume_dir, job);
+    for (const std::string& note : resumed.notes) std::cerr << "--resume: " << note << "\n";
+  } else {
+    // the job's identity first: a folder that `--resume` can finish whenever the job stops
+    JobOptions start = r.job;
+    start.shard = job.shard;
+    WriteJobStart(start, config, Flatten(matrix), job.plan, matrix.blocks);
   }
-  const std::atomic<int>& signal = InstallInterruptHandler();
+  std::vector<RunRecord> records;
   std::vector<RunPlot> plots;
-  RunControl control;
-  control.stop = &signal;
-  control.done = &resumed.done;
-  const auto records = RunMatrixDefinition(config, matrix, r.job.save_series, r.job.jobs,
-                                           CollectRunPlots(config, plots, StderrProgress()), control);
-  if (shard) r.job.shard = ShardJson(config, matrix, *shard, records);
-  const auto missing = std::count_if(records.begin(), records.end(), [](const RunRecord& x) { return x.missing; });
-  if (missing > 0) {
-    WriteJob(r.job, config, Flatten(matrix), records, resumed.series_files, matrix.blocks);
-    std::cerr << "interrupted (signal " << signal.load() << "): " << missing << " of " << records.size()
-              << " runs not run; finish them with the same command and --resume " << r.job.out_dir << "\n";
-    return 128 + signal.load();
+  const std::atomic<int>& signal = InstallInterruptHandler();
+  try {
+    RunJournal journal(r.job.out_dir, resumed.journal_bytes);
+    RunControl control;
+    control.stop = &signal;
+    control.done = &resumed.done;
+    records = RunMatrixDefinition(config, matrix, r.job.save_series, r.job.jobs,
+                                  JournalRuns(journal, r.job, config, CollectRunPlots(config, plots, StderrProgress())),
+                                  control);
+    if (shard) r.job.shard = ShardJson(config, matrix, *shard, records);
+    const auto missing = std::count_if(records.begin(), records.end(), [](const RunRecord& x) { return x.missing; });
+    if (missing > 0) {
+      WriteJob(r.job, config, Flatten(matrix), records, resumed.series_files, matrix.blocks);
+      std::cerr << "interrupted (signal " << signal.load() << "): " << missing << " of " << records.size()
+                << " runs not run; finish them with the same command and --resume " << r.job.out_dir << "\n";
+      return 128 + signal.load();
+    }
+    journal.Sync();
+    MatrixReport report =
+        MakeMatrixReport(config, records, plots, "seatbench run: " + matrix.name, r.job.jobs,
+                         HeadlineBlocks(config, matrix), &std::cerr);
+    std::cout << report.text;
+    std::map<std::string, std::string> files = resumed.series_files;
+    files.merge(report.files);
+    return WriteJob(r.job, config, Flatten(matrix), records, files, matrix.blocks) > 0 ? 1 : 0;
+  } catch (const DiskFullError& e) {
+    std::cerr << "error: " << e.what() << "\n" << DiskFullAdvice(r.job.out_dir, job.plan.size()) << "\n";
+    return 1;
   }
-  MatrixReport report =
-      MakeMatrixReport(config, records, plots, "seatbench run: " + matrix.name, r.job.jobs,
-                       HeadlineBlocks(config, matrix), &std::cerr);
-  std::cout << report.text;
-  std::map<std::string, std::string> files = resumed.series_files;
-  files.merge(report.files);
-  return WriteJob(r.job, config, Flatten(matrix), records, files, matrix.blocks) > 0 ? 1 : 0;
 }
 
 int RunReproduceJob(const JobOptions& job, bool with_presets) {

@@ -6,6 +6,7 @@
 
 #include "bench/engine/build_info.hpp"
 #include "bench/results/results_io.hpp"
+#include "bench/results/run_journal.hpp"
 
 namespace seatbench::bench {
 
@@ -48,26 +49,37 @@ InterruptedJob LoadInterruptedJob(const std::string& dir, const JobIdentity& job
              ", this binary " + build.at(key).dump() + ")");
     }
   }
-  // the runs: done + missing must be this job's runs, exactly
+  // the runs: done (in the summary, then in the journal) + missing must be this job's runs, exactly
   std::map<std::string, const RunRecord*> planned;
   for (const auto& r : job.plan) planned.emplace(RunLabel(r), &r);
   std::set<std::string> seen;
   InterruptedJob out;
-  for (const RunResult& r : doc.runs) {
+  const auto take = [&](const RunResult& r) {
     const auto it = planned.find(r.key.Label());
     if (it == planned.end() || it->second->seed != r.key.seed) {
       refuse("the runs differ (run " + r.key.Label() + " seed " + std::to_string(r.key.seed) +
              " is not one of this job's: another matrix, filter, seed or repetition count)");
     }
-    seen.insert(it->first);
-    out.done.push_back(WithResult(*it->second, r));
-  }
+    if (seen.insert(it->first).second) out.done.push_back(WithResult(*it->second, r));
+  };
+  for (const RunResult& r : doc.runs) take(r);
+  const std::size_t in_summary = out.done.size();
+  JournalContents journal = ReadJournal(dir);
+  if (!journal.dropped.empty()) out.notes.push_back(journal.dropped);
+  out.journal_bytes = journal.intact_bytes;
+  for (const RunResult& r : journal.runs) take(r);
+  std::set<std::string> missing;
   for (const std::string& label : doc.missing_runs) {
     if (planned.count(label) == 0) refuse("the runs differ (missing run " + label + " is not one of this job's)");
-    if (!seen.insert(label).second) refuse("summary.json lists " + label + " as done and missing");
+    if (!missing.insert(label).second) refuse("summary.json lists " + label + " as missing twice");
+  }
+  for (std::size_t i = 0; i < in_summary; ++i) {
+    if (missing.count(RunLabel(out.done[i])) != 0) refuse("summary.json lists " + RunLabel(out.done[i]) + " as done and missing");
   }
   for (const auto& [label, r] : planned) {
-    if (seen.count(label) == 0) refuse("the runs differ (this job's run " + label + " is not in the folder: another matrix, filter or repetition count)");
+    if (seen.count(label) == 0 && missing.count(label) == 0) {
+      refuse("the runs differ (this job's run " + label + " is not in the folder: another matrix, filter or repetition count)");
+    }
   }
 
   // as written and read back (a non-finite value is null in the file)
@@ -82,16 +94,25 @@ InterruptedJob LoadInterruptedJob(const std::string& dir, const JobIdentity& job
   }
   if (doc.shard != job.shard) refuse("another shard (--shard) of the matrix");
 
-  // series of the completed runs, when the job saves them
+  // series of the completed runs, when the job saves them: a run whose series file is not
+  // there (power loss between the two) runs again
   const fs::path series = fs::path(dir) / "series";
   if (fs::is_directory(series, ec) != job.save_series && !out.done.empty()) {
     refuse(job.save_series ? "the interrupted job ran without --save-series" : "the interrupted job ran with --save-series");
   }
   if (job.save_series) {
-    for (const RunRecord& r : out.done) {
+    std::vector<RunRecord> kept;
+    for (RunRecord& r : out.done) {
       const std::string name = "series/" + RunFileStem(r) + ".csv";
-      out.series_files[name] = ReadTextFile((fs::path(dir) / name).string());
+      const fs::path file = fs::path(dir) / name;
+      if (!fs::is_regular_file(file, ec)) {
+        out.notes.push_back(file.string() + ": not there; its run runs again");
+        continue;
+      }
+      out.series_files[name] = ReadTextFile(file.string());
+      kept.push_back(std::move(r));
     }
+    out.done = std::move(kept);
   }
   return out;
 }

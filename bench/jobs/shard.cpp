@@ -2,11 +2,13 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <iostream>
 #include <map>
 #include <stdexcept>
 #include <tuple>
 
 #include "bench/results/atomic_output.hpp"
+#include "bench/results/folder_lock.hpp"
 #include "bench/report/html_report.hpp"
 #include "bench/jobs/job.hpp"
 #include "bench/jobs/resume.hpp"
@@ -213,6 +215,10 @@ std::size_t MergeShardDirs(const std::vector<std::string>& dirs, const std::stri
     }
   }
   CheckResultsDirReplaceable(out_dir);
+  // one writer per folder
+  std::string took_over;
+  const FolderLock lock(out_dir, ProcessCommandLine(), &took_over);
+  if (!took_over.empty()) std::cerr << took_over << "\n";
   std::vector<Json> summaries;
   std::vector<std::string> sources;
   std::map<std::string, std::string> files;

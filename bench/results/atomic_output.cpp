@@ -59,16 +59,6 @@ void ProbeWritable(const fs::path& path, const std::string& shown) {
   ::rmdir(pattern.c_str());
 }
 
-void WriteAll(int fd, const std::string& content, const std::string& shown) {
-  std::size_t done = 0;
-  while (done < content.size()) {
-    const ssize_t n = ::write(fd, content.data() + done, content.size() - done);
-    if (n < 0 && errno == EINTR) continue;
-    if (n <= 0) throw std::invalid_argument(shown + ": cannot write the file (" + Reason(errno) + ")");
-    done += static_cast<std::size_t>(n);
-  }
-}
-
 // writes `content` to the new file `path` (which must not exist)
 void WriteNewFile(const fs::path& path, const std::string& content, const std::string& shown) {
   const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0644);
@@ -80,6 +70,16 @@ void WriteNewFile(const fs::path& path, const std::string& content, const std::s
     throw;
   }
   if (::close(fd) != 0) throw std::invalid_argument(shown + ": cannot write the file (" + Reason(errno) + ")");
+}
+
+// flushes the file system holding `dir` (every file written there) to the disk, then
+// `dir`'s own entry list; best effort (a file system that cannot sync is used as it is)
+void SyncToDisk(const fs::path& dir) {
+  const int fd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+  if (fd < 0) return;
+  ::syncfs(fd);
+  ::fsync(fd);
+  ::close(fd);
 }
 
 // a valid marker: a small regular file that starts with kMarkerTag
@@ -136,6 +136,19 @@ void CheckReplaceable(const fs::path& target, const std::string& shown) {
 }
 
 }  // namespace
+
+void WriteAll(int fd, std::string_view content, const std::string& shown) {
+  std::size_t done = 0;
+  while (done < content.size()) {
+    const ssize_t n = ::write(fd, content.data() + done, content.size() - done);
+    if (n < 0 && errno == EINTR) continue;
+    if (n < 0 && (errno == ENOSPC || errno == EDQUOT)) {
+      throw DiskFullError(shown + ": the disk is full (" + Reason(errno) + ")");
+    }
+    if (n <= 0) throw std::invalid_argument(shown + ": cannot write the file (" + Reason(errno) + ")");
+    done += static_cast<std::size_t>(n);
+  }
+}
 
 void CheckOutputFile(const std::string& path) {
   if (!path.empty() && path.back() == '/') {
@@ -231,7 +244,12 @@ void WriteResultsDir(const std::string& dir, const std::map<std::string, std::st
       WriteNewFile(path, content, (fs::path(dir) / name).string());
     }
     WriteNewFile(tmp / kResultsMarker, kMarkerText, (fs::path(dir) / kResultsMarker).string());
-    if (::renameat2(AT_FDCWD, tmp.c_str(), AT_FDCWD, target.c_str(), RENAME_NOREPLACE) == 0) return;
+    // on the disk before it takes the old folder's place: power loss leaves one or the other
+    SyncToDisk(tmp);
+    if (::renameat2(AT_FDCWD, tmp.c_str(), AT_FDCWD, target.c_str(), RENAME_NOREPLACE) == 0) {
+      SyncToDisk(target.parent_path());
+      return;
+    }
     const int error = errno;
     if (error != EEXIST && error != EINVAL && error != ENOSYS) fail("cannot write the results folder", error);
     // the folder appeared or changed since the check: check it again just before replacing it
@@ -251,6 +269,7 @@ void WriteResultsDir(const std::string& dir, const std::map<std::string, std::st
       // a file system without renameat2's flags (NFS, CIFS, 9p) and no folder yet: rename(2)
       // puts the new folder in place (over an empty folder made meanwhile, at most)
       if (::rename(tmp.c_str(), target.c_str()) != 0) fail("cannot write the results folder", errno);
+      SyncToDisk(target.parent_path());
       return;
     } else {
       // without renameat2's flags, an old folder moves aside to a fresh name (rename(2) puts a
@@ -267,6 +286,7 @@ void WriteResultsDir(const std::string& dir, const std::map<std::string, std::st
         ::rename(aside.c_str(), target.c_str());
         fail("cannot replace the results folder", e);
       }
+      SyncToDisk(target.parent_path());
       fs::remove_all(aside, ec);
       return;
     }
@@ -277,6 +297,7 @@ void WriteResultsDir(const std::string& dir, const std::map<std::string, std::st
     if (!exchanged) fs::remove_all(tmp, ec);
     throw;
   }
+  SyncToDisk(target.parent_path());
   // the replaced results folder, marked by seatbench (checked above)
   fs::remove_all(tmp, ec);
 }

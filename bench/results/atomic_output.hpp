@@ -10,9 +10,21 @@
 // folder where a file goes, or a folder of the user's where results go, is refused before
 // anything is written.
 #include <map>
+#include <stdexcept>
 #include <string>
+#include <string_view>
 
 namespace seatbench::bench {
+
+// a write that failed because the file system is full (ENOSPC, EDQUOT): what was written so far
+// stays, so a job stopped by it can be finished once space is freed
+struct DiskFullError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+// writes all of `content` to `fd`, retrying short writes; throws DiskFullError on a full disk
+// and std::invalid_argument naming `shown` on any other failure
+void WriteAll(int fd, std::string_view content, const std::string& shown);
 
 // throws std::invalid_argument naming `path` when a file could not be written there: `path`
 // exists and is not a regular file (a folder, a FIFO, a device), a component of its parent is
@@ -38,9 +50,9 @@ void CheckResultsDirReplaceable(const std::string& dir);
 void CheckRelativeName(const std::string& name);
 
 // writes `files` (relative path → content, each CheckRelativeName) and kResultsMarker into
-// `dir` atomically: everything goes to a temporary sibling folder that replaces `dir` only
-// when complete (an older results folder is swapped out in one step and then removed); on
-// failure nothing is left behind. CheckResultsDirReplaceable first.
+// `dir` atomically: everything goes to a temporary sibling folder, synced to the disk, that
+// replaces `dir` only when complete (an older results folder is swapped out in one step and
+// then removed); on failure nothing is left behind. CheckResultsDirReplaceable first.
 void WriteResultsDir(const std::string& dir, const std::map<std::string, std::string>& files);
 
 }  // namespace seatbench::bench

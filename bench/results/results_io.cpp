@@ -125,7 +125,40 @@ std::vector<std::string> StringList(const Json& j, const std::string& key, const
   return out;
 }
 
-RunResult ParseRun(const Json& j, const std::string& path) {
+
+std::string WithSource(const std::string& source, const std::string& what) {
+  return what.rfind(source, 0) == 0 ? what : source + ": " + what;
+}
+
+}  // namespace
+
+Json RunEntryJson(const RunRecord& r) {
+  Json j;
+  j["controller"] = r.controller;
+  j["scenario"] = r.scenario;
+  j["layer"] = std::string(plant::EnumToString(r.layer));
+  j["repetition"] = r.repetition;
+  j["seed"] = r.seed;
+  j["status"] = r.status == RunStatus::kOk ? "ok" : "diverged";
+  if (!r.message.empty()) j["message"] = r.message;
+  if (r.status == RunStatus::kDiverged) {
+    Json state;
+    for (std::size_t i = 0; i < kFailureStateNames.size(); ++i) state[kFailureStateNames[i]] = r.failure.state[i];
+    j["failure"] = {{"time_s", r.failure.time_s}, {"state", state}};
+  }
+  j["metrics"] = r.metrics;
+  j["wall_time_s"] = r.wall_s;
+  auto latency = [](const LatencyStats& l) {
+    return Json{{"mean_s", l.mean_s}, {"p50_s", l.p50_s}, {"p99_s", l.p99_s}, {"max_s", l.max_s}};
+  };
+  j["timing"] = {{"controller_step", latency(r.timing.controller_step)},
+                 {"control_cycle", latency(r.timing.control_cycle)},
+                 {"loop_wall_s", r.timing.wall_s},
+                 {"realtime_factor", r.timing.realtime_factor}};
+  return j;
+}
+
+RunResult ParseRunEntry(const Json& j, const std::string& path) {
   RequireObject(j, path);
   RejectUnknownKeys(j, path,
                     {"controller", "scenario", "layer", "repetition", "seed", "status", "message",
@@ -167,12 +200,6 @@ RunResult ParseRun(const Json& j, const std::string& path) {
   }
   return r;
 }
-
-std::string WithSource(const std::string& source, const std::string& what) {
-  return what.rfind(source, 0) == 0 ? what : source + ": " + what;
-}
-
-}  // namespace
 
 const std::vector<Migration>& SchemaMigrations() {
   static const std::vector<Migration> kMigrations{
@@ -253,11 +280,11 @@ ResultsDoc ParseResults(const Json& raw, const std::string& source) {
       const Json& runs = Required(doc, "runs", "$");
       if (!runs.is_array()) ThrowAtPath("$.runs", "expected an array, got " + std::string(runs.type_name()));
       for (std::size_t i = 0; i < runs.size(); ++i) {
-        out.runs.push_back(ParseRun(runs[i], "$.runs[" + std::to_string(i) + "]"));
+        out.runs.push_back(ParseRunEntry(runs[i], "$.runs[" + std::to_string(i) + "]"));
       }
     } else if (out.kind == "run") {
       RejectUnknownKeys(doc, "$", {"schema_version", "build", "kind", "parameters", "run"});
-      out.runs.push_back(ParseRun(Required(doc, "run", "$"), "$.run"));
+      out.runs.push_back(ParseRunEntry(Required(doc, "run", "$"), "$.run"));
     } else {
       ThrowAtPath("$.kind", "expected \"matrix\" or \"run\", got " + controllers::ValueText(doc["kind"]));
     }
@@ -308,31 +335,6 @@ ResultSet LoadResultSet(const std::string& path) {
 
 namespace {
 
-Json RunCore(const RunRecord& r) {
-  Json j;
-  j["controller"] = r.controller;
-  j["scenario"] = r.scenario;
-  j["layer"] = std::string(plant::EnumToString(r.layer));
-  j["repetition"] = r.repetition;
-  j["seed"] = r.seed;
-  j["status"] = r.status == RunStatus::kOk ? "ok" : "diverged";
-  if (!r.message.empty()) j["message"] = r.message;
-  if (r.status == RunStatus::kDiverged) {
-    Json state;
-    for (std::size_t i = 0; i < kFailureStateNames.size(); ++i) state[kFailureStateNames[i]] = r.failure.state[i];
-    j["failure"] = {{"time_s", r.failure.time_s}, {"state", state}};
-  }
-  j["metrics"] = r.metrics;
-  j["wall_time_s"] = r.wall_s;
-  auto latency = [](const LatencyStats& l) {
-    return Json{{"mean_s", l.mean_s}, {"p50_s", l.p50_s}, {"p99_s", l.p99_s}, {"max_s", l.max_s}};
-  };
-  j["timing"] = {{"controller_step", latency(r.timing.controller_step)},
-                 {"control_cycle", latency(r.timing.control_cycle)},
-                 {"loop_wall_s", r.timing.wall_s},
-                 {"realtime_factor", r.timing.realtime_factor}};
-  return j;
-}
 
 Json Header() {
   return {{"schema_version", std::to_string(kSchemaVersionMajor) + "." +
@@ -360,13 +362,10 @@ Json RunJson(const RunRecord& record, const Json& parameters) {
     if (section == parameters.end() || !section->contains(*name)) continue;
     own[key][*name] = section->at(*name);
   }
-  j["run"] = RunCore(record);
+  j["run"] = RunEntryJson(record);
   return j;
 }
 
-namespace {
-
-}  // namespace
 
 Json SummaryJson(const Json& parameters, const std::vector<RunRecord>& records) {
   Json j = Header();
@@ -380,7 +379,7 @@ Json SummaryJson(const Json& parameters, const std::vector<RunRecord>& records) 
       missing.push_back(RunLabel(r));
       continue;
     }
-    j["runs"].push_back(RunCore(r));
+    j["runs"].push_back(RunEntryJson(r));
     if (r.status != RunStatus::kOk) failed.push_back(RunLabel(r));
   }
   j["complete"] = missing.empty();

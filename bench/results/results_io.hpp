@@ -27,11 +27,13 @@ std::string RunFileStem(const RunRecord& record);
 // one JSON document for a run (schema, build, parameters, seed, metrics with units)
 Json RunJson(const RunRecord& record, const Json& parameters);
 
+// a run's entry in a summary's "runs" (names, seed, status, metrics, timing): what a run
+// JSON holds under "run" and a record of the run journal
+Json RunEntryJson(const RunRecord& record);
+
 // the whole matrix: schema, build, parameters, every run's metrics; "complete" (false
 // when runs are missing, listed in "missing_runs") and "failed_runs" (the diverged ones)
 Json SummaryJson(const Json& parameters, const std::vector<RunRecord>& records);
-
-
 
 // one CSV of a run's series (time, road, states, reference, errors, forces, voltage), every
 // `every`-th sample from the first (decimated without a filter: for plotting, not for spectra)
@@ -108,6 +110,9 @@ std::pair<int, int> ParseSchemaVersion(const Json& version, const std::string& s
 // from the document's minor version up; throws std::invalid_argument naming `source`
 Json MigrateResults(Json doc, const std::string& source, int current_major, int current_minor,
                     const std::vector<Migration>& migrations);
+
+// a run entry (RunEntryJson) read back, strictly; errors name the JSON path `path`
+RunResult ParseRunEntry(const Json& entry, const std::string& path);
 
 // strict: unknown keys, wrong types and missing fields throw std::invalid_argument
 // "<source>: $.runs[3].metrics.x: ..."

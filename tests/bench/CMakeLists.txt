@@ -1,4 +1,18 @@
 # One suite per bench/ sub-folder; CLI: the suite runs the real binary too.
+
+# a C library `name` from `source` that the tests of `suite` preload (LD_PRELOAD) into the
+# binary they run, its path given to them as the macro `define`
+function(seatbench_preload_shim name source suite define)
+  add_library(${name} MODULE ${source})
+  set_target_properties(${name} PROPERTIES PREFIX "" C_STANDARD 11 C_STANDARD_REQUIRED ON)
+  # never instrumented: it is preloaded into `timeout` too, which has no sanitizer runtime
+  target_compile_options(${name} PRIVATE -fno-sanitize=all)
+  target_link_options(${name} PRIVATE -fno-sanitize=all)
+  target_link_libraries(${name} PRIVATE ${CMAKE_DL_LIBS})
+  add_dependencies(${suite} ${name})
+  target_compile_definitions(${suite} PRIVATE ${define}="$<TARGET_FILE:${name}>")
+endfunction()
+
 seatbench_test_suite(bench/engine CLI
   SOURCES engine/batch_test.cpp engine/config_test.cpp engine/end_stop_run_test.cpp
           engine/loop_delay_test.cpp engine/metrics_test.cpp engine/plant_damper_test.cpp engine/preset_test.cpp
@@ -19,6 +33,8 @@ seatbench_test_suite(bench/results CLI
 seatbench_test_suite(bench/jobs CLI
   SOURCES jobs/resume_test.cpp jobs/shard_test.cpp
   LIBS seatbench::bench_jobs)
+# faults at chosen writes, preloaded into seatbench by the durability tests
+seatbench_preload_shim(test_fault_inject jobs/fault_inject.c seatbench_tests_bench_jobs SEATBENCH_FAULT_INJECT)
 seatbench_test_suite(bench/regression CLI
   SOURCES regression/compare_test.cpp regression/history_test.cpp
   LIBS seatbench::bench_regression)
@@ -26,13 +42,7 @@ seatbench_test_suite(bench/cli CLI
   SOURCES cli/bad_input_test.cpp cli/cli_test.cpp cli/user_data_test.cpp
   LIBS seatbench_root)
 # renameat2 without its flags, preloaded into seatbench by the user-data tests
-add_library(test_no_renameat2 MODULE cli/no_renameat2.c)
-set_target_properties(test_no_renameat2 PROPERTIES PREFIX "" C_STANDARD 11 C_STANDARD_REQUIRED ON)
-# never instrumented: it is preloaded into `timeout` too, which has no sanitizer runtime
-target_compile_options(test_no_renameat2 PRIVATE -fno-sanitize=all)
-target_link_options(test_no_renameat2 PRIVATE -fno-sanitize=all)
-add_dependencies(seatbench_tests_bench_cli test_no_renameat2)
-target_compile_definitions(seatbench_tests_bench_cli PRIVATE SEATBENCH_NO_RENAMEAT2="$<TARGET_FILE:test_no_renameat2>")
+seatbench_preload_shim(test_no_renameat2 cli/no_renameat2.c seatbench_tests_bench_cli SEATBENCH_NO_RENAMEAT2)
 seatbench_test_suite(bench/realtime CLI
   SOURCES realtime/protocol_test.cpp realtime/realtime_test.cpp
   LIBS seatbench::bench_realtime)

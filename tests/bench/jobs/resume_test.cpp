@@ -3,6 +3,11 @@
 // --resume` finishes it and the result equals an uninterrupted run; --resume refuses
 // what it cannot finish; a diverged run records where it stopped, the matrix goes on and
 // compare counts it as a regression. Atomic writes replace files and folders whole.
+// Faults injected at chosen writes (fault_inject.c, preloaded): a job killed by SIGKILL
+// before its first run record, mid-way, in a torn record or during the final write is
+// finished by --resume (itself killed once), bitwise as the uninterrupted job; a full disk
+// stops the job with exit 1 and a folder that resumes; a second writer of a folder is
+// refused, naming the first, and a dead writer's lock is taken over.
 #include <fcntl.h>
 #include <signal.h>
 #include <spawn.h>
@@ -18,6 +23,7 @@
 #include "bench/results/atomic_output.hpp"
 #include "bench/engine/config.hpp"
 #include "bench/results/results_io.hpp"
+#include "bench/results/run_journal.hpp"
 #include "tests/bench/cli_runner.hpp"
 
 using Catch::Matchers::Contains;
@@ -37,22 +43,33 @@ std::string Matrix(const fs::path& dir, const std::string& controllers = R"("pas
     "repetitions": 3, "controllers": [)" + controllers + R"(], "scenarios": ["paper_road", "hil_sine"], "layers": ["mr"]})");
 }
 
-// runs seatbench with `args`, output to `log`; sends SIGINT once the log shows the first
-// finished run; returns the exit status
-int RunAndInterrupt(const std::vector<std::string>& args, const fs::path& log) {
+// starts seatbench with `args` and extra environment entries; its output goes to `log`
+pid_t Spawn(const std::vector<std::string>& args, const std::vector<std::string>& env, const fs::path& log) {
   std::vector<std::string> argv_text{SEATBENCH_CLI};
   argv_text.insert(argv_text.end(), args.begin(), args.end());
   std::vector<char*> argv;
-  argv.reserve(argv_text.size() + 1);
   for (auto& a : argv_text) argv.push_back(a.data());
   argv.push_back(nullptr);
+  std::vector<std::string> env_text(env);
+  for (char** e = environ; *e != nullptr; ++e) env_text.emplace_back(*e);
+  std::vector<char*> envp;
+  for (auto& e : env_text) envp.push_back(e.data());
+  envp.push_back(nullptr);
   posix_spawn_file_actions_t files;
   posix_spawn_file_actions_init(&files);
   posix_spawn_file_actions_addopen(&files, 1, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
   posix_spawn_file_actions_adddup2(&files, 1, 2);
   pid_t pid = 0;
-  REQUIRE(posix_spawn(&pid, argv[0], &files, nullptr, argv.data(), environ) == 0);
+  REQUIRE(posix_spawn(&pid, argv[0], &files, nullptr, argv.data(), envp.data()) == 0);
   posix_spawn_file_actions_destroy(&files);
+  return pid;
+}
+
+
+// runs seatbench with `args`, output to `log`; sends SIGINT once the log shows the first
+// finished run; returns the exit status
+int RunAndInterrupt(const std::vector<std::string>& args, const fs::path& log) {
+  const pid_t pid = Spawn(args, {}, log);
   // the progress line of the first run: "[1/12] ..."
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
   bool started = false;
@@ -65,6 +82,32 @@ int RunAndInterrupt(const std::vector<std::string>& args, const fs::path& log) {
   ::waitpid(pid, &status, 0);
   REQUIRE(started);
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+// the environment that injects `fault` (ASan insists on coming first among the libraries; the
+// shim only wraps write(2))
+std::string Fault(const std::string& fault) {
+  return std::string("LD_PRELOAD=") + SEATBENCH_FAULT_INJECT + " ASAN_OPTIONS=verify_asan_link_order=0" +
+         " SEATBENCH_FAULT=" + fault;
+}
+
+std::size_t FilesIn(const fs::path& dir) {
+  std::size_t n = 0;
+  for (const auto& e : fs::directory_iterator(dir)) n += e.is_regular_file() ? 1 : 0;
+  return n;
+}
+
+// `out` is complete and bitwise the reference `full`, with no journal and no lock left
+void CheckSameAsUninterrupted(const fs::path& full, const fs::path& out) {
+  const CliResult same = RunCli("compare --exact " + full.string() + " " + out.string());
+  INFO(same.output);
+  CHECK(same.exit_code == 0);
+  CHECK_THAT(same.output, Contains("12 runs matched"));
+  CHECK(sb::LoadResultsFile((out / "summary.json").string()).complete);
+  CHECK(FilesIn(out / "runs") == 12);
+  CHECK(fs::exists(out / "tables.md"));
+  CHECK_FALSE(fs::exists(out / sb::kRunJournal));
+  CHECK_FALSE(fs::exists(out.parent_path() / ("." + out.filename().string() + ".lock")));
 }
 
 }  // namespace
@@ -211,4 +254,118 @@ TEST_CASE("atomic writes replace a file or a folder whole and leave no temporary
   }
   CHECK(entries == 2);  // sub, out
   CHECK_THROWS_WITH(sb::WriteFileAtomic((dir / "sub" / "a.txt" / "b").string(), "x"), Contains("a.txt/b"));
+}
+
+TEST_CASE("a job killed at any point is finished by --resume, bitwise as if uninterrupted", "[cli][durable]") {
+  const fs::path dir = Scratch("durable_kill");
+  const std::string matrix = Matrix(dir);
+  const std::string run = "run --matrix " + matrix + " --jobs 1";
+  const fs::path full = dir / "full";
+  REQUIRE(RunCli(run + " --out " + full.string()).exit_code == 0);
+
+  struct Point {
+    const char* fault;
+    std::size_t records;  // the runs the killed job leaves in its journal
+  };
+  const Point points[] = {{"kill-before-record:1", 0}, {"kill-before-record:6", 5}, {"tear-record:6", 5},
+                          {"kill-at-file:report.html", 12}};
+  for (const Point& p : points) {
+    DYNAMIC_SECTION(p.fault) {
+      const fs::path out = dir / "killed";
+      const CliResult killed = RunCli(run + " --out " + out.string(), 600, Fault(p.fault));
+      INFO(killed.output);
+      CHECK(killed.exit_code == 128 + SIGKILL);
+      // the job's identity and the completed runs' records are there
+      const sb::ResultsDoc left = sb::LoadResultsFile((out / "summary.json").string());
+      CHECK_FALSE(left.complete);
+      CHECK(left.missing_runs.size() == 12);
+      const sb::JournalContents journal = sb::ReadJournal(out.string());
+      CHECK(journal.runs.size() == p.records);
+      CHECK(journal.dropped.empty() == (std::string(p.fault).rfind("tear", 0) != 0));
+
+      if (!journal.dropped.empty()) {
+        // the torn record is dropped, and said, by the next resume
+        const CliResult said = RunCli(run + " --resume " + out.string(), 600, Fault("kill-before-record:1"));
+        CHECK(said.exit_code == 128 + SIGKILL);
+        CHECK_THAT(said.output, Contains("dropped") && Contains(sb::kRunJournal) && Contains("runs again"));
+        CHECK(sb::ReadJournal(out.string()).dropped.empty());
+      }
+      if (p.records < 12) {
+        // a resume killed in turn, before its second record
+        const CliResult again = RunCli(run + " --resume " + out.string(), 600, Fault("kill-before-record:2"));
+        INFO(again.output);
+        CHECK(again.exit_code == 128 + SIGKILL);
+        CHECK(sb::ReadJournal(out.string()).runs.size() == p.records + 1);
+      }
+      const CliResult resumed = RunCli(run + " --resume " + out.string());
+      INFO(resumed.output);
+      REQUIRE(resumed.exit_code == 0);
+      CheckSameAsUninterrupted(full, out);
+    }
+  }
+}
+
+TEST_CASE("a full disk stops the job with exit 1, naming the space needed, and the folder resumes", "[cli][durable]") {
+  const fs::path dir = Scratch("durable_enospc");
+  const std::string matrix = Matrix(dir);
+  const std::string run = "run --matrix " + matrix + " --jobs 1";
+  const fs::path full = dir / "full";
+  REQUIRE(RunCli(run + " --out " + full.string()).exit_code == 0);
+  const fs::path out = dir / "full_disk";
+  const CliResult stopped = RunCli(run + " --out " + out.string(), 600, Fault("enospc-at-record:4"));
+  INFO(stopped.output);
+  CHECK(stopped.exit_code == 1);
+  CHECK_THAT(stopped.output, Contains("disk is full") && Contains(out.string()) && Contains("MB are free") &&
+                                 Contains("needs about") && Contains("--resume " + out.string()));
+  CHECK_THAT(stopped.output, Contains("keeps the 3 of 12 runs"));
+  // whole records only: the one the disk refused is not half there
+  const sb::JournalContents journal = sb::ReadJournal(out.string());
+  CHECK(journal.runs.size() == 3);
+  CHECK(journal.dropped.empty());
+  const CliResult resumed = RunCli(run + " --resume " + out.string());
+  INFO(resumed.output);
+  REQUIRE(resumed.exit_code == 0);
+  CheckSameAsUninterrupted(full, out);
+}
+
+TEST_CASE("one writer per results folder: a second is refused naming the first, a dead one's lock taken over", "[cli][durable]") {
+  const fs::path dir = Scratch("durable_lock");
+  const std::string matrix = Matrix(dir);
+  const fs::path out = dir / "out";
+  const fs::path lock = dir / ".out.lock";
+  // the first writer stops itself before its second record, holding the folder
+  const pid_t first = Spawn({"run", "--matrix", matrix, "--jobs", "1", "--out", out.string()},
+                            {"LD_PRELOAD=" + std::string(SEATBENCH_FAULT_INJECT), "ASAN_OPTIONS=verify_asan_link_order=0",
+                             "SEATBENCH_FAULT=stop-before-record:2"},
+                            dir / "first.log");
+  int status = 0;
+  REQUIRE(::waitpid(first, &status, WUNTRACED) == first);
+  REQUIRE(WIFSTOPPED(status));
+  REQUIRE(fs::exists(lock));
+
+  const std::string pid = "pid " + std::to_string(first);
+  const CliResult second = RunCli("run --matrix " + matrix + " --jobs 1 --out " + out.string());
+  INFO(second.output);
+  CHECK(second.exit_code == 2);
+  CHECK_THAT(second.output, Contains("another seatbench is writing") && Contains(pid) && Contains("--out " + out.string()));
+  const CliResult resume = RunCli("run --matrix " + matrix + " --jobs 1 --resume " + out.string());
+  CHECK(resume.exit_code == 2);
+  CHECK_THAT(resume.output, Contains(pid));
+  fs::create_directories(dir / "shard");
+  const CliResult merge = RunCli("merge " + (dir / "shard").string() + " --out " + out.string());
+  CHECK(merge.exit_code == 2);
+  CHECK_THAT(merge.output, Contains(pid));
+  // the first writer's folder is as it left it
+  CHECK(sb::ReadJournal(out.string()).runs.size() == 1);
+
+  // killed, it leaves its lock file; the next writer takes it over and says so
+  ::kill(first, SIGKILL);
+  REQUIRE(::waitpid(first, &status, 0) == first);
+  REQUIRE(fs::exists(lock));
+  const CliResult taken = RunCli("run --matrix " + matrix + " --jobs 1 --resume " + out.string());
+  INFO(taken.output);
+  REQUIRE(taken.exit_code == 0);
+  CHECK_THAT(taken.output, Contains("took over the folder's lock from " + pid) && Contains("no longer runs"));
+  CHECK_FALSE(fs::exists(lock));
+  CHECK(sb::LoadResultsFile((out / "summary.json").string()).complete);
 }
