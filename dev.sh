@@ -7,8 +7,11 @@
 #   ./dev.sh bench [benchmark options]     the micro benchmarks (JSON: results/out/micro.json)
 #   ./dev.sh report-check                  the report test in a real browser (installs chromium)
 #   ./dev.sh retune-seat [tune options]    regenerate the seat preset's tuned gains (~30 min on 2 cores)
+#   ./dev.sh docs [--headline]             rewrite the pages generated from the binary (tools/gen_docs.sh:
+#                                          docs/reference/, the headline blocks; --headline also runs
+#                                          the default job for docs/reference/headline.md)
 #   ./dev.sh build | deps
-# CI stages (`./dev.sh ci`, which .ci/run runs: build, test, baseline, then these; README
+# CI stages (`./dev.sh ci`, which .ci/run runs: build, test, baseline, then these; docs/regression.md
 # "CI stages"):
 #   ./dev.sh tidy                          clang-tidy (.clang-tidy) over the sources (build-tidy)
 #   ./dev.sh asan                          the whole suite built by clang with ASan + UBSan (build-san)
@@ -180,10 +183,11 @@ case "$cmd" in
   tidy) tidy "$@" ;;
   fuzz) fuzz "$@" ;;
   ci) ci ;;
+  docs) build; tools/gen_docs.sh --bin "$BUILD_DIR/bench/seatbench" "$@" ;;
   retune-seat) build
                "$BUILD_DIR/bench/seatbench" tune --preset seat "${RETUNE_SEAT_ARGS[@]}" --out results/out/retune-seat "$@"
                cp results/out/retune-seat/preset_with_tuned.json bench/engine/presets/seat.json
                echo "bench/engine/presets/seat.json: its tuned section rewritten; rebuild, then ./dev.sh run" >&2 ;;
-  *) echo "usage: ./dev.sh run|test|bench|seatbench ARGS|python ARGS|build|deps|report-check|asan|tidy|fuzz [SECONDS]|ci|retune-seat" >&2
+  *) echo "usage: ./dev.sh run|test|bench|seatbench ARGS|python ARGS|build|deps|report-check|asan|tidy|fuzz [SECONDS]|ci|retune-seat|docs [--headline]" >&2
      exit 2 ;;
 esac
