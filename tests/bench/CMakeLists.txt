@@ -46,3 +46,13 @@ seatbench_preload_shim(test_no_renameat2 cli/no_renameat2.c seatbench_tests_benc
 seatbench_test_suite(bench/realtime CLI
   SOURCES realtime/protocol_test.cpp realtime/realtime_test.cpp
   LIBS seatbench::bench_realtime)
+# the documentation generated from the binary stays the binary's (tools/gen_docs.sh, docs/README.md
+# "Generated pages"): the reference pages are regenerated into this build folder and compared with
+# the committed ones; the headline blocks of README.md and docs/comparison.md must be
+# docs/reference/headline.md's, generated from the current baseline and presets. Each failure names
+# the file and the command that rewrites it.
+add_test(NAME "docs: reference pages match the binary"
+         COMMAND bash ${PROJECT_SOURCE_DIR}/tools/gen_docs.sh check-reference --bin $<TARGET_FILE:seatbench>
+                 --scratch ${CMAKE_CURRENT_BINARY_DIR}/docs_check)
+add_test(NAME "docs: the README headline is the generated one"
+         COMMAND bash ${PROJECT_SOURCE_DIR}/tools/gen_docs.sh check-headline)
