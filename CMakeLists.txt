@@ -17,7 +17,7 @@ option(SEATBENCH_BUILD_FUZZERS "Build the libFuzzer targets in fuzz/ (clang only
 option(SEATBENCH_WERROR "Treat warnings on the project's own code as errors (CI builds)" OFF)
 # Unity build: each target compiles its sources in batches of 16 as one translation unit, so
 # Eigen, nlohmann_json, CLI11 and Catch2 are parsed and their templates instantiated once per
-# batch instead of once per file (README "Build time"). A file-local name must then be unique
+# batch instead of once per file (docs/performance.md "Build time"). A file-local name must then be unique
 # within its target. Off for clang-tidy, which checks the files one by one.
 option(SEATBENCH_UNITY "Unity (jumbo) build of every target" ON)
 set(CMAKE_UNITY_BUILD ${SEATBENCH_UNITY})

@@ -77,6 +77,6 @@ endforeach()
 
 if(violations)
   list(JOIN violations "\n  " text)
-  message(FATAL_ERROR "includes that go up the layers (README \"Layout\"):\n  ${text}")
+  message(FATAL_ERROR "includes that go up the layers (docs/layout.md):\n  ${text}")
 endif()
 message(STATUS "layers: every include goes down or sideways")

@@ -240,7 +240,7 @@ TEST_CASE("registry: enum fields reject unknown choices, naming the choices", "[
   }
 }
 
-// README "Adding a controller", in-tree route: a law is a file pair, one registry row (with its
+// docs/controllers.md "Adding a controller", in-tree route: a law is a file pair, one registry row (with its
 // tunable gains) and, for a .cpp, one line in controllers/CMakeLists.txt. This names each place
 // and fails on a second table of every law (as the tuning space once was).
 TEST_CASE("adding a controller: one registry row, its .cpp in the CMake list, no other table of laws",

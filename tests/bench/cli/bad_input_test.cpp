@@ -2,7 +2,7 @@
 // JSON, rig and road CSV, command-line values), each fed a bad value. Every row runs the
 // real binary and asserts exit status 2, a message naming the file and the JSON path or
 // CSV line (and the allowed range or choices where there are some), and that nothing was
-// written. README "Inputs and errors" lists the same table.
+// written. docs/errors.md "Inputs and errors" lists the same table.
 #include <unistd.h>
 
 #include <catch2/catch.hpp>
