@@ -1,5 +1,24 @@
 # One Catch2 executable per source folder, tests/<folder>/*.cpp, discovered by CTest; a
 # sub-folder (bench/engine) gives seatbench_tests_bench_engine and the prefix "bench/engine: ".
+# every test writes its temporary files in the build tree (TMPDIR), never in the system
+# temporary folder: a fixture empties the folder first, and the last test checks that the
+# suite left nothing in the system's (tests/temp_folder.cmake)
+set(SEATBENCH_TEST_TMP ${PROJECT_BINARY_DIR}/test-tmp)
+if(DEFINED ENV{TMPDIR} AND NOT "$ENV{TMPDIR}" STREQUAL "")
+  set(system_tmp "$ENV{TMPDIR}")
+else()
+  set(system_tmp /tmp)
+endif()
+add_test(NAME "tests: a fresh temporary folder in the build tree"
+         COMMAND ${CMAKE_COMMAND} -DMODE=setup -DTMP=${SEATBENCH_TEST_TMP} -P ${CMAKE_CURRENT_SOURCE_DIR}/temp_folder.cmake)
+set_tests_properties("tests: a fresh temporary folder in the build tree" PROPERTIES FIXTURES_SETUP seatbench_tmp)
+add_test(NAME "tests: nothing left in the system temporary folder"
+         COMMAND ${CMAKE_COMMAND} -DMODE=check -DTMP=${SEATBENCH_TEST_TMP} -DSYSTEM_TMP=${system_tmp}
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/temp_folder.cmake)
+set_tests_properties("tests: nothing left in the system temporary folder" PROPERTIES FIXTURES_CLEANUP seatbench_tmp)
+# the properties every test has: its temporary folder, and the fixture that makes it
+set(SEATBENCH_TEST_PROPERTIES ENVIRONMENT "TMPDIR=${SEATBENCH_TEST_TMP}" FIXTURES_REQUIRED seatbench_tmp)
+
 function(seatbench_test_suite folder)
   cmake_parse_arguments(ARG "CLI" "" "SOURCES;LIBS" ${ARGN})
   string(REPLACE "/" "_" target_name ${folder})
@@ -16,7 +35,7 @@ function(seatbench_test_suite folder)
   target_link_libraries(${target} PRIVATE ${ARG_LIBS} Catch2::Catch2WithMain seatbench_warnings seatbench_cold)
   target_compile_definitions(${target} PRIVATE
     SEATBENCH_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data")
-  catch_discover_tests(${target} TEST_PREFIX "${folder}: " PROPERTIES TIMEOUT 600)
+  catch_discover_tests(${target} TEST_PREFIX "${folder}: " PROPERTIES TIMEOUT 600 ${SEATBENCH_TEST_PROPERTIES})
   # CLI: the suite runs the real binary (tests/bench/cli_runner.hpp)
   if(ARG_CLI)
     add_dependencies(${target} seatbench)
@@ -36,8 +55,8 @@ add_subdirectory(plugin)
 if(TARGET _seatbench)
   add_test(NAME "python: pytest tests/python"
            COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python)
-  set_tests_properties("python: pytest tests/python" PROPERTIES TIMEOUT 600
-    ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;SEATBENCH_EXAMPLE_PLUGIN=$<TARGET_FILE:linear_damper_plugin>;SEATBENCH_EXAMPLES=${PROJECT_SOURCE_DIR}/examples/python")
+  set_tests_properties("python: pytest tests/python" PROPERTIES TIMEOUT 600 FIXTURES_REQUIRED seatbench_tmp
+    ENVIRONMENT "TMPDIR=${SEATBENCH_TEST_TMP};PYTHONPATH=${PROJECT_BINARY_DIR}/python;SEATBENCH_EXAMPLE_PLUGIN=$<TARGET_FILE:linear_damper_plugin>;SEATBENCH_EXAMPLES=${PROJECT_SOURCE_DIR}/examples/python")
 endif()
 
 # the include graph stays one-way (tests/layers_test.cmake); the fixture tree

@@ -42,8 +42,8 @@ CliCommand AddRunCommand(CLI::App& app) {
                   "run only shard K of N (0 <= K < N): the road instances of every block with "
                   "index % N == K; combine the shards with `seatbench merge`");
   run->add_option("--resume", st->resume_dir,
-                  "finish the job that SIGINT/SIGTERM interrupted in this results folder: run only its "
-                  "missing runs (same matrix, options and parameter files as the interrupted job)")
+                  "finish the job that stopped in this results folder (SIGINT, SIGTERM, SIGKILL, a crash, a full "
+                  "disk): run only its missing runs (same matrix, options and parameter files as that job)")
       ->excludes("--out");
   return {run, [st] { return RunMatrixJob(*st); }};
 }

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <memory>
 #include <iostream>
 
 #include "bench/engine/parallel.hpp"
@@ -123,17 +124,30 @@ void WriteJobStart(const JobOptions& o, const Config& config, const MatrixSpec& 
   WriteResultsDir(o.out_dir, {{"summary.json", summary.dump(2) + "\n"}});
 }
 
-ProgressFn JournalRuns(RunJournal& journal, const JobOptions& o, const Config& config, ProgressFn next) {
+ProgressFn JournalRuns(const JobOptions& o, const Config& config, std::function<void()> start,
+                       std::uintmax_t keep_bytes, ProgressFn next) {
   const std::size_t every = SeriesEvery(o, config);
-  return [&journal, o, every, next = std::move(next)](std::size_t done, std::size_t total, const RunRecord& r) {
+  // opened with the first completed run (and closed, synced, with the last copy of the function)
+  auto journal = std::make_shared<std::unique_ptr<RunJournal>>();
+  return [journal, o, every, start = std::move(start), keep_bytes, next = std::move(next)](
+             std::size_t done, std::size_t total, const RunRecord& r) {
+    if (!*journal) {
+      if (start) start();
+      *journal = std::make_unique<RunJournal>(o.out_dir, keep_bytes);
+    }
     // the series first: a record in the journal is a run whose files are all there
     if (o.save_series && r.series.size() > 0) {
-      WriteFileAtomic((std::filesystem::path(o.out_dir) / "series" / (RunFileStem(r) + ".csv")).string(),
-                      SeriesCsv(r.series, every));
+      WriteFileAtomic((fs::path(o.out_dir) / "series" / (RunFileStem(r) + ".csv")).string(), SeriesCsv(r.series, every));
     }
-    journal.Append(RunEntryJson(r));
+    (*journal)->Append(RunEntryJson(r));
     if (next) next(done, total, r);
   };
+}
+
+std::string KeptRunsNote(const std::string& dir, std::size_t runs) {
+  const ResultsDoc doc = LoadResultsFile((fs::path(dir) / "summary.json").string());
+  return dir + " keeps the " + std::to_string(doc.runs.size() + ReadJournal(dir).runs.size()) + " of " +
+         std::to_string(runs) + " runs that completed";
 }
 
 std::string DiskFullAdvice(const std::string& dir, std::size_t runs) {
@@ -142,14 +156,13 @@ std::string DiskFullAdvice(const std::string& dir, std::size_t runs) {
   const double journal_mb = static_cast<double>(journal.intact_bytes) / 1e6;
   // a finished folder holds about kFolderPerJournalByte bytes per byte of journal (measured on
   // the default job: run JSONs, CSV tables, summary), and the report
-  constexpr double kFolderPerJournalByte = 6.0, kReportMb = 2.0;
+  constexpr double kFolderPerJournalByte = 11.0, kReportMb = 2.0;
   const double per_run_mb = journal.runs.empty() ? 0.005 : journal_mb / static_cast<double>(journal.runs.size());
   const double rest_mb = per_run_mb * static_cast<double>(runs - std::min(runs, journal.runs.size()));
   const double final_mb = per_run_mb * static_cast<double>(runs) * kFolderPerJournalByte + kReportMb;
   const fs::space_info space = fs::space(fs::absolute(dir).parent_path(), ec);
   const double free_mb = ec ? std::nan("") : static_cast<double>(space.available) / 1e6;
-  return dir + " keeps the " + std::to_string(journal.runs.size()) + " of " + std::to_string(runs) +
-         " runs that completed. " + (std::isnan(free_mb) ? std::string("The free space is unknown") :
+  return KeptRunsNote(dir, runs) + ". " + (std::isnan(free_mb) ? std::string("The free space is unknown") :
                                      io::FormatNumber(free_mb, 3) + " MB are free there") +
          "; the rest of the job needs about " + io::FormatNumber(rest_mb + final_mb, 3) + " MB (" +
          io::FormatNumber(rest_mb, 3) + " MB of run records, and the final results folder of about " +

@@ -5,6 +5,7 @@
 // series, CSV tables). The orchestration layer: it calls the studies, the store and the
 // report, and the command line calls it.
 #include <cstdint>
+#include <functional>
 #include <map>
 #include <optional>
 #include <string>
@@ -84,9 +85,16 @@ std::size_t SeriesEvery(const JobOptions& o, const Config& config);
 void WriteJobStart(const JobOptions& o, const Config& config, const MatrixSpec& matrix,
                    const std::vector<RunRecord>& plan, const std::vector<MatrixSpec>& blocks = {});
 
-// `next` after each completed run is made durable in o.out_dir: its series file (with
-// --save-series), then its record in `journal`. Throws what RunJournal::Append throws.
-ProgressFn JournalRuns(RunJournal& journal, const JobOptions& o, const Config& config, ProgressFn next);
+// `next` after each completed run is made durable in o.out_dir: before the first, `start`
+// (WriteJobStart for a new job; empty for a resumed one) and the run journal opened (cut
+// back to `keep_bytes`); then, run by run, its series file (with --save-series) and its
+// record in the journal. Throws what RunJournal::Append throws.
+ProgressFn JournalRuns(const JobOptions& o, const Config& config, std::function<void()> start,
+                       std::uintmax_t keep_bytes, ProgressFn next);
+
+// "DIR keeps the K of N runs that completed": the runs of a job of `runs` runs in its
+// unfinished folder `dir` (its summary's and its run journal's)
+std::string KeptRunsNote(const std::string& dir, std::size_t runs);
 
 // what to do when a job of `runs` runs stopped on a full disk writing `dir`: the runs kept,
 // the free space there and the space the rest of the job needs (estimated from its journal),

@@ -57,27 +57,33 @@ int RunMatrixJob(MatrixJobRequest r) {
   job.save_series = r.job.save_series;
   if (shard) job.shard = ShardJson(config, matrix, *shard, job.plan);
   InterruptedJob resumed;
+  bool started = !r.resume_dir.empty();  // the folder is this job's (a run's record may be there)
+  std::function<void()> start;
   if (!r.resume_dir.empty()) {
     job.parameters = JobParameters(r.job, config, Flatten(matrix), job.plan);
     resumed = LoadInterruptedJob(r.resume_dir, job);
     for (const std::string& note : resumed.notes) std::cerr << "--resume: " << note << "\n";
   } else {
-    // the job's identity first: a folder that `--resume` can finish whenever the job stops
-    JobOptions start = r.job;
-    start.shard = job.shard;
-    WriteJobStart(start, config, Flatten(matrix), job.plan, matrix.blocks);
+    // the job's identity before the first run's record: a folder that `--resume` can finish
+    // whenever the job stops (until then, the folder is as it was)
+    start = [&] {
+      started = true;
+      JobOptions o = r.job;
+      o.shard = job.shard;
+      WriteJobStart(o, config, Flatten(matrix), job.plan, matrix.blocks);
+    };
   }
   std::vector<RunRecord> records;
   std::vector<RunPlot> plots;
   const std::atomic<int>& signal = InstallInterruptHandler();
   try {
-    RunJournal journal(r.job.out_dir, resumed.journal_bytes);
     RunControl control;
     control.stop = &signal;
     control.done = &resumed.done;
-    records = RunMatrixDefinition(config, matrix, r.job.save_series, r.job.jobs,
-                                  JournalRuns(journal, r.job, config, CollectRunPlots(config, plots, StderrProgress())),
-                                  control);
+    records = RunMatrixDefinition(
+        config, matrix, r.job.save_series, r.job.jobs,
+        JournalRuns(r.job, config, start, resumed.journal_bytes, CollectRunPlots(config, plots, StderrProgress())),
+        control);
     if (shard) r.job.shard = ShardJson(config, matrix, *shard, records);
     const auto missing = std::count_if(records.begin(), records.end(), [](const RunRecord& x) { return x.missing; });
     if (missing > 0) {
@@ -86,7 +92,6 @@ int RunMatrixJob(MatrixJobRequest r) {
                 << " runs not run; finish them with the same command and --resume " << r.job.out_dir << "\n";
       return 128 + signal.load();
     }
-    journal.Sync();
     MatrixReport report =
         MakeMatrixReport(config, records, plots, "seatbench run: " + matrix.name, r.job.jobs,
                          HeadlineBlocks(config, matrix), &std::cerr);
@@ -97,6 +102,12 @@ int RunMatrixJob(MatrixJobRequest r) {
   } catch (const DiskFullError& e) {
     std::cerr << "error: " << e.what() << "\n" << DiskFullAdvice(r.job.out_dir, job.plan.size()) << "\n";
     return 1;
+  } catch (const std::exception& e) {
+    // a law that failed, a file that went away: the runs that completed stay
+    if (!started) throw;
+    throw std::invalid_argument(std::string(e.what()) + "\n" + KeptRunsNote(r.job.out_dir, job.plan.size()) +
+                                "; once the cause is fixed, finish the job with the same command and --resume " +
+                                r.job.out_dir);
   }
 }
 

@@ -112,7 +112,7 @@ RunJournal::RunJournal(const std::string& dir, std::uintmax_t keep_bytes)
 
 RunJournal::~RunJournal() {
   if (fd_ < 0) return;
-  ::fdatasync(fd_);
+  Sync();
   ::close(fd_);
 }
 

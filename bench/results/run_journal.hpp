@@ -8,7 +8,7 @@
 // A record is one line, self-checking: "<bytes> <checksum> <entry>\n", with <entry> the run's
 // summary entry (RunEntryJson) on one line, <bytes> its length and <checksum> its FNV-1a 64
 // in hex. Records are written with one write(2) each (what the kernel holds survives the
-// process), and the file is synced to the disk at most once a second and when the job ends
+// process), and the file is synced to the disk at most once a second and when it is closed
 // (what power loss can cost: the last second's runs).
 #include <cstdint>
 #include <string>

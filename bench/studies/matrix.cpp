@@ -155,6 +155,9 @@ std::vector<RunRecord> RunBlocks(const Config& config, std::vector<MatrixSpec> b
     std::atomic<std::size_t> users{0};
   };
   std::map<std::pair<std::string, int>, Road> roads;
+  const auto MakeRoadOnce = [](Road& road, const SimulationParams& sim) {
+    std::call_once(road.made, [&] { road.profile = MakeRoad(*road.def, sim.duration_s, sim.dt_plant_s, road.seed); });
+  };
 
   // the runs an interrupted job completed
   using DoneId = std::tuple<std::string, std::string, controllers::ActuationLayer, int, std::uint64_t>;
@@ -255,6 +258,13 @@ std::vector<RunRecord> RunBlocks(const Config& config, std::vector<MatrixSpec> b
     batches.push_back({i});
   }
 
+  // a road read from a file (csv) is read before the first run: a broken file is refused
+  // before anything is written, not when its runs come. Generated roads are made as their
+  // first run starts.
+  for (const std::size_t i : to_run) {
+    if (slots[i].road->def->generator == "csv") MakeRoadOnce(*slots[i].road, slots[i].config->spec.sim);
+  }
+
   std::mutex progress_mutex;
   std::size_t done = kept;
   const std::size_t total = kept + to_run.size();
@@ -270,7 +280,7 @@ std::vector<RunRecord> RunBlocks(const Config& config, std::vector<MatrixSpec> b
       specs.reserve(b.size());
       for (const std::size_t i : b) {
         Road& road = *slots[i].road;
-        std::call_once(road.made, [&] { road.profile = MakeRoad(*road.def, sim.duration_s, sim.dt_plant_s, road.seed); });
+        MakeRoadOnce(road, sim);
         specs.push_back(spec_of(i));
         laws.push_back(run_config.MakeController(records[i].controller));
         // the first repetition may be plotted (CollectRunPlots): it logs every signal, but for

@@ -14,7 +14,7 @@ foreach(variant IN LISTS variants)
 endforeach()
 seatbench_test_suite(plugin CLI
   SOURCES plugin_test.cpp
-  LIBS seatbench::bench_studies)
+  LIBS seatbench::bench_studies seatbench::bench_results)
 add_dependencies(seatbench_tests_plugin ${plugin_targets})
 target_compile_definitions(seatbench_tests_plugin PRIVATE
   SEATBENCH_PLUGIN_DIR="$<TARGET_FILE_DIR:test_plugin_checks>"
@@ -23,3 +23,5 @@ add_test(NAME "plugin: a plug-in compiled against the installed header runs in t
          COMMAND ${CMAKE_COMMAND} -DBUILD=${PROJECT_BINARY_DIR} -DSOURCE=${PROJECT_SOURCE_DIR}
                  -DCC=${CMAKE_C_COMPILER} -DSCRATCH=${CMAKE_CURRENT_BINARY_DIR}/user_build
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/user_build.cmake)
+set_tests_properties("plugin: a plug-in compiled against the installed header runs in the installed seatbench"
+  PROPERTIES ${SEATBENCH_TEST_PROPERTIES})

@@ -7,6 +7,8 @@
 #include <filesystem>
 #include <string>
 
+#include "bench/results/results_io.hpp"
+#include "bench/results/run_journal.hpp"
 #include "bench/studies/matrix.hpp"
 #include "controllers/plugin.hpp"
 #include "controllers/registry.hpp"
@@ -178,7 +180,10 @@ TEST_CASE("run, list and tune take --plugin, and bad plug-ins exit 2 naming the 
                              " --out " + (dir / "failed").string());
   CHECK(failed.exit_code == 2);
   CHECK_THAT(failed.output, Contains("controller 'checked_gain' failed at t = 0.25 s") && Contains("asked to fail"));
-  CHECK_FALSE(std::filesystem::exists(dir / "failed" / "summary.json"));
+  // the run that completed before it (passive) stays, in a folder --resume can finish
+  CHECK_THAT(failed.output, Contains("keeps the 1 of 2 runs") && Contains("--resume " + (dir / "failed").string()));
+  CHECK_FALSE(LoadResultsFile((dir / "failed" / "summary.json").string()).complete);
+  CHECK(ReadJournal((dir / "failed").string()).runs.size() == 1);
   std::filesystem::remove_all(dir);
 }
 

@@ -2,6 +2,7 @@
 the same runs bit for bit as the same law in C++ and as a plug-in, for any jobs; errors inside
 a Python law stop the run with its traceback."""
 import csv
+import json
 import math
 import os
 import subprocess
@@ -151,7 +152,7 @@ sys.exit(seatbench.cli(sys.argv[1:]))
 """
 
 
-def test_the_command_line_exits_2_with_the_traceback_and_writes_nothing(tmp_path):
+def test_the_command_line_exits_2_with_the_traceback_and_keeps_the_runs_done(tmp_path):
     script = tmp_path / "laws.py"
     script.write_text(SCRIPT)
     out = tmp_path / "out"
@@ -162,7 +163,10 @@ def test_the_command_line_exits_2_with_the_traceback_and_writes_nothing(tmp_path
     assert done.returncode == 2
     assert "controller 'failing_law' failed at t = 0.25 s" in done.stderr
     assert "RuntimeError: the law gave up" in done.stderr and 'laws.py", line' in done.stderr
-    assert not out.exists()
+    # passive, done before the law failed, stays in a folder that --resume finishes
+    assert "keeps the 1 of 2 runs that completed" in done.stderr and "--resume " + str(out) in done.stderr
+    assert json.loads((out / "summary.json").read_text())["complete"] is False
+    assert len((out / "runs.journal").read_text().splitlines()) == 1
 
 
 def test_the_command_line_runs_a_python_law_beside_built_in_ones(tmp_path):
