@@ -166,8 +166,10 @@ write_lists() {
 # what the default job's numbers rest on: the baseline's tables and the embedded presets; when it
 # changes, the headline in README.md may no longer be what `seatbench run` prints
 inputs_fingerprint() {
+  # the presets in byte order, whatever the locale's collation
   (cd "$ROOT" && cat results/baseline/ci/tables.md results/baseline/reproduce/tables.md \
-     results/baseline/reproduce/reproduce.md bench/engine/presets/*.json) | sha256sum | cut -c1-16
+     results/baseline/reproduce/reproduce.md $(printf '%s\n' bench/engine/presets/*.json | LC_ALL=C sort)) |
+    sha256sum | cut -c1-16
 }
 
 write_headline() {
@@ -224,6 +226,11 @@ paste_headline() {
     mv "$tmp" "$target"
   done
 }
+
+if [ "$mode" != check-headline ] && [ ! -x "$BIN" ]; then
+  echo "tools/gen_docs.sh: no seatbench binary at $BIN (build it, or give --bin)" >&2
+  exit 2
+fi
 
 case "$mode" in
   write)
