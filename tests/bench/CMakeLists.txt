@@ -56,3 +56,5 @@ add_test(NAME "docs: reference pages match the binary"
                  --scratch ${CMAKE_CURRENT_BINARY_DIR}/docs_check)
 add_test(NAME "docs: the README headline is the generated one"
          COMMAND bash ${PROJECT_SOURCE_DIR}/tools/gen_docs.sh check-headline)
+set_tests_properties("docs: reference pages match the binary" "docs: the README headline is the generated one"
+  PROPERTIES ${SEATBENCH_TEST_PROPERTIES})
