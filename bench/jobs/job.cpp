@@ -104,7 +104,7 @@ namespace {
 
 Json JobSummary(const Json& parameters, const JobOptions& o, const std::vector<RunRecord>& records,
                 const std::vector<MatrixSpec>& blocks) {
-  Json summary = MatrixSummaryJson(parameters, records, blocks);
+  Json summary = MatrixSummaryJson(parameters, records, blocks, o.block_names);
   if (!o.shard.is_null()) summary["shard"] = o.shard;
   return summary;
 }
@@ -224,13 +224,18 @@ void SetDerivedSummaryFields(Json& summary, const std::vector<RunRecord>& record
 }
 
 Json MatrixSummaryJson(const Json& parameters, const std::vector<RunRecord>& records,
-                       const std::vector<MatrixSpec>& blocks) {
+                       const std::vector<MatrixSpec>& blocks, const std::vector<std::string>& names) {
   Json summary = SummaryJson(parameters, records);
   SetDerivedSummaryFields(summary, records);
   for (std::size_t b = 0; b < blocks.size(); ++b) {
-    if (!blocks[b].HasOwnParameters()) continue;
-    summary["blocks"].push_back({{"block", b}, {"preset", blocks[b].preset}, {"parameters", blocks[b].parameters},
-                                 {"scenarios", blocks[b].scenarios}});
+    Json layers = Json::array();
+    for (const auto layer : blocks[b].layers) layers.push_back(std::string(plant::EnumToString(layer)));
+    summary["blocks"].push_back({{"block", b},
+                                 {"name", b < names.size() ? names[b] : ""},
+                                 {"preset", blocks[b].preset},
+                                 {"parameters", blocks[b].parameters},
+                                 {"scenarios", blocks[b].scenarios},
+                                 {"layers", layers}});
   }
   return summary;
 }

@@ -31,6 +31,7 @@ struct JobOptions {
   int jobs = 1;                       // runs in parallel (set to the core count by AddJobOptions)
   Json shard;                         // run --shard: written to summary.json as "shard"
   std::vector<std::string> controller_order;  // else the records' order (shards: the matrix's)
+  std::vector<std::string> block_names;       // the matrix's blocks' names (summary.json "blocks")
 };
 
 // what a job sets over the embedded defaults, in this order: an embedded preset (name or file),
@@ -63,10 +64,10 @@ ProgressFn StderrProgress();
 void SetDerivedSummaryFields(Json& summary, const std::vector<RunRecord>& records);
 
 // the summary of a matrix job: SummaryJson (the runs), the passive frontiers and the passive
-// seats derived from them (docs/model.md §12.4, §12.6) and the blocks in `blocks` that set
-// parameters of their own
+// seats derived from them (docs/model.md §12.4, §12.6) and "blocks": every block of `blocks`
+// with its name (`names`; "" where none is given), preset, parameters and scenarios
 Json MatrixSummaryJson(const Json& parameters, const std::vector<RunRecord>& records,
-                       const std::vector<MatrixSpec>& blocks = {});
+                       const std::vector<MatrixSpec>& blocks = {}, const std::vector<std::string>& names = {});
 
 // the blocks that set parameters of their own (MatrixSpec::HasOwnParameters): each one's
 // resolved parameters (DescribeConfig over its controllers and scenarios), by block index

@@ -36,6 +36,7 @@ int RunMatrixJob(MatrixJobRequest r) {
                                         [](const std::string& line) { std::cerr << line << "\n"; });
     for (const auto& line : lines) std::cerr << line << "\n";
   }
+  r.job.block_names = matrix.block_names;
   std::optional<Shard> shard;
   if (!r.shard.empty()) {
     shard = ParseShard(r.shard);

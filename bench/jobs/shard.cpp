@@ -150,10 +150,15 @@ Json MergeShardSummaries(const std::vector<Json>& summaries, const std::vector<s
 }
 
 std::vector<RunRecord> ReportRecords(const ResultsDoc& doc) {
-  // the scenarios of the blocks with parameters of their own
-  std::map<std::string, int> own;
+  // each (scenario, layer) of the blocks listed (every block since 1.5; before, those with
+  // parameters of their own, which list no layers: every layer); a run two blocks share is
+  // the earlier block's
+  std::map<std::pair<std::string, std::string>, int> own;
   for (const Json& b : doc.blocks) {
-    for (const Json& s : b.value("scenarios", Json::array())) own[s.get<std::string>()] = b.at("block").get<int>();
+    const Json layers = b.value("layers", Json::array({""}));
+    for (const Json& s : b.value("scenarios", Json::array())) {
+      for (const Json& layer : layers) own.try_emplace({s.get<std::string>(), layer.get<std::string>()}, b.at("block").get<int>());
+    }
   }
   std::vector<RunRecord> records;
   for (const RunResult& r : doc.runs) {
@@ -165,7 +170,8 @@ std::vector<RunRecord> ReportRecords(const ResultsDoc& doc) {
     }
     out.repetition = r.key.repetition;
     out.seed = r.key.seed;
-    const auto it = own.find(r.key.scenario);
+    auto it = own.find({r.key.scenario, r.key.layer});
+    if (it == own.end()) it = own.find({r.key.scenario, ""});
     out.block = it == own.end() ? 0 : it->second;
     records.push_back(WithResult(std::move(out), r));
   }
@@ -194,6 +200,7 @@ std::vector<HeadlineBlock> ReportBlocks(const Config& settings, const ResultsDoc
     if (i >= blocks.blocks.size()) continue;
     blocks.blocks[i].preset = b.at("preset").get<std::string>();
     blocks.blocks[i].parameters = b.at("parameters");
+    blocks.block_names[i] = b.value("name", "");
   }
   return HeadlineBlocks(settings, blocks);
 }

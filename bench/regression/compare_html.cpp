@@ -84,8 +84,8 @@ std::string ComparisonHtml(const ResultSet& baseline, const ResultSet& current, 
        << HtmlEscape(c.baseline_label) << "<br>current: " << HtmlEscape(c.current_label)
        << "<br>Each cell: the headline figure (frontier gain or a_w reduction vs 0 V passive, %, positive is "
           "better) of the baseline → the current results (the change); bold where the change exceeds both "
-          "95 % intervals together (and the 0.1 shown). Groups are named by block index: summary.json does not "
-          "keep the blocks' names.</p>\n";
+          "95 % intervals together (and the 0.1 shown). Groups are matched by their blocks' names (by index for "
+          "results written before schema 1.5, which keep no names).</p>\n";
   for (const auto& [job, cur_doc] : current) {
     const auto base_doc = baseline.find(job);
     if (base_doc == baseline.end()) continue;
@@ -98,10 +98,12 @@ std::string ComparisonHtml(const ResultSet& baseline, const ResultSet& current, 
         if (b.title == g.title) match = &b;
       }
       body << SideBySide(match, &g);
+      if (match == nullptr) body << "<p class=\"notes\">" << HtmlEscape(g.title) << ": only in the current results</p>\n";
     }
     for (const HeadlineGroup& b : base) {
       if (std::none_of(cur.begin(), cur.end(), [&](const HeadlineGroup& g) { return g.title == b.title; })) {
         body << SideBySide(&b, nullptr);
+        body << "<p class=\"notes\">" << HtmlEscape(b.title) << ": only in the baseline</p>\n";
       }
     }
     body << "<details><summary>the baseline's headline</summary>\n" << HeadlineHtml(base) << "</details>\n"

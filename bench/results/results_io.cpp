@@ -207,6 +207,8 @@ const std::vector<Migration>& SchemaMigrations() {
       {1, MarkComplete, "1.1 -> 1.2: complete (true for 1.1 files), missing_runs, failed_runs; runs[].failure"},
       {2, NothingToAdd, "1.2 -> 1.3: optional frontiers (derived from the runs) and blocks (their own parameters)"},
       {3, NothingToAdd, "1.3 -> 1.4: optional passive_seats (derived from the runs: each block's passive seat)"},
+      {4, NothingToAdd, "1.4 -> 1.5: blocks lists every block with its name and layers (before: those with "
+                        "parameters of their own)"},
   };
   return kMigrations;
 }

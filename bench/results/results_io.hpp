@@ -19,7 +19,7 @@ using Json = controllers::Json;
 // results schema (README "Results schema"); a new key is a minor bump with a migration
 // in bench/results/results_io.cpp, a changed meaning a major bump
 inline constexpr int kSchemaVersionMajor = 1;
-inline constexpr int kSchemaVersionMinor = 4;
+inline constexpr int kSchemaVersionMinor = 5;
 
 // "paper_road__smc__mr__rep0": the name of its files in runs/ and series/
 std::string RunFileStem(const RunRecord& record);
@@ -83,7 +83,7 @@ struct ResultsDoc {
   Json parameters;                  // resolved parameters with unit and provenance
   std::vector<RunResult> runs;
   Json shard;                             // a shard's "shard" object; null otherwise
-  Json blocks = Json::array();            // "blocks": the blocks with parameters of their own
+  Json blocks = Json::array();            // "blocks": every block, named (1.5); before, those with parameters of their own
   bool complete = true;                   // false: an interrupted matrix (1.2)
   std::vector<std::string> missing_runs;  // its runs not done, as RunKey::Label
 };

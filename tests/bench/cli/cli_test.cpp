@@ -131,6 +131,32 @@ TEST_CASE("compare --html draws the headline of both sides side by side", "[cli]
   CHECK_THAT(read(dir / "other.html"), Contains("REGRESSION") && Contains("<td>skyhook_continuous</td>") && Contains("class=\"moved\""));
 }
 
+TEST_CASE("compare --html matches groups by block name, whatever the blocks left out", "[cli][compare]") {
+  const fs::path dir = Scratch("compare_html_names");
+  const std::string matrix = WriteFile(dir / "m.json", R"({"duration_s": 3, "settle_s": 0.5, "repetitions": 1, "blocks": [
+    {"name": "first", "controllers": ["passive", "smc"], "scenarios": ["hil_sine"], "layers": ["mr"]},
+    {"name": "second", "preset": "seat", "controllers": ["passive", "smc"], "scenarios": ["em1"], "layers": ["mr"]}]})");
+  REQUIRE(RunCli("run --matrix " + matrix + " --out " + (dir / "full").string()).exit_code == 0);
+  // without the first block, the second is block 0
+  REQUIRE(RunCli("run --matrix " + matrix + " --scenarios em1 --out " + (dir / "part").string()).exit_code == 0);
+  std::ifstream summary(dir / "part" / "summary.json");
+  const nlohmann::json part = nlohmann::json::parse(summary);
+  REQUIRE(part.at("blocks").size() == 1);
+  CHECK(part.at("blocks")[0].at("name") == "second");
+  const CliResult c = RunCli("compare " + (dir / "full").string() + " " + (dir / "part").string() + " --html " +
+                             (dir / "c.html").string());
+  INFO(c.output);
+  std::ifstream in(dir / "c.html");
+  const std::string page((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  // the second block's identical runs side by side, unchanged; the first said to be the baseline's only
+  const std::size_t second = page.find("<h3>second");
+  REQUIRE(second != std::string::npos);
+  const std::string table = page.substr(second, page.find("</table>", second) - second);
+  CHECK_THAT(table, Contains("<td>smc</td>") && Contains("(+0.0)") && !Contains("new:") && !Contains("removed"));
+  CHECK_THAT(page, Contains("first — layer mr: only in the baseline"));
+  CHECK_THAT(page, !Contains("only in the current results"));
+}
+
 TEST_CASE("any registered law joins every block, and list scenarios shows every built-in and generator", "[cli]") {
   const fs::path dir = Scratch("add_controllers");
   const CliResult r = RunCli("run --scenarios paper_hil,hil_sine --add-controllers skyhook_continuous --duration 2 --out " +
