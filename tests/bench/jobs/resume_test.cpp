@@ -48,11 +48,13 @@ pid_t Spawn(const std::vector<std::string>& args, const std::vector<std::string>
   std::vector<std::string> argv_text{SEATBENCH_CLI};
   argv_text.insert(argv_text.end(), args.begin(), args.end());
   std::vector<char*> argv;
+  argv.reserve(argv_text.size() + 1);
   for (auto& a : argv_text) argv.push_back(a.data());
   argv.push_back(nullptr);
   std::vector<std::string> env_text(env);
   for (char** e = environ; *e != nullptr; ++e) env_text.emplace_back(*e);
   std::vector<char*> envp;
+  envp.reserve(env_text.size() + 1);
   for (auto& e : env_text) envp.push_back(e.data());
   envp.push_back(nullptr);
   posix_spawn_file_actions_t files;
