@@ -154,9 +154,10 @@ std::string DiskFullAdvice(const std::string& dir, std::size_t runs) {
   const JournalContents journal = ReadJournal(dir);
   std::error_code ec;
   const double journal_mb = static_cast<double>(journal.intact_bytes) / 1e6;
-  // a finished folder holds about kFolderPerJournalByte bytes per byte of journal (measured on
-  // the default job: run JSONs, CSV tables, summary), and the report
-  constexpr double kFolderPerJournalByte = 11.0, kReportMb = 2.0;
+  // a finished folder holds about kFolderPerJournalByte bytes per byte of journal, and the
+  // report (measured on the default job: 4.4 MB of records for 1 330 runs, a folder of 42.8 MB
+  // of which the report is 1.9 MB)
+  constexpr double kFolderPerJournalByte = 9.5, kReportMb = 2.0;
   const double per_run_mb = journal.runs.empty() ? 0.005 : journal_mb / static_cast<double>(journal.runs.size());
   const double rest_mb = per_run_mb * static_cast<double>(runs - std::min(runs, journal.runs.size()));
   const double final_mb = per_run_mb * static_cast<double>(runs) * kFolderPerJournalByte + kReportMb;

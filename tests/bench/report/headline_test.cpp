@@ -242,6 +242,10 @@ TEST_CASE("control-cycle latency per controller: median p50, worst p99 and maxim
   CHECK_THAT(rows[0].p50_us, WithinAbs(0.2, 1e-9));
   CHECK_THAT(rows[0].p99_us, WithinAbs(3.0, 1e-9));
   CHECK_THAT(rows[0].max_us, WithinAbs(30.0, 1e-9));
-  CHECK_THAT(LatencyHeadline(rows, 1e-3), Contains("p99 ≤ 3.00 µs (smc)") && Contains("1000 µs control period"));
+  CHECK_THAT(LatencyHeadline(rows, 1e-3), Contains("p99 ≤ 3.00 µs (smc)") && Contains("1000 µs control period") &&
+                                              !Contains("stall"));
+  // a cycle longer than a (25 µs) period in a simulated run is the host's stall, not a deadline missed
+  CHECK_THAT(LatencyHeadline(rows, 25e-6), Contains("max 30.0 µs (smc)") && Contains("stall of the host, not a missed deadline") &&
+                                               !Contains("overran"));
   CHECK_THAT(LatencyMarkdown(rows, 1e-3), Contains("| smc | 3 | 0.200 | 3.000 | 30.0 | 0.0300 |"));
 }
