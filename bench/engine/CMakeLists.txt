@@ -29,6 +29,7 @@ add_library(seatbench_bench_engine STATIC
   build_info.cpp
   config.cpp
   damper_model.cpp
+  isolated_run.cpp
   memory.cpp
   metrics.cpp
   parallel.cpp

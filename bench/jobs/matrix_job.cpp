@@ -81,6 +81,7 @@ int RunMatrixJob(MatrixJobRequest r) {
     RunControl control;
     control.stop = &signal;
     control.done = &resumed.done;
+    control.isolate = r.isolate;
     records = RunMatrixDefinition(
         config, matrix, r.job.save_series, r.job.jobs,
         JournalRuns(r.job, config, start, resumed.journal_bytes, CollectRunPlots(config, plots, StderrProgress())),

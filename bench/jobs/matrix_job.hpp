@@ -24,6 +24,7 @@ struct MatrixJobRequest {
   std::string shard;       // "K/N", empty: the whole matrix
   std::string resume_dir;  // an interrupted job's folder to finish
   int tune_budget = 0;     // run --tune: tune the untuned laws of each frontier block first (0: no)
+  RunControl::Isolate isolate = RunControl::Isolate::kNone;  // run --isolate, --isolate-all
 };
 // runs the job; returns the exit status (0, 1 when a run diverged, 128 + signal when
 // interrupted); throws std::invalid_argument on unusable input before any run

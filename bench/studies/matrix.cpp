@@ -11,6 +11,7 @@
 #include <tuple>
 
 #include "bench/engine/batch_kernel.hpp"
+#include "bench/engine/isolated_run.hpp"
 #include "bench/studies/frontier.hpp"
 #include "bench/engine/parallel.hpp"
 #include "controllers/registry.hpp"
@@ -238,10 +239,18 @@ std::vector<RunRecord> RunBlocks(const Config& config, std::vector<MatrixSpec> b
   // batch::kLanes and no more than spreads them over `jobs` threads; every other run is a
   // batch of one through Simulate
   using Batch = std::vector<std::size_t>;  // its runs; batched when lockstep[its first]
+  // the runs that run in a child process each (RunControl::isolate), never batched
+  std::vector<bool> isolated(records.size(), false);
+  for (const std::size_t i : to_run) {
+    if (control.isolate == RunControl::Isolate::kNone) break;
+    const std::string& origin = controllers::FindController(ParseControllerLabel(records[i].controller).law).origin;
+    isolated[i] = !origin.starts_with("python ") &&
+                  (control.isolate == RunControl::Isolate::kAll || origin.starts_with("plugin "));
+  }
   std::vector<bool> lockstep(records.size(), false);
   std::size_t lockstep_runs = 0;
   for (const std::size_t i : to_run) {
-    lockstep[i] = Batchable(spec_of(i));
+    lockstep[i] = Batchable(spec_of(i)) && !isolated[i];
     lockstep_runs += lockstep[i] ? 1 : 0;
   }
   const std::size_t threads = static_cast<std::size_t>(std::max(jobs, 1));
@@ -298,7 +307,9 @@ std::vector<RunRecord> RunBlocks(const Config& config, std::vector<MatrixSpec> b
       if (lockstep[b[0]] && runs.size() > 1) {
         outputs = SimulateBatch(runs, {}, control.stop);
       } else {
-        outputs.push_back(Simulate(specs[0], *laws[0], *runs[0].road, runs[0].log, control.stop));
+        outputs.push_back(isolated[b[0]] ? SimulateIsolated(specs[0], *laws[0], *runs[0].road, runs[0].log, control.stop,
+                                                             records[b[0]].controller)
+                                         : Simulate(specs[0], *laws[0], *runs[0].road, runs[0].log, control.stop));
       }
       const auto stop = std::chrono::steady_clock::now();
       for (std::size_t k = 0; k < b.size(); ++k) {

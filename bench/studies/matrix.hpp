@@ -70,6 +70,10 @@ struct RunControl {
   // runs of an interrupted job, kept instead of rerun: matched by (scenario, controller,
   // layer, repetition, seed), with their metrics, status and timing
   const std::vector<RunRecord>* done = nullptr;
+  // runs in a child process each (SimulateIsolated): none, the runs of plug-in laws, or every
+  // run. Python laws always run in process: a child forked while another thread holds the
+  // interpreter's lock could never take it.
+  enum class Isolate { kNone, kPlugins, kAll } isolate = Isolate::kNone;
 };
 
 // the number of runs RunMatrix would do (checks every name; throws like RunMatrix)

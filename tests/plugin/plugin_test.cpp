@@ -187,5 +187,60 @@ TEST_CASE("run, list and tune take --plugin, and bad plug-ins exit 2 naming the 
   std::filesystem::remove_all(dir);
 }
 
+TEST_CASE("--isolate: a plug-in that crashes fails its run, named, and the job goes on, the others bitwise", "[plugin][cli][isolate]") {
+  const std::filesystem::path dir = testing::Scratch("plugin_isolate");
+  const std::string checks = "--plugin " + TestPlugin("checks");
+  const std::string job = "run " + checks + " --controllers passive,smc --scenarios hil_sine,paper_road --repetitions 1 "
+                          "--duration 2 --jobs 2 --out ";
+  REQUIRE(RunCli(job + (dir / "plain").string()).exit_code == 0);
+  const auto summary = [&](const std::string& name) {
+    return Json::parse(ReadTextFile((dir / name / "summary.json").string()));
+  };
+  const Json plain = summary("plain");
+  for (const char* fault : {"crash_at_s", "abort_at_s"}) {
+    DYNAMIC_SECTION(fault) {
+      const std::string params =
+          testing::WriteFile(dir / (std::string(fault) + ".json"),
+                             std::string(R"({"controllers": {"checked_gain": {")") + fault + R"(": 0.25}}})");
+      const std::string out = std::string("isolated_") + fault;
+      const auto isolated =
+          RunCli(job + (dir / out).string() + " --add-controllers checked_gain --isolate --params " + params);
+      INFO(isolated.output);
+      CHECK(isolated.exit_code == 1);  // a failed run
+      CHECK_THAT(isolated.output, Contains("crashed") && Contains("'checked_gain'"));
+      const Json j = summary(out);
+      CHECK(j.at("complete") == true);
+      std::size_t crashed = 0, same = 0;
+      for (const Json& run : j.at("runs")) {
+        if (run.at("controller") == "checked_gain") {
+          ++crashed;
+          CHECK(run.at("status") == "diverged");
+          const std::string message = run.at("message");
+          CHECK_THAT(message, Contains("crashed: the process of controller 'checked_gain' (--isolate)"));
+          // a signal, or the sanitizer's report and exit in the sanitizer build
+          CHECK_THAT(message, Contains(std::string(fault) == "crash_at_s" ? "signal 11" : "signal 6") ||
+                                  Contains("exited with status"));
+          continue;
+        }
+        for (const Json& other : plain.at("runs")) {
+          if (other.at("controller") == run.at("controller") && other.at("scenario") == run.at("scenario")) {
+            CHECK(other.at("metrics") == run.at("metrics"));
+            ++same;
+          }
+        }
+      }
+      CHECK(crashed == 2);
+      CHECK(same == 4);
+    }
+  }
+  // isolated or not, a law's run is the same run
+  REQUIRE(RunCli(job + (dir / "all").string() + " --isolate-all").exit_code == 0);
+  const Json all = summary("all");
+  REQUIRE(all.at("runs").size() == plain.at("runs").size());
+  for (std::size_t i = 0; i < all.at("runs").size(); ++i) {
+    CHECK(all.at("runs")[i].at("metrics") == plain.at("runs")[i].at("metrics"));
+  }
+}
+
 }  // namespace
 }  // namespace seatbench::bench
