@@ -99,8 +99,12 @@ std::size_t FilesIn(const fs::path& dir) {
   return n;
 }
 
-// `out` is complete and bitwise the reference `full`, with no journal and no lock left
-void CheckSameAsUninterrupted(const fs::path& full, const fs::path& out) {
+// `run --resume out` finishes the job: `out` is then complete and bitwise the reference `full`,
+// with no journal and no lock left
+void ResumeToTheEnd(const std::string& run, const fs::path& full, const fs::path& out) {
+  const CliResult resumed = RunCli(run + " --resume " + out.string());
+  INFO(resumed.output);
+  REQUIRE(resumed.exit_code == 0);
   const CliResult same = RunCli("compare --exact " + full.string() + " " + out.string());
   INFO(same.output);
   CHECK(same.exit_code == 0);
@@ -299,10 +303,7 @@ TEST_CASE("a job killed at any point is finished by --resume, bitwise as if unin
         CHECK(again.exit_code == 128 + SIGKILL);
         CHECK(sb::ReadJournal(out.string()).runs.size() == p.records + 1);
       }
-      const CliResult resumed = RunCli(run + " --resume " + out.string());
-      INFO(resumed.output);
-      REQUIRE(resumed.exit_code == 0);
-      CheckSameAsUninterrupted(full, out);
+      ResumeToTheEnd(run, full, out);
     }
   }
 }
@@ -324,10 +325,7 @@ TEST_CASE("a full disk stops the job with exit 1, naming the space needed, and t
   const sb::JournalContents journal = sb::ReadJournal(out.string());
   CHECK(journal.runs.size() == 3);
   CHECK(journal.dropped.empty());
-  const CliResult resumed = RunCli(run + " --resume " + out.string());
-  INFO(resumed.output);
-  REQUIRE(resumed.exit_code == 0);
-  CheckSameAsUninterrupted(full, out);
+  ResumeToTheEnd(run, full, out);
 }
 
 TEST_CASE("one writer per results folder: a second is refused naming the first, a dead one's lock taken over", "[cli][durable]") {
