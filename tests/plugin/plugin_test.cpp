@@ -187,7 +187,7 @@ TEST_CASE("run, list and tune take --plugin, and bad plug-ins exit 2 naming the 
   std::filesystem::remove_all(dir);
 }
 
-TEST_CASE("--isolate: a plug-in that crashes fails its run, named, and the job goes on, the others bitwise", "[plugin][cli][isolate]") {
+TEST_CASE("a plug-in that crashes under --isolate fails its run, named, and the job goes on, the others bitwise", "[plugin][cli][isolate]") {
   const std::filesystem::path dir = testing::Scratch("plugin_isolate");
   const std::string checks = "--plugin " + TestPlugin("checks");
   const std::string job = "run " + checks + " --controllers passive,smc --scenarios hil_sine,paper_road --repetitions 1 "
