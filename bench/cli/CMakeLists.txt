@@ -6,6 +6,8 @@ add_library(seatbench_cli STATIC cli_main.cpp cli_common.cpp cli_study.cpp
 add_library(seatbench::cli ALIAS seatbench_cli)
 target_link_libraries(seatbench_cli PUBLIC seatbench::bench_regression CLI11::CLI11
   PRIVATE seatbench_warnings seatbench_cold)
+# `seatbench --version`
+set_source_files_properties(cli_main.cpp PROPERTIES COMPILE_DEFINITIONS SEATBENCH_VERSION="${PROJECT_VERSION}")
 add_executable(seatbench main.cpp)
 target_link_libraries(seatbench PRIVATE seatbench::cli seatbench_warnings seatbench_cold)
 # the binary stays at build/bench/seatbench, where the README and dev.sh point

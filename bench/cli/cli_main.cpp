@@ -37,7 +37,10 @@ int Main(int argc, char** argv) {
       "seatbench: benchmark and controller comparison for semi-active seat suspension with an "
       "MR damper (back-stepping sliding mode control study)."};
   app.require_subcommand(1);
-  app.set_version_flag("--version", std::string(kGitRevision));
+  // the facts every results file records of its binary
+  app.set_version_flag("--version", std::string("seatbench ") + SEATBENCH_VERSION + " (revision " + kGitRevision +
+                                        (kGitDirty ? ", with uncommitted changes" : "") + ", " + kBuildType +
+                                        " build, " + kCompiler + ")");
   // usage errors read like every other bad input: "error: --jobs: ..."
   app.failure_message([](const CLI::App* a, const CLI::Error& e) {
     return "error: " + CLI::FailureMessage::simple(a, e);

@@ -110,35 +110,34 @@ std::string HeadlineMarkdown(const std::vector<HeadlineGroup>& groups) {
 
 std::string LatencyHeadline(const std::vector<LatencyRow>& rows, double budget_s) {
   if (rows.empty()) return "";
-  const auto worst_p99 = std::max_element(rows.begin(), rows.end(), [](const LatencyRow& a, const LatencyRow& b) {
-    return a.p99_us < b.p99_us;
-  });
-  const auto worst_max = std::max_element(rows.begin(), rows.end(), [](const LatencyRow& a, const LatencyRow& b) {
-    return a.max_us < b.max_us;
-  });
-  const double budget_us = 1e6 * budget_s;
-  return "Control cycle (in-run, simulated time): p99 ≤ " + io::FormatWith("%.2f", worst_p99->p99_us) + " µs (" +
-         worst_p99->controller + "), max " + io::FormatWith("%.1f", worst_max->max_us) + " µs (" + worst_max->controller +
-         ") against the " + io::FormatWith("%.0f", budget_us) + " µs control period" +
-         // a simulated run waits for no clock: a cycle longer than the period is the host's stall
-         (worst_max->max_us > budget_us ? "; the max is a stall of the host, not a missed deadline (a simulated run "
-                                          "waits for no clock; `seatbench realtime` measures deadlines)"
-                                        : "") +
-         ".\n";
+  const auto worst = [&](double LatencyRow::*field) {
+    return *std::max_element(rows.begin(), rows.end(), [&](const LatencyRow& a, const LatencyRow& b) { return a.*field < b.*field; });
+  };
+  const LatencyRow& p50 = worst(&LatencyRow::p50_us);
+  const LatencyRow& p99 = worst(&LatencyRow::p99_us);
+  // a simulated run waits for no clock: its cycles' cost, with no verdict on deadlines (host
+  // stalls are counted in the latency section)
+  return "Control cycle (in-run, simulated time): p50 ≤ " + io::FormatWith("%.2f", p50.p50_us) + " µs (" + p50.controller +
+         "), p99 ≤ " + io::FormatWith("%.2f", p99.p99_us) + " µs (" + p99.controller + ") against the " +
+         io::FormatWith("%.0f", 1e6 * budget_s) + " µs control period.\n";
 }
 
 std::string LatencyMarkdown(const std::vector<LatencyRow>& rows, double budget_s) {
   if (rows.empty()) return "";
   TextTable t;
   t.header = {"controller", "runs", "p50 µs (median of runs)", "p99 µs (worst run)", "max µs (worst run)",
-              "max / period"};
+              "max / period", "runs with a host stall"};
   for (const LatencyRow& r : rows) {
     t.rows.push_back({r.controller, std::to_string(r.runs), io::FormatWith("%.3f", r.p50_us), io::FormatWith("%.3f", r.p99_us),
-                      io::FormatWith("%.1f", r.max_us), io::FormatWith("%.4f", r.max_us / (1e6 * budget_s))});
+                      io::FormatWith("%.1f", r.max_us), io::FormatWith("%.4f", r.max_us / (1e6 * budget_s)),
+                      std::to_string(r.stalled_runs)});
   }
   return "## Control-cycle latency\n\nObservation → controller → gate and inverse model → command, timed in every "
          "run with steady_clock (the cost of a cycle inside a simulation, not a paced real-time loop), against "
-         "the control period dt_ctrl_s = " + io::FormatWith("%.0f", 1e6 * budget_s) + " µs.\n\n" + t.Markdown() + "\n";
+         "the control period dt_ctrl_s = " + io::FormatWith("%.0f", 1e6 * budget_s) + " µs. A simulated run waits "
+         "for no clock, so it misses no deadline: a cycle longer than the period is a stall of the host (the "
+         "process descheduled or paged), counted per run in the last column. `seatbench realtime` measures "
+         "deadlines.\n\n" + t.Markdown() + "\n";
 }
 
 }  // namespace seatbench::bench

@@ -282,7 +282,7 @@ HtmlReport RenderHtmlReport(const Config& config, const std::vector<RunRecord>& 
   HtmlReport report;
   const std::vector<Frontier> frontiers = ComputeFrontiers(records);
   const std::vector<HeadlineGroup> headline = ComputeHeadline(records, config, options.blocks);
-  const std::vector<LatencyRow> latency = ControlCycleLatency(records);
+  const std::vector<LatencyRow> latency = ControlCycleLatency(records, config.spec.sim.dt_ctrl_s);
   const double period = config.spec.sim.dt_ctrl_s;
   const ReportFigures drawn =
       DrawReportFigures(config, records, plots, frontiers, headline, latency, options.gnuplot, options.jobs);
@@ -433,7 +433,7 @@ MatrixReport MakeMatrixReport(const Config& config, const std::vector<RunRecord>
   };
   stage("tables: headline, frontier, Tables 3-5, comfort");
   const std::vector<HeadlineGroup> headline = ComputeHeadline(records, config, blocks);
-  const std::vector<LatencyRow> latency = ControlCycleLatency(records);
+  const std::vector<LatencyRow> latency = ControlCycleLatency(records, config.spec.sim.dt_ctrl_s);
   const double period = config.spec.sim.dt_ctrl_s;
   const std::string tables = HeadlineMarkdown(headline) + PassiveSeatTables(records, blocks) +
                              FrontierTables(records, config) +

@@ -388,7 +388,7 @@ std::vector<HeadlineGroup> ComputeHeadline(const std::vector<RunRecord>& records
   return out;
 }
 
-std::vector<LatencyRow> ControlCycleLatency(const std::vector<RunRecord>& records) {
+std::vector<LatencyRow> ControlCycleLatency(const std::vector<RunRecord>& records, double period_s) {
   std::vector<std::string> order;
   std::map<std::string, std::vector<double>> p50;
   std::map<std::string, LatencyRow> rows;
@@ -400,6 +400,7 @@ std::vector<LatencyRow> ControlCycleLatency(const std::vector<RunRecord>& record
     row.p99_us = std::max(row.p99_us, 1e6 * r.timing.control_cycle.p99_s);
     row.max_us = std::max(row.max_us, 1e6 * r.timing.control_cycle.max_s);
     ++row.runs;
+    row.stalled_runs += r.timing.control_cycle.max_s > period_s ? 1 : 0;
     p50[r.controller].push_back(1e6 * r.timing.control_cycle.p50_s);
   }
   std::vector<LatencyRow> out;

@@ -98,7 +98,9 @@ struct LatencyRow {
   double p99_us = 0.0;
   double max_us = 0.0;
   int runs = 0;
+  int stalled_runs = 0;  // runs with a cycle longer than the period: the host stalled them
 };
-std::vector<LatencyRow> ControlCycleLatency(const std::vector<RunRecord>& records);
+// per law, over its runs that completed; `period_s`: the control period the stalls are counted against
+std::vector<LatencyRow> ControlCycleLatency(const std::vector<RunRecord>& records, double period_s);
 
 }  // namespace seatbench::bench

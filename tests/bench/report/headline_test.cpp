@@ -236,16 +236,17 @@ TEST_CASE("control-cycle latency per controller: median p50, worst p99 and maxim
     r.timing.control_cycle = {1e-7, 1e-7 * (i + 1), 1e-6 * (i + 1), 1e-5 * (i + 1)};
     records.push_back(r);
   }
-  const auto rows = ControlCycleLatency(records);
+  const auto rows = ControlCycleLatency(records, 25e-6);
   REQUIRE(rows.size() == 1);
   CHECK(rows[0].runs == 3);
   CHECK_THAT(rows[0].p50_us, WithinAbs(0.2, 1e-9));
   CHECK_THAT(rows[0].p99_us, WithinAbs(3.0, 1e-9));
   CHECK_THAT(rows[0].max_us, WithinAbs(30.0, 1e-9));
-  CHECK_THAT(LatencyHeadline(rows, 1e-3), Contains("p99 ≤ 3.00 µs (smc)") && Contains("1000 µs control period") &&
-                                              !Contains("stall"));
-  // a cycle longer than a (25 µs) period in a simulated run is the host's stall, not a deadline missed
-  CHECK_THAT(LatencyHeadline(rows, 25e-6), Contains("max 30.0 µs (smc)") && Contains("stall of the host, not a missed deadline") &&
-                                               !Contains("overran"));
-  CHECK_THAT(LatencyMarkdown(rows, 1e-3), Contains("| smc | 3 | 0.200 | 3.000 | 30.0 | 0.0300 |"));
+  // the headline gives the cycles' cost, no verdict on deadlines a simulated run cannot miss
+  CHECK_THAT(LatencyHeadline(rows, 1e-3), Contains("p50 ≤ 0.20 µs (smc), p99 ≤ 3.00 µs (smc)") &&
+                                              Contains("1000 µs control period") && !Contains("max") && !Contains("overran"));
+  // the runs whose max exceeds a 25 µs period (the third, 30 µs) are a host stall, counted
+  CHECK(rows[0].stalled_runs == 1);
+  CHECK_THAT(LatencyMarkdown(rows, 25e-6), Contains("| smc | 3 | 0.200 | 3.000 | 30.0 | 1.2000 | 1 |") &&
+                                               Contains("a stall of the host"));
 }
