@@ -187,6 +187,19 @@ TEST_CASE("run, list and tune take --plugin, and bad plug-ins exit 2 naming the 
   std::filesystem::remove_all(dir);
 }
 
+// whether this test binary (and so the seatbench it runs) is built with AddressSanitizer
+#if defined(__SANITIZE_ADDRESS__)
+constexpr bool kSanitized = true;
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+constexpr bool kSanitized = true;
+#else
+constexpr bool kSanitized = false;
+#endif
+#else
+constexpr bool kSanitized = false;
+#endif
+
 TEST_CASE("a plug-in that crashes under --isolate fails its run, named, and the job goes on, the others bitwise", "[plugin][cli][isolate]") {
   const std::filesystem::path dir = testing::Scratch("plugin_isolate");
   const std::string checks = "--plugin " + TestPlugin("checks");
@@ -217,9 +230,13 @@ TEST_CASE("a plug-in that crashes under --isolate fails its run, named, and the 
           CHECK(run.at("status") == "diverged");
           const std::string message = run.at("message");
           CHECK_THAT(message, Contains("crashed: the process of controller 'checked_gain' (--isolate)"));
-          // a signal, or the sanitizer's report and exit in the sanitizer build
-          CHECK_THAT(message, Contains(std::string(fault) == "crash_at_s" ? "signal 11" : "signal 6") ||
-                                  Contains("exited with status"));
+          // the law's own signal; in the sanitizer build, the sanitizer reports the crash and ends the
+          // process its way (abort_on_error: SIGABRT, else an exit status)
+          if (kSanitized) {
+            CHECK_THAT(message, Contains("was killed by signal") || Contains("exited with status"));
+          } else {
+            CHECK_THAT(message, Contains(std::string(fault) == "crash_at_s" ? "signal 11" : "signal 6"));
+          }
           continue;
         }
         for (const Json& other : plain.at("runs")) {
