@@ -67,6 +67,12 @@ FolderLock::FolderLock(const std::string& dir, const std::string& command, std::
       continue;
     }
     const std::string stale = Holder(fd);
+    // a file of that name that no seatbench wrote is the user's: neither rewritten nor removed
+    if (!stale.empty() && !stale.starts_with("pid ")) {
+      ::close(fd);
+      throw std::invalid_argument(dir + ": " + path_ + " exists and is not a seatbench lock; move it away or give "
+                                  "another --out (nothing was written)");
+    }
     if (!stale.empty() && said != nullptr) {
       *said = dir + ": took over the folder's lock from " + stale + ", which no longer runs";
     }

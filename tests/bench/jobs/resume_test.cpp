@@ -368,4 +368,12 @@ TEST_CASE("one writer per results folder: a second is refused naming the first, 
   CHECK_THAT(taken.output, Contains("took over the folder's lock from " + pid) && Contains("no longer runs"));
   CHECK_FALSE(fs::exists(lock));
   CHECK(sb::LoadResultsFile((out / "summary.json").string()).complete);
+
+  // a file of the user's where the lock goes is neither rewritten nor removed
+  WriteFile(dir / ".mine.lock", "my notes\n");
+  const CliResult mine = RunCli("run --matrix " + matrix + " --jobs 1 --out " + (dir / "mine").string());
+  CHECK(mine.exit_code == 2);
+  CHECK_THAT(mine.output, Contains("is not a seatbench lock"));
+  CHECK(sb::ReadTextFile((dir / ".mine.lock").string()) == "my notes\n");
+  CHECK_FALSE(fs::exists(dir / "mine"));
 }
