@@ -67,6 +67,14 @@ class Controller {
   virtual void BeginRun() {}
   virtual void EndRun() noexcept {}
 
+  // called around the fork of a run in a child process of its own (run --isolate), on the
+  // thread that forks: a law whose calls need a lock another thread of the job may hold takes
+  // it in BeforeFork, so the child starts with it held and consistent. A Python law takes the
+  // GIL there and lets the interpreter mend its state in the child (PyOS_AfterFork_Child).
+  virtual void BeforeFork() {}
+  virtual void AfterForkInParent() noexcept {}
+  virtual void AfterForkInChild() noexcept {}
+
   // empty while the law works; what went wrong once a step of a law from outside the tree
   // failed (a plug-in's error status, a Python exception). The runner stops the run there.
   const std::string& failure() const noexcept { return failure_; }

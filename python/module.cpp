@@ -145,10 +145,23 @@ class PythonLaw final : public sc::Controller {
   void BeginRun() override { run_gil_.emplace(); }
   void EndRun() noexcept override { run_gil_.reset(); }
 
+  // a run in a child process (--isolate): the GIL held across the fork, as os.fork holds it, so
+  // that the child does not start with a lock held by a thread it does not have; the child
+  // keeps it for its one run and ends without releasing it
+  void BeforeFork() override {
+    fork_gil_.emplace();
+    PyOS_BeforeFork();
+  }
+  void AfterForkInParent() noexcept override {
+    PyOS_AfterFork_Parent();
+    fork_gil_.reset();
+  }
+  void AfterForkInChild() noexcept override { PyOS_AfterFork_Child(); }
+
   std::shared_ptr<const PythonClass> cls_;
   py::object instance_, step_, reset_;
   Json params_;
-  std::optional<py::gil_scoped_acquire> run_gil_;
+  std::optional<py::gil_scoped_acquire> run_gil_, fork_gil_;
 };
 
 template <class T>

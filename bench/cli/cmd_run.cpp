@@ -40,10 +40,10 @@ CliCommand AddRunCommand(CLI::App& app) {
       ->check(CLI::Range(2, 100000));
   run->add_flag_callback(
       "--isolate", [st] { st->isolate = std::max(st->isolate, RunControl::Isolate::kPlugins); },
-      "run each run of a plug-in law in a child process: a law that crashes (a signal, abort, exit) fails its run, "
-      "named in summary.json, and the job goes on (Python laws run in process)");
+      "run each run of a plug-in or Python law in a child process: a law that crashes (a signal, abort, exit) "
+      "fails its run, named in summary.json, and the job goes on");
   run->add_flag_callback("--isolate-all", [st] { st->isolate = RunControl::Isolate::kAll; },
-                         "run every run but those of Python laws in a child process of its own, like --isolate");
+                         "run every run in a child process of its own, like --isolate");
   run->add_option("--shard", st->shard,
                   "run only shard K of N (0 <= K < N): the road instances of every block with "
                   "index % N == K; combine the shards with `seatbench merge`");

@@ -116,7 +116,9 @@ RunOutput SimulateIsolated(const RunSpec& spec, controllers::Controller& control
   if (::pipe2(fds, O_CLOEXEC) != 0) {
     throw std::runtime_error(std::string("--isolate: cannot make a pipe for a run (") + std::strerror(errno) + ")");
   }
+  controller.BeforeFork();
   const pid_t pid = ::fork();
+  if (pid != 0) controller.AfterForkInParent();
   if (pid < 0) {
     const int e = errno;
     ::close(fds[0]);
@@ -125,6 +127,7 @@ RunOutput SimulateIsolated(const RunSpec& spec, controllers::Controller& control
   }
   if (pid == 0) {
     // the child: one run, its output, and _exit (no destructor or atexit handler of the job runs here)
+    controller.AfterForkInChild();
     ::close(fds[0]);
     std::string reply(1, static_cast<char>(Reply::kOutput));
     try {

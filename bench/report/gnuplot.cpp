@@ -2,10 +2,12 @@
 
 #include <fcntl.h>
 #include <spawn.h>
+#include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <cerrno>
+#include <csignal>
 #include <cstdlib>
 #include <cstring>
 #include <fstream>
@@ -27,11 +29,50 @@ std::string GnuplotCommand(const std::string& configured) {
 
 namespace {
 
-// a fresh private folder under the system temporary folder, removed on destruction
+constexpr std::string_view kScratchPrefix = "seatbench-gnuplot-";
+
+// the scratch folders of seatbench processes that are gone (killed while drawing, so their
+// destructor never ran): "seatbench-gnuplot-<pid>-XXXXXX" of this user whose pid no longer
+// runs, holding plain files only. Their files and the folder are removed; anything else is
+// left alone.
+void RemoveScratchOfDeadProcesses(const fs::path& tmp) {
+  std::error_code ec;
+  for (const fs::directory_entry& e : fs::directory_iterator(tmp, ec)) {
+    const std::string name = e.path().filename().string();
+    if (!name.starts_with(kScratchPrefix)) continue;
+    const std::string rest = name.substr(kScratchPrefix.size());
+    const std::size_t dash = rest.find('-');
+    if (dash == 0 || dash == std::string::npos || rest.size() - dash - 1 != 6 ||
+        rest.find_first_not_of("0123456789") != dash) {
+      continue;
+    }
+    const long pid = std::strtol(rest.c_str(), nullptr, 10);
+    struct stat st {};
+    if (pid <= 0 || pid == ::getpid() || ::lstat(e.path().c_str(), &st) != 0 || !S_ISDIR(st.st_mode) ||
+        st.st_uid != ::getuid() || ::kill(static_cast<pid_t>(pid), 0) == 0 || errno != ESRCH) {
+      continue;
+    }
+    std::error_code inner;
+    std::vector<fs::path> files;
+    bool plain = true;
+    for (const fs::directory_entry& f : fs::directory_iterator(e.path(), inner)) {
+      plain = plain && !f.is_symlink(inner) && f.is_regular_file(inner);
+      files.push_back(f.path());
+    }
+    if (inner || !plain) continue;
+    for (const fs::path& f : files) fs::remove(f, inner);
+    fs::remove(e.path(), inner);  // only when empty
+  }
+}
+
+// a fresh private folder under the system temporary folder, removed on destruction (and by
+// the next seatbench that draws, when this process is killed before)
 class TempDir {
  public:
   TempDir() {
-    std::string pattern = (fs::temp_directory_path() / "seatbench-gnuplot-XXXXXX").string();
+    const fs::path tmp = fs::temp_directory_path();
+    RemoveScratchOfDeadProcesses(tmp);
+    std::string pattern = (tmp / (std::string(kScratchPrefix) + std::to_string(::getpid()) + "-XXXXXX")).string();
     if (::mkdtemp(pattern.data()) == nullptr) {
       throw std::runtime_error("cannot create a temporary folder: " + std::string(std::strerror(errno)));
     }

@@ -244,8 +244,8 @@ std::vector<RunRecord> RunBlocks(const Config& config, std::vector<MatrixSpec> b
   for (const std::size_t i : to_run) {
     if (control.isolate == RunControl::Isolate::kNone) break;
     const std::string& origin = controllers::FindController(ParseControllerLabel(records[i].controller).law).origin;
-    isolated[i] = !origin.starts_with("python ") &&
-                  (control.isolate == RunControl::Isolate::kAll || origin.starts_with("plugin "));
+    isolated[i] = control.isolate == RunControl::Isolate::kAll || origin.starts_with("plugin ") ||
+                  origin.starts_with("python ");
   }
   std::vector<bool> lockstep(records.size(), false);
   std::size_t lockstep_runs = 0;

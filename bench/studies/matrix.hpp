@@ -70,9 +70,8 @@ struct RunControl {
   // runs of an interrupted job, kept instead of rerun: matched by (scenario, controller,
   // layer, repetition, seed), with their metrics, status and timing
   const std::vector<RunRecord>* done = nullptr;
-  // runs in a child process each (SimulateIsolated): none, the runs of plug-in laws, or every
-  // run. Python laws always run in process: a child forked while another thread holds the
-  // interpreter's lock could never take it.
+  // runs in a child process each (SimulateIsolated): none, the runs of plug-in and Python
+  // laws (the laws from outside the tree), or every run
   enum class Isolate { kNone, kPlugins, kAll } isolate = Isolate::kNone;
 };
 

@@ -188,3 +188,63 @@ def test_the_command_line_runs_a_python_law_beside_built_in_ones(tmp_path):
                             "--holdout-seeds", "2", "--out", str(tmp_path / "tune")], capture_output=True, text=True)
     assert tuned.returncode == 0, tuned.stderr
     assert "py_linear_damper" in tuned.stdout
+
+
+CRASHING = """
+import ctypes
+import os
+import sys
+import seatbench
+import linear_damper  # noqa: F401  (registers py_linear_damper)
+class Crashing:
+    name = "crashing_law"
+    def step(self, obs):
+        if obs.time_s >= 0.25:
+            if "{how}" == "segfault":
+                ctypes.string_at(0)
+            os.abort()
+        return 0.0
+seatbench.register_controller(Crashing)
+sys.exit(seatbench.cli(sys.argv[1:]))
+"""
+
+
+@pytest.mark.parametrize("how,signal", [("segfault", 11), ("abort", 6)])
+def test_isolate_runs_python_laws_in_child_processes_so_a_crash_fails_only_its_run(tmp_path, how, signal):
+    script = tmp_path / "laws.py"
+    script.write_text(CRASHING.replace("{how}", how))
+    env = dict(os.environ, PYTHONPATH=os.pathsep.join([os.environ.get("SEATBENCH_EXAMPLES", ""),
+                                                       os.environ.get("PYTHONPATH", "")]))
+    out = tmp_path / "out"
+    # two threads, so that the fork of one Python law's run meets the other thread's runs
+    done = subprocess.run([sys.executable, str(script), "run", "--controllers", "passive,linear_damper",
+                           "--add-controllers", "py_linear_damper,crashing_law", "--scenarios",
+                           "hil_sine,paper_road", "--duration", "2", "--jobs", "2", "--isolate", "--out", str(out)],
+                          capture_output=True, text=True, env=env, timeout=300)
+    assert done.returncode == 1, done.stderr
+    runs = json.loads((out / "summary.json").read_text())["runs"]
+    crashed = [r for r in runs if r["controller"] == "crashing_law"]
+    # every run of the law failed alone, as many as passive has, on both roads
+    assert len(crashed) == len([r for r in runs if r["controller"] == "passive"]) >= 2
+    assert {r["scenario"] for r in crashed} == {"hil_sine", "paper_road"}
+    for r in crashed:
+        assert r["status"] == "diverged"
+        assert r["message"].startswith("crashed: the process of controller 'crashing_law' (--isolate) was killed by "
+                                       "signal %d" % signal)
+    # the Python law that works, isolated, gives the built-in law's metrics bit for bit
+    with open(out / "metrics.csv", newline="") as f:
+        rows = list(csv.DictReader(f))
+    values = {law: [(r["scenario"], r["layer"], r["metric"], r["value"]) for r in rows if r["controller"] == law]
+              for law in ("linear_damper", "py_linear_damper")}
+    assert values["py_linear_damper"] and values["py_linear_damper"] == values["linear_damper"]
+
+
+def test_an_isolated_python_law_that_raises_stops_the_job_with_its_traceback(tmp_path):
+    script = tmp_path / "laws.py"
+    script.write_text(SCRIPT)
+    done = subprocess.run([sys.executable, str(script), "run", "--controllers", "passive", "--add-controllers",
+                           "failing_law", "--scenarios", "hil_sine", "--duration", "2", "--isolate",
+                           "--out", str(tmp_path / "out")], capture_output=True, text=True, timeout=300)
+    assert done.returncode == 2
+    assert "controller 'failing_law' failed at t = 0.25 s" in done.stderr
+    assert "RuntimeError: the law gave up" in done.stderr and 'laws.py", line' in done.stderr

@@ -2,6 +2,9 @@
 // where gnuplot is installed — the embedded figures and their determinism.
 #include "bench/report/html_report.hpp"
 
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include <catch2/catch.hpp>
 #include <cstdlib>
 #include <filesystem>
@@ -138,6 +141,34 @@ TEST_CASE("the gnuplot binary can be named by SEATBENCH_GNUPLOT", "[report]") {
   const HtmlReport r = Render("");
   CHECK_FALSE(r.has_figures);
   CHECK_THAT(r.note, Contains(kMissingGnuplot));
+}
+
+TEST_CASE("drawing removes the scratch folders of seatbench processes that were killed, and nothing else",
+          "[report][gnuplot]") {
+  namespace fs = std::filesystem;
+  const fs::path tmp = fs::temp_directory_path();
+  // the pid of a process that has ended
+  const pid_t gone = ::fork();
+  if (gone == 0) ::_exit(0);
+  int status = 0;
+  ::waitpid(gone, &status, 0);
+  const std::string dead = "seatbench-gnuplot-" + std::to_string(gone) + "-";
+  const auto make = [&](const std::string& name, bool with_subfolder) {
+    fs::create_directories(tmp / name);
+    std::ofstream(tmp / name / "script.gp") << "plot x\n";
+    if (with_subfolder) fs::create_directories(tmp / name / "kept");
+    return tmp / name;
+  };
+  const fs::path stale = make(dead + "aB3xYz", false);
+  const fs::path deeper = make(dead + "q1w2e3", true);           // holds a folder: not seatbench's
+  const fs::path live = make("seatbench-gnuplot-1-r4t5y6", false);  // pid 1 runs
+  const fs::path other = make(dead + "toolong1", false);         // not the pattern seatbench makes
+  RunGnuplot(GnuplotCommand(), "", {}, {});
+  CHECK_FALSE(fs::exists(stale));
+  CHECK(fs::exists(deeper / "kept"));
+  CHECK(fs::exists(live / "script.gp"));
+  CHECK(fs::exists(other / "script.gp"));
+  for (const fs::path& p : {deeper, live, other}) fs::remove_all(p);
 }
 
 TEST_CASE("a failing gnuplot gives a note, not an error", "[report]") {
