@@ -342,15 +342,13 @@ std::vector<std::string> TuneMatrixBlocks(const Config& job, MatrixDefinition& m
     spec.scenarios = block.scenarios;
     spec.layer = block.layers.front();
     spec.budget = budget;
-    spec.swarm_size = 12;
-    spec.training_seeds = 2;
-    spec.holdout_seeds = 2;
     spec.objective.relative_to_passive = true;
     spec.seed = config.seed;
     spec.jobs = jobs;
-    double duration_s = 30.0;
+    // a block without committed tuned laws: `seatbench tune --relative`'s defaults at the job's
+    // duration; else the committed laws' settings (any one record: they were tuned by one command)
+    double duration_s = config.spec.sim.duration_s;
     int committed_budget = 0;
-    // the committed laws' settings (any one record: they were tuned by one command)
     const Preset preset = block.preset.empty() ? Preset{} : FindPreset(block.preset);
     if (preset.fit.is_object() && preset.fit.contains("tuning") && !preset.fit["tuning"].empty()) {
       const Json& r = preset.fit["tuning"].begin().value();
