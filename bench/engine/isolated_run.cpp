@@ -11,6 +11,8 @@
 #include <stdexcept>
 #include <type_traits>
 
+#include "io/write_fd.hpp"
+
 namespace seatbench::bench {
 
 namespace {
@@ -65,13 +67,7 @@ class Reader {
 };
 
 void WriteAllOrExit(int fd, const std::string& bytes) {
-  std::size_t done = 0;
-  while (done < bytes.size()) {
-    const ssize_t n = ::write(fd, bytes.data() + done, bytes.size() - done);
-    if (n < 0 && errno == EINTR) continue;
-    if (n <= 0) ::_exit(3);
-    done += static_cast<std::size_t>(n);
-  }
+  if (io::WriteFully(fd, bytes) != 0) ::_exit(3);
 }
 
 }  // namespace

@@ -12,6 +12,8 @@
 #include <functional>
 #include <stdexcept>
 
+#include "io/write_fd.hpp"
+
 namespace seatbench::bench {
 
 namespace fs = std::filesystem;
@@ -138,16 +140,9 @@ void CheckReplaceable(const fs::path& target, const std::string& shown) {
 }  // namespace
 
 void WriteAll(int fd, std::string_view content, const std::string& shown) {
-  std::size_t done = 0;
-  while (done < content.size()) {
-    const ssize_t n = ::write(fd, content.data() + done, content.size() - done);
-    if (n < 0 && errno == EINTR) continue;
-    if (n < 0 && (errno == ENOSPC || errno == EDQUOT)) {
-      throw DiskFullError(shown + ": the disk is full (" + Reason(errno) + ")");
-    }
-    if (n <= 0) throw std::invalid_argument(shown + ": cannot write the file (" + Reason(errno) + ")");
-    done += static_cast<std::size_t>(n);
-  }
+  const int error = io::WriteFully(fd, content);
+  if (error == ENOSPC || error == EDQUOT) throw DiskFullError(shown + ": the disk is full (" + Reason(error) + ")");
+  if (error != 0) throw std::invalid_argument(shown + ": cannot write the file (" + Reason(error) + ")");
 }
 
 void CheckOutputFile(const std::string& path) {
