@@ -9,11 +9,8 @@ namespace seatbench::bench::batch {
 
 namespace {
 
-constexpr std::array<Kernel, 3> kKernels{{
-    {"avx512", 8, IntegrateAvx512, TanhAvx512},
-    {"avx2", 4, IntegrateAvx2, TanhAvx2},
-    {"sse2", 2, IntegrateSse2, TanhSse2},
-}};
+// widest first
+const std::array<const Kernel*, 3> kKernels{&kAvx512Kernel, &kAvx2Kernel, &kSse2Kernel};
 
 bool Runs(const Kernel& k) {
   if (k.name == "avx512") return __builtin_cpu_supports("avx512f") != 0;
@@ -31,14 +28,14 @@ const Kernel& SelectKernel(std::string_view name) {
       static const Kernel& chosen = SelectKernel(env);
       return chosen;
     }
-    for (const Kernel& k : kKernels) {
-      if (Runs(k)) return k;
+    for (const Kernel* k : kKernels) {
+      if (Runs(*k)) return *k;
     }
   }
-  for (const Kernel& k : kKernels) {
-    if (k.name != name) continue;
-    if (!Runs(k)) throw std::invalid_argument("SIMD kernel '" + std::string(name) + "': this CPU does not run it");
-    return k;
+  for (const Kernel* k : kKernels) {
+    if (k->name != name) continue;
+    if (!Runs(*k)) throw std::invalid_argument("SIMD kernel '" + std::string(name) + "': this CPU does not run it");
+    return *k;
   }
   throw std::invalid_argument("unknown SIMD kernel '" + std::string(name) + "' (SEATBENCH_SIMD): use avx512, avx2 or sse2");
 }

@@ -17,13 +17,13 @@
 
 namespace seatbench::bench::batch {
 
-// runs per batch: one vector of 16 doubles, 2 AVX-512 registers (4 AVX2, 8 SSE2). The
+// runs per batch (at most): one vector of 16 doubles, 2 AVX-512 registers (4 AVX2, 8 SSE2). The
 // compiler interleaves the registers' instructions, so a batch runs that many independent
 // dependency chains (measured: 16 lanes took 0.71× the time of 8 per run, 32 no less than 16)
 inline constexpr int kLanes = 16;
 
-// one batch's plants: a row of kLanes doubles per quantity. Lanes beyond the batch's runs
-// hold a copy of lane 0 (their results are not read)
+// one batch's plants: a row of kLanes doubles per quantity. Lanes beyond the batch's runs, up
+// to its kernel's width (LanesFor), hold a copy of a running lane (their results are not read)
 struct alignas(64) Lanes {
   using Row = double[kLanes];
   // the plant (constant over a run)
@@ -67,23 +67,28 @@ using IntegrateFn = void (*)(Lanes&, const Period&);
 // tanh of n values the way the kernel's damper force takes it (for tests)
 using TanhFn = void (*)(const double* y, double* out, int n);
 
+// the lanes a batch of `runs` runs is integrated over: 4, 8 or kLanes (a narrower kernel for a
+// small batch, so that it does not pay for 16 lanes; every lane's result is the same bits in any
+// width)
+inline constexpr int LanesFor(int runs) { return runs <= 4 ? 4 : runs <= 8 ? 8 : kLanes; }
+
 struct Kernel {
   std::string_view name;  // "avx512", "avx2", "sse2"
   int width;              // doubles per register
-  IntegrateFn integrate;
+  IntegrateFn integrate4, integrate8, integrate;  // over the first 4, 8 or all kLanes lanes
   TanhFn tanh;
+  // the kernel for LanesFor(runs) lanes
+  IntegrateFn For(int runs) const {
+    const int lanes = LanesFor(runs);
+    return lanes == 4 ? integrate4 : lanes == 8 ? integrate8 : integrate;
+  }
 };
 
 // the widest kernel this CPU runs; `name` picks one ("avx512", "avx2", "sse2"; throws
 // std::invalid_argument for another name or one this CPU cannot run)
 const Kernel& SelectKernel(std::string_view name = {});
 
-// each in its own translation unit, compiled for its instruction set (CMake)
-void IntegrateSse2(Lanes&, const Period&);
-void TanhSse2(const double*, double*, int);
-void IntegrateAvx2(Lanes&, const Period&);
-void TanhAvx2(const double*, double*, int);
-void IntegrateAvx512(Lanes&, const Period&);
-void TanhAvx512(const double*, double*, int);
+// each instruction set's kernels, in its own translation unit compiled for it (CMake)
+extern const Kernel kSse2Kernel, kAvx2Kernel, kAvx512Kernel;
 
 }  // namespace seatbench::bench::batch

@@ -4,11 +4,11 @@
 namespace seatbench::bench::batch {
 
 namespace {
-struct Isa {};  // this translation unit's copy of the kernel (batch_kernel_impl.hpp)
-using K = detail::Kernel<kLanes, Isa>;
+struct Isa {};  // this translation unit's copies of the kernel (batch_kernel_impl.hpp)
+template <int W>
+using K = detail::Kernel<W, Isa>;
 }  // namespace
 
-void IntegrateAvx512(Lanes& lanes, const Period& period) { K::Integrate(lanes, period); }
-void TanhAvx512(const double* y, double* out, int n) { K::TanhOf(y, out, n); }
+const Kernel kAvx512Kernel{"avx512", 8, K<4>::Integrate, K<8>::Integrate, K<kLanes>::Integrate, K<kLanes>::TanhOf};
 
 }  // namespace seatbench::bench::batch

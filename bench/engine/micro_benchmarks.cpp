@@ -276,11 +276,12 @@ void TimeRuns(benchmark::State& state, bench::RunSpec spec, const std::string& n
   state.counters["realtime_factor"] = realtime;
 }
 
-// every registered law's 50 s paper-road run (mr layer), twice, one after another through Simulate
-// (batched = false) or in lockstep batches of batch::kLanes through SimulateBatch with the
-// named kernel; runs_per_s counts runs per second of wall time (one thread)
+// every registered law's 50 s paper-road run (mr layer), twice (or the first `count` of those
+// runs), one after another through Simulate (batched = false) or in lockstep batches of up to
+// batch::kLanes through SimulateBatch with the named kernel; runs_per_s counts runs per second
+// of wall time (one thread)
 void BM_PaperRoadAllLaws(benchmark::State& state, bool batched, const std::string& kernel, bench::SeriesLog log,
-                         bool seat) {
+                         bool seat, std::size_t count) {
   // seat: the realistic seat's plant (preset seat: Bouc–Wen plant damper, end stops)
   bench::RunSpec spec = seat ? bench::ApplyPreset(bench::FindPreset("car_corner_seat"), bench::Config{}).spec : DefaultConfig().spec;
   spec.actuation.layer = controllers::ActuationLayer::kMr;
@@ -296,6 +297,7 @@ void BM_PaperRoadAllLaws(benchmark::State& state, bool batched, const std::strin
       runs.push_back({&spec, laws.back().get(), &road, log});
     }
   }
+  if (count > 0 && count < runs.size()) runs.resize(count);
   for (auto _ : state) {
     if (batched) {
       std::vector<bench::RunOutput> out = bench::SimulateBatch(runs, kernel);
@@ -369,15 +371,26 @@ void RegisterAll() {
          {std::pair{"all", bench::SeriesLog::kAll}, std::pair{"metrics", bench::SeriesLog::kMetrics}}) {
       const std::string prefix =
           std::string("run_paper_road_50s_mr_every_law") + (seat ? "_seat/" : "/") + log_name + "/";
-      benchmark::RegisterBenchmark((prefix + "scalar").c_str(), BM_PaperRoadAllLaws, false, "", log, seat)
+      benchmark::RegisterBenchmark((prefix + "scalar").c_str(), BM_PaperRoadAllLaws, false, "", log, seat, 0)
           ->Unit(benchmark::kMillisecond)
           ->UseRealTime();
       for (const char* kernel : {"avx512", "avx2", "sse2"}) {
         benchmark::RegisterBenchmark((prefix + "batched_" + kernel).c_str(), BM_PaperRoadAllLaws, true, kernel, log,
-                                     seat)
+                                     seat, 0)
             ->Unit(benchmark::kMillisecond)
             ->UseRealTime();
       }
+    }
+  }
+  // a small batch (a tune or calibrate iteration's few runs) against the same runs one by one:
+  // the kernel as wide as the batch (batch::LanesFor), the widest instruction set
+  for (const std::size_t count : {2, 3, 5, 7}) {
+    const std::string prefix = "run_paper_road_50s_mr_small_batch/" + std::to_string(count) + "_runs/";
+    for (const bool batched : {false, true}) {
+      benchmark::RegisterBenchmark((prefix + (batched ? "batched" : "scalar")).c_str(), BM_PaperRoadAllLaws, batched,
+                                   "", bench::SeriesLog::kMetrics, false, count)
+          ->Unit(benchmark::kMillisecond)
+          ->UseRealTime();
     }
   }
   for (const char* plant_damper : {"tanh", "tanh_eta190", "bingham_eta190", "bouc_wen", "seat_bouc_wen"}) {

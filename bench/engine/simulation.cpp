@@ -374,6 +374,9 @@ std::vector<RunOutput> SimulateLanes(std::span<const BatchRun> runs, const batch
   period.end_stops = runs[0].spec->end_stops.enabled;
   period.platform = runs[0].road->base == plant::Base::kPlatform;
   period.bouc_wen = std::is_same_v<D, BoucWenPlantDamper>;
+  // a kernel as wide as the batch (the lanes beyond it are neither filled nor integrated)
+  const int width = batch::LanesFor(n);
+  const batch::IntegrateFn integrate = kernel.For(n);
   // the lanes whose runs go on this period (allocated once, not per period)
   std::vector<int> running;
   running.reserve(runs.size());
@@ -385,12 +388,12 @@ std::vector<RunOutput> SimulateLanes(std::span<const BatchRun> runs, const batch
     if (running.empty()) break;
     for (const int l : running) lanes[static_cast<std::size_t>(l)]->loop.Sample();
     // a lane whose run has ended (diverged) or that no run fills takes a running run's copy
-    for (int l = 0, next = 0; l < batch::kLanes; ++l) {
+    for (int l = 0, next = 0; l < width; ++l) {
       const bool own = next < static_cast<int>(running.size()) && running[static_cast<std::size_t>(next)] == l;
       if (own) ++next;
       lanes[static_cast<std::size_t>(own ? l : running[0])]->Fill(rows, period, l);
     }
-    kernel.integrate(rows, period);
+    integrate(rows, period);
     for (const int l : running) {
       Lane& lane = *lanes[static_cast<std::size_t>(l)];
       lane.Take(rows, l);

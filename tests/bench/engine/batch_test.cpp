@@ -220,11 +220,20 @@ TEST_CASE("a batched run does not depend on its batch: the other runs, their num
   RequireSameSeries(alone.series, in_full.series);
   RequireSameSeries(alone.series, second.series);
   RequireSameSeries(alone.series, second_batch.series);
-  // every kernel this CPU runs gives the same run, bitwise
+  // every kernel this CPU runs gives the same run, bitwise, in each of its widths (4, 8 and 16
+  // lanes: batches of 3, 6 and 12 runs)
   for (const std::string& kernel : Kernels()) {
     INFO(kernel);
     RequireSameSeries(alone.series, SimulateBatch(runs, kernel)[2].series);
+    for (const std::size_t n : {3, 6, 12}) {
+      INFO(n << " runs: " << batch::LanesFor(static_cast<int>(n)) << " lanes");
+      const std::vector<BatchRun> first(runs.begin(), runs.begin() + static_cast<std::ptrdiff_t>(n));
+      RequireSameSeries(alone.series, SimulateBatch(first, kernel)[2].series);
+    }
   }
+  CHECK(batch::LanesFor(1) == 4);
+  CHECK(batch::LanesFor(5) == 8);
+  CHECK(batch::LanesFor(9) == batch::kLanes);
 }
 
 // the first three laws under mr, the second with a divergence bound its run passes after a
