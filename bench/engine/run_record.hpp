@@ -57,12 +57,23 @@ std::string RunLabel(const RunRecord& record);
 using ProgressFn = std::function<void(std::size_t done, std::size_t total, const RunRecord& last)>;
 
 // the seconds a job has left at this process's pace: the runs already done at the first
-// report but the one just finished (kept by --resume) took none of the elapsed time
+// report but the one just finished (kept by --resume) took none of the elapsed time. No
+// estimate (nullopt) until this process has completed at least kMinRuns runs and either
+// kMinFraction of its runs or kMinSeconds of wall time: the first runs complete in bursts (a
+// batch of runs per thread ends at once) after the start-up, so one or two of them extrapolated
+// to the whole job read tens of times too long.
 class RemainingTime {
  public:
-  double operator()(std::size_t done, std::size_t total, double elapsed_s) {
+  static constexpr std::size_t kMinRuns = 2;
+  static constexpr double kMinFraction = 0.05;
+  static constexpr double kMinSeconds = 5.0;
+
+  std::optional<double> operator()(std::size_t done, std::size_t total, double elapsed_s) {
     if (!before_) before_ = done - 1;
-    return elapsed_s / static_cast<double>(done - *before_) * static_cast<double>(total - done);
+    const std::size_t here = done - *before_;
+    const double share = static_cast<double>(here) / static_cast<double>(total - *before_);
+    if (here < kMinRuns || (share < kMinFraction && elapsed_s < kMinSeconds)) return std::nullopt;
+    return elapsed_s / static_cast<double>(here) * static_cast<double>(total - done);
   }
 
  private:

@@ -79,13 +79,14 @@ ProgressFn StderrProgress() {
   return [start, remaining = RemainingTime()](std::size_t done, std::size_t total, const RunRecord& r) mutable {
     const double elapsed =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    const double eta = remaining(done, total, elapsed);
-    std::fprintf(stderr, "[%zu/%zu] %s on %s (%s, seed %llu): %.2f s%s | elapsed %.1f s, ~%.1f s left\n",
+    const std::optional<double> eta = remaining(done, total, elapsed);
+    const std::string left = eta ? "~" + io::FormatFixed(*eta, 1) + " s left" : std::string("estimating the time left");
+    std::fprintf(stderr, "[%zu/%zu] %s on %s (%s, seed %llu): %.2f s%s | elapsed %.1f s, %s\n",
                  done, total, r.controller.c_str(), r.scenario.c_str(),
                  std::string(plant::EnumToString(r.layer)).c_str(),
                  static_cast<unsigned long long>(r.seed), r.wall_s,
                  r.status == RunStatus::kOk ? "" : (" DIVERGED: " + r.message).c_str(), elapsed,
-                 eta);
+                 left.c_str());
   };
 }
 

@@ -179,3 +179,17 @@ TEST_CASE("any registered law joins every block, and list scenarios shows every 
   }
   CHECK_THAT(list, Contains("f_start_hz = 0.5 Hz"));
 }
+
+TEST_CASE("the progress line gives no time left until enough runs have completed", "[cli][progress]") {
+  const fs::path dir = Scratch("progress_eta");
+  const CliResult r = RunCli("run --controllers passive,smc --scenarios hil_sine --duration 1.5 --jobs 1 --out " +
+                             (dir / "out").string());
+  INFO(r.output);
+  REQUIRE(r.exit_code == 0);
+  const std::size_t first = r.output.find("[1/2]"), second = r.output.find("[2/2]");
+  REQUIRE(first != std::string::npos);
+  REQUIRE(second != std::string::npos);
+  const std::string first_line = r.output.substr(first, r.output.find('\n', first) - first);
+  CHECK_THAT(first_line, Contains("estimating the time left") && !Contains("s left"));
+  CHECK_THAT(r.output.substr(second, r.output.find('\n', second) - second), Contains("~0.0 s left"));
+}

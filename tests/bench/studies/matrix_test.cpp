@@ -86,10 +86,23 @@ TEST_CASE("tables and the paper comparison have every controller and a ranking v
 TEST_CASE("the time left after --resume counts only this process's runs", "[matrix][resume]") {
   // 10 of 20 runs kept from the interrupted job; this process finished the 11th in 2 s
   seatbench::bench::RemainingTime left;
-  CHECK(left(11, 20, 2.0) == 9 * 2.0);
+  CHECK_FALSE(left(11, 20, 2.0).has_value());  // one run of this process: no estimate yet
   CHECK(left(12, 20, 4.0) == 8 * 2.0);
   // a fresh job: every run is this process's
   seatbench::bench::RemainingTime fresh;
-  CHECK(fresh(1, 4, 3.0) == 9.0);
+  CHECK_FALSE(fresh(1, 4, 3.0).has_value());
   CHECK(fresh(2, 4, 4.0) == 4.0);
+}
+
+TEST_CASE("the time left is estimated only from 2 runs and 5 % of them or 5 s of wall time", "[matrix][progress]") {
+  // 1 000 runs in bursts of 32 (a batch per thread): the first burst after 1 s gives no estimate
+  seatbench::bench::RemainingTime left;
+  for (std::size_t done = 1; done <= 32; ++done) CHECK_FALSE(left(done, 1000, 1.0).has_value());
+  CHECK_FALSE(left(49, 1000, 2.0).has_value());   // 4.9 % in 2 s
+  CHECK(left(50, 1000, 2.0) == 2.0 / 50 * 950);   // 5 %
+  // a job of many short runs: 5 s of wall time are enough
+  seatbench::bench::RemainingTime many;
+  CHECK_FALSE(many(1, 100000, 0.1).has_value());
+  CHECK_FALSE(many(20, 100000, 4.9).has_value());
+  CHECK(many(21, 100000, 5.0) == 5.0 / 21 * (100000 - 21));
 }
