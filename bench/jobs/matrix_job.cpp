@@ -94,9 +94,11 @@ int RunMatrixJob(MatrixJobRequest r) {
                 << " runs not run; finish them with the same command and --resume " << r.job.out_dir << "\n";
       return 128 + signal.load();
     }
-    MatrixReport report =
-        MakeMatrixReport(config, records, plots, "seatbench run: " + matrix.name, r.job.jobs,
-                         HeadlineBlocks(config, matrix), &std::cerr);
+    // a shard's headline is over its roads only: its title says so
+    const std::string part =
+        shard ? "shard " + std::to_string(shard->index) + "/" + std::to_string(shard->count) + " (partial roads)" : "";
+    MatrixReport report = MakeMatrixReport(config, records, plots, "seatbench run: " + matrix.name, r.job.jobs,
+                                           HeadlineBlocks(config, matrix), &std::cerr, part);
     std::cout << report.text;
     std::map<std::string, std::string> files = resumed.series_files;
     files.merge(report.files);

@@ -79,10 +79,18 @@ std::string HeadlineCaption(const HeadlineGroup& g) {
   return g.title + ": " + what + ", up to " + std::to_string(roads) + (roads == 1 ? " road" : " roads");
 }
 
-std::string HeadlineText(const std::vector<HeadlineGroup>& groups) {
+namespace {
+
+// "Headline", or "Headline of shard 0/2 (partial roads)" when the runs are a part of the job
+std::string HeadlineHeading(const std::string& part) { return part.empty() ? "Headline" : "Headline of " + part; }
+
+}  // namespace
+
+std::string HeadlineText(const std::vector<HeadlineGroup>& groups, const std::string& part) {
   std::ostringstream out;
-  out << "Headline (positive: better than passive; mean ± 95 % interval over roads; [best]; ≈ "
-         "indistinguishable from passive):\n";
+  out << HeadlineHeading(part) << (part.empty() ? " (" : "; ")
+      << "positive: better than passive; mean ± 95 % interval over roads; [best]; ≈ "
+         "indistinguishable from passive" << (part.empty() ? "):\n" : ":\n");
   for (const HeadlineGroup& g : groups) {
     out << "\n" << HeadlineCaption(g) << "\n" << HeadlineTable(g).Plain(false);
     for (const std::string& n : g.notes) out << n << "\n";
@@ -90,9 +98,9 @@ std::string HeadlineText(const std::vector<HeadlineGroup>& groups) {
   return out.str();
 }
 
-std::string HeadlineMarkdown(const std::vector<HeadlineGroup>& groups) {
+std::string HeadlineMarkdown(const std::vector<HeadlineGroup>& groups, const std::string& part) {
   std::ostringstream out;
-  out << "## Headline\n\nPer scenario group, each controller's a_w reduction against the block's passive seat "
+  out << "## " << HeadlineHeading(part) << "\n\nPer scenario group, each controller's a_w reduction against the block's passive seat "
          "(one constant voltage chosen once for every input of the block: the least block-mean a_w without end-stop "
          "impacts) where the scenario has a passive frontier, with the block mean; else its a_w reduction against "
          "0 V passive; % (positive: better), the mean over roads ± the 95 % interval, paired by road. The 0 V "

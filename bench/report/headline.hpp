@@ -23,11 +23,13 @@ TextTable HeadlineTable(const HeadlineGroup& g);
 
 // aligned plain text for the terminal: a legend line, then per group its caption, its table
 // and the notes (one per cause, one per column whose 0 V passive hits the end stops, the
-// passive seat, the sign changes between references); 41 lines for the default matrix
-std::string HeadlineText(const std::vector<HeadlineGroup>& groups);
+// passive seat, the sign changes between references); 41 lines for the default matrix. `part`
+// names what part of the job the runs are in the title ("shard 0/2 (partial roads)": a shard's
+// headline is not the job's); empty for the whole job
+std::string HeadlineText(const std::vector<HeadlineGroup>& groups, const std::string& part = {});
 
 // the same as Markdown (tables.md, report.html)
-std::string HeadlineMarkdown(const std::vector<HeadlineGroup>& groups);
+std::string HeadlineMarkdown(const std::vector<HeadlineGroup>& groups, const std::string& part = {});
 
 // one line: the worst p99 and the worst maximum, with their controllers, against the period
 std::string LatencyHeadline(const std::vector<LatencyRow>& rows, double budget_s);

@@ -427,7 +427,8 @@ std::string JobHtmlReport(const Config& config, const std::vector<RunRecord>& re
 
 MatrixReport MakeMatrixReport(const Config& config, const std::vector<RunRecord>& records,
                               const std::vector<RunPlot>& plots, const std::string& title, int jobs,
-                              const std::vector<HeadlineBlock>& blocks, std::ostream* progress) {
+                              const std::vector<HeadlineBlock>& blocks, std::ostream* progress,
+                              const std::string& part) {
   const auto stage = [&](const std::string& what) {
     if (progress != nullptr) *progress << what << std::endl;
   };
@@ -435,21 +436,23 @@ MatrixReport MakeMatrixReport(const Config& config, const std::vector<RunRecord>
   const std::vector<HeadlineGroup> headline = ComputeHeadline(records, config, blocks);
   const std::vector<LatencyRow> latency = ControlCycleLatency(records, config.spec.sim.dt_ctrl_s);
   const double period = config.spec.sim.dt_ctrl_s;
-  const std::string tables = HeadlineMarkdown(headline) + PassiveSeatTables(records, blocks) +
+  const std::string tables = HeadlineMarkdown(headline, part) + PassiveSeatTables(records, blocks) +
                              FrontierTables(records, config) +
                              MatrixSummaryTable(records) + PaperTables(records) + HilTables(records) +
                              FailedRunsTable(records);
   // tables.md stays deterministic: no timing in it (the latency is in report.html)
   const std::string comfort = ComfortTables(records, config.analysis);
   MatrixReport out;
-  out.text = HeadlineText(headline) + "\n" + LatencyHeadline(latency, period);
-  out.files["tables.md"] = "# " + title + "\n\n" + tables + comfort;
+  out.text = HeadlineText(headline, part) + "\n" + LatencyHeadline(latency, period);
+  const std::string page_title = part.empty() ? title : title + ", " + part;
+  out.files["tables.md"] = "# " + page_title + "\n\n" + tables + comfort;
   stage("report.html: drawing the figures (gnuplot, " + std::to_string(std::max(jobs, 1)) + " at once)");
   // the page shows the headline and the frontier itself, and the comfort tables per scenario
   const std::string page_tables =
       MatrixSummaryTable(records) + PaperTables(records) + HilTables(records) + FailedRunsTable(records);
   out.files["report.html"] =
-      JobHtmlReport(config, records, plots, title, {{"tables", "Tables 3-5 and the matrix summary", page_tables}}, jobs, blocks);
+      JobHtmlReport(config, records, plots, page_title, {{"tables", "Tables 3-5 and the matrix summary", page_tables}}, jobs,
+                    blocks);
   char size[32];
   std::snprintf(size, sizeof size, "%.1f", static_cast<double>(out.files["report.html"].size()) / (1024.0 * 1024.0));
   stage("report.html: " + std::string(size) + " MB");

@@ -89,13 +89,15 @@ std::string JobHtmlReport(const Config& config, const std::vector<RunRecord>& re
 // files: the headline (stdout and first in tables.md and report.html), then in tables.md the
 // frontier tables, the matrix summary, Tables 3-5, the HIL tables, failed runs, the comfort
 // tables (the same for the same runs: no timing). `blocks` by block index (ComputeHeadline); a line per
-// stage on `progress` when given.
+// stage on `progress` when given; `part`, when the runs are a part of the job ("shard 0/2 (partial
+// roads)"), is named in the headline's title and the page's.
 struct MatrixReport {
   std::string text;                            // for stdout: the headline
   std::map<std::string, std::string> files;    // tables.md, report.html
 };
 MatrixReport MakeMatrixReport(const Config& config, const std::vector<RunRecord>& records,
                               const std::vector<RunPlot>& plots, const std::string& title, int jobs,
-                              const std::vector<HeadlineBlock>& blocks = {}, std::ostream* progress = nullptr);
+                              const std::vector<HeadlineBlock>& blocks = {}, std::ostream* progress = nullptr,
+                              const std::string& part = {});
 
 }  // namespace seatbench::bench

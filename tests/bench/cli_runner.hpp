@@ -46,4 +46,10 @@ inline std::string WriteFile(const std::filesystem::path& path, const std::strin
   return path.string();
 }
 
+// a file's bytes ("" when it cannot be read)
+inline std::string ReadFile(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), {}};
+}
+
 }  // namespace seatbench::testing

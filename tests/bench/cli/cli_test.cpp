@@ -193,3 +193,17 @@ TEST_CASE("the progress line gives no time left until enough runs have completed
   CHECK_THAT(first_line, Contains("estimating the time left") && !Contains("s left"));
   CHECK_THAT(r.output.substr(second, r.output.find('\n', second) - second), Contains("~0.0 s left"));
 }
+
+TEST_CASE("a shard's headline says it is a shard's, over partial roads", "[cli][shard]") {
+  const fs::path dir = Scratch("shard_headline");
+  const CliResult r = RunCli("run --controllers passive,smc --scenarios paper_road --repetitions 2 --duration 1.5 "
+                             "--shard 1/2 --out " + (dir / "shard").string());
+  INFO(r.output);
+  REQUIRE(r.exit_code == 0);
+  CHECK_THAT(r.output, Contains("Headline of shard 1/2 (partial roads); positive: better than passive"));
+  CHECK_THAT(ReadFile(dir / "shard" / "tables.md"), Contains("## Headline of shard 1/2 (partial roads)\n"));
+  // the whole job's headline is the plain one
+  const CliResult whole = RunCli("run --controllers passive,smc --scenarios hil_sine --duration 1.5 --out " +
+                                 (dir / "whole").string());
+  CHECK_THAT(whole.output, Contains("Headline (positive: better than passive") && !Contains("Headline of"));
+}

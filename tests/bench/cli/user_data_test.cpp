@@ -20,20 +20,15 @@
 
 namespace fs = std::filesystem;
 using Catch::Matchers::Contains;
-using namespace seatbench::testing;  // RunCli, Scratch, WriteFile (cli_runner.hpp)
+using namespace seatbench::testing;  // RunCli, Scratch, WriteFile, ReadFile (cli_runner.hpp)
 
 namespace {
-
-std::string Read(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  return {std::istreambuf_iterator<char>(in), {}};
-}
 
 // every path below `dir` with its content ("" for a folder), to see that nothing changed
 std::map<std::string, std::string> Tree(const fs::path& dir) {
   std::map<std::string, std::string> out;
   for (const auto& e : fs::recursive_directory_iterator(dir)) {
-    out[fs::relative(e.path(), dir).string()] = e.is_regular_file() ? Read(e.path()) : "";
+    out[fs::relative(e.path(), dir).string()] = e.is_regular_file() ? ReadFile(e.path()) : "";
   }
   return out;
 }
@@ -256,7 +251,7 @@ TEST_CASE("an --out that cannot be written is refused before the first run", "[c
     CHECK_THAT(r.output, Contains(out));
     CHECK(RefusedAtOnce(r.output));
   }
-  CHECK(Read(file) == "x");
+  CHECK(ReadFile(file) == "x");
   // '.', '..' and a folder's name where a file goes
   for (const std::string& args : {kQuick + " --out .", kQuick + " --out " + (dir / "x" / "..").string(),
                                   "damper synth --duration 0.1 --out " + (dir / "y/").string()}) {
@@ -289,11 +284,11 @@ TEST_CASE("a frontier at the top of its range runs, and its run files do not gro
     return out;
   };
   const fs::path small = job(3), top = job(201);
-  const auto summary = nlohmann::json::parse(Read(top / "summary.json"));
+  const auto summary = nlohmann::json::parse(ReadFile(top / "summary.json"));
   CHECK(summary.at("runs").size() == 202);  // 201 passive settings and the law
   // a run's file describes its own controller and scenario, whatever the frontier's size
   const std::string name = "runs/hil_sine__skyhook_onoff__mr__rep0.json";
-  const auto a = nlohmann::json::parse(Read(small / name)), b = nlohmann::json::parse(Read(top / name));
+  const auto a = nlohmann::json::parse(ReadFile(small / name)), b = nlohmann::json::parse(ReadFile(top / name));
   CHECK(a.at("parameters") == b.at("parameters"));
   CHECK(b.at("parameters").at("controllers").size() == 1);
   CHECK(b.at("parameters").at("scenarios").size() == 1);
@@ -371,7 +366,7 @@ TEST_CASE("without renameat2's flags (NFS, CIFS, 9p) a results folder is still w
   fs::create_directories(dir / "mine");
   WriteFile(dir / "mine" / "notes.txt", "keep me");
   CHECK(RunCli(kQuick + " --out " + (dir / "mine").string(), 600, env).exit_code == 2);
-  CHECK(Read(dir / "mine" / "notes.txt") == "keep me");
+  CHECK(ReadFile(dir / "mine" / "notes.txt") == "keep me");
   CHECK(std::distance(fs::directory_iterator(dir), fs::directory_iterator{}) == 2);  // out, mine
   fs::remove_all(dir);
 }
