@@ -19,6 +19,7 @@
 
 #include "bench/cli/cli.hpp"
 #include "bench/jobs/matrix_job.hpp"
+#include "bench/results/results_io.hpp"
 #include "bench/engine/damper_model.hpp"
 #include "bench/engine/preset.hpp"
 #include "bench/engine/scenario_catalog.hpp"
@@ -206,11 +207,13 @@ std::string RegisterPythonClass(const py::object& cls, std::optional<std::string
   return sc::RegisterController(std::move(e), replace).name;
 }
 
-// a finished run: its record shared with every series array handed out
+// a finished run: its record shared with every series array handed out, and its block's name
 class PyRun {
  public:
-  explicit PyRun(sb::RunRecord r) : record_(std::make_shared<sb::RunRecord>(std::move(r))) {}
+  PyRun(sb::RunRecord r, std::string block_name)
+      : record_(std::make_shared<sb::RunRecord>(std::move(r))), block_name_(std::move(block_name)) {}
   const sb::RunRecord& record() const { return *record_; }
+  const std::string& block_name() const { return block_name_; }
   // the signals as read-only NumPy arrays over the record's own memory (no copy); signals the
   // run did not log are left out
   py::dict Series() const {
@@ -230,6 +233,7 @@ class PyRun {
 
  private:
   std::shared_ptr<sb::RunRecord> record_;
+  std::string block_name_;
 };
 
 struct JobArgs {
@@ -279,10 +283,14 @@ std::pair<sb::Config, sb::MatrixDefinition> BuildJob(const JobArgs& a) {
   return {std::move(config), std::move(matrix)};
 }
 
-std::vector<PyRun> Records(std::vector<sb::RunRecord> records) {
+// the runs, each with its block's name (sb::BlockLabel: the matrix's name, else the index)
+std::vector<PyRun> Records(std::vector<sb::RunRecord> records, const std::vector<std::string>& block_names = {}) {
   std::vector<PyRun> out;
   out.reserve(records.size());
-  for (auto& r : records) out.emplace_back(std::move(r));
+  for (auto& r : records) {
+    std::string name = sb::BlockLabel(block_names, r.block);
+    out.emplace_back(std::move(r), std::move(name));
+  }
   return out;
 }
 
@@ -296,7 +304,7 @@ std::vector<PyRun> RunJob(const JobArgs& a, const py::object& progress) {
     };
   }
   const py::gil_scoped_release release;
-  return Records(sb::RunMatrixDefinition(config, matrix, a.series, a.jobs, report, {}));
+  return Records(sb::RunMatrixDefinition(config, matrix, a.series, a.jobs, report, {}), matrix.block_names);
 }
 
 // one run of one controller, without the passive reference
@@ -422,7 +430,9 @@ PYBIND11_MODULE(_seatbench, m) {
       .def_property_readonly("scenario", [](const PyRun& r) { return r.record().scenario; })
       .def_property_readonly("layer", [](const PyRun& r) { return std::string(seatbench::plant::EnumToString(r.record().layer)); })
       .def_property_readonly("repetition", [](const PyRun& r) { return r.record().repetition; })
-      .def_property_readonly("block", [](const PyRun& r) { return r.record().block; })
+      .def_property_readonly("block", [](const PyRun& r) { return r.record().block; }, "the block's index")
+      .def_property_readonly("block_name", &PyRun::block_name,
+                             "the block's name in the matrix (its index where it has none), as in metrics.csv")
       .def_property_readonly("seed", [](const PyRun& r) { return r.record().seed; })
       .def_property_readonly("status", [](const PyRun& r) {
         return r.record().status == sb::RunStatus::kOk ? "ok" : "diverged";

@@ -180,8 +180,8 @@ int WriteJob(const JobOptions& o, const Config& config, const MatrixSpec& matrix
   files["summary.json"] = JobSummary(parameters, o, records, blocks).dump(2) + "\n";
   // blocks with parameters of their own: their runs are described with them
   const std::map<int, Json> own = OwnBlockParameters(config, blocks, records);
-  files["metrics.csv"] = MetricsCsv(records);
-  files["runs.csv"] = RunsCsv(records);
+  files["metrics.csv"] = MetricsCsv(records, o.block_names);
+  files["runs.csv"] = RunsCsv(records, o.block_names);
   const std::size_t every = SeriesEvery(o, config);
   // one JSON (and CSV) per run, formatted on o.jobs threads
   std::vector<std::string> run_json(records.size()), series_csv(records.size());

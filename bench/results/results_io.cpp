@@ -404,9 +404,18 @@ std::string_view MetricUnit(std::string_view metric) {
 
 namespace {
 
-// block, scenario, controller, layer, repetition, seed (CSV fields; names hold no commas)
-std::string RunKeyFields(const RunRecord& r) {
-  return std::to_string(r.block) + "," + r.scenario + "," + r.controller + "," +
+// `text` as one CSV field (RFC 4180): quoted, its quotes doubled, where it holds a comma or a quote
+std::string CsvField(const std::string& text) {
+  if (text.find_first_of(",\"") == std::string::npos) return text;
+  std::string out = "\"";
+  for (const char c : text) out += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return out + "\"";
+}
+
+// block, scenario, controller, layer, repetition, seed (CSV fields; a block's name may hold
+// commas, the other names hold none)
+std::string RunKeyFields(const RunRecord& r, const std::vector<std::string>& block_names) {
+  return CsvField(BlockLabel(block_names, r.block)) + "," + r.scenario + "," + r.controller + "," +
          std::string(plant::EnumToString(r.layer)) + "," + std::to_string(r.repetition) + "," +
          std::to_string(r.seed);
 }
@@ -420,11 +429,16 @@ std::string CsvNumber(double v) {
 
 }  // namespace
 
-std::string MetricsCsv(const std::vector<RunRecord>& records) {
+std::string BlockLabel(const std::vector<std::string>& names, int block) {
+  const auto i = static_cast<std::size_t>(block);
+  return block >= 0 && i < names.size() && !names[i].empty() ? names[i] : std::to_string(block);
+}
+
+std::string MetricsCsv(const std::vector<RunRecord>& records, const std::vector<std::string>& block_names) {
   std::string out = "block,scenario,controller,layer,repetition,seed,metric,value,unit\n";
   for (const RunRecord& r : records) {
     if (r.missing) continue;
-    const std::string key = RunKeyFields(r);
+    const std::string key = RunKeyFields(r, block_names);
     for (const auto& [name, value] : r.metrics) {
       out += key + "," + name + "," + CsvNumber(value) + "," + std::string(MetricUnit(name)) + "\n";
     }
@@ -432,7 +446,7 @@ std::string MetricsCsv(const std::vector<RunRecord>& records) {
   return out;
 }
 
-std::string RunsCsv(const std::vector<RunRecord>& records) {
+std::string RunsCsv(const std::vector<RunRecord>& records, const std::vector<std::string>& block_names) {
   std::set<std::string> names;
   for (const RunRecord& r : records) {
     for (const auto& m : r.metrics) names.insert(m.first);
@@ -442,7 +456,7 @@ std::string RunsCsv(const std::vector<RunRecord>& records) {
   out += "\n";
   for (const RunRecord& r : records) {
     if (r.missing) continue;
-    out += RunKeyFields(r) + "," + (r.status == RunStatus::kOk ? "ok" : "diverged") + "," + CsvNumber(r.wall_s);
+    out += RunKeyFields(r, block_names) + "," + (r.status == RunStatus::kOk ? "ok" : "diverged") + "," + CsvNumber(r.wall_s);
     for (const auto& n : names) {
       const auto it = r.metrics.find(n);
       out += "," + (it == r.metrics.end() ? std::string() : CsvNumber(it->second));

@@ -43,12 +43,18 @@ std::string SeriesCsv(const Series& series, std::size_t every = 1);
 // a count or ratio → "1"); empty when the name carries none
 std::string_view MetricUnit(std::string_view metric);
 
+// a run's block as the tables and the Python module name it: the block's name (`names` by block
+// index, summary.json "blocks"), or its index where it has none (the baseline's jobs, which name
+// no block; folders written before the names, whose CSV files hold indices)
+std::string BlockLabel(const std::vector<std::string>& names, int block);
+
 // tidy tables of a job's runs (not-run ones left out), for pandas or R without flattening:
 // metrics.csv, long: block, scenario, controller, layer, repetition, seed, metric, value, unit
 // (one row per run and metric; a non-finite value is empty);
-// runs.csv, wide: the same keys, status and wall_time_s, then one column per metric (sorted)
-std::string MetricsCsv(const std::vector<RunRecord>& records);
-std::string RunsCsv(const std::vector<RunRecord>& records);
+// runs.csv, wide: the same keys, status and wall_time_s, then one column per metric (sorted).
+// `block` is BlockLabel of `block_names` (quoted as CSV where a name holds a comma or a quote).
+std::string MetricsCsv(const std::vector<RunRecord>& records, const std::vector<std::string>& block_names = {});
+std::string RunsCsv(const std::vector<RunRecord>& records, const std::vector<std::string>& block_names = {});
 
 // what identifies a run across two results files
 struct RunKey {

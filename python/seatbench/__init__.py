@@ -61,14 +61,14 @@ def _names(value):
 
 
 def to_pandas(runs):
-    """one row per run: controller, scenario, layer, repetition, block, seed, status, then every
-    metric as a column (needs pandas)"""
+    """one row per run: controller, scenario, layer, repetition, block (the block's name, as in
+    metrics.csv), seed, status, then every metric as a column (needs pandas)"""
     import pandas as pd
 
     rows = []
     for r in runs:
         row = {"controller": r.controller, "scenario": r.scenario, "layer": r.layer,
-               "repetition": r.repetition, "block": r.block, "seed": r.seed, "status": r.status}
+               "repetition": r.repetition, "block": r.block_name, "seed": r.seed, "status": r.status}
         row.update(r.metrics)
         rows.append(row)
     return pd.DataFrame(rows)

@@ -47,6 +47,7 @@ def test_run_matrix_builds_from_the_cli_json_and_filters():
     frame = results.to_pandas()
     assert list(frame.columns[:7]) == ["controller", "scenario", "layer", "repetition", "block", "seed", "status"]
     assert len(frame) == 8 and (frame["status"] == "ok").all()
+    assert (frame["block"] == "b").all()  # the block's name, as metrics.csv has it
     assert "seat_accel_rms_m_per_s2" in frame.columns and "stroke_rms_m" in frame.columns
     assert results.find("skyhook_onoff", "bump", "mr").metrics == results[results.index(
         results.find("skyhook_onoff", "bump", "mr"))].metrics

@@ -207,3 +207,20 @@ TEST_CASE("a shard's headline says it is a shard's, over partial roads", "[cli][
                                  (dir / "whole").string());
   CHECK_THAT(whole.output, Contains("Headline (positive: better than passive") && !Contains("Headline of"));
 }
+
+TEST_CASE("metrics.csv and runs.csv name each run's block, as summary.json does", "[cli][csv]") {
+  const fs::path dir = Scratch("csv_block_names");
+  const std::string matrix = WriteFile(dir / "m.json", R"({"duration_s": 2, "settle_s": 0.5, "repetitions": 1, "blocks": [
+    {"name": "sine, \"quoted\"", "controllers": ["passive", "smc"], "scenarios": ["hil_sine"], "layers": ["mr"]},
+    {"name": "bumps", "controllers": ["passive"], "scenarios": ["bump"], "layers": ["mr"]}]})");
+  const CliResult r = RunCli("run --matrix " + matrix + " --jobs 1 --out " + (dir / "out").string());
+  INFO(r.output);
+  REQUIRE(r.exit_code == 0);
+  const std::string metrics = ReadFile(dir / "out" / "metrics.csv");
+  CHECK_THAT(metrics, Contains("\n\"sine, \"\"quoted\"\"\",hil_sine,smc,mr,0,") && Contains("\nbumps,bump,passive,mr,0,"));
+  const std::string runs = ReadFile(dir / "out" / "runs.csv");
+  CHECK_THAT(runs, Contains("\n\"sine, \"\"quoted\"\"\",hil_sine,passive,mr,0,") && Contains("\nbumps,bump,passive,mr,0,"));
+  // filtered, the second block is the first: the same name
+  REQUIRE(RunCli("run --matrix " + matrix + " --scenarios bump --out " + (dir / "part").string()).exit_code == 0);
+  CHECK_THAT(ReadFile(dir / "part" / "metrics.csv"), Contains("\nbumps,bump,passive,mr,0,") && !Contains("\n0,"));
+}
