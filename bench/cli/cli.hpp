@@ -31,6 +31,13 @@ void AddJobOptions(CLI::App& cmd, JobOptions& o, const std::string& default_out)
 CLI::Validator SeedValidator();
 // --preset: an embedded preset's name or a preset file, applied before --params
 void AddPresetOption(CLI::App& cmd, std::string& preset);
+// --params as `run` takes it: a JSON parameter file, the option repeated for several, applied in
+// order (ApplyJobSettings); `doc` says what the files hold
+void AddParamsOption(CLI::App& cmd, std::vector<std::string>& params_files, const std::string& doc);
+// --preset and --params as `run` takes them (ApplyJobSettings applies them): the preset, then
+// every --params file in order
+void AddParameterOptions(CLI::App& cmd, std::string& preset, std::vector<std::string>& params_files,
+                         const std::string& params_doc);
 
 // the check of a real-valued option: a number in [min, max] (`min_open`: above min, not at
 // it); unlike CLI::Range and CLI::PositiveNumber, it refuses nan

@@ -47,12 +47,22 @@ void AddPresetOption(CLI::App& cmd, std::string& preset) {
                  "parameter preset applied before --params: " + PresetNames() + ", or a preset file (.json)");
 }
 
+void AddParamsOption(CLI::App& cmd, std::vector<std::string>& params_files, const std::string& doc) {
+  cmd.add_option("--params", params_files, doc + "; repeat it for several files, applied in order")
+      ->allow_extra_args(false)
+      ->check(CLI::ExistingFile);
+}
+
+void AddParameterOptions(CLI::App& cmd, std::string& preset, std::vector<std::string>& params_files,
+                         const std::string& params_doc) {
+  AddPresetOption(cmd, preset);
+  AddParamsOption(cmd, params_files, params_doc);
+}
+
 void AddJobOptions(CLI::App& cmd, JobOptions& o, const std::string& default_out) {
   o.out_dir = default_out;
-  AddPresetOption(cmd, o.preset);
-  cmd.add_option("--params", o.params_file,
-                 "JSON parameter file overriding the embedded defaults (see `seatbench list parameters`)")
-      ->check(CLI::ExistingFile);
+  AddParameterOptions(cmd, o.preset, o.params_files,
+                      "JSON parameter file overriding the embedded defaults (see `seatbench list parameters`)");
   cmd.add_option("--out", o.out_dir, "results folder (replaced atomically when the job completes)")
       ->capture_default_str();
   cmd.add_option("--seed", o.seed, "base seed of the random roads (default: 1, or the file's)")
@@ -80,9 +90,7 @@ void AddJobOptions(CLI::App& cmd, JobOptions& o, const std::string& default_out)
 
 void AddPlantOptions(CLI::App& cmd, PlantOptions& o) {
   o.settings.duration_s = 10.0;
-  AddPresetOption(cmd, o.settings.preset);
-  cmd.add_option("--params", o.settings.params_file, "JSON parameter file over the embedded defaults")
-      ->check(CLI::ExistingFile);
+  AddParameterOptions(cmd, o.settings.preset, o.settings.params_files, "JSON parameter file over the embedded defaults");
   cmd.add_option("--scenario", o.scenario, "the excitation (seatbench list scenarios); a random one's road is "
                  "repetition 0 of a matrix with the same --seed")
       ->capture_default_str();

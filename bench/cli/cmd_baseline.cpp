@@ -12,6 +12,7 @@ CliCommand AddBaselineCommand(CLI::App& app) {
   struct State {
     std::string out_dir;
     std::string baseline_dir = kDefaultBaselineDir;
+    JobSettings settings;  // run, check: --preset, --params over the embedded defaults
     ComparisonOptions options;
     bool quiet = false;
     int jobs = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
@@ -42,6 +43,10 @@ CliCommand AddBaselineCommand(CLI::App& app) {
   check->add_option("--out", st->out_dir, "also write the fresh results here");
   AddComparisonOptions(*check, st->options);
 
+  for (CLI::App* sub : {run, check}) {
+    AddParameterOptions(*sub, st->settings.preset, st->settings.params_files,
+                        "JSON parameter file over the embedded defaults (the jobs keep their durations)");
+  }
   for (CLI::App* sub : {run, update, check}) {
     sub->add_flag("--quiet", st->quiet, "no progress lines");
     sub->add_option("--jobs", st->jobs, "runs simulated in parallel (results do not depend on it)")
@@ -50,9 +55,9 @@ CliCommand AddBaselineCommand(CLI::App& app) {
   }
 
   return {cmd, [st, run, update]() -> int {
-            if (run->parsed()) return RunBaselineJob(st->out_dir, st->quiet, st->jobs);
+            if (run->parsed()) return RunBaselineJob(st->out_dir, st->settings, st->quiet, st->jobs);
             if (update->parsed()) return UpdateBaselineJob(st->baseline_dir, st->options, st->quiet, st->jobs);
-            return CheckBaselineJob(st->baseline_dir, st->out_dir, st->options, st->quiet, st->jobs);
+            return CheckBaselineJob(st->baseline_dir, st->out_dir, st->settings, st->options, st->quiet, st->jobs);
           }};
 }
 

@@ -24,7 +24,7 @@ namespace sc = controllers;
 
 Config ApplyJobSettings(Config base, const JobSettings& s) {
   Config config = s.preset.empty() ? std::move(base) : ApplyPreset(FindPreset(s.preset), std::move(base));
-  if (!s.params_file.empty()) config = LoadConfigFile(s.params_file, std::move(config));
+  for (const std::string& file : s.params_files) config = LoadConfigFile(file, std::move(config));
   if (s.params != nullptr) {
     config = ParseConfig(*s.params, std::move(config), {plant::Provenance::kAssumed, s.params_source});
   }
@@ -46,7 +46,7 @@ Config LoadJobConfig(const JobOptions& o, Config base) {
   if (!o.out_dir.empty()) CheckResultsDirReplaceable(o.out_dir);
   JobSettings settings;
   settings.preset = o.preset;
-  settings.params_file = o.params_file;
+  settings.params_files = o.params_files;
   settings.seed = o.seed;
   settings.duration_s = o.duration_s;
   Config config = ApplyJobSettings(std::move(base), settings);

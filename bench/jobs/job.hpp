@@ -20,8 +20,8 @@ namespace seatbench::bench {
 
 // options shared by the jobs that run a matrix (run, reproduce)
 struct JobOptions {
-  std::string preset;  // embedded preset name or preset file, applied before params_file
-  std::string params_file;
+  std::string preset;  // embedded preset name or preset file, applied before params_files
+  std::vector<std::string> params_files;  // --params, applied in order
   std::string out_dir;
   std::optional<std::uint64_t> seed;  // else the configured seed
   double duration_s = 0.0;            // 0: the configured duration
@@ -35,12 +35,13 @@ struct JobOptions {
 };
 
 // what a job sets over the embedded defaults, in this order: an embedded preset (name or file),
-// the parameters (a --params file, or the same JSON as `params`, labelled `params_source`), the
-// seed, and the duration (`duration_name` prefixes its errors; `duration_source` is its origin).
-// Shared by `run`'s options and the Python module's arguments.
+// the parameters (each --params file in order, then the same JSON as `params`, labelled
+// `params_source`), the seed, and the duration (`duration_name` prefixes its errors;
+// `duration_source` is its origin). Shared by `run`'s options, `baseline run|check` and the
+// Python module's arguments.
 struct JobSettings {
   std::string preset;
-  std::string params_file;
+  std::vector<std::string> params_files;
   const Json* params = nullptr;
   std::string params_source;
   std::optional<std::uint64_t> seed;

@@ -39,9 +39,9 @@ int RunTuneJob(const StudyOptions& study, const TuneSpec& spec_in) {
   spec.jobs = study.job.jobs;
   {
     std::ostringstream command;  // what regenerates the tuned gains (--jobs does not change them)
-    command << "seatbench tune" << (study.job.preset.empty() ? "" : " --preset " + study.job.preset)
-            << (study.job.params_file.empty() ? "" : " --params " + study.job.params_file)
-            << (spec.controllers.empty() ? "" : " --controllers " + Joined(spec.controllers))
+    command << "seatbench tune" << (study.job.preset.empty() ? "" : " --preset " + study.job.preset);
+    for (const std::string& file : study.job.params_files) command << " --params " << file;
+    command << (spec.controllers.empty() ? "" : " --controllers " + Joined(spec.controllers))
             << " --scenarios " << Joined(spec.scenarios) << " --layer " << study.layer << " --duration "
             << config.spec.sim.duration_s << " --seed " << spec.seed << " --budget " << spec.budget << " --swarm "
             << spec.swarm_size << " --training-seeds " << spec.training_seeds << " --holdout-seeds "

@@ -49,11 +49,11 @@ constexpr const char* kReadme =
 
 }  // namespace
 
-BaselineRun RunBaseline(const ProgressFn& progress, int jobs) {
+BaselineRun RunBaseline(const Config& base, const ProgressFn& progress, int jobs) {
   BaselineRun out;
   out.files["README.md"] = kReadme;
   for (const BaselineJob& job : BaselineJobs()) {
-    Config config;
+    Config config = base;
     config.spec.sim.duration_s = job.duration_s;
     config.spec.Validate();
     // the parts as the blocks of one matrix: a run two parts share is kept once

@@ -32,8 +32,8 @@ struct BaselineRun {
   int diverged = 0;
 };
 
-// runs every job (a few seconds in Release)
-// `jobs` runs in parallel (the results do not depend on it)
-BaselineRun RunBaseline(const ProgressFn& progress = {}, int jobs = 1);
+// runs every job (a few seconds in Release) over `base` (the embedded defaults for the baseline
+// itself), each with its own duration; `jobs` runs in parallel (the results do not depend on it)
+BaselineRun RunBaseline(const Config& base = {}, const ProgressFn& progress = {}, int jobs = 1);
 
 }  // namespace seatbench::bench

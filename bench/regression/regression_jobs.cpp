@@ -12,9 +12,9 @@ namespace seatbench::bench {
 
 namespace {
 
-// runs the baseline jobs; a diverged run makes the results unusable as a baseline
-BaselineRun RunJobsOrThrow(bool quiet, int jobs) {
-  BaselineRun run = RunBaseline(quiet ? ProgressFn{} : StderrProgress(), jobs);
+// runs the baseline jobs over `settings`; a diverged run makes the results unusable as a baseline
+BaselineRun RunJobsOrThrow(const JobSettings& settings, bool quiet, int jobs) {
+  BaselineRun run = RunBaseline(ApplyJobSettings(Config{}, settings), quiet ? ProgressFn{} : StderrProgress(), jobs);
   if (run.diverged > 0) {
     std::cerr << run.diverged << " run(s) diverged; their messages:\n";
     for (const auto& [job, doc] : run.results) {
@@ -73,10 +73,10 @@ int RunCompareJob(const std::string& baseline_path, const std::string& current_p
   return ReportComparison(c, options);
 }
 
-int RunBaselineJob(const std::string& out_dir, bool quiet, int jobs) {
+int RunBaselineJob(const std::string& out_dir, const JobSettings& settings, bool quiet, int jobs) {
   // where the results go, before the jobs run
   CheckResultsDirReplaceable(out_dir);
-  const BaselineRun r = RunJobsOrThrow(quiet, jobs);
+  const BaselineRun r = RunJobsOrThrow(settings, quiet, jobs);
   WriteResultsDir(out_dir, r.files);
   std::cerr << "wrote " << out_dir << "\n";
   return r.diverged > 0 ? 1 : 0;
@@ -87,7 +87,7 @@ int UpdateBaselineJob(std::string baseline_dir, const ComparisonOptions& options
   CheckResultsDirReplaceable(baseline_dir);
   if (!options.markdown_file.empty()) CheckOutputFile(options.markdown_file);
   const Tolerances tolerances = LoadComparisonTolerances(options);
-  const BaselineRun r = RunJobsOrThrow(quiet, jobs);
+  const BaselineRun r = RunJobsOrThrow({}, quiet, jobs);
   if (r.diverged > 0) {
     std::cerr << "baseline not written: a baseline must not contain diverged runs\n";
     return 1;
@@ -104,19 +104,23 @@ int UpdateBaselineJob(std::string baseline_dir, const ComparisonOptions& options
   return 0;
 }
 
-int CheckBaselineJob(std::string baseline_dir, const std::string& out_dir, const ComparisonOptions& options, bool quiet,
-                     int jobs) {
+int CheckBaselineJob(std::string baseline_dir, const std::string& out_dir, const JobSettings& settings,
+                     const ComparisonOptions& options, bool quiet, int jobs) {
   baseline_dir = BaselineDir(baseline_dir);
   if (!out_dir.empty()) CheckResultsDirReplaceable(out_dir);
   if (!options.markdown_file.empty()) CheckOutputFile(options.markdown_file);
   const Tolerances tolerances = LoadComparisonTolerances(options);
   const ResultSet baseline = LoadResultSet(baseline_dir);
-  const BaselineRun r = RunJobsOrThrow(quiet, jobs);
+  const BaselineRun r = RunJobsOrThrow(settings, quiet, jobs);
   if (!out_dir.empty()) WriteResultsDir(out_dir, r.files);
   const int status = ReportComparison(Compare(baseline, r.results, tolerances), options);
   if (status != 0 && !options.json) {
-    std::cout << "\nIf the change is intended: seatbench baseline update, review, commit "
-              << baseline_dir << ".\n";
+    if (settings.preset.empty() && settings.params_files.empty()) {
+      std::cout << "\nIf the change is intended: seatbench baseline update, review, commit " << baseline_dir << ".\n";
+    } else {
+      std::cout << "\nThe jobs ran with --preset/--params over the embedded defaults, which the baseline is not: "
+                   "the changes are theirs as well as the code's.\n";
+    }
   }
   return status;
 }

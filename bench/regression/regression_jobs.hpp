@@ -3,6 +3,7 @@
 // Markdown, HTML), and the committed baseline run, updated and checked (the CI gate).
 #include <string>
 
+#include "bench/jobs/job.hpp"
 #include "bench/regression/compare.hpp"
 
 namespace seatbench::bench {
@@ -35,9 +36,11 @@ int RunCompareJob(const std::string& baseline, const std::string& current, const
 // into `out_dir`; run afresh and compared with `baseline_dir`, which then takes them (update,
 // refused when a run diverged: 1); or compared with it, the CI gate (check: 1 on a regression;
 // `out_dir` may be empty). `baseline_dir` "results/baseline" is the repository's from any folder.
-int RunBaselineJob(const std::string& out_dir, bool quiet, int jobs);
+// `settings` (run, check: --preset, --params) go over the embedded defaults; each job keeps its
+// duration. The baseline itself is always written from the embedded defaults.
+int RunBaselineJob(const std::string& out_dir, const JobSettings& settings, bool quiet, int jobs);
 int UpdateBaselineJob(std::string baseline_dir, const ComparisonOptions& options, bool quiet, int jobs);
-int CheckBaselineJob(std::string baseline_dir, const std::string& out_dir, const ComparisonOptions& options, bool quiet,
-                     int jobs);
+int CheckBaselineJob(std::string baseline_dir, const std::string& out_dir, const JobSettings& settings,
+                     const ComparisonOptions& options, bool quiet, int jobs);
 
 }  // namespace seatbench::bench

@@ -224,3 +224,26 @@ TEST_CASE("metrics.csv and runs.csv name each run's block, as summary.json does"
   REQUIRE(RunCli("run --matrix " + matrix + " --scenarios bump --out " + (dir / "part").string()).exit_code == 0);
   CHECK_THAT(ReadFile(dir / "part" / "metrics.csv"), Contains("\nbumps,bump,passive,mr,0,") && !Contains("\n0,"));
 }
+
+TEST_CASE("baseline run and check take --preset and --params in order, as run does", "[cli][baseline]") {
+  const fs::path dir = Scratch("baseline_params");
+  const std::string first = WriteFile(dir / "first.json", R"({"controllers": {"smc": {"c1_per_s2": 30, "c2_per_s": 12}}})");
+  const std::string second = WriteFile(dir / "second.json", R"({"controllers": {"smc": {"c1_per_s2": 40}}})");
+  // --params applied in order after --preset
+  const CliResult run = RunCli("baseline run --quiet --preset paper_calibrated --params " + first + " --params " +
+                               second + " --out " + (dir / "run").string());
+  INFO(run.output);
+  REQUIRE(run.exit_code == 0);
+  const auto summary = nlohmann::json::parse(ReadFile(dir / "run" / "ci" / "summary.json"));
+  const auto& smc = summary.at("parameters").at("controllers").at("smc");
+  CHECK(smc.at("c1_per_s2").at("value") == 40.0);
+  CHECK(smc.at("c2_per_s").at("value") == 12.0);
+  CHECK_THAT(summary.at("parameters").dump(), Contains("paper_calibrated"));
+  // against the baseline, --params moves the runs of smc alone, and the hint does not say to update it
+  const CliResult moved = RunCli("baseline check --quiet --params " + second);
+  CHECK(moved.exit_code == 1);
+  CHECK_THAT(moved.output, Contains("/smc/") && Contains("--preset/--params") && !Contains("baseline update"));
+  const auto j = nlohmann::json::parse(RunCli("baseline check --quiet --json --params " + second).output);
+  REQUIRE_FALSE(j.at("moved").empty());
+  for (const auto& m : j.at("moved")) CHECK_THAT(m.at("run").get<std::string>(), Contains("/smc/"));
+}
