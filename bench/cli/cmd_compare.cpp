@@ -15,6 +15,9 @@ void AddComparisonOptions(CLI::App& cmd, ComparisonOptions& o) {
   cmd.add_flag("--all", o.all, "list every metric beyond tolerance (default: grouped by scenario, "
                                "controller and layer when there are more than 20)");
   cmd.add_option("--markdown", o.markdown_file, "also write a Markdown summary (pull-request comment)");
+  cmd.add_flag("--only-common", o.only_common,
+               "compare only the runs on both sides (e.g. a subset of the jobs against the full baseline); "
+               "the runs of one side only are counted and named, not failed");
 }
 
 CliCommand AddCompareCommand(CLI::App& app) {

@@ -266,9 +266,19 @@ void CompareRun(const std::string& label, const RunResult& base, const RunResult
 
 }  // namespace
 
-Comparison Compare(const ResultSet& baseline, const ResultSet& current, const Tolerances& tol) {
+Comparison Compare(const ResultSet& baseline, const ResultSet& current, const Tolerances& tol, bool only_common) {
   if (baseline.empty() || current.empty()) throw std::invalid_argument("nothing to compare");
   Comparison out;
+  out.only_common = only_common;
+  // a run of one side only: left out (--only-common), else removed or added
+  const auto one_side = [&](std::vector<RunChange>& list, std::vector<std::string>& left_out, const std::string& label,
+                            const std::string& what) {
+    if (only_common) {
+      left_out.push_back(label);
+    } else {
+      list.push_back({label, what});
+    }
+  };
   out.baseline_label = SetLabel(baseline);
   out.current_label = SetLabel(current);
   out.tolerances_source = tol.source;
@@ -280,13 +290,13 @@ Comparison Compare(const ResultSet& baseline, const ResultSet& current, const To
     const auto c = current.find(job);
     if (c == current.end()) {
       for (const auto& r : b->second.runs) {
-        out.removed_runs.push_back({Prefix(job) + r.key.Label(), "job missing, " + SeedText(r.key)});
+        one_side(out.removed_runs, out.only_in_baseline, Prefix(job) + r.key.Label(), "job missing, " + SeedText(r.key));
       }
       continue;
     }
     if (b == baseline.end()) {
       for (const auto& r : c->second.runs) {
-        out.added_runs.push_back({Prefix(job) + r.key.Label(), "new job, " + SeedText(r.key)});
+        one_side(out.added_runs, out.only_in_current, Prefix(job) + r.key.Label(), "new job, " + SeedText(r.key));
       }
       continue;
     }
@@ -297,7 +307,7 @@ Comparison Compare(const ResultSet& baseline, const ResultSet& current, const To
       const std::string label = Prefix(job) + r.key.Label();
       const auto it = current_runs.find(r.key);
       if (it == current_runs.end()) {
-        out.removed_runs.push_back({label, SeedText(r.key)});
+        one_side(out.removed_runs, out.only_in_baseline, label, SeedText(r.key));
         continue;
       }
       ++out.runs_matched;
@@ -305,8 +315,14 @@ Comparison Compare(const ResultSet& baseline, const ResultSet& current, const To
       current_runs.erase(it);
     }
     for (const auto& [key, r] : current_runs) {
-      out.added_runs.push_back({Prefix(job) + key.Label(), SeedText(key)});
+      one_side(out.added_runs, out.only_in_current, Prefix(job) + key.Label(), SeedText(key));
     }
+  }
+  if (only_common && out.runs_matched == 0) {
+    throw std::invalid_argument("--only-common: no run is on both sides (" + std::to_string(out.only_in_baseline.size()) +
+                                " in the baseline, " + std::to_string(out.only_in_current.size()) +
+                                " in the current results): compare results of the same scenarios, controllers, "
+                                "layers and seeds");
   }
   return out;
 }
@@ -327,6 +343,36 @@ std::string RelChange(double b, double c) {
   return io::FormatNumber(100.0 * (c - b) / std::abs(b), 3) + " %";
 }
 
+// a run's group: its label without the repetition ("ci: paper_road/smc/mr")
+std::string RunGroup(const std::string& label) {
+  const auto rep = label.rfind("/rep");
+  return rep == std::string::npos ? label : label.substr(0, rep);
+}
+
+// the runs of one side left out by --only-common, shortened: their count, and their groups
+// with the runs of each, the first kLeftOutGroups of them
+std::string LeftOutText(const std::vector<std::string>& labels, const char* side) {
+  constexpr std::size_t kLeftOutGroups = 6;
+  if (labels.empty()) return std::string("none only in ") + side;
+  std::map<std::string, std::size_t> groups;
+  for (const auto& label : labels) ++groups[RunGroup(label)];
+  std::string text = std::to_string(labels.size()) + (labels.size() == 1 ? " run" : " runs") + " only in " + side + " (";
+  std::size_t shown = 0;
+  for (const auto& [group, runs] : groups) {
+    if (shown == kLeftOutGroups) break;
+    text += (shown++ ? ", " : "") + group + (runs > 1 ? " ×" + std::to_string(runs) : "");
+  }
+  if (groups.size() > shown) text += ", … and " + std::to_string(groups.size() - shown) + " more groups";
+  return text + ")";
+}
+
+// "left out (--only-common): …" for both sides; empty without --only-common
+std::string LeftOutLine(const Comparison& c) {
+  if (!c.only_common) return "";
+  return "left out (--only-common): " + LeftOutText(c.only_in_baseline, "the baseline") + "; " +
+         LeftOutText(c.only_in_current, "the current results") + "\n";
+}
+
 // the moved metrics by run group (the run label without its repetition): runs, metrics
 // moved and the largest relative move
 Section GroupedMoves(const Comparison& c) {
@@ -338,8 +384,7 @@ Section GroupedMoves(const Comparison& c) {
   };
   std::map<std::string, Group> groups;
   for (const auto& m : c.moved) {
-    const auto rep = m.run.rfind("/rep");
-    Group& g = groups[rep == std::string::npos ? m.run : m.run.substr(0, rep)];
+    Group& g = groups[RunGroup(m.run)];
     g.runs.insert(m.run);
     ++g.metrics;
     const double rel = m.baseline != 0.0 ? std::abs((m.current - m.baseline) / m.baseline)
@@ -402,7 +447,7 @@ std::string CountsText(const Comparison& c) {
 
 std::string ComparisonText(const Comparison& c, bool all) {
   std::string out = "baseline:   " + c.baseline_label + "\ncurrent:    " + c.current_label +
-                    "\ntolerances: " + c.tolerances_source + "\n" + CountsText(c) + "\n";
+                    "\ntolerances: " + c.tolerances_source + "\n" + CountsText(c) + "\n" + LeftOutLine(c);
   for (const auto& s : Sections(c, all)) out += "\n" + s.title + ":\n" + s.table.Plain();
   if (!c.notes.empty()) {
     out += "\nnotes:\n";
@@ -416,8 +461,8 @@ std::string ComparisonMarkdown(const Comparison& c) {
   std::string out = "### seatbench compare: " +
                     std::string(c.Regressed() ? "**regression**" : "within tolerance") + "\n\n" +
                     "- baseline: `" + c.baseline_label + "`\n- current: `" + c.current_label +
-                    "`\n- tolerances: `" + c.tolerances_source + "`\n- " + CountsText(c) + "\n\n" +
-                    c.Verdict() + "\n";
+                    "`\n- tolerances: `" + c.tolerances_source + "`\n- " + CountsText(c) + "\n" +
+                    (c.only_common ? "- " + LeftOutLine(c) : "") + "\n" + c.Verdict() + "\n";
   for (const auto& s : Sections(c, false)) out += "\n#### " + s.title + "\n\n" + s.table.Markdown(kMaxRows);
   if (!c.notes.empty()) {
     out += "\n#### notes\n\n";
@@ -458,6 +503,9 @@ Json ComparisonJson(const Comparison& c) {
   list("added_runs", c.added_runs, "detail");
   list("removed_metrics", c.removed_metrics, "metric");
   list("added_metrics", c.added_metrics, "metric");
+  if (c.only_common) {
+    j["only_common"] = {{"only_in_baseline", c.only_in_baseline}, {"only_in_current", c.only_in_current}};
+  }
   j["notes"] = c.notes;
   return j;
 }

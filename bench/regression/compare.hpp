@@ -85,6 +85,9 @@ struct Comparison {
   std::vector<RunChange> removed_metrics;  // what = metric name
   std::vector<RunChange> added_metrics;
   std::vector<std::string> notes;  // parameter and build differences
+  // --only-common: the runs of one side only (labels), left out instead of removed or added
+  bool only_common = false;
+  std::vector<std::string> only_in_baseline, only_in_current;
   std::size_t runs_matched = 0;
   std::size_t metrics_checked = 0;
   std::size_t metrics_ignored = 0;
@@ -97,7 +100,11 @@ struct Comparison {
   std::string Verdict() const;
 };
 
-Comparison Compare(const ResultSet& baseline, const ResultSet& current, const Tolerances& tolerances);
+// `only_common`: only the runs on both sides are compared, the others listed as left out (a
+// subset of the jobs against the full baseline); throws std::invalid_argument when no run is
+// on both sides
+Comparison Compare(const ResultSet& baseline, const ResultSet& current, const Tolerances& tolerances,
+                   bool only_common = false);
 
 // terminal table, GitHub Markdown for a pull-request comment, machine JSON. Beyond
 // kListMovedUpTo moved metrics the text and the Markdown group them by scenario, controller and

@@ -68,7 +68,7 @@ int RunCompareJob(const std::string& baseline_path, const std::string& current_p
   const ResultSet baseline = LoadResultSet(baseline_path);
   const ResultSet current = LoadResultSet(current_path);
   const Tolerances tolerances = LoadComparisonTolerances(options);
-  const Comparison c = Compare(baseline, current, tolerances);
+  const Comparison c = Compare(baseline, current, tolerances, options.only_common);
   if (!html_file.empty()) WriteFileAtomic(html_file, ComparisonHtml(baseline, current, c));
   return ReportComparison(c, options);
 }
@@ -113,7 +113,7 @@ int CheckBaselineJob(std::string baseline_dir, const std::string& out_dir, const
   const ResultSet baseline = LoadResultSet(baseline_dir);
   const BaselineRun r = RunJobsOrThrow(settings, quiet, jobs);
   if (!out_dir.empty()) WriteResultsDir(out_dir, r.files);
-  const int status = ReportComparison(Compare(baseline, r.results, tolerances), options);
+  const int status = ReportComparison(Compare(baseline, r.results, tolerances, options.only_common), options);
   if (status != 0 && !options.json) {
     if (settings.preset.empty() && settings.params_files.empty()) {
       std::cout << "\nIf the change is intended: seatbench baseline update, review, commit " << baseline_dir << ".\n";

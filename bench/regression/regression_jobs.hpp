@@ -22,6 +22,7 @@ struct ComparisonOptions {
   bool exact = false;
   bool json = false;
   bool all = false;  // list every moved metric (default: grouped beyond kListMovedUpTo)
+  bool only_common = false;  // compare only the runs on both sides (Compare)
   std::string markdown_file;
 };
 Tolerances LoadComparisonTolerances(const ComparisonOptions& o);

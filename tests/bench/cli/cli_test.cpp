@@ -247,3 +247,54 @@ TEST_CASE("baseline run and check take --preset and --params in order, as run do
   REQUIRE_FALSE(j.at("moved").empty());
   for (const auto& m : j.at("moved")) CHECK_THAT(m.at("run").get<std::string>(), Contains("/smc/"));
 }
+
+TEST_CASE("compare --only-common compares the runs on both sides and names those left out", "[cli][compare]") {
+  const fs::path dir = Scratch("only_common");
+  const std::string job = "run --scenarios hil_sine --duration 1.5 --out ";
+  REQUIRE(RunCli(job + (dir / "a").string() + " --controllers passive,smc").exit_code == 0);
+  REQUIRE(RunCli(job + (dir / "b").string() + " --controllers passive,skyhook_continuous").exit_code == 0);
+  const std::string sides = (dir / "a").string() + " " + (dir / "b").string();
+  const CliResult all = RunCli("compare " + sides);
+  CHECK(all.exit_code == 1);  // smc removed
+  CHECK_THAT(all.output, Contains("runs removed (1)") && !Contains("left out"));
+  const CliResult common = RunCli("compare " + sides + " --only-common");
+  INFO(common.output);
+  CHECK(common.exit_code == 0);
+  CHECK_THAT(common.output, Contains("1 runs matched") &&
+                                Contains("left out (--only-common): 1 run only in the baseline (hil_sine/smc/mr); "
+                                         "1 run only in the current results (hil_sine/skyhook_continuous/mr)") &&
+                                !Contains("runs removed") && !Contains("runs added"));
+  const CliResult json = RunCli("compare " + sides + " --only-common --json");
+  const auto j = nlohmann::json::parse(json.output);
+  CHECK(j.at("only_common").at("only_in_baseline") == nlohmann::json::array({"hil_sine/smc/mr/rep0"}));
+  // nothing in common is unusable input, not a pass
+  REQUIRE(RunCli("run --scenarios paper_road --repetitions 1 --duration 1.5 --controllers passive --out " +
+                 (dir / "c").string()).exit_code == 0);
+  const CliResult none = RunCli("compare " + (dir / "a").string() + " " + (dir / "c").string() + " --only-common");
+  CHECK(none.exit_code == 2);
+  CHECK_THAT(none.output, Contains("--only-common: no run is on both sides"));
+}
+
+TEST_CASE("baseline check --only-common compares the jobs run with a baseline that has more", "[cli][baseline]") {
+  const fs::path dir = Scratch("baseline_only_common");
+  const fs::path repository = fs::path(SEATBENCH_TEST_DATA_DIR).parent_path().parent_path();
+  // a baseline with a job more than the jobs run: removed runs, unless --only-common
+  const fs::path baseline = dir / "baseline";
+  fs::copy(repository / "results" / "baseline", baseline, fs::copy_options::recursive);
+  REQUIRE(RunCli("run --controllers passive --scenarios hil_sine --duration 1.5 --out " + (baseline / "extra").string())
+              .exit_code == 0);
+  const std::string check = "baseline check --quiet --baseline " + baseline.string();
+  const CliResult full = RunCli(check);
+  CHECK(full.exit_code == 1);
+  CHECK_THAT(full.output, Contains("job missing"));
+  const CliResult common = RunCli(check + " --only-common");
+  INFO(common.output);
+  CHECK(common.exit_code == 0);
+  CHECK_THAT(common.output, Contains("left out (--only-common): 1 run only in the baseline (extra: hil_sine/passive/mr); "
+                                     "none only in the current results"));
+  // with --params: the common runs compared, smc's moved
+  const std::string params = WriteFile(dir / "smc.json", R"({"controllers": {"smc": {"c1_per_s2": 40}}})");
+  const CliResult moved = RunCli(check + " --only-common --params " + params);
+  CHECK(moved.exit_code == 1);
+  CHECK_THAT(moved.output, Contains("/smc/") && Contains("left out (--only-common): 1 run only in the baseline"));
+}
