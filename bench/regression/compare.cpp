@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <limits>
 #include <map>
 #include <set>
@@ -265,6 +266,18 @@ void CompareRun(const std::string& label, const RunResult& base, const RunResult
 }
 
 }  // namespace
+
+bool IsJobsFolder(const ResultSet& set) { return !set.empty() && !set.contains(""); }
+
+std::string ResultSetShape(const ResultSet& set, const std::string& path) {
+  if (!IsJobsFolder(set)) {
+    std::error_code ec;
+    return std::filesystem::is_directory(path, ec) ? "one results folder" : "one results file";
+  }
+  std::string names;
+  for (const auto& [job, doc] : set) names += (names.empty() ? "" : ", ") + job;
+  return "a jobs folder (" + std::to_string(set.size()) + (set.size() == 1 ? " job: " : " jobs: ") + names + ")";
+}
 
 Comparison Compare(const ResultSet& baseline, const ResultSet& current, const Tolerances& tol, bool only_common) {
   if (baseline.empty() || current.empty()) throw std::invalid_argument("nothing to compare");

@@ -106,6 +106,12 @@ struct Comparison {
 Comparison Compare(const ResultSet& baseline, const ResultSet& current, const Tolerances& tolerances,
                    bool only_common = false);
 
+// the shape of a result set as a user gave it: "a jobs folder (2 jobs: ci, reproduce)" or "one
+// results folder" (a summary.json named directly: "one results file"); `path` is what was given
+std::string ResultSetShape(const ResultSet& set, const std::string& path);
+// whether the set is a folder of jobs (its jobs named), not one results folder or file
+bool IsJobsFolder(const ResultSet& set);
+
 // terminal table, GitHub Markdown for a pull-request comment, machine JSON. Beyond
 // kListMovedUpTo moved metrics the text and the Markdown group them by scenario, controller and
 // layer (runs, metrics moved, the largest move); `all` lists every one in the text.

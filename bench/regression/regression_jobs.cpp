@@ -67,6 +67,17 @@ int RunCompareJob(const std::string& baseline_path, const std::string& current_p
   // the folders first: a missing one is the likelier mistake
   const ResultSet baseline = LoadResultSet(baseline_path);
   const ResultSet current = LoadResultSet(current_path);
+  // jobs matched by subfolder name: a jobs folder against one results folder matches nothing
+  if (IsJobsFolder(baseline) != IsJobsFolder(current)) {
+    const bool jobs_first = IsJobsFolder(baseline);
+    const std::string& jobs_path = jobs_first ? baseline_path : current_path;
+    const std::string one_job = (std::filesystem::path(jobs_path) / (jobs_first ? baseline : current).begin()->first).string();
+    throw std::invalid_argument(
+        "BASELINE " + baseline_path + " is " + ResultSetShape(baseline, baseline_path) + ", CURRENT " + current_path +
+        " is " + ResultSetShape(current, current_path) + ": runs are matched job by job, so nothing would match. Pass "
+        "one job's folder of " + (jobs_first ? "BASELINE" : "CURRENT") + " instead (e.g. " + one_job +
+        "), or a jobs folder on both sides");
+  }
   const Tolerances tolerances = LoadComparisonTolerances(options);
   const Comparison c = Compare(baseline, current, tolerances, options.only_common);
   if (!html_file.empty()) WriteFileAtomic(html_file, ComparisonHtml(baseline, current, c));
@@ -111,6 +122,11 @@ int CheckBaselineJob(std::string baseline_dir, const std::string& out_dir, const
   if (!options.markdown_file.empty()) CheckOutputFile(options.markdown_file);
   const Tolerances tolerances = LoadComparisonTolerances(options);
   const ResultSet baseline = LoadResultSet(baseline_dir);
+  if (!IsJobsFolder(baseline)) {
+    throw std::invalid_argument("--baseline " + baseline_dir + " is " + ResultSetShape(baseline, baseline_dir) +
+                                ", the baseline jobs are a jobs folder (one subfolder per job): pass a folder that "
+                                "`seatbench baseline update` or `baseline run` wrote");
+  }
   const BaselineRun r = RunJobsOrThrow(settings, quiet, jobs);
   if (!out_dir.empty()) WriteResultsDir(out_dir, r.files);
   const int status = ReportComparison(Compare(baseline, r.results, tolerances, options.only_common), options);

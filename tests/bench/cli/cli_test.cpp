@@ -10,7 +10,7 @@
 
 namespace fs = std::filesystem;
 using Catch::Matchers::Contains;
-using namespace seatbench::testing;  // RunCli, Scratch, WriteFile (cli_runner.hpp)
+using namespace seatbench::testing;  // RunCli, Scratch, WriteFile, ReadFile (cli_runner.hpp)
 
 TEST_CASE("help names every command", "[cli]") {
   const CliResult r = RunCli("--help");
@@ -297,4 +297,23 @@ TEST_CASE("baseline check --only-common compares the jobs run with a baseline th
   const CliResult moved = RunCli(check + " --only-common --params " + params);
   CHECK(moved.exit_code == 1);
   CHECK_THAT(moved.output, Contains("/smc/") && Contains("left out (--only-common): 1 run only in the baseline"));
+}
+
+TEST_CASE("compare of a jobs folder against one results folder exits 2 naming both shapes", "[cli][compare]") {
+  const fs::path dir = Scratch("compare_shapes");
+  const std::string baseline = (fs::path(SEATBENCH_TEST_DATA_DIR).parent_path().parent_path() / "results" / "baseline").string();
+  const std::string one = (dir / "one").string();
+  REQUIRE(RunCli("run --controllers passive --scenarios hil_sine --duration 1.5 --out " + one).exit_code == 0);
+  const CliResult jobs_first = RunCli("compare " + baseline + " " + one);
+  INFO(jobs_first.output);
+  CHECK(jobs_first.exit_code == 2);
+  CHECK_THAT(jobs_first.output, Contains("BASELINE " + baseline + " is a jobs folder (2 jobs: ci, reproduce), CURRENT " +
+                                         one + " is one results folder") &&
+                                    Contains("(e.g. " + baseline + "/ci)") && !Contains("job missing"));
+  const CliResult one_first = RunCli("compare " + one + "/summary.json " + baseline);
+  CHECK(one_first.exit_code == 2);
+  CHECK_THAT(one_first.output, Contains("is one results file, CURRENT " + baseline + " is a jobs folder (2 jobs"));
+  const CliResult check = RunCli("baseline check --quiet --baseline " + one);
+  CHECK(check.exit_code == 2);
+  CHECK_THAT(check.output, Contains("--baseline " + one + " is one results folder, the baseline jobs are a jobs folder"));
 }
