@@ -258,6 +258,9 @@ TEST_CASE("bad input: exit 2, a message naming where and what, nothing written",
        {"t_neg.json", "$.default.rel", ">= 0"}},
       {"--tolerances", "missing default", tolerances("t_none.json", R"({"rules": []})"),
        {"t_none.json", "$", "default"}},
+      {"compare", "a jobs folder against one results folder",
+       "compare " + baseline + " " + baseline + "/ci --markdown " + out,
+       {"BASELINE " + baseline + " is a jobs folder (2 jobs: ci, reproduce)", "is one results folder", "Pass one job's folder"}},
 
       // command-line values
       {"--duration", "negative", quick + " --duration -3", {"--duration", "-3", "> 0"}},
