@@ -24,7 +24,7 @@ namespace sc = controllers;
 
 Config ApplyJobSettings(Config base, const JobSettings& s) {
   Config config = s.preset.empty() ? std::move(base) : ApplyPreset(FindPreset(s.preset), std::move(base));
-  if (!s.params_file.empty()) config = LoadConfigFile(s.params_file, std::move(config));
+  for (const std::string& file : s.params_files) config = LoadConfigFile(file, std::move(config));
   if (s.params != nullptr) {
     config = ParseConfig(*s.params, std::move(config), {plant::Provenance::kAssumed, s.params_source});
   }
@@ -46,7 +46,7 @@ Config LoadJobConfig(const JobOptions& o, Config base) {
   if (!o.out_dir.empty()) CheckResultsDirReplaceable(o.out_dir);
   JobSettings settings;
   settings.preset = o.preset;
-  settings.params_file = o.params_file;
+  settings.params_files = o.params_files;
   settings.seed = o.seed;
   settings.duration_s = o.duration_s;
   Config config = ApplyJobSettings(std::move(base), settings);
@@ -79,13 +79,14 @@ ProgressFn StderrProgress() {
   return [start, remaining = RemainingTime()](std::size_t done, std::size_t total, const RunRecord& r) mutable {
     const double elapsed =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    const double eta = remaining(done, total, elapsed);
-    std::fprintf(stderr, "[%zu/%zu] %s on %s (%s, seed %llu): %.2f s%s | elapsed %.1f s, ~%.1f s left\n",
+    const std::optional<double> eta = remaining(done, total, elapsed);
+    const std::string left = eta ? "~" + io::FormatFixed(*eta, 1) + " s left" : std::string("estimating the time left");
+    std::fprintf(stderr, "[%zu/%zu] %s on %s (%s, seed %llu): %.2f s%s | elapsed %.1f s, %s\n",
                  done, total, r.controller.c_str(), r.scenario.c_str(),
                  std::string(plant::EnumToString(r.layer)).c_str(),
                  static_cast<unsigned long long>(r.seed), r.wall_s,
                  r.status == RunStatus::kOk ? "" : (" DIVERGED: " + r.message).c_str(), elapsed,
-                 eta);
+                 left.c_str());
   };
 }
 
@@ -179,8 +180,8 @@ int WriteJob(const JobOptions& o, const Config& config, const MatrixSpec& matrix
   files["summary.json"] = JobSummary(parameters, o, records, blocks).dump(2) + "\n";
   // blocks with parameters of their own: their runs are described with them
   const std::map<int, Json> own = OwnBlockParameters(config, blocks, records);
-  files["metrics.csv"] = MetricsCsv(records);
-  files["runs.csv"] = RunsCsv(records);
+  files["metrics.csv"] = MetricsCsv(records, o.block_names);
+  files["runs.csv"] = RunsCsv(records, o.block_names);
   const std::size_t every = SeriesEvery(o, config);
   // one JSON (and CSV) per run, formatted on o.jobs threads
   std::vector<std::string> run_json(records.size()), series_csv(records.size());

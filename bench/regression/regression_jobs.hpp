@@ -3,6 +3,7 @@
 // Markdown, HTML), and the committed baseline run, updated and checked (the CI gate).
 #include <string>
 
+#include "bench/jobs/job.hpp"
 #include "bench/regression/compare.hpp"
 
 namespace seatbench::bench {
@@ -21,6 +22,7 @@ struct ComparisonOptions {
   bool exact = false;
   bool json = false;
   bool all = false;  // list every moved metric (default: grouped beyond kListMovedUpTo)
+  bool only_common = false;  // compare only the runs on both sides (Compare)
   std::string markdown_file;
 };
 Tolerances LoadComparisonTolerances(const ComparisonOptions& o);
@@ -35,9 +37,11 @@ int RunCompareJob(const std::string& baseline, const std::string& current, const
 // into `out_dir`; run afresh and compared with `baseline_dir`, which then takes them (update,
 // refused when a run diverged: 1); or compared with it, the CI gate (check: 1 on a regression;
 // `out_dir` may be empty). `baseline_dir` "results/baseline" is the repository's from any folder.
-int RunBaselineJob(const std::string& out_dir, bool quiet, int jobs);
+// `settings` (run, check: --preset, --params) go over the embedded defaults; each job keeps its
+// duration. The baseline itself is always written from the embedded defaults.
+int RunBaselineJob(const std::string& out_dir, const JobSettings& settings, bool quiet, int jobs);
 int UpdateBaselineJob(std::string baseline_dir, const ComparisonOptions& options, bool quiet, int jobs);
-int CheckBaselineJob(std::string baseline_dir, const std::string& out_dir, const ComparisonOptions& options, bool quiet,
-                     int jobs);
+int CheckBaselineJob(std::string baseline_dir, const std::string& out_dir, const JobSettings& settings,
+                     const ComparisonOptions& options, bool quiet, int jobs);
 
 }  // namespace seatbench::bench

@@ -10,7 +10,7 @@
 
 namespace fs = std::filesystem;
 using Catch::Matchers::Contains;
-using namespace seatbench::testing;  // RunCli, Scratch, WriteFile (cli_runner.hpp)
+using namespace seatbench::testing;  // RunCli, Scratch, WriteFile, ReadFile (cli_runner.hpp)
 
 TEST_CASE("help names every command", "[cli]") {
   const CliResult r = RunCli("--help");
@@ -178,4 +178,142 @@ TEST_CASE("any registered law joins every block, and list scenarios shows every 
     CHECK_THAT(list, Contains(std::string("\n  ") + g + " "));
   }
   CHECK_THAT(list, Contains("f_start_hz = 0.5 Hz"));
+}
+
+TEST_CASE("the progress line gives no time left until enough runs have completed", "[cli][progress]") {
+  const fs::path dir = Scratch("progress_eta");
+  const CliResult r = RunCli("run --controllers passive,smc --scenarios hil_sine --duration 1.5 --jobs 1 --out " +
+                             (dir / "out").string());
+  INFO(r.output);
+  REQUIRE(r.exit_code == 0);
+  const std::size_t first = r.output.find("[1/2]"), second = r.output.find("[2/2]");
+  REQUIRE(first != std::string::npos);
+  REQUIRE(second != std::string::npos);
+  const std::string first_line = r.output.substr(first, r.output.find('\n', first) - first);
+  CHECK_THAT(first_line, Contains("estimating the time left") && !Contains("s left"));
+  CHECK_THAT(r.output.substr(second, r.output.find('\n', second) - second), Contains("~0.0 s left"));
+}
+
+TEST_CASE("a shard's headline says it is a shard's, over partial roads", "[cli][shard]") {
+  const fs::path dir = Scratch("shard_headline");
+  const CliResult r = RunCli("run --controllers passive,smc --scenarios paper_road --repetitions 2 --duration 1.5 "
+                             "--shard 1/2 --out " + (dir / "shard").string());
+  INFO(r.output);
+  REQUIRE(r.exit_code == 0);
+  CHECK_THAT(r.output, Contains("Headline of shard 1/2 (partial roads); positive: better than passive"));
+  CHECK_THAT(ReadFile(dir / "shard" / "tables.md"), Contains("## Headline of shard 1/2 (partial roads)\n"));
+  // the whole job's headline is the plain one
+  const CliResult whole = RunCli("run --controllers passive,smc --scenarios hil_sine --duration 1.5 --out " +
+                                 (dir / "whole").string());
+  CHECK_THAT(whole.output, Contains("Headline (positive: better than passive") && !Contains("Headline of"));
+}
+
+TEST_CASE("metrics.csv and runs.csv name each run's block, as summary.json does", "[cli][csv]") {
+  const fs::path dir = Scratch("csv_block_names");
+  const std::string matrix = WriteFile(dir / "m.json", R"({"duration_s": 2, "settle_s": 0.5, "repetitions": 1, "blocks": [
+    {"name": "sine, \"quoted\"", "controllers": ["passive", "smc"], "scenarios": ["hil_sine"], "layers": ["mr"]},
+    {"name": "bumps", "controllers": ["passive"], "scenarios": ["bump"], "layers": ["mr"]}]})");
+  const CliResult r = RunCli("run --matrix " + matrix + " --jobs 1 --out " + (dir / "out").string());
+  INFO(r.output);
+  REQUIRE(r.exit_code == 0);
+  const std::string metrics = ReadFile(dir / "out" / "metrics.csv");
+  CHECK_THAT(metrics, Contains("\n\"sine, \"\"quoted\"\"\",hil_sine,smc,mr,0,") && Contains("\nbumps,bump,passive,mr,0,"));
+  const std::string runs = ReadFile(dir / "out" / "runs.csv");
+  CHECK_THAT(runs, Contains("\n\"sine, \"\"quoted\"\"\",hil_sine,passive,mr,0,") && Contains("\nbumps,bump,passive,mr,0,"));
+  // filtered, the second block is the first: the same name
+  REQUIRE(RunCli("run --matrix " + matrix + " --scenarios bump --out " + (dir / "part").string()).exit_code == 0);
+  CHECK_THAT(ReadFile(dir / "part" / "metrics.csv"), Contains("\nbumps,bump,passive,mr,0,") && !Contains("\n0,"));
+}
+
+TEST_CASE("baseline run and check take --preset and --params in order, as run does", "[cli][baseline]") {
+  const fs::path dir = Scratch("baseline_params");
+  const std::string first = WriteFile(dir / "first.json", R"({"controllers": {"smc": {"c1_per_s2": 30, "c2_per_s": 12}}})");
+  const std::string second = WriteFile(dir / "second.json", R"({"controllers": {"smc": {"c1_per_s2": 40}}})");
+  // --params applied in order after --preset
+  const CliResult run = RunCli("baseline run --quiet --preset paper_calibrated --params " + first + " --params " +
+                               second + " --out " + (dir / "run").string());
+  INFO(run.output);
+  REQUIRE(run.exit_code == 0);
+  const auto summary = nlohmann::json::parse(ReadFile(dir / "run" / "ci" / "summary.json"));
+  const auto& smc = summary.at("parameters").at("controllers").at("smc");
+  CHECK(smc.at("c1_per_s2").at("value") == 40.0);
+  CHECK(smc.at("c2_per_s").at("value") == 12.0);
+  CHECK_THAT(summary.at("parameters").dump(), Contains("paper_calibrated"));
+  // against the baseline, --params moves the runs of smc alone, and the hint does not say to update it
+  const CliResult moved = RunCli("baseline check --quiet --params " + second);
+  CHECK(moved.exit_code == 1);
+  CHECK_THAT(moved.output, Contains("/smc/") && Contains("--preset/--params") && !Contains("baseline update"));
+  const auto j = nlohmann::json::parse(RunCli("baseline check --quiet --json --params " + second).output);
+  REQUIRE_FALSE(j.at("moved").empty());
+  for (const auto& m : j.at("moved")) CHECK_THAT(m.at("run").get<std::string>(), Contains("/smc/"));
+}
+
+TEST_CASE("compare --only-common compares the runs on both sides and names those left out", "[cli][compare]") {
+  const fs::path dir = Scratch("only_common");
+  const std::string job = "run --scenarios hil_sine --duration 1.5 --out ";
+  REQUIRE(RunCli(job + (dir / "a").string() + " --controllers passive,smc").exit_code == 0);
+  REQUIRE(RunCli(job + (dir / "b").string() + " --controllers passive,skyhook_continuous").exit_code == 0);
+  const std::string sides = (dir / "a").string() + " " + (dir / "b").string();
+  const CliResult all = RunCli("compare " + sides);
+  CHECK(all.exit_code == 1);  // smc removed
+  CHECK_THAT(all.output, Contains("runs removed (1)") && !Contains("left out"));
+  const CliResult common = RunCli("compare " + sides + " --only-common");
+  INFO(common.output);
+  CHECK(common.exit_code == 0);
+  CHECK_THAT(common.output, Contains("1 runs matched") &&
+                                Contains("left out (--only-common): 1 run only in the baseline (hil_sine/smc/mr); "
+                                         "1 run only in the current results (hil_sine/skyhook_continuous/mr)") &&
+                                !Contains("runs removed") && !Contains("runs added"));
+  const CliResult json = RunCli("compare " + sides + " --only-common --json");
+  const auto j = nlohmann::json::parse(json.output);
+  CHECK(j.at("only_common").at("only_in_baseline") == nlohmann::json::array({"hil_sine/smc/mr/rep0"}));
+  // nothing in common is unusable input, not a pass
+  REQUIRE(RunCli("run --scenarios paper_road --repetitions 1 --duration 1.5 --controllers passive --out " +
+                 (dir / "c").string()).exit_code == 0);
+  const CliResult none = RunCli("compare " + (dir / "a").string() + " " + (dir / "c").string() + " --only-common");
+  CHECK(none.exit_code == 2);
+  CHECK_THAT(none.output, Contains("--only-common: no run is on both sides"));
+}
+
+TEST_CASE("baseline check --only-common compares the jobs run with a baseline that has more", "[cli][baseline]") {
+  const fs::path dir = Scratch("baseline_only_common");
+  const fs::path repository = fs::path(SEATBENCH_TEST_DATA_DIR).parent_path().parent_path();
+  // a baseline with a job more than the jobs run: removed runs, unless --only-common
+  const fs::path baseline = dir / "baseline";
+  fs::copy(repository / "results" / "baseline", baseline, fs::copy_options::recursive);
+  REQUIRE(RunCli("run --controllers passive --scenarios hil_sine --duration 1.5 --out " + (baseline / "extra").string())
+              .exit_code == 0);
+  const std::string check = "baseline check --quiet --baseline " + baseline.string();
+  const CliResult full = RunCli(check);
+  CHECK(full.exit_code == 1);
+  CHECK_THAT(full.output, Contains("job missing"));
+  const CliResult common = RunCli(check + " --only-common");
+  INFO(common.output);
+  CHECK(common.exit_code == 0);
+  CHECK_THAT(common.output, Contains("left out (--only-common): 1 run only in the baseline (extra: hil_sine/passive/mr); "
+                                     "none only in the current results"));
+  // with --params: the common runs compared, smc's moved
+  const std::string params = WriteFile(dir / "smc.json", R"({"controllers": {"smc": {"c1_per_s2": 40}}})");
+  const CliResult moved = RunCli(check + " --only-common --params " + params);
+  CHECK(moved.exit_code == 1);
+  CHECK_THAT(moved.output, Contains("/smc/") && Contains("left out (--only-common): 1 run only in the baseline"));
+}
+
+TEST_CASE("compare of a jobs folder against one results folder exits 2 naming both shapes", "[cli][compare]") {
+  const fs::path dir = Scratch("compare_shapes");
+  const std::string baseline = (fs::path(SEATBENCH_TEST_DATA_DIR).parent_path().parent_path() / "results" / "baseline").string();
+  const std::string one = (dir / "one").string();
+  REQUIRE(RunCli("run --controllers passive --scenarios hil_sine --duration 1.5 --out " + one).exit_code == 0);
+  const CliResult jobs_first = RunCli("compare " + baseline + " " + one);
+  INFO(jobs_first.output);
+  CHECK(jobs_first.exit_code == 2);
+  CHECK_THAT(jobs_first.output, Contains("BASELINE " + baseline + " is a jobs folder (2 jobs: ci, reproduce), CURRENT " +
+                                         one + " is one results folder") &&
+                                    Contains("(e.g. " + baseline + "/ci)") && !Contains("job missing"));
+  const CliResult one_first = RunCli("compare " + one + "/summary.json " + baseline);
+  CHECK(one_first.exit_code == 2);
+  CHECK_THAT(one_first.output, Contains("is one results file, CURRENT " + baseline + " is a jobs folder (2 jobs"));
+  const CliResult check = RunCli("baseline check --quiet --baseline " + one);
+  CHECK(check.exit_code == 2);
+  CHECK_THAT(check.output, Contains("--baseline " + one + " is one results folder, the baseline jobs are a jobs folder"));
 }
