@@ -3,7 +3,8 @@
 #   ./dev.sh run [seatbench run options]   the default scenario matrix
 #   ./dev.sh test                          the whole test suite (CTest)
 #   ./dev.sh seatbench ARGS...             any seatbench command
-#   ./dev.sh python [ARGS...]              Debian's python3 with the seatbench module importable
+#   ./dev.sh python [ARGS...]              Debian's python3 with the seatbench module importable, in
+#                                          the caller's folder (the build's lines go to stderr)
 #   ./dev.sh bench [benchmark options]     the micro benchmarks (JSON: results/out/micro.json)
 #   ./dev.sh report-check                  the report test in a real browser (installs chromium)
 #   ./dev.sh retune-seat [tune options]    regenerate the seat preset's tuned gains (~30 min on 2 cores)
@@ -21,6 +22,7 @@
 #                                          (default 60)
 # SEATBENCH_WERROR=ON makes warnings on the project's own code errors (CI sets it).
 set -euo pipefail
+CALLER_DIR=$PWD
 cd "$(dirname "$0")"
 
 BUILD_DIR=${SEATBENCH_BUILD_DIR:-build}
@@ -172,7 +174,12 @@ case "$cmd" in
   build) build ;;
   run) build; "$BUILD_DIR/bench/seatbench" run "$@" ;;
   seatbench) build; "$BUILD_DIR/bench/seatbench" "$@" ;;
-  python) build; PYTHONPATH="$PWD/$BUILD_DIR/python${PYTHONPATH:+:$PYTHONPATH}" /usr/bin/python3 "$@" ;;
+  # the script's own stdout only, and its relative paths (the script, --out) from the caller's folder
+  python) build >&2
+          python_dir=$BUILD_DIR/python
+          [[ $python_dir = /* ]] || python_dir=$PWD/$python_dir
+          cd "$CALLER_DIR"
+          PYTHONPATH="$python_dir${PYTHONPATH:+:$PYTHONPATH}" exec /usr/bin/python3 "$@" ;;
   bench) build; mkdir -p results/out
          "$BUILD_DIR/bench/seatbench_micro" --benchmark_out=results/out/micro.json \
            --benchmark_out_format=json "$@" ;;

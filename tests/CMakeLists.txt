@@ -56,7 +56,7 @@ if(TARGET _seatbench)
   add_test(NAME "python: pytest tests/python"
            COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python)
   set_tests_properties("python: pytest tests/python" PROPERTIES TIMEOUT 600 FIXTURES_REQUIRED seatbench_tmp
-    ENVIRONMENT "TMPDIR=${SEATBENCH_TEST_TMP};PYTHONPATH=${PROJECT_BINARY_DIR}/python;SEATBENCH_EXAMPLE_PLUGIN=$<TARGET_FILE:linear_damper_plugin>;SEATBENCH_EXAMPLES=${PROJECT_SOURCE_DIR}/examples/python")
+    ENVIRONMENT "TMPDIR=${SEATBENCH_TEST_TMP};PYTHONPATH=${PROJECT_BINARY_DIR}/python;SEATBENCH_EXAMPLE_PLUGIN=$<TARGET_FILE:linear_damper_plugin>;SEATBENCH_EXAMPLES=${PROJECT_SOURCE_DIR}/examples/python;SEATBENCH_DEV_SH=${PROJECT_SOURCE_DIR}/dev.sh;SEATBENCH_CONFIGURED_TMPDIR=${system_tmp};SEATBENCH_BUILD_DIR=${PROJECT_BINARY_DIR};SEATBENCH_BUILD_TYPE=${CMAKE_BUILD_TYPE};SEATBENCH_WERROR=$<IF:$<BOOL:${SEATBENCH_WERROR}>,ON,OFF>")
 endif()
 
 # the include graph stays one-way (tests/layers_test.cmake); the fixture tree
