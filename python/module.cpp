@@ -250,7 +250,7 @@ sb::Config ApplyOptions(sb::Config config, const JobArgs& a) {
   s.preset = a.preset;
   Json params;
   if (py::isinstance<py::str>(a.params)) {
-    s.params_file = a.params.cast<std::string>();
+    s.params_files = {a.params.cast<std::string>()};
   } else if (!a.params.is_none()) {
     params = ToJson(a.params, "params");
     s.params = &params;

@@ -112,7 +112,8 @@ list_topics() {
 
 # the presets `--preset` names in `seatbench list --help`
 preset_names() {
-  sb list --help | sed -n -E 's/^  --preset TEXT .*\(([^)]*), or a \.json file\)$/\1/p' | tr -d ' ' | tr ',' '\n'
+  sb list --help | sed -n -E 's/^  --preset TEXT .*applied before --params: (.*), or a preset file \(\.json\)$/\1/p' |
+    tr -d ' ' | tr ',' '\n'
 }
 
 # `seatbench list parameters --preset NAME`, only the fields the preset sets, under their sections

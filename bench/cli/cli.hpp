@@ -31,6 +31,9 @@ void AddJobOptions(CLI::App& cmd, JobOptions& o, const std::string& default_out)
 CLI::Validator SeedValidator();
 // --preset: an embedded preset's name or a preset file, applied before --params
 void AddPresetOption(CLI::App& cmd, std::string& preset);
+// --preset and --params (repeatable: the files applied in order, after the preset), as every
+// command that runs or lists a configuration takes them (JobSettings resolves them)
+void AddParameterOptions(CLI::App& cmd, std::string& preset, std::vector<std::string>& params_files);
 
 // the check of a real-valued option: a number in [min, max] (`min_open`: above min, not at
 // it); unlike CLI::Range and CLI::PositiveNumber, it refuses nan

@@ -47,12 +47,20 @@ void AddPresetOption(CLI::App& cmd, std::string& preset) {
                  "parameter preset applied before --params: " + PresetNames() + ", or a preset file (.json)");
 }
 
+void AddParameterOptions(CLI::App& cmd, std::string& preset, std::vector<std::string>& params_files) {
+  AddPresetOption(cmd, preset);
+  cmd.add_option("--params", params_files,
+                 "JSON parameter file over the preset and the embedded defaults (see `seatbench list parameters`); "
+                 "repeat it to apply several files in order, each over the ones before")
+      ->check(CLI::ExistingFile)
+      ->expected(1)  // one file per --params
+      ->allow_extra_args(false)
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+}
+
 void AddJobOptions(CLI::App& cmd, JobOptions& o, const std::string& default_out) {
   o.out_dir = default_out;
-  AddPresetOption(cmd, o.preset);
-  cmd.add_option("--params", o.params_file,
-                 "JSON parameter file overriding the embedded defaults (see `seatbench list parameters`)")
-      ->check(CLI::ExistingFile);
+  AddParameterOptions(cmd, o.preset, o.params_files);
   cmd.add_option("--out", o.out_dir, "results folder (replaced atomically when the job completes)")
       ->capture_default_str();
   cmd.add_option("--seed", o.seed, "base seed of the random roads (default: 1, or the file's)")
@@ -80,9 +88,7 @@ void AddJobOptions(CLI::App& cmd, JobOptions& o, const std::string& default_out)
 
 void AddPlantOptions(CLI::App& cmd, PlantOptions& o) {
   o.settings.duration_s = 10.0;
-  AddPresetOption(cmd, o.settings.preset);
-  cmd.add_option("--params", o.settings.params_file, "JSON parameter file over the embedded defaults")
-      ->check(CLI::ExistingFile);
+  AddParameterOptions(cmd, o.settings.preset, o.settings.params_files);
   cmd.add_option("--scenario", o.scenario, "the excitation (seatbench list scenarios); a random one's road is "
                  "repetition 0 of a matrix with the same --seed")
       ->capture_default_str();

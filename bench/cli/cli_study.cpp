@@ -11,9 +11,7 @@ void AddStudyOptions(CLI::App& cmd, StudyOptions& o, const std::string& default_
                      const std::string& jobs_doc) {
   o.job.out_dir = default_out;
   o.job.duration_s = 20.0;
-  AddPresetOption(cmd, o.job.preset);
-  cmd.add_option("--params", o.job.params_file, "JSON parameter file (the nominal parameters and gains)")
-      ->check(CLI::ExistingFile);
+  AddParameterOptions(cmd, o.job.preset, o.job.params_files);
   cmd.add_option("--matrix", o.matrix_file, "matrix file whose scenario definitions may be named")
       ->check(CLI::ExistingFile);
   cmd.add_option("--layer", o.layer, "actuation layer: ideal_active, ideal_semiactive, mr, hil")

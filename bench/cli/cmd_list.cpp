@@ -10,7 +10,7 @@ namespace seatbench::bench {
 CliCommand AddListCommand(CLI::App& app) {
   struct State {
     std::string what = "all";
-    std::string preset, params_file;
+    JobOptions job;
   };
   auto st = std::make_shared<State>();
   CLI::App* list = app.add_subcommand("list", "List controllers, scenarios, damper models, layers and parameters "
@@ -18,15 +18,8 @@ CliCommand AddListCommand(CLI::App& app) {
   list->add_option("what", st->what, "controllers | scenarios | dampers | layers | parameters | all")
       ->check(CLI::IsMember({"controllers", "scenarios", "dampers", "layers", "parameters", "all"}))
       ->capture_default_str();
-  list->add_option("--preset", st->preset, "show the values of this preset (" + PresetNames() + ", or a .json file)");
-  list->add_option("--params", st->params_file, "show the values of this parameter file (after --preset)")
-      ->check(CLI::ExistingFile);
-  return {list, [st] {
-            JobOptions job;
-            job.preset = st->preset;
-            job.params_file = st->params_file;
-            return RunListJob(st->what, job);
-          }};
+  AddParameterOptions(*list, st->job.preset, st->job.params_files);
+  return {list, [st] { return RunListJob(st->what, st->job); }};
 }
 
 }  // namespace seatbench::bench

@@ -290,6 +290,10 @@ Json ReadJsonFile(const std::string& path) { return ParseJsonText(ReadTextFile(p
 
 Config LoadConfigFile(const std::string& path, Config base) {
   const Json j = ReadJsonFile(path);
+  if (j.is_object() && j.contains("preset") && j.contains("parameters")) {
+    throw std::invalid_argument(path + " is a preset file (\"preset\", \"parameters\"), not a parameter file: give it "
+                                "with --preset " + path + " (a preset goes before every --params)");
+  }
   try {
     return ParseConfig(j, std::move(base), {plant::Provenance::kAssumed, "params file " + path});
   } catch (const std::invalid_argument& e) {

@@ -24,7 +24,7 @@ namespace sc = controllers;
 
 Config ApplyJobSettings(Config base, const JobSettings& s) {
   Config config = s.preset.empty() ? std::move(base) : ApplyPreset(FindPreset(s.preset), std::move(base));
-  if (!s.params_file.empty()) config = LoadConfigFile(s.params_file, std::move(config));
+  for (const std::string& file : s.params_files) config = LoadConfigFile(file, std::move(config));
   if (s.params != nullptr) {
     config = ParseConfig(*s.params, std::move(config), {plant::Provenance::kAssumed, s.params_source});
   }
@@ -46,7 +46,7 @@ Config LoadJobConfig(const JobOptions& o, Config base) {
   if (!o.out_dir.empty()) CheckResultsDirReplaceable(o.out_dir);
   JobSettings settings;
   settings.preset = o.preset;
-  settings.params_file = o.params_file;
+  settings.params_files = o.params_files;
   settings.seed = o.seed;
   settings.duration_s = o.duration_s;
   Config config = ApplyJobSettings(std::move(base), settings);
@@ -59,6 +59,33 @@ Config LoadJobConfig(const JobOptions& o, Config base) {
   const std::string short_window = AnalysisWindowWarning(config.spec.sim, config.analysis);
   if (!short_window.empty()) std::cerr << "warning: " << short_window << "\n";
   return config;
+}
+
+Preset JobParametersPreset(const JobOptions& o, const Config& config, const std::string& name,
+                           const std::string& doc) {
+  Preset p;
+  p.name = name;
+  p.doc = doc;
+  if (!o.preset.empty()) p.parameters = FindPreset(o.preset).parameters;
+  for (const std::string& file : o.params_files) p.parameters.merge_patch(ReadJsonFile(file));
+  for (const std::string& path : ParameterPaths(p.parameters)) {
+    const auto origin = config.origins.find(path);
+    p.provenance[path] = origin != config.origins.end() ? origin->second.provenance : plant::Provenance::kAssumed;
+  }
+  return p;
+}
+
+std::string ParametersDoc(const JobOptions& o) {
+  std::string files;
+  for (const std::string& file : o.params_files) files += (files.empty() ? "" : ", ") + file;
+  if (o.preset.empty()) return files;
+  return "preset " + o.preset + (files.empty() ? "" : " and " + files);
+}
+
+std::string ParameterOptionsText(const JobOptions& o) {
+  std::string text = o.preset.empty() ? "" : " --preset " + o.preset;
+  for (const std::string& file : o.params_files) text += " --params " + file;
+  return text;
 }
 
 std::vector<sc::ActuationLayer> ParseLayers(const std::vector<std::string>& names) {

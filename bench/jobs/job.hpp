@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "bench/engine/config.hpp"
+#include "bench/engine/preset.hpp"
 #include "bench/results/run_journal.hpp"
 #include "bench/studies/matrix.hpp"
 #include "bench/studies/matrix_file.hpp"
@@ -20,8 +21,8 @@ namespace seatbench::bench {
 
 // options shared by the jobs that run a matrix (run, reproduce)
 struct JobOptions {
-  std::string preset;  // embedded preset name or preset file, applied before params_file
-  std::string params_file;
+  std::string preset;  // embedded preset name or preset file, applied before params_files
+  std::vector<std::string> params_files;  // --params, applied in order
   std::string out_dir;
   std::optional<std::uint64_t> seed;  // else the configured seed
   double duration_s = 0.0;            // 0: the configured duration
@@ -35,12 +36,12 @@ struct JobOptions {
 };
 
 // what a job sets over the embedded defaults, in this order: an embedded preset (name or file),
-// the parameters (a --params file, or the same JSON as `params`, labelled `params_source`), the
-// seed, and the duration (`duration_name` prefixes its errors; `duration_source` is its origin).
-// Shared by `run`'s options and the Python module's arguments.
+// the parameters (each --params file in order, then the same JSON as `params`, labelled
+// `params_source`), the seed, and the duration (`duration_name` prefixes its errors;
+// `duration_source` is its origin). Shared by `run`'s options and the Python module's arguments.
 struct JobSettings {
   std::string preset;
-  std::string params_file;
+  std::vector<std::string> params_files;
   const Json* params = nullptr;
   std::string params_source;
   std::optional<std::uint64_t> seed;
@@ -50,8 +51,21 @@ struct JobSettings {
 };
 Config ApplyJobSettings(Config base, const JobSettings& s);
 
-// `base` with the preset, the parameter file (if any) and the command-line overrides applied
+// `base` with the preset, the parameter files (in order) and the command-line overrides applied
 Config LoadJobConfig(const JobOptions& o, Config base = {});
+
+// what the job's --preset and --params set over the embedded defaults, as one preset named
+// `name`: the preset's fields, then each file's over them in order, every field labelled as
+// `config` (the job's configuration) labels it; `run --preset` with it runs on the same plant
+Preset JobParametersPreset(const JobOptions& o, const Config& config, const std::string& name, const std::string& doc);
+
+// "preset seat and a.json, b.json", "a.json" (empty when the job has neither): the job's
+// parameters in words
+std::string ParametersDoc(const JobOptions& o);
+
+// " --preset P --params A --params B" (empty when the job has neither): how the job's parameters
+// were given, for the command a results file records
+std::string ParameterOptionsText(const JobOptions& o);
 
 // "ideal_active,mr" → layers; throws naming an unknown layer
 std::vector<controllers::ActuationLayer> ParseLayers(const std::vector<std::string>& names);

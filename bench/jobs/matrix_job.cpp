@@ -133,9 +133,8 @@ int RunReproduceJob(const JobOptions& job, bool with_presets) {
       presets.emplace_back(p.name, ScoreReproduction(RunMatrix(LoadJobConfig(o), same), "paper_road"));
     }
   }
-  const std::string parameters =
-      (job.preset.empty() ? std::string("default parameters") : "preset " + job.preset) +
-      (job.params_file.empty() ? "" : " and " + job.params_file) + ", " +
+  const std::string given = ParametersDoc(job);
+  const std::string parameters = (given.empty() ? std::string("default parameters") : given) + ", " +
       std::to_string(matrix.repetitions) + " seeds × " + io::FormatNumber(config.spec.sim.duration_s, 6) + " s";
   // Feng et al. 2025's seat rig (docs/model.md §12.8): 0 A passive and on-off skyhook on the
   // seat preset under the ISO 7096 input that matches theirs

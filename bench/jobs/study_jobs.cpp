@@ -3,18 +3,21 @@
 #include <algorithm>
 #include <cstdio>
 #include <ctime>
+#include <filesystem>
 #include <iostream>
 #include <sstream>
 
 #include "bench/engine/preset.hpp"
 #include "bench/report/study_tables.hpp"
 #include "bench/results/atomic_output.hpp"
+#include "bench/results/folder_lock.hpp"
 #include "controllers/tracking.hpp"
 #include "io/format.hpp"
 
 namespace seatbench::bench {
 
 namespace sc = controllers;
+namespace fs = std::filesystem;
 
 namespace {
 
@@ -39,8 +42,8 @@ int RunTuneJob(const StudyOptions& study, const TuneSpec& spec_in) {
   spec.jobs = study.job.jobs;
   {
     std::ostringstream command;  // what regenerates the tuned gains (--jobs does not change them)
-    command << "seatbench tune" << (study.job.preset.empty() ? "" : " --preset " + study.job.preset)
-            << (study.job.params_file.empty() ? "" : " --params " + study.job.params_file)
+    command << "seatbench tune" << ParameterOptionsText(study.job)
+            << (study.matrix_file.empty() ? "" : " --matrix " + study.matrix_file)
             << (spec.controllers.empty() ? "" : " --controllers " + Joined(spec.controllers))
             << " --scenarios " << Joined(spec.scenarios) << " --layer " << study.layer << " --duration "
             << config.spec.sim.duration_s << " --seed " << spec.seed << " --budget " << spec.budget << " --swarm "
@@ -50,6 +53,7 @@ int RunTuneJob(const StudyOptions& study, const TuneSpec& spec_in) {
             << spec.objective.max_stroke_m << " --max-saturation " << spec.objective.max_saturation_ratio
             << " --penalty-weight " << spec.objective.penalty_weight;
     spec.command = command.str();
+    spec.command_line = ProcessCommandLine();
   }
   const TuneResult result = Tune(config, spec, [](const std::string& line) { std::cerr << line << "\n"; });
   const std::string tables = TuneTables(result, spec);
@@ -63,10 +67,22 @@ int RunTuneJob(const StudyOptions& study, const TuneSpec& spec_in) {
   auto summary = [&](const Config& c, const std::vector<RunRecord>& records) {
     return MatrixSummaryJson(DescribeConfig(c, names, spec.scenarios), records).dump(2) + "\n";
   };
+  Json tune_json = TuneJson(result, spec);
+  tune_json["parameters"] = DescribeConfig(config, names, spec.scenarios);
+  // the held-out tuned runs again, from the tuned preset (the same plant, gains, roads and seeds)
+  const std::string preset_path = (fs::path(study.job.out_dir) / "tuned_preset.json").string();
+  std::ostringstream again;
+  again << "seatbench run --preset " << preset_path
+        << (study.matrix_file.empty() ? "" : " --matrix " + study.matrix_file) << " --controllers " << Joined(names)
+        << " --scenarios " << Joined(spec.scenarios) << " --layers " << study.layer << " --seed "
+        << result.holdout.seed << " --repetitions " << result.holdout.repetitions << " --duration "
+        << config.spec.sim.duration_s;
+  tune_json["holdout"]["tuned_runs_command"] = again.str();
+  const Preset base = JobParametersPreset(study.job, config, "tuned", ParametersDoc(study.job));
   std::map<std::string, std::string> files{
-      {"tune.json", TuneJson(result, spec).dump(2) + "\n"},
+      {"tune.json", tune_json.dump(2) + "\n"},
       {"tuned_params.json", TunedParamsJson(result).dump(2) + "\n"},
-      {"tuned_preset.json", PresetJson(TunedPreset(result, spec)).dump(2) + "\n"},
+      {"tuned_preset.json", PresetJson(TunedPreset(result, spec, base)).dump(2) + "\n"},
       {"tuned_gains.json", TunedSectionJson(result).dump(2) + "\n"},
       {"tables.md", "# seatbench tune\n\n" + tables},
       {"holdout_default/summary.json", summary(config, result.default_holdout)},
@@ -77,8 +93,9 @@ int RunTuneJob(const StudyOptions& study, const TuneSpec& spec_in) {
   }
   WriteResultsDir(study.job.out_dir, files);
   std::cerr << "wrote " << study.job.out_dir
-            << " (seatbench run --params tuned_params.json, or --preset tuned_preset.json: the tuned gains as the "
-               "laws' own; --params tuned_gains.json: <law>@tuned beside each law"
+            << " (seatbench run --preset tuned_preset.json: the tuned gains as the laws' own on the plant tuned on, "
+               "the held-out tuned runs again with tune.json's holdout.tuned_runs_command; --params tuned_params.json: "
+               "the tuned gains alone; --params tuned_gains.json: <law>@tuned beside each law"
             << (study.job.preset.empty() ? ")\n"
                                          : "; preset_with_tuned.json: preset " + study.job.preset +
                                                " with <law>@tuned beside each law)\n");
@@ -99,8 +116,11 @@ int RunRobustJob(const StudyOptions& study, const RobustSpec& spec_in, const std
       RunRobust(config, spec, distributions, [](const std::string& line) { std::cerr << line << "\n"; });
   const std::string tables = RobustTables(result, spec);
   std::cout << tables;
-  WriteResultsDir(study.job.out_dir, {{"robust.json", RobustJson(result, spec).dump(2) + "\n"},
-                                          {"tables.md", "# seatbench robust\n\n" + tables}});
+  Json robust_json = RobustJson(result, spec);
+  robust_json["parameters"] = DescribeConfig(config, result.controllers, {spec.scenario});
+  robust_json["command_line"] = ProcessCommandLine();
+  WriteResultsDir(study.job.out_dir, {{"robust.json", robust_json.dump(2) + "\n"},
+                                      {"tables.md", "# seatbench robust\n\n" + tables}});
   std::cerr << "wrote " << study.job.out_dir << "\n";
   int diverged = 0;
   for (const auto& [name, count] : result.diverged) diverged += count;
@@ -160,7 +180,7 @@ int RunCalibrateJob(const CalibrateRequest& o) {
     if (s.result.at_best.objective < best->result.at_best.objective) best = &s;
   }
   std::ostringstream command;
-  command << "seatbench calibrate --budget " << o.budget << " --swarm " << o.swarm << " --seed " << base.seed
+  command << "seatbench calibrate" << ParameterOptionsText(o.job) << " --budget " << o.budget << " --swarm " << o.swarm << " --seed " << base.seed
           << " --duration " << base.spec.sim.duration_s << " --repetitions " << *o.job.repetitions
           << " --sweep-layers " << Joined(o.layers) << " --switching " << Joined(o.switching);
   if (!o.free.empty()) command << " --free " << Joined(o.free);
@@ -173,23 +193,27 @@ int RunCalibrateJob(const CalibrateRequest& o) {
        << CalibrationVerdict(sweeps, *best);
   std::cout << text.str();
 
-  Preset preset;
-  preset.name = "paper_calibrated";
+  // the calibrated values over what --preset and --params set (the plant searched from)
+  const std::string given = ParametersDoc(o.job);
+  Preset preset = JobParametersPreset(o.job, base, "paper_calibrated", "");
   preset.doc = "closest match to the paper's Table 4, reductions and ranking found by seatbench calibrate "
-               "(layer " + best->layer + ", switching " + best->switching + ")";
+               "(layer " + best->layer + ", switching " + best->switching + (given.empty() ? "" : "; over " + given) + ")";
   Json params = CalibrationPointJson(best->setup.dims, best->result.best);
   for (const char* c : {"smc", "fuzzy_smc", "backstepping_smc"}) {
     params["controllers"][c]["switching"] = best->switching;
   }
-  preset.parameters = params;
+  preset.parameters.merge_patch(params);
   for (const auto& path : ParameterPaths(params)) preset.provenance[path] = plant::Provenance::kCalibrated;
   preset.fit = CalibrationSweepJson(*best);
   preset.fit["command"] = command.str();
+  preset.fit["command_line"] = ProcessCommandLine();
   preset.fit["seed"] = base.seed;
   preset.fit["objective_definition"] =
       "sum over reported values of ((ours - paper)/|paper|)^2 + 0.1 per ranking pair out of order";
-  Json all{{"command", command.str()}, {"cpu_s", CpuSeconds() - cpu0}, {"best_layer", best->layer},
-           {"best_switching", best->switching}};
+  const MatrixSpec paper = ReproduceMatrix();
+  Json all{{"command", command.str()}, {"command_line", ProcessCommandLine()}, {"cpu_s", CpuSeconds() - cpu0},
+           {"best_layer", best->layer}, {"best_switching", best->switching},
+           {"parameters", DescribeConfig(base, paper.controllers, paper.scenarios)}};
   for (const auto& s : sweeps) all["sweeps"].push_back(CalibrationSweepJson(s));
   WriteResultsDir(o.job.out_dir, {{"calibration.md", text.str()},
                                    {"calibration.json", all.dump(2) + "\n"},

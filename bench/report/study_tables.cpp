@@ -23,6 +23,13 @@ std::string Significance(double holm_p) {
   return holm_p <= 0.05 ? "yes" : "no";
 }
 
+// "+1.2 ± 0.8" (the relative difference in % with its 95 % half-width; "n/a" without one)
+std::string EffectText(const PairedFigure& f) {
+  if (!std::isfinite(f.mean)) return "n/a";
+  return (f.mean >= 0.0 ? "+" : "") + io::FormatNumber(f.mean, 3) +
+         (std::isfinite(f.half_width) ? " ± " + io::FormatNumber(f.half_width, 2) : "");
+}
+
 std::string BoxText(const sc::GainBox& box) {
   return "[" + io::FormatNumber(box.min, 4) + ", " + io::FormatNumber(box.max, 4) + "] " +
          (box.scale == sc::GainScale::kLog ? "log" : "linear");
@@ -39,25 +46,36 @@ std::string TuneTables(const TuneResult& r, const TuneSpec& spec) {
       << "penalised above stroke " << io::FormatNumber(spec.objective.max_stroke_m, 4)
       << " m and saturation " << io::FormatNumber(spec.objective.max_saturation_ratio, 4)
       << " and per end-stop impact)\n\n";
-  TextTable gains{{"controller", "gain", "box", "default", "tuned", "objective default", "objective tuned",
+  TextTable gains{{"controller", "gain", "box", "default", "tuned", "at bound", "objective default", "objective tuned",
                    "evaluations"},
                   {}};
+  std::vector<std::string> at_bound;
   for (const auto& t : r.controllers) {
     if (t.boxes.empty()) {
-      gains.rows.push_back({t.name, "(none)", "", "", "", io::FormatNumber(t.default_objective, 6),
+      gains.rows.push_back({t.name, "(none)", "", "", "", "", io::FormatNumber(t.default_objective, 6),
                             io::FormatNumber(t.tuned_objective, 6), "0"});
     }
     for (std::size_t i = 0; i < t.boxes.size(); ++i) {
       const std::string key(t.boxes[i].key);
+      const double tuned = t.tuned_gains[key].get<double>();
+      const std::string at = AtBound(t.boxes[i], tuned);
+      if (!at.empty()) at_bound.push_back(t.name + " " + key + " = " + io::FormatNumber(tuned, 6) + " (" + at + ")");
       gains.rows.push_back({i == 0 ? t.name : "", key, BoxText(t.boxes[i]),
-                            io::FormatNumber(t.default_gains[key].get<double>(), 6),
-                            io::FormatNumber(t.tuned_gains[key].get<double>(), 6),
+                            io::FormatNumber(t.default_gains[key].get<double>(), 6), io::FormatNumber(tuned, 6), at,
                             i == 0 ? io::FormatNumber(t.default_objective, 6) : "",
                             i == 0 ? io::FormatNumber(t.tuned_objective, 6) : "",
                             i == 0 ? std::to_string(t.evaluations) : ""});
     }
   }
   out << gains.Markdown() << "\n";
+  if (!at_bound.empty()) {
+    std::string list;
+    for (const auto& g : at_bound) list += (list.empty() ? "" : ", ") + g;
+    out << "At a bound of its box (within " << io::FormatNumber(100.0 * kAtBoundTolerance, 3)
+        << " % of its width): " << list
+        << ". The search may have stopped at the box, not at an optimum: a wider box (the law's tunable gains) "
+           "would tell.\n\n";
+  }
   const auto& metrics = HeadlineMetrics();
   for (const auto& scenario : spec.scenarios) {
     const int n = static_cast<int>(MetricValues(r.tuned_holdout, r.controllers.front().name, scenario,
@@ -65,6 +83,16 @@ std::string TuneTables(const TuneResult& r, const TuneSpec& spec) {
     out << "## " << scenario << ", held-out seeds: mean ± 95 % CI half-width (t, n = " << n << ")\n\n";
     TextTable table{{"controller", "gains"}, {}};
     for (const auto& m : metrics) table.header.push_back(m);
+    // the references first, on the same roads
+    const std::string seat = r.passive_seat.empty() ? std::string()
+                                                    : "passive seat at " + io::FormatNumber(r.passive_seat_voltage_v, 4) + " V";
+    for (const auto& [label, controller] : {std::pair<std::string, std::string>{"0 V passive", "passive"},
+                                            {seat, r.passive_seat}}) {
+      if (label.empty()) continue;
+      std::vector<std::string> row{label, "reference"};
+      for (const auto& m : metrics) row.push_back(Cell(HoldoutInterval(r.reference_holdout, controller, scenario, m)));
+      table.rows.push_back(std::move(row));
+    }
     for (const auto& t : r.controllers) {
       for (const bool tuned : {false, true}) {
         if (tuned && t.boxes.empty()) continue;
@@ -76,20 +104,31 @@ std::string TuneTables(const TuneResult& r, const TuneSpec& spec) {
       }
     }
     out << table.Markdown() << "\n";
+    if (!r.passive_seat.empty()) {
+      out << "References: 0 V passive, and the passive seat (" << r.passive_seat
+          << "): the one passive voltage of " << spec.reference_points
+          << " from 0 to phi_max with the least mean a_w ratio to 0 V passive over every scenario's held-out roads "
+             "(impact-free first), as a matrix block chooses its seat.\n\n";
+    }
     const std::string& m = spec.objective.metric;
     out << "Paired t-tests on " << m << " over the same held-out roads, Holm-corrected within each "
-        << "table, significant when the adjusted p <= 0.05:\n\n";
-    TextTable pairs{{"a (tuned)", "b (tuned)", "mean a - b", "t", "p", "Holm p", "significant"}, {}};
+        << "table, significant when the adjusted p <= 0.05; the effect is the relative difference road by road, its "
+        << "mean ± the 95 % interval (paired by road, as the headline's):\n\n";
+    TextTable pairs{{"a (tuned)", "b (tuned)", "mean a - b", "(a - b)/b %", "t", "p", "Holm p", "significant"},
+                    {}};
     for (const auto& c : BetweenControllers(r, scenario, m)) {
-      pairs.rows.push_back({c.a, c.b, io::FormatNumber(c.test.mean_difference, 4), io::FormatNumber(c.test.t, 4),
-                            io::FormatNumber(c.test.p_value, 3), io::FormatNumber(c.holm_p, 3),
-                            Significance(c.holm_p)});
+      pairs.rows.push_back({c.a, c.b, io::FormatNumber(c.test.mean_difference, 4), EffectText(c.relative_pct),
+                            io::FormatNumber(c.test.t, 4), io::FormatNumber(c.test.p_value, 3),
+                            io::FormatNumber(c.holm_p, 3), Significance(c.holm_p)});
     }
     out << pairs.Markdown() << "\n";
-    TextTable own{{"controller", "mean tuned - default", "t", "p", "Holm p", "significant"}, {}};
+    TextTable own{{"controller", "mean tuned - default", "(tuned - default)/default %", "t", "p", "Holm p",
+                   "significant"},
+                  {}};
     for (const auto& c : TunedVsDefault(r, scenario, m)) {
-      own.rows.push_back({c.a, io::FormatNumber(c.test.mean_difference, 4), io::FormatNumber(c.test.t, 4),
-                          io::FormatNumber(c.test.p_value, 3), io::FormatNumber(c.holm_p, 3), Significance(c.holm_p)});
+      own.rows.push_back({c.a, io::FormatNumber(c.test.mean_difference, 4), EffectText(c.relative_pct),
+                          io::FormatNumber(c.test.t, 4), io::FormatNumber(c.test.p_value, 3),
+                          io::FormatNumber(c.holm_p, 3), Significance(c.holm_p)});
     }
     out << own.Markdown() << "\n";
   }

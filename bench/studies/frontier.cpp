@@ -223,13 +223,13 @@ std::vector<Frontier> ComputeFrontiers(const std::vector<RunRecord>& records) {
   return out;
 }
 
-namespace {
-
-Json FigureJson(const PairedFigure& f) {
+Json PairedFigureJson(const PairedFigure& f) {
   auto number = [](double v) { return std::isfinite(v) ? Json(v) : Json(nullptr); };
   return {{"mean", number(f.mean)}, {"half_width_95", number(f.half_width)}, {"roads", f.n},
           {"distinguishable", f.distinguishable}};
 }
+
+namespace {
 
 Json PointJson(const TradeOffPoint& p) {
   return {{"stroke_rms_m", p.stroke_rms_m}, {"seat_a_w_m_per_s2", p.a_w_m_per_s2}};
@@ -262,9 +262,9 @@ Json FrontiersJson(const std::vector<Frontier>& frontiers) {
     }
     for (const ControllerVerdict& c : f.controllers) {
       Json v = OperatingPointJson(c);
-      v["a_w_reduction_vs_passive_pct"] = FigureJson(c.reduction_vs_passive_pct);
-      v["a_w_reduction_vs_best_passive_pct"] = FigureJson(c.reduction_vs_best_pct);
-      v["frontier_gain_pct"] = FigureJson(c.frontier_gain_pct);
+      v["a_w_reduction_vs_passive_pct"] = PairedFigureJson(c.reduction_vs_passive_pct);
+      v["a_w_reduction_vs_best_passive_pct"] = PairedFigureJson(c.reduction_vs_best_pct);
+      v["frontier_gain_pct"] = PairedFigureJson(c.frontier_gain_pct);
       v["frontier_gain_clipped"] = c.clipped;
       j["controllers"].push_back(v);
     }

@@ -27,6 +27,8 @@ struct PairedFigure {
   bool distinguishable = false;  // the interval excludes zero (never with one road)
 };
 PairedFigure MakePairedFigure(const std::vector<double>& per_road);
+// {"mean", "half_width_95", "roads", "distinguishable"} (null for a value that is not finite)
+Json PairedFigureJson(const PairedFigure& f);
 
 // one (W, J) point
 struct TradeOffPoint {

@@ -233,10 +233,7 @@ std::vector<PassiveSeat> ComputePassiveSeats(const std::vector<RunRecord>& recor
 
 Json PassiveSeatsJson(const std::vector<PassiveSeat>& seats) {
   const auto number = [](double v) { return std::isfinite(v) ? Json(v) : Json(nullptr); };
-  const auto figure = [&](const PairedFigure& f) {
-    return Json{{"mean", number(f.mean)}, {"half_width_95", number(f.half_width)}, {"roads", f.n},
-                {"distinguishable", f.distinguishable}};
-  };
+  const auto figure = PairedFigureJson;
   const auto references = [&](const ReferenceFigures& r) {
     return Json{{"a_w_reduction_vs_zero_v_pct", figure(r.vs_zero_v_pct)},
                 {"a_w_reduction_vs_passive_seat_pct", figure(r.vs_seat_pct)},

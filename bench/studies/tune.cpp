@@ -12,6 +12,7 @@
 
 #include "analysis/inference.hpp"
 #include "bench/engine/parallel.hpp"
+#include "bench/studies/passive_seat.hpp"
 #include "controllers/registry.hpp"
 #include "damper/pso.hpp"
 #include "scenarios/rng.hpp"
@@ -245,6 +246,17 @@ TuneResult Tune(const Config& config, const TuneSpec& spec_in, const TuneProgres
   result.default_holdout = Evaluate(config, spec.controllers, result.holdout, spec.jobs);
   locked("tune: held-out evaluation of the tuned gains");
   result.tuned_holdout = Evaluate(result.tuned_config, spec.controllers, result.holdout, spec.jobs);
+  locked("tune: held-out references (0 V passive and the passive seat)");
+  std::vector<std::string> references{"passive"};
+  for (const auto& label : FrontierLabels(spec.reference_points, config.spec.damper.phi_max_v)) {
+    references.push_back(label);
+  }
+  result.reference_holdout = Evaluate(config, references, result.holdout, spec.jobs);
+  const auto seats = ComputePassiveSeats(result.reference_holdout, ComputeFrontiers(result.reference_holdout));
+  if (!seats.empty()) {
+    result.passive_seat = seats.front().setting;
+    result.passive_seat_voltage_v = seats.front().voltage_v;
+  }
   return result;
 }
 
@@ -264,31 +276,34 @@ Json TuningRecord(const TuneResult& result, const TuneSpec& spec) {
   for (const auto& t : result.controllers) {
     objectives[t.name] = {{"default", t.default_objective}, {"tuned", t.tuned_objective}};
   }
-  return {{"command", spec.command.empty() ? "seatbench tune" : spec.command},
-          {"duration_s", result.duration_s},
-          {"training_seeds", spec.training_seeds},
-          {"holdout_seeds", spec.holdout_seeds},
-          {"objective", spec.objective.metric},
-          {"relative_to_passive", spec.objective.relative_to_passive},
-          {"max_stroke_m", spec.objective.max_stroke_m},
-          {"max_saturation_ratio", spec.objective.max_saturation_ratio},
-          {"penalty_weight", spec.objective.penalty_weight},
-          {"budget_evaluations", spec.budget},
-          {"swarm_size", std::min(spec.swarm_size, spec.budget)},
-          {"seed", spec.seed},
-          {"layer", std::string(plant::EnumToString(spec.layer))},
-          {"scenarios", spec.scenarios},
-          {"training_road_seeds", result.training_road_seeds},
-          {"training_objective", objectives}};
+  Json record{{"command", spec.command.empty() ? "seatbench tune" : spec.command},
+              {"duration_s", result.duration_s},
+              {"training_seeds", spec.training_seeds},
+              {"holdout_seeds", spec.holdout_seeds},
+              {"objective", spec.objective.metric},
+              {"relative_to_passive", spec.objective.relative_to_passive},
+              {"max_stroke_m", spec.objective.max_stroke_m},
+              {"max_saturation_ratio", spec.objective.max_saturation_ratio},
+              {"penalty_weight", spec.objective.penalty_weight},
+              {"budget_evaluations", spec.budget},
+              {"swarm_size", std::min(spec.swarm_size, spec.budget)},
+              {"seed", spec.seed},
+              {"layer", std::string(plant::EnumToString(spec.layer))},
+              {"scenarios", spec.scenarios},
+              {"training_road_seeds", result.training_road_seeds},
+              {"training_objective", objectives}};
+  if (!spec.command_line.empty()) record["command_line"] = spec.command_line;
+  return record;
 }
 
 }  // namespace
 
-Preset TunedPreset(const TuneResult& result, const TuneSpec& spec) {
-  Preset p;
+Preset TunedPreset(const TuneResult& result, const TuneSpec& spec, Preset base) {
+  Preset p = std::move(base);
   p.name = "tuned";
-  p.doc = "controller gains tuned by seatbench tune (same swarm and budget for every law)";
-  p.parameters = TunedParamsJson(result);
+  p.doc = "controller gains tuned by seatbench tune (same swarm and budget for every law)" +
+          (p.doc.empty() ? std::string() : ", over " + p.doc);
+  p.parameters.merge_patch(TunedParamsJson(result));
   for (const auto& t : result.controllers) {
     for (const auto& item : t.tuned_gains.items()) {
       p.provenance["controllers." + t.name + "." + item.key()] = plant::Provenance::kCalibrated;
@@ -425,20 +440,45 @@ analysis::PairedTest TestOrNan(const std::vector<double>& a, const std::vector<d
   return analysis::PairedTTest(a, b);
 }
 
+// the test of a against b road by road, with the relative difference's interval
+PairComparison Compared(const std::string& a, const std::string& b, const std::vector<double>& va,
+                        const std::vector<double>& vb) {
+  PairComparison c{a, b, TestOrNan(va, vb)};
+  if (AllFinite(va) && AllFinite(vb) && va.size() == vb.size()) {
+    std::vector<double> per_road;
+    for (std::size_t i = 0; i < va.size(); ++i) per_road.push_back(100.0 * (va[i] - vb[i]) / vb[i]);
+    c.relative_pct = MakePairedFigure(per_road);
+  } else {
+    c.relative_pct = MakePairedFigure({});
+  }
+  return c;
+}
+
+Json Num(double x) { return std::isfinite(x) ? Json(x) : Json(nullptr); }
+
 Json IntervalJson(const analysis::MeanInterval& ci) {
-  auto num = [](double x) { return std::isfinite(x) ? Json(x) : Json(nullptr); };
-  return {{"mean", num(ci.mean)}, {"ci95_half_width", num(ci.half_width)},
-          {"ci95_lower", num(ci.lower)}, {"ci95_upper", num(ci.upper)}, {"n", ci.n}};
+  return {{"mean", Num(ci.mean)}, {"ci95_half_width", Num(ci.half_width)},
+          {"ci95_lower", Num(ci.lower)}, {"ci95_upper", Num(ci.upper)}, {"n", ci.n}};
 }
 
 Json PairJson(const PairComparison& c) {
-  auto num = [](double x) { return std::isfinite(x) ? Json(x) : Json(nullptr); };
-  return {{"a", c.a}, {"b", c.b}, {"mean_difference", num(c.test.mean_difference)},
-          {"t", num(c.test.t)}, {"dof", num(c.test.dof)}, {"p_value", num(c.test.p_value)},
-          {"holm_p_value", num(c.holm_p)}, {"significant_5pct", c.holm_p <= 0.05}};
+  return {{"a", c.a}, {"b", c.b}, {"mean_difference", Num(c.test.mean_difference)},
+          {"relative_difference_pct", PairedFigureJson(c.relative_pct)},
+          {"t", Num(c.test.t)}, {"dof", Num(c.test.dof)}, {"p_value", Num(c.test.p_value)},
+          {"holm_p_value", Num(c.holm_p)}, {"significant_5pct", c.holm_p <= 0.05}};
 }
 
 }  // namespace
+
+std::string AtBound(const sc::GainBox& box, double value) {
+  const double lo = Encode(box, box.min);
+  const double hi = Encode(box, box.max);
+  const double u = Encode(box, value);
+  const double tolerance = kAtBoundTolerance * (hi - lo);
+  if (u <= lo + tolerance) return "lower";
+  if (u >= hi - tolerance) return "upper";
+  return "";
+}
 
 std::vector<PairComparison> BetweenControllers(const TuneResult& r, const std::string& scenario,
                                                const std::string& metric) {
@@ -447,8 +487,8 @@ std::vector<PairComparison> BetweenControllers(const TuneResult& r, const std::s
     for (std::size_t j = i + 1; j < r.controllers.size(); ++j) {
       const auto& a = r.controllers[i].name;
       const auto& b = r.controllers[j].name;
-      family.push_back({a, b, TestOrNan(MetricValues(r.tuned_holdout, a, scenario, metric),
-                                        MetricValues(r.tuned_holdout, b, scenario, metric))});
+      family.push_back(Compared(a, b, MetricValues(r.tuned_holdout, a, scenario, metric),
+                                MetricValues(r.tuned_holdout, b, scenario, metric)));
     }
   }
   HolmFamily(family);
@@ -460,8 +500,8 @@ std::vector<PairComparison> TunedVsDefault(const TuneResult& r, const std::strin
   std::vector<PairComparison> family;
   for (const auto& t : r.controllers) {
     if (t.boxes.empty()) continue;
-    family.push_back({t.name, t.name, TestOrNan(MetricValues(r.tuned_holdout, t.name, scenario, metric),
-                                                MetricValues(r.default_holdout, t.name, scenario, metric))});
+    family.push_back(Compared(t.name, t.name, MetricValues(r.tuned_holdout, t.name, scenario, metric),
+                              MetricValues(r.default_holdout, t.name, scenario, metric)));
   }
   HolmFamily(family);
   return family;
@@ -484,12 +524,13 @@ Json TuneJson(const TuneResult& r, const TuneSpec& spec) {
                     {{"metric", spec.objective.metric},
                      {"relative_to_passive", spec.objective.relative_to_passive},
                      {"max_stroke_m", spec.objective.max_stroke_m},
-          {"max_saturation_ratio", spec.objective.max_saturation_ratio},
                      {"max_saturation_ratio", spec.objective.max_saturation_ratio},
                      {"penalty_weight", spec.objective.penalty_weight}}},
                    {"confidence", "95 % Student-t interval of the mean over held-out seeds"},
                    {"significance", "two-sided paired t-test over the same held-out roads, Holm "
-                                    "correction per scenario and metric, alpha 0.05"}};
+                                    "correction per scenario and metric, alpha 0.05"},
+                   {"command", spec.command.empty() ? "seatbench tune" : spec.command}};
+  if (!spec.command_line.empty()) j["settings"]["command_line"] = spec.command_line;
   j["training"] = {{"base_seed", r.training.seed}, {"repetitions", r.training.repetitions},
                    {"road_seeds", r.training_road_seeds}};
   j["holdout"] = {{"base_seed", r.holdout.seed}, {"repetitions", r.holdout.repetitions},
@@ -497,9 +538,11 @@ Json TuneJson(const TuneResult& r, const TuneSpec& spec) {
   for (const auto& t : r.controllers) {
     Json c;
     for (const auto& box : t.boxes) {
+      const std::string at = AtBound(box, t.tuned_gains[box.key].get<double>());
       c["boxes"][box.key] = {
           {"min", box.min}, {"max", box.max},
-          {"scale", box.scale == sc::GainScale::kLog ? "log" : "linear"}, {"provenance", "Assumed"}};
+          {"scale", box.scale == sc::GainScale::kLog ? "log" : "linear"}, {"provenance", "Assumed"},
+          {"at_bound", at.empty() ? Json(nullptr) : Json(at)}};
     }
     c["default_gains"] = t.default_gains;
     c["tuned_gains"] = t.tuned_gains;
@@ -512,6 +555,19 @@ Json TuneJson(const TuneResult& r, const TuneSpec& spec) {
       }
     }
     j["controllers"][t.name] = c;
+  }
+  Json& references = j["references"];
+  references["passive_seat"] = {{"setting", r.passive_seat}, {"voltage_v", r.passive_seat_voltage_v}};
+  references["definition"] =
+      "0 V passive, and the passive seat: the one passive voltage of " + std::to_string(spec.reference_points) +
+      " from 0 to phi_max with the least mean a_w ratio to 0 V passive over every scenario's held-out roads, "
+      "impact-free first (docs/model.md 12.6)";
+  for (const auto& scenario : spec.scenarios) {
+    for (const auto& m : HeadlineMetrics()) {
+      references["holdout"][scenario][m] = {
+          {"zero_v_passive", IntervalJson(HoldoutInterval(r.reference_holdout, "passive", scenario, m))},
+          {"passive_seat", IntervalJson(HoldoutInterval(r.reference_holdout, r.passive_seat, scenario, m))}};
+    }
   }
   for (const auto& scenario : spec.scenarios) {
     for (const auto& m : HeadlineMetrics()) {

@@ -12,6 +12,7 @@
 
 #include "analysis/inference.hpp"
 #include "bench/studies/evaluation.hpp"
+#include "bench/studies/frontier.hpp"
 #include "bench/studies/matrix_file.hpp"
 #include "bench/engine/preset.hpp"
 #include "controllers/registry.hpp"
@@ -48,8 +49,13 @@ struct TuneSpec {
   int budget = 64;         // objective evaluations per controller (particles × iterations)
   int swarm_size = 8;      // particles (capped at the budget)
   TuneObjective objective;
+  // the passive seat of the held-out roads (the reference row beside 0 V passive) is chosen among
+  // passive at this many voltages from 0 to φ_max, as a matrix block's frontier (the default
+  // matrix's seat block: 11)
+  int reference_points = 11;
   int jobs = 1;            // threads: controllers tuned in parallel, then each swarm's particles (results do not depend on it)
-  std::string command;     // the command line, recorded with the tuned gains (empty: "seatbench tune")
+  std::string command;     // the command that regenerates the tuned gains, every setting given (empty: "seatbench tune")
+  std::string command_line;  // the command line as typed (empty: not recorded)
 };
 
 struct TunedController {
@@ -68,6 +74,11 @@ struct TuneResult {
   std::vector<std::uint64_t> training_road_seeds, holdout_road_seeds;
   std::vector<RunRecord> default_holdout, tuned_holdout;  // the same held-out roads
   std::vector<RunRecord> training_passive;  // 0 V passive on the training roads (relative objective only)
+  // the references on the held-out roads: 0 V passive ("passive") and passive at every
+  // reference voltage; the passive seat among them, chosen as a block's (docs/model.md §12.6)
+  std::vector<RunRecord> reference_holdout;
+  std::string passive_seat;  // its label ("passive@0.25V", or "passive" for 0 V)
+  double passive_seat_voltage_v = 0.0;
   Config tuned_config;  // `config` with the tuned gains (labelled Calibrated, TunedPreset)
   double duration_s = 0.0;  // of the training and held-out runs
 };
@@ -89,14 +100,21 @@ Json TunedParamsJson(const TuneResult& result);
 // under which "<law>@tuned" runs beside "<law>" (a block's preset keeps it: tuned gains merge)
 Json TunedSectionJson(const TuneResult& result);
 
-// the tuned gains as a preset named `tuned`: every gain labelled Calibrated, the search
+// the tuned gains over `base` (what the study's --preset and --params set, so that the plant is
+// the one tuned on) as a preset named `tuned`: every tuned gain labelled Calibrated, the search
 // recorded under "fit" (`seatbench run --preset tuned_preset.json`)
-Preset TunedPreset(const TuneResult& result, const TuneSpec& spec);
+Preset TunedPreset(const TuneResult& result, const TuneSpec& spec, Preset base = {});
 
 // `base` (the preset the study ran on) with a `tuned` section holding the tuned gains, every
 // one labelled Calibrated, and the search recorded under fit.tuning: a block on that preset
 // runs "<law>@tuned" beside "<law>" (gains of laws not tuned now are kept from `base`)
 Preset WithTunedSection(Preset base, const TuneResult& result, const TuneSpec& spec);
+
+// where a value sits in its search box: "lower" or "upper" within kAtBoundTolerance of the
+// box's extent (in the box's own coordinates: log for a log box) from that edge, else "" (the
+// search may have stopped at the box rather than at an optimum)
+inline constexpr double kAtBoundTolerance = 1e-3;
+std::string AtBound(const controllers::GainBox& box, double value);
 
 // a paired t-test over the same held-out roads, Holm-adjusted within its family (one metric
 // on one scenario); NaN where a run diverged or fewer than two roads ran
@@ -104,6 +122,8 @@ struct PairComparison {
   std::string a, b;  // controller names (or "default"/"tuned" of one controller)
   analysis::PairedTest test{};
   double holm_p = std::numeric_limits<double>::quiet_NaN();
+  // the effect size: 100 (a − b) / b per road, its mean and 95 % interval over the roads
+  PairedFigure relative_pct;
 };
 
 // every pair of tuned controllers on `metric` and `scenario`

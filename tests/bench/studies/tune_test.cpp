@@ -17,6 +17,7 @@ namespace seatbench::bench {
 namespace {
 
 namespace fs = std::filesystem;
+namespace sc = controllers;
 using Catch::Matchers::Contains;
 
 Config ShortConfig(double duration_s) {
@@ -344,6 +345,149 @@ TEST_CASE("run --tune tunes a law without tuned gains in each frontier block and
   const testing::CliResult bad = testing::RunCli("run --tune 1 --out " + (dir / "bad").string());
   CHECK(bad.exit_code == 2);
   CHECK_THAT(bad.output, Contains("--tune"));
+}
+
+TEST_CASE("a tuned preset reproduces its tuned run bitwise on the plant it was tuned on, --params repeated in order",
+          "[bench][tune][cli]") {
+  const fs::path dir = testing::Scratch("tune_reproduce");
+  const std::string first = testing::WriteFile(dir / "first.json", R"({"plant": {"m_s_kg": 95, "c_s_n_s_per_m": 300}})");
+  const std::string second = testing::WriteFile(dir / "second.json", R"({"plant": {"m_s_kg": 88}})");
+  const std::string out = (dir / "tune").string();
+  const testing::CliResult r = testing::RunCli("tune --preset seat --params " + first + " --params " + second +
+                                               " --controllers smc --scenarios paper_road --budget 4 --swarm 2 "
+                                               "--training-seeds 1 --holdout-seeds 2 --duration 2 --jobs 2 --out " + out);
+  INFO(r.output);
+  REQUIRE(r.exit_code == 0);
+  // the whole configuration tuned on: the preset's plant and damper, the files over it in order, the tuned gains
+  const Preset tuned = FindPreset(out + "/tuned_preset.json");  // parses strictly: every field labelled
+  const Preset seat = FindPreset("seat");
+  CHECK(tuned.parameters["plant"]["m_s_kg"] == 88);
+  CHECK(tuned.parameters["plant"]["c_s_n_s_per_m"] == 300);
+  CHECK(tuned.parameters["plant"]["k_s_n_per_m"] == seat.parameters["plant"]["k_s_n_per_m"]);
+  CHECK(tuned.parameters["damper"] == seat.parameters["damper"]);
+  CHECK(tuned.parameters["controllers"]["smc"].contains("c1_per_s2"));
+  CHECK(tuned.provenance.at("controllers.smc.c1_per_s2") == plant::Provenance::kCalibrated);
+  CHECK(tuned.provenance.at("plant.m_s_kg") == plant::Provenance::kAssumed);  // a --params file's
+  CHECK_THAT(tuned.fit["command"].get<std::string>(),
+             Contains("seatbench tune --preset seat --params " + first + " --params " + second + " --controllers smc"));
+  CHECK_THAT(tuned.fit["command_line"].get<std::string>(), Contains("tune --preset seat --params " + first));
+  const Json tune = ReadJsonFile(out + "/tune.json");
+  CHECK(tune["settings"]["command"] == tuned.fit["command"]);
+  CHECK(tune["parameters"]["plant"]["m_s_kg"]["value"] == 88);
+  // the held-out tuned runs again from the preset alone
+  const std::string again = tune["holdout"]["tuned_runs_command"].get<std::string>();
+  REQUIRE(again.rfind("seatbench run --preset " + out + "/tuned_preset.json ", 0) == 0);
+  const std::string run_out = (dir / "run").string();
+  const testing::CliResult run = testing::RunCli(again.substr(std::string("seatbench ").size()) + " --out " + run_out);
+  INFO(run.output);
+  REQUIRE(run.exit_code == 0);
+  const Json held_out = ReadJsonFile(out + "/holdout_tuned/summary.json");
+  const Json rerun = ReadJsonFile(run_out + "/summary.json");
+  const auto smc_runs = [](const Json& summary) {
+    std::vector<Json> runs;
+    for (const Json& run_json : summary["runs"]) {
+      if (run_json["controller"] == "smc") runs.push_back(run_json);
+    }
+    return runs;
+  };
+  const auto a = smc_runs(held_out);
+  const auto b = smc_runs(rerun);
+  REQUIRE(a.size() == 2);
+  REQUIRE(b.size() == a.size());
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    CHECK(a[i]["seed"] == b[i]["seed"]);
+    // every metric of the held-out run (the rerun adds reductions against its passive reference);
+    // parsed from round-trip text, equal numbers are equal bits
+    REQUIRE(a[i]["metrics"].size() > 20);
+    for (const auto& [metric, value] : a[i]["metrics"].items()) {
+      INFO(metric);
+      CHECK(b[i]["metrics"][metric] == value);
+    }
+  }
+  for (const char* section : {"plant", "damper", "end_stops"}) {
+    for (const auto& [key, value] : held_out["parameters"][section].items()) {
+      CHECK(rerun["parameters"][section][key]["value"] == value["value"]);
+    }
+  }
+  CHECK(rerun["parameters"]["controllers"]["smc"]["c1_per_s2"]["value"] ==
+        held_out["parameters"]["controllers"]["smc"]["c1_per_s2"]["value"]);
+  // a preset file given as a parameter file is named as such
+  const testing::CliResult misplaced = testing::RunCli("run --params " + out + "/tuned_preset.json --duration 1 --out " +
+                                                       (dir / "misplaced").string());
+  CHECK(misplaced.exit_code == 2);
+  CHECK_THAT(misplaced.output, Contains("is a preset file") && Contains("--preset " + out + "/tuned_preset.json"));
+  // robust resolves the same options the same way and records them
+  const std::string robust_out = (dir / "robust").string();
+  const testing::CliResult robust = testing::RunCli("robust --preset seat --params " + first + " --params " + second +
+                                                    " --controllers passive --samples 2 --duration 2 --out " + robust_out);
+  INFO(robust.output);
+  REQUIRE(robust.exit_code == 0);
+  const Json robust_json = ReadJsonFile(robust_out + "/robust.json");
+  CHECK(robust_json["parameters"]["plant"]["m_s_kg"]["value"] == 88);
+  CHECK(robust_json["parameters"]["plant"]["c_s_n_s_per_m"]["value"] == 300);
+  CHECK_THAT(robust_json["command_line"].get<std::string>(), Contains("--params " + first + " --params " + second));
+}
+
+TEST_CASE("tune flags gains on their box's edge, shows 0 V passive and the passive seat, and gives effect sizes",
+          "[bench][tune]") {
+  const sc::GainBox linear{"epsilon", 0.0, 30.0, sc::GainScale::kLinear};
+  CHECK(AtBound(linear, 0.0) == "lower");
+  CHECK(AtBound(linear, 30.0) == "upper");
+  CHECK(AtBound(linear, 29.98) == "upper");  // within 1e-3 of the width
+  CHECK(AtBound(linear, 29.9).empty());
+  CHECK(AtBound(linear, 15.0).empty());
+  const sc::GainBox log_box{"c", 1.0, 1000.0, sc::GainScale::kLog};
+  CHECK(AtBound(log_box, 1000.0) == "upper");
+  CHECK(AtBound(log_box, 999.0) == "upper");  // 0.1 % below: within 1e-3 of ln 1000
+  CHECK(AtBound(log_box, 900.0).empty());
+  CHECK(AtBound(log_box, 1.0) == "lower");
+
+  const Config config = ShortConfig(2.0);
+  TuneSpec spec = TinySpec();
+  spec.controllers = {"passive", "smc", "skyhook_onoff"};
+  spec.holdout_seeds = 3;
+  spec.reference_points = 3;
+  const TuneResult r = Tune(config, spec);
+  // the references: 0 V passive and the seat chosen among three voltages on the held-out roads
+  CHECK_FALSE(r.passive_seat.empty());
+  CHECK(r.reference_holdout.size() == 3u * 3u);
+  const std::string tables = TuneTables(r, spec);
+  CHECK_THAT(tables, Contains("| 0 V passive | reference |") && Contains("| passive seat at "));
+  const Json j = TuneJson(r, spec);
+  CHECK(j["references"]["passive_seat"]["setting"] == r.passive_seat);
+  CHECK(j["references"]["holdout"]["paper_road"]["seat_a_w_m_per_s2"]["zero_v_passive"]["n"] == 3);
+  // every gain's flag as AtBound gives it, in the JSON and the table
+  int flagged = 0;
+  for (const auto& t : r.controllers) {
+    for (const auto& box : t.boxes) {
+      const std::string at = AtBound(box, t.tuned_gains[box.key].get<double>());
+      const Json& written = j["controllers"][t.name]["boxes"][box.key]["at_bound"];
+      CHECK(written == (at.empty() ? Json(nullptr) : Json(at)));
+      if (!at.empty()) {
+        ++flagged;
+        CHECK_THAT(tables, Contains(t.name + " " + box.key + " = ") && Contains("(" + at + ")"));
+      }
+    }
+  }
+  CHECK_THAT(tables, Contains("| at bound |"));
+  if (flagged == 0) CHECK_THAT(tables, !Contains("At a bound of its box"));
+  // the effect size: 100 (a - b) / b road by road, its mean and 95 % interval (as the headline's)
+  const std::string m = spec.objective.metric;
+  for (const auto& c : TunedVsDefault(r, "paper_road", m)) {
+    const auto tuned = MetricValues(r.tuned_holdout, c.a, "paper_road", m);
+    const auto own = MetricValues(r.default_holdout, c.a, "paper_road", m);
+    std::vector<double> per_road;
+    for (std::size_t i = 0; i < tuned.size(); ++i) per_road.push_back(100.0 * (tuned[i] - own[i]) / own[i]);
+    const PairedFigure expected = MakePairedFigure(per_road);
+    CHECK(c.relative_pct.n == 3);
+    CHECK(c.relative_pct.mean == expected.mean);
+    CHECK(c.relative_pct.half_width == expected.half_width);
+  }
+  const auto between = BetweenControllers(r, "paper_road", m);
+  REQUIRE_FALSE(between.empty());
+  CHECK(j["significance"]["paper_road"][m]["between_tuned_controllers"][0]["relative_difference_pct"]["mean"] ==
+        between.front().relative_pct.mean);
+  CHECK_THAT(tables, Contains("(a - b)/b %") && Contains("(tuned - default)/default %"));
 }
 
 }  // namespace
