@@ -3,9 +3,11 @@
 // pure-Python package (python/seatbench/__init__.py) wraps it.
 //
 // The GIL: every job releases it; a run of a Python law holds it from the start of its loop to
-// the end (PythonLaw::BeginRun), and the law takes it to be made, copied, reset and freed. So
-// runs of C++ laws go on on the other threads meanwhile, and runs of Python laws take turns, one
-// run at a time. Every run has its own instance of the class, so results do not depend on jobs.
+// the end (PythonLaw::BeginRun), and the law takes it to be made, copied, reset and freed. A
+// batch (runs on one time grid in lockstep, SimulateBatch) with a Python law's run in it holds it
+// for the whole batch, its C++ runs included; runs and batches without one go on on the other
+// threads meanwhile, and runs of Python laws take turns. Every run has its own instance of the
+// class, so results do not depend on jobs.
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
@@ -22,6 +24,7 @@
 #include "bench/engine/damper_model.hpp"
 #include "bench/engine/preset.hpp"
 #include "bench/engine/scenario_catalog.hpp"
+#include "bench/report/headline.hpp"
 #include "bench/studies/matrix_file.hpp"
 #include "controllers/external_law.hpp"
 #include "controllers/plugin.hpp"
@@ -286,7 +289,9 @@ std::vector<PyRun> Records(std::vector<sb::RunRecord> records) {
   return out;
 }
 
-std::vector<PyRun> RunJob(const JobArgs& a, const py::object& progress) {
+// the job's runs, its headline (the text `seatbench run` prints for it) and the references of
+// each headline table (HeadlineReferencesJson)
+py::dict RunJob(const JobArgs& a, const py::object& progress) {
   auto [config, matrix] = BuildJob(a);
   sb::ProgressFn report;
   if (!progress.is_none()) {
@@ -295,8 +300,21 @@ std::vector<PyRun> RunJob(const JobArgs& a, const py::object& progress) {
       progress(done, total, sb::RunLabel(last));
     };
   }
-  const py::gil_scoped_release release;
-  return Records(sb::RunMatrixDefinition(config, matrix, a.series, a.jobs, report, {}));
+  std::vector<sb::RunRecord> records;
+  std::string headline;
+  Json references;
+  {
+    const py::gil_scoped_release release;
+    records = sb::RunMatrixDefinition(config, matrix, a.series, a.jobs, report, {});
+    const auto groups = sb::ComputeHeadline(records, config, sb::HeadlineBlocks(config, matrix));
+    headline = sb::JobHeadlineText(groups, records, config.spec.sim.dt_ctrl_s);
+    references = sb::HeadlineReferencesJson(groups);
+  }
+  py::dict out;
+  out["runs"] = Records(std::move(records));
+  out["headline"] = headline;
+  out["references"] = FromJson(references);
+  return out;
 }
 
 // one run of one controller, without the passive reference
@@ -463,7 +481,8 @@ PYBIND11_MODULE(_seatbench, m) {
         py::arg("controllers") = std::vector<std::string>{}, py::arg("add_controllers") = std::vector<std::string>{},
         py::arg("scenarios") = std::vector<std::string>{}, py::arg("layers") = std::vector<std::string>{},
         py::arg("duration_s") = py::none(), py::arg("repetitions") = py::none(), py::arg("seed") = py::none(),
-        py::arg("jobs") = 1, py::arg("series") = false, py::arg("progress") = py::none());
+        py::arg("jobs") = 1, py::arg("series") = false, py::arg("progress") = py::none(),
+        "the runs, headline and references of a matrix job (seatbench.run_matrix wraps it)");
   m.def("run", [](const std::string& controller, const std::string& scenario, const std::string& layer,
                   py::object params, std::string preset, std::optional<double> duration_s,
                   std::optional<std::uint64_t> seed, bool series) {

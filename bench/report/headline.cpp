@@ -140,4 +140,9 @@ std::string LatencyMarkdown(const std::vector<LatencyRow>& rows, double budget_s
          "deadlines.\n\n" + t.Markdown() + "\n";
 }
 
+std::string JobHeadlineText(const std::vector<HeadlineGroup>& groups, const std::vector<RunRecord>& records,
+                            double period_s) {
+  return HeadlineText(groups) + "\n" + LatencyHeadline(ControlCycleLatency(records, period_s), period_s);
+}
+
 }  // namespace seatbench::bench

@@ -32,6 +32,11 @@ std::string HeadlineMarkdown(const std::vector<HeadlineGroup>& groups);
 // one line: the worst p99 and the worst maximum, with their controllers, against the period
 std::string LatencyHeadline(const std::vector<LatencyRow>& rows, double budget_s);
 
+// what a matrix job prints on stdout: HeadlineText, a blank line, and the control-cycle latency
+// line of `records` against `period_s` (the Python module's Results.headline is the same text)
+std::string JobHeadlineText(const std::vector<HeadlineGroup>& groups, const std::vector<RunRecord>& records,
+                            double period_s);
+
 // "## Control-cycle latency" Markdown table
 std::string LatencyMarkdown(const std::vector<LatencyRow>& rows, double budget_s);
 

@@ -433,8 +433,6 @@ MatrixReport MakeMatrixReport(const Config& config, const std::vector<RunRecord>
   };
   stage("tables: headline, frontier, Tables 3-5, comfort");
   const std::vector<HeadlineGroup> headline = ComputeHeadline(records, config, blocks);
-  const std::vector<LatencyRow> latency = ControlCycleLatency(records, config.spec.sim.dt_ctrl_s);
-  const double period = config.spec.sim.dt_ctrl_s;
   const std::string tables = HeadlineMarkdown(headline) + PassiveSeatTables(records, blocks) +
                              FrontierTables(records, config) +
                              MatrixSummaryTable(records) + PaperTables(records) + HilTables(records) +
@@ -442,7 +440,7 @@ MatrixReport MakeMatrixReport(const Config& config, const std::vector<RunRecord>
   // tables.md stays deterministic: no timing in it (the latency is in report.html)
   const std::string comfort = ComfortTables(records, config.analysis);
   MatrixReport out;
-  out.text = HeadlineText(headline) + "\n" + LatencyHeadline(latency, period);
+  out.text = JobHeadlineText(headline, records, config.spec.sim.dt_ctrl_s);
   out.files["tables.md"] = "# " + title + "\n\n" + tables + comfort;
   stage("report.html: drawing the figures (gnuplot, " + std::to_string(std::max(jobs, 1)) + " at once)");
   // the page shows the headline and the frontier itself, and the comfort tables per scenario

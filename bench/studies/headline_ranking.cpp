@@ -335,6 +335,7 @@ std::vector<HeadlineGroup> ComputeHeadline(const std::vector<RunRecord>& records
       AddOnce(layers, std::string(plant::EnumToString(r.layer)));
       if (IsLaw(r.controller)) AddOnce(laws, r.controller);
     }
+    g.block_names = names;
     g.title = Join(names) + (first.detail.empty() ? "" : " (" + first.detail + ")") +
               (layers.size() == 1 ? " — layer " : " — layers ") + Join(layers);
     g.columns = Columns(records, members, frontiers, seats, first.yield_force_0v_n);
@@ -411,6 +412,29 @@ std::vector<LatencyRow> ControlCycleLatency(const std::vector<RunRecord>& record
     LatencyRow row = rows[c];
     row.p50_us = v.size() % 2 == 1 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
     out.push_back(row);
+  }
+  return out;
+}
+
+Json HeadlineReferencesJson(const std::vector<HeadlineGroup>& groups) {
+  Json out = Json::array();
+  for (const HeadlineGroup& g : groups) {
+    Json columns = Json::array();
+    for (const HeadlineColumn& c : g.columns) {
+      if (c.block_mean) continue;
+      Json col{{"scenario", c.scenario},
+               {"layer", std::string(plant::EnumToString(c.layer))},
+               {"roads", c.roads},
+               {"zero_v_passive_a_w_m_per_s2", c.passive_a_w_m_per_s2}};
+      if (c.frontier) {
+        double voltage_v = 0.0;
+        PassiveVoltage(c.seat, &voltage_v);
+        col["passive_seat"] = {{"setting", c.seat}, {"voltage_v", voltage_v}, {"a_w_m_per_s2", c.seat_a_w_m_per_s2}};
+        col["frontier_best"] = {{"setting", c.best_passive}, {"a_w_m_per_s2", c.best_passive_a_w_m_per_s2}};
+      }
+      columns.push_back(std::move(col));
+    }
+    out.push_back({{"title", g.title}, {"blocks", g.block_names}, {"columns", columns}});
   }
   return out;
 }

@@ -79,6 +79,7 @@ struct HeadlineRow {
 
 struct HeadlineGroup {
   std::vector<int> blocks;
+  std::vector<std::string> block_names;  // one per block ("block <index>" where it has none)
   std::string title;  // "seat (preset seat) — layer mr"
   std::vector<HeadlineColumn> columns;
   std::vector<HeadlineRow> rows;    // ranked, best first
@@ -89,6 +90,12 @@ struct HeadlineGroup {
 // the yield force of `config`'s model damper, one group)
 std::vector<HeadlineGroup> ComputeHeadline(const std::vector<RunRecord>& records, const Config& config,
                                            const std::vector<HeadlineBlock>& blocks);
+
+// the references of every group, as the headline's reference rows give them: {"title", "blocks"
+// (names), "columns": per (scenario, layer) its roads, 0 V passive's a_w and, on a frontier, the
+// passive seat (setting, voltage, a_w) and the per-input best passive setting (the frontier's
+// best, its a_w)}, each a_w the mean over roads
+Json HeadlineReferencesJson(const std::vector<HeadlineGroup>& groups);
 
 // the control-cycle latency per controller over every run: the median of the runs' p50,
 // the largest p99 and the largest maximum, in µs, against the 1 ms control period

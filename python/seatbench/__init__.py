@@ -14,7 +14,8 @@ harness, with controllers written as Python classes.
 
     seatbench.register_controller(LinearDamper)
     results = seatbench.run_matrix(controllers=["passive"], add_controllers=["py_linear_damper"],
-                                   scenarios=["paper_road"], duration_s=10, jobs=2)
+                                   scenarios=["paper_road"], duration_s=10)
+    print(results.headline)             # the verdict, as `seatbench run` prints it
     print(results.to_pandas()[["controller", "seat_accel_rms_m_per_s2"]])
 
 A controller class: `step(self, obs)` returns a float (a force in N, or a voltage in V with
@@ -24,10 +25,16 @@ parameters as a dict, when the class sets `wants_model = True`). Optional class 
 `name`, `description`, `params` (name -> default, or name -> {"value", "unit", "doc",
 "provenance", "min", "max"}), `tunable` (a list of {"key", "min", "max", "scale"} for `tune`),
 `output` ("force" or "voltage"), `eq22_gate` (default True: the paper's skyhook gate applies to
-the force). Each run gets its own instance, so results do not depend on `jobs`; the GIL is
-taken for each Python step, so Python laws run one step at a time while the C++ plants of other
-runs go on.
+the force). Each run gets its own instance, so results do not depend on `jobs`.
+
+The GIL: a job releases it. A run of a Python law holds it from the start of its run to the end
+(not step by step); where that run is batched with others (runs on one time grid go in lockstep),
+it is held for the whole batch, the C++ runs of the batch included. Runs and batches without a
+Python law go on on the other threads meanwhile; runs of Python laws take turns.
 """
+import os
+import sys
+import time
 
 from ._seatbench import (  # noqa: F401  (the public API)
     ControllerError,
@@ -75,7 +82,18 @@ def to_pandas(runs):
 
 
 class Results(list):
-    """the runs of a job, in the job's order (a list of Run)"""
+    """the runs of a job, in the job's order (a list of Run), with its verdict:
+
+    headline: the text `seatbench run` prints for the same job (a table per scenario group, its
+    notes, the control-cycle latency line); references: per headline table (a block, or the
+    blocks under the same parameters) its title, block names and, per (scenario, layer), the
+    roads, 0 V passive's a_w and, on a passive frontier, the passive seat (setting, voltage_v,
+    a_w) and the per-input best passive setting (frontier_best), each a_w the mean over roads"""
+
+    def __init__(self, runs=(), headline="", references=None):
+        super().__init__(runs)
+        self.headline = headline
+        self.references = references if references is not None else []
 
     def to_pandas(self):
         return to_pandas(self)
@@ -89,18 +107,56 @@ class Results(list):
         return hits[0]
 
 
+def _interactive():
+    """stdout is a terminal, or the program is a notebook's kernel"""
+    if "ipykernel" in sys.modules:
+        return True
+    try:
+        return sys.stdout.isatty()
+    except (AttributeError, ValueError):
+        return False
+
+
+class _ProgressBar:
+    """one line on stderr, redrawn after each run: a bar, runs done of all, elapsed seconds"""
+
+    def __init__(self, stream=None, width=30):
+        self.stream = stream or sys.stderr
+        self.width = width
+        self.start = time.monotonic()
+
+    def __call__(self, done, total, label):
+        filled = self.width * done // max(total, 1)
+        line = (f"\rseatbench: [{'#' * filled}{'.' * (self.width - filled)}] {done}/{total} runs, "
+                f"{time.monotonic() - self.start:.1f} s")
+        self.stream.write(line + ("\n" if done == total else ""))
+        self.stream.flush()
+
+
 def run_matrix(matrix=None, params=None, preset="", controllers=None, add_controllers=None, scenarios=None,
-               layers=None, duration_s=None, repetitions=None, seed=None, jobs=1, series=False, progress=None):
-    """Runs a scenario matrix as `seatbench run` does and returns its Results.
+               layers=None, duration_s=None, repetitions=None, seed=None, jobs=None, series=False, progress=None):
+    """Runs a scenario matrix as `seatbench run` does and returns its Results (runs, headline,
+    references).
 
     matrix: None (the embedded default matrix), a matrix file's path, or the same JSON as a dict.
     params: None, a --params file's path, or the same JSON as a dict; preset: an embedded preset.
     controllers / scenarios: keep only these of the matrix; add_controllers: run these registered
-    laws too, in every block; layers: replace every block's layers. series=True keeps every
-    run's signals (Run.series). progress(done, total, label) is called after each run."""
-    return Results(_run_matrix(matrix, params, preset, _names(controllers), _names(add_controllers),
-                               _names(scenarios), _names(layers), duration_s, repetitions, seed, jobs, series,
-                               progress))
+    laws too, in every block; layers: replace every block's layers. jobs: runs in parallel
+    (default: the number of cores; results do not depend on it). series=True keeps every run's
+    signals (Run.series). progress: None draws a progress bar on stderr when stdout is a terminal
+    or a notebook, and nothing otherwise; True always, False never; or a function called
+    progress(done, total, label) after each run."""
+    if progress is None:
+        progress = _interactive()
+    if progress is True:
+        progress = _ProgressBar()
+    elif progress is False:
+        progress = None
+    if jobs is None:
+        jobs = os.cpu_count() or 1
+    job = _run_matrix(matrix, params, preset, _names(controllers), _names(add_controllers), _names(scenarios),
+                      _names(layers), duration_s, repetitions, seed, jobs, series, progress)
+    return Results(job["runs"], job["headline"], job["references"])
 
 
 def run(controller, scenario="paper_road", layer="mr", params=None, preset="", duration_s=None, seed=None,

@@ -1,4 +1,7 @@
 """seatbench's Python module: the registry and a run from Python, results as Python objects."""
+import json
+import os
+
 import numpy as np
 import pytest
 
@@ -65,3 +68,58 @@ def test_bad_input_raises_naming_what_is_wrong():
         seatbench.run("passive", duration_s=0.5)
     with pytest.raises(TypeError, match="JSON"):
         seatbench.run("passive", params={"plant": {"m_s_kg": object()}})
+
+
+def _without_latency(text):
+    """the headline without its control-cycle latency line (a measured time, different every run)"""
+    return "\n".join(line for line in text.splitlines() if not line.startswith("Control cycle"))
+
+
+def test_the_python_headline_is_the_command_lines_and_the_references_are_its_rows(tmp_path, capfd):
+    matrix = {"name": "small", "duration_s": 2.0, "blocks": [
+        {"name": "road", "controllers": ["passive", "skyhook_onoff"], "scenarios": ["paper_road"], "layers": ["mr"],
+         "repetitions": 2},
+        {"name": "seat", "preset": "seat", "controllers": ["passive", "skyhook_onoff", "groundhook"],
+         "scenarios": ["em1", "em3"], "layers": ["mr"], "repetitions": 2, "frontier": 3}]}
+    path = tmp_path / "small.json"
+    path.write_text(json.dumps(matrix))
+    capfd.readouterr()
+    assert seatbench.cli(["run", "--matrix", str(path), "--jobs", "2", "--out", str(tmp_path / "out")]) == 0
+    printed = capfd.readouterr().out
+    results = seatbench.run_matrix(matrix=str(path), jobs=2, progress=False)
+    assert capfd.readouterr().out == ""  # no bar when stdout is not a terminal
+    assert "Control cycle" in results.headline
+    assert _without_latency(results.headline) == _without_latency(printed)
+    assert results.headline.startswith("Headline (")
+    # the references: per headline table, per input, as its reference rows
+    by_title = {g["title"]: g for g in results.references}
+    seat = next(g for title, g in by_title.items() if title.startswith("seat"))
+    assert seat["blocks"] == ["seat"]
+    em1 = next(c for c in seat["columns"] if c["scenario"] == "em1")
+    assert em1["roads"] == 2 and em1["layer"] == "mr"
+    zero_v = np.mean([r.metrics["seat_a_w_m_per_s2"] for r in results
+                      if r.controller == "passive" and r.scenario == "em1"])
+    assert em1["zero_v_passive_a_w_m_per_s2"] == pytest.approx(zero_v, rel=1e-12)
+    assert em1["passive_seat"]["setting"].startswith("passive")
+    assert 0.0 <= em1["passive_seat"]["voltage_v"] <= 2.5
+    assert em1["frontier_best"]["setting"].startswith("passive")
+    road = next(g for title, g in by_title.items() if title.startswith("road"))
+    assert "passive_seat" not in road["columns"][0]  # no frontier: 0 V passive alone
+
+
+def test_run_matrix_defaults_to_every_core_and_draws_a_bar_when_asked(capfd):
+    seen = []
+    original = seatbench._run_matrix
+    try:
+        def spy(*args):
+            seen.append(args[10])  # jobs
+            return original(*args)
+        seatbench._run_matrix = spy
+        results = seatbench.run_matrix(controllers="passive", scenarios="hil_sine", layers="mr", duration_s=2.0,
+                                       progress=True)
+    finally:
+        seatbench._run_matrix = original
+    assert seen == [os.cpu_count()]
+    assert len(results) == 1
+    err = capfd.readouterr().err
+    assert "seatbench: [" in err and "1/1 runs" in err and err.endswith("\n")
