@@ -45,5 +45,6 @@ if __name__ == "__main__":
         sys.exit(seatbench.cli(sys.argv[1:]))
     results = seatbench.run_matrix(controllers=["passive", "skyhook_onoff"], add_controllers=["py_skyhook_deadband"],
                                    scenarios=["paper_road"], repetitions=2, duration_s=20, jobs=2)
+    print(results.headline)  # the verdict, as `seatbench run` prints it
     table = results.to_pandas().groupby("controller")[["seat_accel_rms_m_per_s2", "stroke_rms_m"]].mean()
     print(table.to_string())
