@@ -12,6 +12,7 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <algorithm>
 #include <cmath>
 #include <memory>
 #include <optional>
@@ -246,14 +247,19 @@ struct JobArgs {
   bool series = false;
 };
 
-// the preset, the parameters (a dict in the --params format or a file), the seed and the
-// duration over `config`, as `seatbench run` applies its options
+// the preset, the parameters (a dict in the --params format, a file, or a list of files applied
+// in order as repeated --params), the seed and the duration over `config`, as `seatbench run`
+// applies its options
 sb::Config ApplyOptions(sb::Config config, const JobArgs& a) {
   sb::JobSettings s;
   s.preset = a.preset;
   Json params;
+  const bool files = (py::isinstance<py::list>(a.params) || py::isinstance<py::tuple>(a.params)) &&
+                     std::all_of(a.params.begin(), a.params.end(), [](const py::handle& f) { return py::isinstance<py::str>(f); });
   if (py::isinstance<py::str>(a.params)) {
     s.params_files = {a.params.cast<std::string>()};
+  } else if (files) {
+    s.params_files = a.params.cast<std::vector<std::string>>();
   } else if (!a.params.is_none()) {
     params = ToJson(a.params, "params");
     s.params = &params;

@@ -139,7 +139,8 @@ def run_matrix(matrix=None, params=None, preset="", controllers=None, add_contro
     references).
 
     matrix: None (the embedded default matrix), a matrix file's path, or the same JSON as a dict.
-    params: None, a --params file's path, or the same JSON as a dict; preset: an embedded preset.
+    params: None, a --params file's path, a list of them (applied in order, as repeated --params),
+    or the same JSON as a dict; preset: an embedded preset or a preset file.
     controllers / scenarios: keep only these of the matrix; add_controllers: run these registered
     laws too, in every block; layers: replace every block's layers. jobs: runs in parallel
     (default: the number of cores; results do not depend on it). series=True keeps every run's

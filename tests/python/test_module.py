@@ -123,3 +123,14 @@ def test_run_matrix_defaults_to_every_core_and_draws_a_bar_when_asked(capfd):
     assert len(results) == 1
     err = capfd.readouterr().err
     assert "seatbench: [" in err and "1/1 runs" in err and err.endswith("\n")
+
+
+def test_params_takes_a_list_of_files_applied_in_order_as_repeated_params(tmp_path):
+    first = tmp_path / "first.json"
+    first.write_text(json.dumps({"plant": {"m_s_kg": 95.0, "c_s_n_s_per_m": 300.0}}))
+    second = tmp_path / "second.json"
+    second.write_text(json.dumps({"plant": {"m_s_kg": 88.0}}))
+    params = seatbench.parameters([str(first), str(second)], preset="seat")
+    assert params["plant"]["m_s_kg"]["value"] == 88.0
+    assert params["plant"]["c_s_n_s_per_m"]["value"] == 300.0
+    assert params["plant"]["m_s_kg"]["source"] == f"params file {second}"
