@@ -88,7 +88,7 @@ std::string TuneTables(const TuneResult& r, const TuneSpec& spec) {
                                                     : "passive seat at " + io::FormatNumber(r.passive_seat_voltage_v, 4) + " V";
     for (const auto& [label, controller] : {std::pair<std::string, std::string>{"0 V passive", "passive"},
                                             {seat, r.passive_seat}}) {
-      if (label.empty()) continue;
+      if (label.empty() || r.reference_holdout.empty()) continue;
       std::vector<std::string> row{label, "reference"};
       for (const auto& m : metrics) row.push_back(Cell(HoldoutInterval(r.reference_holdout, controller, scenario, m)));
       table.rows.push_back(std::move(row));

@@ -92,6 +92,10 @@ void CheckSpec(const Config& config, TuneSpec& spec) {
   }
   if (spec.swarm_size < 2) throw std::invalid_argument("tune: --swarm must be >= 2 particles");
   if (spec.training_seeds < 1) throw std::invalid_argument("tune: --training-seeds must be >= 1");
+  if (spec.reference_points == 1 || spec.reference_points < 0 || spec.reference_points > kMaxFrontierPoints) {
+    throw std::invalid_argument("tune: " + std::to_string(spec.reference_points) +
+                                " reference voltages; use 0 (no references) or 2 to " + std::to_string(kMaxFrontierPoints));
+  }
   if (spec.holdout_seeds < 2) {
     throw std::invalid_argument("tune: --holdout-seeds must be >= 2 (a confidence interval needs a spread)");
   }
@@ -246,6 +250,7 @@ TuneResult Tune(const Config& config, const TuneSpec& spec_in, const TuneProgres
   result.default_holdout = Evaluate(config, spec.controllers, result.holdout, spec.jobs);
   locked("tune: held-out evaluation of the tuned gains");
   result.tuned_holdout = Evaluate(result.tuned_config, spec.controllers, result.holdout, spec.jobs);
+  if (spec.reference_points == 0) return result;
   locked("tune: held-out references (0 V passive and the passive seat)");
   std::vector<std::string> references{"passive"};
   for (const auto& label : FrontierLabels(spec.reference_points, config.spec.damper.phi_max_v)) {
@@ -363,6 +368,7 @@ std::vector<std::string> TuneMatrixBlocks(const Config& job, MatrixDefinition& m
     spec.objective.relative_to_passive = true;
     spec.seed = config.seed;
     spec.jobs = jobs;
+    spec.reference_points = 0;  // the gains are all this keeps
     double duration_s = 30.0;
     int committed_budget = 0;
     // the committed laws' settings (any one record: they were tuned by one command)
@@ -443,7 +449,10 @@ analysis::PairedTest TestOrNan(const std::vector<double>& a, const std::vector<d
 // the test of a against b road by road, with the relative difference's interval
 PairComparison Compared(const std::string& a, const std::string& b, const std::vector<double>& va,
                         const std::vector<double>& vb) {
-  PairComparison c{a, b, TestOrNan(va, vb)};
+  PairComparison c;
+  c.a = a;
+  c.b = b;
+  c.test = TestOrNan(va, vb);
   if (AllFinite(va) && AllFinite(vb) && va.size() == vb.size()) {
     std::vector<double> per_road;
     for (std::size_t i = 0; i < va.size(); ++i) per_road.push_back(100.0 * (va[i] - vb[i]) / vb[i]);
@@ -556,17 +565,19 @@ Json TuneJson(const TuneResult& r, const TuneSpec& spec) {
     }
     j["controllers"][t.name] = c;
   }
-  Json& references = j["references"];
-  references["passive_seat"] = {{"setting", r.passive_seat}, {"voltage_v", r.passive_seat_voltage_v}};
-  references["definition"] =
-      "0 V passive, and the passive seat: the one passive voltage of " + std::to_string(spec.reference_points) +
-      " from 0 to phi_max with the least mean a_w ratio to 0 V passive over every scenario's held-out roads, "
-      "impact-free first (docs/model.md 12.6)";
-  for (const auto& scenario : spec.scenarios) {
-    for (const auto& m : HeadlineMetrics()) {
-      references["holdout"][scenario][m] = {
-          {"zero_v_passive", IntervalJson(HoldoutInterval(r.reference_holdout, "passive", scenario, m))},
-          {"passive_seat", IntervalJson(HoldoutInterval(r.reference_holdout, r.passive_seat, scenario, m))}};
+  if (!r.reference_holdout.empty()) {
+    Json& references = j["references"];
+    references["passive_seat"] = {{"setting", r.passive_seat}, {"voltage_v", r.passive_seat_voltage_v}};
+    references["definition"] =
+        "0 V passive, and the passive seat: the one passive voltage of " + std::to_string(spec.reference_points) +
+        " from 0 to phi_max with the least mean a_w ratio to 0 V passive over every scenario's held-out roads, "
+        "impact-free first (docs/model.md 12.6)";
+    for (const auto& scenario : spec.scenarios) {
+      for (const auto& m : HeadlineMetrics()) {
+        references["holdout"][scenario][m] = {
+            {"zero_v_passive", IntervalJson(HoldoutInterval(r.reference_holdout, "passive", scenario, m))},
+            {"passive_seat", IntervalJson(HoldoutInterval(r.reference_holdout, r.passive_seat, scenario, m))}};
+      }
     }
   }
   for (const auto& scenario : spec.scenarios) {

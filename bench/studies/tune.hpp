@@ -51,7 +51,7 @@ struct TuneSpec {
   TuneObjective objective;
   // the passive seat of the held-out roads (the reference row beside 0 V passive) is chosen among
   // passive at this many voltages from 0 to φ_max, as a matrix block's frontier (the default
-  // matrix's seat block: 11)
+  // matrix's seat block: 11); 0: no references (run --tune, which keeps only the gains)
   int reference_points = 11;
   int jobs = 1;            // threads: controllers tuned in parallel, then each swarm's particles (results do not depend on it)
   std::string command;     // the command that regenerates the tuned gains, every setting given (empty: "seatbench tune")
