@@ -88,8 +88,11 @@ int RunTuneJob(const StudyOptions& study, const TuneSpec& spec_in) {
       {"holdout_default/summary.json", summary(config, result.default_holdout)},
       {"holdout_tuned/summary.json", summary(result.tuned_config, result.tuned_holdout)}};
   if (!study.job.preset.empty()) {
-    files["preset_with_tuned.json"] =
-        PresetJson(WithTunedSection(FindPreset(study.job.preset), result, spec)).dump(2) + "\n";
+    // the preset with the --params files over it (none: the preset itself), its name and record kept
+    const Preset named = FindPreset(study.job.preset);
+    Preset on = JobParametersPreset(study.job, config, named.name, named.doc);
+    on.fit = named.fit;
+    files["preset_with_tuned.json"] = PresetJson(WithTunedSection(on, result, spec)).dump(2) + "\n";
   }
   WriteResultsDir(study.job.out_dir, files);
   std::cerr << "wrote " << study.job.out_dir
@@ -97,7 +100,7 @@ int RunTuneJob(const StudyOptions& study, const TuneSpec& spec_in) {
                "the held-out tuned runs again with tune.json's holdout.tuned_runs_command; --params tuned_params.json: "
                "the tuned gains alone; --params tuned_gains.json: <law>@tuned beside each law"
             << (study.job.preset.empty() ? ")\n"
-                                         : "; preset_with_tuned.json: preset " + study.job.preset +
+                                         : "; preset_with_tuned.json: " + ParametersDoc(study.job) +
                                                " with <law>@tuned beside each law)\n");
   if (diverged > 0) std::cerr << diverged << " held-out run(s) diverged; see the summaries\n";
   return diverged > 0 ? 1 : 0;

@@ -366,6 +366,10 @@ TEST_CASE("a tuned preset reproduces its tuned run bitwise on the plant it was t
   CHECK(tuned.parameters["plant"]["k_s_n_per_m"] == seat.parameters["plant"]["k_s_n_per_m"]);
   CHECK(tuned.parameters["damper"] == seat.parameters["damper"]);
   CHECK(tuned.parameters["controllers"]["smc"].contains("c1_per_s2"));
+  const Preset with_tuned = FindPreset(out + "/preset_with_tuned.json");  // the seat with the files, @tuned beside
+  CHECK(with_tuned.name == "seat");
+  CHECK(with_tuned.parameters["plant"] == tuned.parameters["plant"]);
+  CHECK(with_tuned.parameters["tuned"]["smc"] == tuned.parameters["controllers"]["smc"]);
   CHECK(tuned.provenance.at("controllers.smc.c1_per_s2") == plant::Provenance::kCalibrated);
   CHECK(tuned.provenance.at("plant.m_s_kg") == plant::Provenance::kAssumed);  // a --params file's
   CHECK_THAT(tuned.fit["command"].get<std::string>(),
