@@ -61,6 +61,33 @@ Config LoadJobConfig(const JobOptions& o, Config base) {
   return config;
 }
 
+Preset JobParametersPreset(const JobOptions& o, const Config& config, const std::string& name,
+                           const std::string& doc) {
+  Preset p;
+  p.name = name;
+  p.doc = doc;
+  if (!o.preset.empty()) p.parameters = FindPreset(o.preset).parameters;
+  for (const std::string& file : o.params_files) p.parameters.merge_patch(ReadJsonFile(file));
+  for (const std::string& path : ParameterPaths(p.parameters)) {
+    const auto origin = config.origins.find(path);
+    p.provenance[path] = origin != config.origins.end() ? origin->second.provenance : plant::Provenance::kAssumed;
+  }
+  return p;
+}
+
+std::string ParametersDoc(const JobOptions& o) {
+  std::string files;
+  for (const std::string& file : o.params_files) files += (files.empty() ? "" : ", ") + file;
+  if (o.preset.empty()) return files;
+  return "preset " + o.preset + (files.empty() ? "" : " and " + files);
+}
+
+std::string ParameterOptionsText(const JobOptions& o) {
+  std::string text = o.preset.empty() ? "" : " --preset " + o.preset;
+  for (const std::string& file : o.params_files) text += " --params " + file;
+  return text;
+}
+
 std::vector<sc::ActuationLayer> ParseLayers(const std::vector<std::string>& names) {
   std::vector<sc::ActuationLayer> layers;
   for (const auto& n : names) {

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "bench/engine/config.hpp"
+#include "bench/engine/preset.hpp"
 #include "bench/results/run_journal.hpp"
 #include "bench/studies/matrix.hpp"
 #include "bench/studies/matrix_file.hpp"
@@ -51,8 +52,21 @@ struct JobSettings {
 };
 Config ApplyJobSettings(Config base, const JobSettings& s);
 
-// `base` with the preset, the parameter file (if any) and the command-line overrides applied
+// `base` with the preset, the parameter files (in order) and the command-line overrides applied
 Config LoadJobConfig(const JobOptions& o, Config base = {});
+
+// what the job's --preset and --params set over the embedded defaults, as one preset named
+// `name`: the preset's fields, then each file's over them in order, every field labelled as
+// `config` (the job's configuration) labels it; `run --preset` with it runs on the same plant
+Preset JobParametersPreset(const JobOptions& o, const Config& config, const std::string& name, const std::string& doc);
+
+// "preset seat and a.json, b.json", "a.json" (empty when the job has neither): the job's
+// parameters in words
+std::string ParametersDoc(const JobOptions& o);
+
+// " --preset P --params A --params B" (empty when the job has neither): how the job's parameters
+// were given, for the command a results file records
+std::string ParameterOptionsText(const JobOptions& o);
 
 // "ideal_active,mr" → layers; throws naming an unknown layer
 std::vector<controllers::ActuationLayer> ParseLayers(const std::vector<std::string>& names);
