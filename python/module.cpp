@@ -262,7 +262,18 @@ struct JobArgs {
   std::optional<std::uint64_t> seed;
   int jobs = 1;
   bool series = false;
+  sb::RunControl::Isolate isolate = sb::RunControl::Isolate::kNone;  // run --isolate, --isolate-all
 };
+
+// isolate= of run_matrix: False, True (--isolate: plug-in and Python laws) or "all" (--isolate-all)
+sb::RunControl::Isolate IsolateOf(const py::object& isolate) {
+  if (py::isinstance<py::bool_>(isolate)) {
+    return isolate.cast<bool>() ? sb::RunControl::Isolate::kPlugins : sb::RunControl::Isolate::kNone;
+  }
+  if (py::isinstance<py::str>(isolate) && isolate.cast<std::string>() == "all") return sb::RunControl::Isolate::kAll;
+  throw py::value_error("isolate must be False, True (plug-in and Python laws) or \"all\" (every run), not " +
+                        py::repr(isolate).cast<std::string>());
+}
 
 // the preset, the parameters (a dict in the --params format, a file, or a list of files applied
 // in order as repeated --params), the seed and the duration over `config`, as `seatbench run`
@@ -332,7 +343,9 @@ py::dict RunJob(const JobArgs& a, const py::object& progress) {
   Json references;
   {
     const py::gil_scoped_release release;
-    records = sb::RunMatrixDefinition(config, matrix, a.series, a.jobs, report, {});
+    sb::RunControl control;
+    control.isolate = a.isolate;
+    records = sb::RunMatrixDefinition(config, matrix, a.series, a.jobs, report, control);
     const auto groups = sb::ComputeHeadline(records, config, sb::HeadlineBlocks(config, matrix));
     headline = sb::JobHeadlineText(groups, records, config.spec.sim.dt_ctrl_s);
     references = sb::HeadlineReferencesJson(groups);
@@ -500,10 +513,10 @@ PYBIND11_MODULE(_seatbench, m) {
                          std::vector<std::string> add_controllers, std::vector<std::string> scenarios,
                          std::vector<std::string> layers, std::optional<double> duration_s,
                          std::optional<int> repetitions, std::optional<std::uint64_t> seed, int jobs, bool series,
-                         const py::object& progress) {
+                         const py::object& progress, const py::object& isolate) {
           JobArgs a{std::move(matrix), std::move(params), std::move(preset), std::move(controllers),
                     std::move(add_controllers), std::move(scenarios), std::move(layers), duration_s,
-                    repetitions, seed, jobs, series};
+                    repetitions, seed, jobs, series, IsolateOf(isolate)};
           return RunJob(a, progress);
         },
         py::arg("matrix") = py::none(), py::arg("params") = py::none(), py::arg("preset") = "",
@@ -511,7 +524,7 @@ PYBIND11_MODULE(_seatbench, m) {
         py::arg("scenarios") = std::vector<std::string>{}, py::arg("layers") = std::vector<std::string>{},
         py::arg("duration_s") = py::none(), py::arg("repetitions") = py::none(), py::arg("seed") = py::none(),
         py::arg("jobs") = 1, py::arg("series") = false, py::arg("progress") = py::none(),
-        "the runs, headline and references of a matrix job (seatbench.run_matrix wraps it)");
+        py::arg("isolate") = false, "the runs, headline and references of a matrix job (seatbench.run_matrix wraps it)");
   m.def("run", [](const std::string& controller, const std::string& scenario, const std::string& layer,
                   py::object params, std::string preset, std::optional<double> duration_s,
                   std::optional<std::uint64_t> seed, bool series) {

@@ -134,7 +134,8 @@ class _ProgressBar:
 
 
 def run_matrix(matrix=None, params=None, preset="", controllers=None, add_controllers=None, scenarios=None,
-               layers=None, duration_s=None, repetitions=None, seed=None, jobs=None, series=False, progress=None):
+               layers=None, duration_s=None, repetitions=None, seed=None, jobs=None, series=False, progress=None,
+               isolate=False):
     """Runs a scenario matrix as `seatbench run` does and returns its Results (runs, headline,
     references).
 
@@ -146,7 +147,9 @@ def run_matrix(matrix=None, params=None, preset="", controllers=None, add_contro
     (default: the number of cores; results do not depend on it). series=True keeps every run's
     signals (Run.series). progress: None draws a progress bar on stderr when stdout is a terminal
     or a notebook, and nothing otherwise; True always, False never; or a function called
-    progress(done, total, label) after each run."""
+    progress(done, total, label) after each run. isolate=True runs each run of a plug-in or Python
+    law in a child process of its own (`seatbench run --isolate`): a law that crashes fails only its
+    runs (status "diverged", the message naming the signal); "all" isolates every run."""
     if progress is None:
         progress = _interactive()
     if progress is True:
@@ -156,7 +159,7 @@ def run_matrix(matrix=None, params=None, preset="", controllers=None, add_contro
     if jobs is None:
         jobs = os.cpu_count() or 1
     job = _run_matrix(matrix, params, preset, _names(controllers), _names(add_controllers), _names(scenarios),
-                      _names(layers), duration_s, repetitions, seed, jobs, series, progress)
+                      _names(layers), duration_s, repetitions, seed, jobs, series, progress, isolate)
     return Results(job["runs"], job["headline"], job["references"])
 
 

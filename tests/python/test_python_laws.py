@@ -248,3 +248,40 @@ def test_an_isolated_python_law_that_raises_stops_the_job_with_its_traceback(tmp
     assert done.returncode == 2
     assert "controller 'failing_law' failed at t = 0.25 s" in done.stderr
     assert "RuntimeError: the law gave up" in done.stderr and 'laws.py", line' in done.stderr
+
+
+API_CRASH = """
+import os
+import sys
+import seatbench
+import linear_damper  # noqa: F401  (registers py_linear_damper)
+class Aborting:
+    name = "aborting_law"
+    def step(self, obs):
+        if obs.time_s >= 0.25:
+            os.abort()
+        return 0.0
+seatbench.register_controller(Aborting)
+matrix = {"name": "m", "duration_s": 2, "repetitions": 1, "blocks": [
+    {"name": "b", "controllers": ["passive", "linear_damper"], "scenarios": ["hil_sine"], "layers": ["mr"]}]}
+res = seatbench.run_matrix(matrix=matrix, add_controllers=["py_linear_damper", "aborting_law"], jobs=2,
+                           isolate=True, progress=False)
+for r in res:
+    print(r.controller, r.status, repr(r.metrics.get("seat_accel_rms_m_per_s2", float("nan"))), r.message.split(" before")[0])
+"""
+
+
+def test_run_matrix_isolates_python_laws_when_asked(tmp_path):
+    script = tmp_path / "api.py"
+    script.write_text(API_CRASH)
+    env = dict(os.environ, PYTHONPATH=os.pathsep.join([os.environ.get("SEATBENCH_EXAMPLES", ""),
+                                                       os.environ.get("PYTHONPATH", "")]))
+    done = subprocess.run([sys.executable, str(script)], capture_output=True, text=True, env=env, timeout=300)
+    assert done.returncode == 0, done.stderr
+    rows = {line.split(" ", 1)[0]: line.split(" ", 3)[1:] for line in done.stdout.splitlines()}
+    assert rows["aborting_law"][0] == "diverged"
+    assert rows["aborting_law"][2].startswith("crashed: the process of controller 'aborting_law' (--isolate) was "
+                                              "killed by signal 6")
+    assert rows["py_linear_damper"][0] == "ok" and rows["py_linear_damper"][1] == rows["linear_damper"][1]
+    with pytest.raises(ValueError, match="isolate must be"):
+        seatbench.run_matrix(matrix={"name": "m", "blocks": [{"controllers": ["passive"]}]}, isolate="some")
