@@ -454,7 +454,7 @@ TEST_CASE("tune flags gains on their box's edge, shows 0 V passive and the passi
   const TuneResult r = Tune(config, spec);
   // the references: 0 V passive and the seat chosen among three voltages on the held-out roads
   CHECK_FALSE(r.passive_seat.empty());
-  CHECK(r.reference_holdout.size() == 3u * 3u);
+  CHECK(r.reference_holdout.size() == std::size_t{3} * 3);
   const std::string tables = TuneTables(r, spec);
   CHECK_THAT(tables, Contains("| 0 V passive | reference |") && Contains("| passive seat at "));
   const Json j = TuneJson(r, spec);
