@@ -194,15 +194,25 @@ std::vector<HeadlineBlock> ReportBlocks(const Config& settings, const ResultsDoc
   for (const RunRecord& r : records) {
     if (r.block >= static_cast<int>(blocks.blocks.size())) blocks.blocks.resize(static_cast<std::size_t>(r.block) + 1);
   }
+  blocks.block_names = BlockNames(doc);
   blocks.block_names.resize(blocks.blocks.size());
   for (const Json& b : doc.blocks) {
     const auto i = b.at("block").get<std::size_t>();
     if (i >= blocks.blocks.size()) continue;
     blocks.blocks[i].preset = b.at("preset").get<std::string>();
     blocks.blocks[i].parameters = b.at("parameters");
-    blocks.block_names[i] = b.value("name", "");
   }
   return HeadlineBlocks(settings, blocks);
+}
+
+std::vector<std::string> BlockNames(const ResultsDoc& doc) {
+  std::vector<std::string> names;
+  for (const Json& b : doc.blocks) {
+    const auto i = b.at("block").get<std::size_t>();
+    if (i >= names.size()) names.resize(i + 1);
+    names[i] = b.value("name", "");
+  }
+  return names;
 }
 
 std::size_t MergeShardDirs(const std::vector<std::string>& dirs, const std::string& out_dir) {
@@ -249,15 +259,21 @@ std::size_t MergeShardDirs(const std::vector<std::string>& dirs, const std::stri
   // figures: those need the time series of the runs)
   const ResultsDoc doc = ParseResults(merged, out_dir + "/summary.json");
   const std::string title = "seatbench merge: " + std::to_string(dirs.size()) + " shard(s)";
-  // the blocks as the shards tell them: their indices and own parameters, no names
+  // the blocks as the shards tell them: their indices, names and own parameters
   const Config settings = ReportSettings(doc.parameters);
   std::vector<RunRecord> records = ReportRecords(doc);
   for (std::size_t i = 0; i < records.size() && i < run_blocks.size(); ++i) records[i].block = run_blocks[i];
   // the frontiers and passive seats of all the shards' runs (each shard's own hold only its roads)
   SetDerivedSummaryFields(merged, records);
   files["summary.json"] = merged.dump(2) + "\n";
-  files.merge(MakeMatrixReport(settings, records, {}, title, 1, ReportBlocks(settings, doc, records)).files);
+  const std::vector<std::string> names = BlockNames(doc);
+  files["metrics.csv"] = MetricsCsv(records, names);
+  files["runs.csv"] = RunsCsv(records, names);
+  MatrixReport report = MakeMatrixReport(settings, records, {}, title, 1, ReportBlocks(settings, doc, records));
+  files.merge(report.files);
   WriteResultsDir(out_dir, files);
+  // the job's headline, as the unsharded run prints it (the latency line from the shards' timings)
+  std::cout << report.text;
   return merged.at("runs").size();
 }
 

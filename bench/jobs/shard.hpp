@@ -41,21 +41,23 @@ Json ShardJson(const Config& config, const MatrixDefinition& m, const Shard& sha
 Json MergeShardSummaries(const std::vector<Json>& summaries, const std::vector<std::string>& sources,
                          std::vector<int>* run_blocks = nullptr);
 
-// the runs of a results document as the report reads them; a run's block is the block with
-// parameters of its own that lists its scenario ("blocks"), else 0 (summary.json does not
-// record the block of the others)
+// the runs of a results document as the report reads them; a run's block is the first block
+// of "blocks" that lists its scenario and layer, else 0
 std::vector<RunRecord> ReportRecords(const ResultsDoc& doc);
+// each block's name by its index, as "blocks" gives them ("" for a block without one)
+std::vector<std::string> BlockNames(const ResultsDoc& doc);
 // the settings the report shows (simulation, analysis, seed) from a summary's resolved
 // parameters: each field's "value"
 Config ReportSettings(const Json& parameters);
-// the blocks of the records as the headline knows them from the document: their own
-// parameters (HeadlineBlocks), no names
+// the blocks of the records as the headline knows them from the document: their names and
+// their own parameters (HeadlineBlocks)
 std::vector<HeadlineBlock> ReportBlocks(const Config& settings, const ResultsDoc& doc,
                                         const std::vector<RunRecord>& records);
 
 // reads DIR/summary.json of every shard folder (validated by the strict results loader),
-// merges them, and writes `out_dir` with the merged summary.json and the shards' runs/
-// and series/ files; returns the number of runs
+// merges them, and writes `out_dir` with the merged summary.json, metrics.csv, runs.csv,
+// tables.md and report.html, and the shards' runs/ and series/ files; prints the job's
+// headline on stdout; returns the number of runs
 std::size_t MergeShardDirs(const std::vector<std::string>& dirs, const std::string& out_dir);
 
 }  // namespace seatbench::bench

@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <sstream>
 #include <string>
 
 #include "tests/bench/cli_runner.hpp"
@@ -206,6 +207,57 @@ TEST_CASE("a shard's headline says it is a shard's, over partial roads", "[cli][
   const CliResult whole = RunCli("run --controllers passive,smc --scenarios hil_sine --duration 1.5 --out " +
                                  (dir / "whole").string());
   CHECK_THAT(whole.output, Contains("Headline (positive: better than passive") && !Contains("Headline of"));
+}
+
+// runs.csv without its wall_time_s column (the one figure that differs from run to run)
+std::string RunsWithoutWallTime(const std::string& csv) {
+  std::string out;
+  std::istringstream in(csv);
+  std::string line;
+  while (std::getline(in, line)) {
+    std::vector<std::string> cells;
+    std::size_t at = 0;
+    for (std::size_t comma; (comma = line.find(',', at)) != std::string::npos; at = comma + 1) {
+      cells.push_back(line.substr(at, comma - at));
+    }
+    cells.push_back(line.substr(at));
+    REQUIRE(cells.size() > 7);
+    cells.erase(cells.begin() + 7);  // block,scenario,controller,layer,repetition,seed,status,wall_time_s,…
+    for (const std::string& c : cells) out += c + ",";
+    out += "\n";
+  }
+  return out;
+}
+
+// the headline a job printed, without the measured control-cycle latency line
+std::string HeadlineOf(const std::string& output) {
+  const std::size_t from = output.find("Headline");
+  const std::size_t to = output.find("Control cycle (", from);
+  return from == std::string::npos ? std::string() : output.substr(from, to - from);
+}
+
+TEST_CASE("merge writes the unsharded job's metrics.csv and runs.csv and prints its headline", "[cli][shard]") {
+  const fs::path dir = Scratch("merge_csv");
+  const std::string matrix = WriteFile(dir / "m.json", R"({"duration_s": 2, "settle_s": 0.5, "repetitions": 3, "blocks": [
+    {"name": "sines", "controllers": ["passive", "smc"], "scenarios": ["hil_sine", "paper_road"], "layers": ["mr"]},
+    {"name": "bumps", "controllers": ["passive", "skyhook_onoff"], "scenarios": ["bump"], "layers": ["ideal_semiactive"]}]})");
+  const CliResult whole = RunCli("run --matrix " + matrix + " --jobs 2 --out " + (dir / "whole").string());
+  REQUIRE(whole.exit_code == 0);
+  std::string shards;
+  for (const char* k : {"0", "1"}) {
+    const std::string out = (dir / (std::string("shard") + k)).string();
+    REQUIRE(RunCli("run --matrix " + matrix + " --shard " + k + "/2 --out " + out).exit_code == 0);
+    shards += " " + out;
+  }
+  const CliResult merged = RunCli("merge" + shards + " --out " + (dir / "merged").string());
+  INFO(merged.output);
+  REQUIRE(merged.exit_code == 0);
+  CHECK(ReadFile(dir / "merged" / "metrics.csv") == ReadFile(dir / "whole" / "metrics.csv"));
+  CHECK_THAT(ReadFile(dir / "merged" / "metrics.csv"), Contains("\nsines,hil_sine,smc,mr,") && Contains("\nbumps,bump,"));
+  CHECK(RunsWithoutWallTime(ReadFile(dir / "merged" / "runs.csv")) ==
+        RunsWithoutWallTime(ReadFile(dir / "whole" / "runs.csv")));
+  REQUIRE_FALSE(HeadlineOf(whole.output).empty());
+  CHECK(HeadlineOf(merged.output) == HeadlineOf(whole.output));
 }
 
 TEST_CASE("metrics.csv and runs.csv name each run's block, as summary.json does", "[cli][csv]") {
