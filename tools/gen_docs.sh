@@ -150,7 +150,14 @@ write_lists() {
     echo
     echo 'Applied with `--preset NAME` before `--params` (docs/parameters.md). Each field a preset sets,'
     echo 'with its value and the provenance the preset gives it; every other field keeps its default.'
-    for preset in $(preset_names); do
+    local presets
+    presets=$(preset_names)
+    # the names come from --preset's help text: a change of its words must not empty this section
+    if [ -z "$presets" ]; then
+      echo "tools/gen_docs.sh: no preset names in \`seatbench list --help\`'s --preset line" >&2
+      exit 1
+    fi
+    for preset in $presets; do
       echo
       echo "### \`$preset\`"
       echo

@@ -18,8 +18,7 @@ CliCommand AddListCommand(CLI::App& app) {
   list->add_option("what", st->what, "controllers | scenarios | dampers | layers | parameters | all")
       ->check(CLI::IsMember({"controllers", "scenarios", "dampers", "layers", "parameters", "all"}))
       ->capture_default_str();
-  list->add_option("--preset", st->job.preset, "show the values of this preset (" + PresetNames() + ", or a .json file)");
-  AddParamsOption(*list, st->job.params_files, "show the values of this parameter file (after --preset)");
+  AddParameterOptions(*list, st->job.preset, st->job.params_files, "show the values of this parameter file");
   return {list, [st] { return RunListJob(st->what, st->job); }};
 }
 
