@@ -6,8 +6,9 @@
 // the end (PythonLaw::BeginRun), and the law takes it to be made, copied, reset and freed. A
 // batch (runs on one time grid in lockstep, SimulateBatch) with a Python law's run in it holds it
 // for the whole batch, its C++ runs included; runs and batches without one go on on the other
-// threads meanwhile, and runs of Python laws take turns. Every run has its own instance of the
-// class, so results do not depend on jobs.
+// threads meanwhile, and runs of Python laws take turns (isolated, isolate=True, each runs in a
+// child process of its own, forked with the GIL held, so they run side by side). Every run has
+// its own instance of the class, so results do not depend on jobs.
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
@@ -151,8 +152,10 @@ class PythonLaw final : public sc::Controller {
   void EndRun() noexcept override { run_gil_.reset(); }
 
   // a run in a child process (--isolate): the GIL held across the fork, as os.fork holds it, so
-  // that the child does not start with a lock held by a thread it does not have; the child
-  // keeps it for its one run and ends without releasing it
+  // that the child does not start with the GIL or the interpreter's own locks held by a thread
+  // it does not have; the child keeps the GIL for its one run and ends without releasing it. As
+  // with os.fork, a lock a Python object held on another thread at that moment (a buffered
+  // stream's, mid-write) stays held in the child
   void BeforeFork() override {
     fork_gil_.emplace();
     PyOS_BeforeFork();
@@ -268,7 +271,7 @@ struct JobArgs {
 // isolate= of run_matrix: False, True (--isolate: plug-in and Python laws) or "all" (--isolate-all)
 sb::RunControl::Isolate IsolateOf(const py::object& isolate) {
   if (py::isinstance<py::bool_>(isolate)) {
-    return isolate.cast<bool>() ? sb::RunControl::Isolate::kPlugins : sb::RunControl::Isolate::kNone;
+    return isolate.cast<bool>() ? sb::RunControl::Isolate::kOutsideLaws : sb::RunControl::Isolate::kNone;
   }
   if (py::isinstance<py::str>(isolate) && isolate.cast<std::string>() == "all") return sb::RunControl::Isolate::kAll;
   throw py::value_error("isolate must be False, True (plug-in and Python laws) or \"all\" (every run), not " +

@@ -39,7 +39,7 @@ CliCommand AddRunCommand(CLI::App& app) {
                   "laws; it then runs as <law>@tuned beside <law>")
       ->check(CLI::Range(2, 100000));
   run->add_flag_callback(
-      "--isolate", [st] { st->isolate = std::max(st->isolate, RunControl::Isolate::kPlugins); },
+      "--isolate", [st] { st->isolate = std::max(st->isolate, RunControl::Isolate::kOutsideLaws); },
       "run each run of a plug-in or Python law in a child process: a law that crashes (a signal, abort, exit) "
       "fails its run, named in summary.json, and the job goes on");
   run->add_flag_callback("--isolate-all", [st] { st->isolate = RunControl::Isolate::kAll; },

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <csignal>
 #include <cstring>
+#include <mutex>
 #include <stdexcept>
 #include <type_traits>
 
@@ -108,18 +109,31 @@ RunOutput DecodeRunOutput(std::string_view bytes) {
 
 RunOutput SimulateIsolated(const RunSpec& spec, controllers::Controller& controller, const scenarios::RoadProfile& road,
                            SeriesLog log, const std::atomic<int>* stop, const std::string& law) {
-  int fds[2];
-  if (::pipe2(fds, O_CLOEXEC) != 0) {
-    throw std::runtime_error(std::string("--isolate: cannot make a pipe for a run (") + std::strerror(errno) + ")");
-  }
+  // the law's locks first (a Python law waits for the GIL here), then the pipe, the fork and the
+  // parent's close of the pipe's write end under one mutex: a child another thread forks in
+  // between would hold this pipe's write end too, and this run's parent would see no end of its
+  // output until that other child ended
+  static std::mutex forking;
   controller.BeforeFork();
-  const pid_t pid = ::fork();
+  int fds[2];
+  pid_t pid = -1;
+  int fork_error = 0;
+  {
+    const std::lock_guard<std::mutex> one_at_a_time(forking);
+    if (::pipe2(fds, O_CLOEXEC) != 0) {
+      fork_error = errno;
+      controller.AfterForkInParent();
+      throw std::runtime_error(std::string("--isolate: cannot make a pipe for a run (") + std::strerror(fork_error) + ")");
+    }
+    pid = ::fork();
+    fork_error = errno;
+    if (pid != 0) ::close(fds[1]);
+  }
   if (pid != 0) controller.AfterForkInParent();
   if (pid < 0) {
-    const int e = errno;
     ::close(fds[0]);
-    ::close(fds[1]);
-    throw std::runtime_error(std::string("--isolate: cannot start a process for a run (") + std::strerror(e) + ")");
+    throw std::runtime_error(std::string("--isolate: cannot start a process for a run (") + std::strerror(fork_error) +
+                             ")");
   }
   if (pid == 0) {
     // the child: one run, its output, and _exit (no destructor or atexit handler of the job runs here)
@@ -132,6 +146,8 @@ RunOutput SimulateIsolated(const RunSpec& spec, controllers::Controller& control
       reply = std::string(1, static_cast<char>(Reply::kControllerError)) + e.what();
     } catch (const std::exception& e) {
       reply = std::string(1, static_cast<char>(Reply::kError)) + e.what();
+    } catch (...) {
+      reply = std::string(1, static_cast<char>(Reply::kError)) + "controller '" + law + "': an exception that is not a std::exception";
     }
     // its length first, so that the parent reads it into one buffer
     std::string length;
@@ -140,7 +156,6 @@ RunOutput SimulateIsolated(const RunSpec& spec, controllers::Controller& control
     WriteAllOrExit(fds[1], reply);
     ::_exit(0);
   }
-  ::close(fds[1]);
   // a wide pipe: a run's series (megabytes) in few reads (best effort)
   ::fcntl(fds[0], F_SETPIPE_SZ, 1 << 20);
   std::string bytes;

@@ -72,7 +72,7 @@ struct RunControl {
   const std::vector<RunRecord>* done = nullptr;
   // runs in a child process each (SimulateIsolated): none, the runs of plug-in and Python
   // laws (the laws from outside the tree), or every run
-  enum class Isolate { kNone, kPlugins, kAll } isolate = Isolate::kNone;
+  enum class Isolate { kNone, kOutsideLaws, kAll } isolate = Isolate::kNone;
 };
 
 // the number of runs RunMatrix would do (checks every name; throws like RunMatrix)
