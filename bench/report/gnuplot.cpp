@@ -2,6 +2,7 @@
 
 #include <fcntl.h>
 #include <spawn.h>
+#include <sys/file.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -32,41 +33,54 @@ namespace {
 constexpr std::string_view kScratchPrefix = "seatbench-gnuplot-";
 
 // the scratch folders of seatbench processes that are gone (killed while drawing, so their
-// destructor never ran): "seatbench-gnuplot-<pid>-XXXXXX" of this user whose pid no longer
-// runs, holding plain files only. Their files and the folder are removed; anything else is
-// left alone.
-void RemoveScratchOfDeadProcesses(const fs::path& tmp) {
-  std::error_code ec;
-  for (const fs::directory_entry& e : fs::directory_iterator(tmp, ec)) {
-    const std::string name = e.path().filename().string();
-    if (!name.starts_with(kScratchPrefix)) continue;
-    const std::string rest = name.substr(kScratchPrefix.size());
-    const std::size_t dash = rest.find('-');
-    if (dash == 0 || dash == std::string::npos || rest.size() - dash - 1 != 6 ||
-        rest.find_first_not_of("0123456789") != dash) {
-      continue;
+// destructor never ran): "seatbench-gnuplot-<pid>-XXXXXX" of this user, holding plain files
+// only, whose owner neither holds its lock (an flock on the folder, for as long as it draws: so
+// a live owner in another pid namespace or on another host sharing the folder keeps it) nor
+// runs here under that pid. Their files and the folder are removed; anything else is left
+// alone, and a failure to look leaves everything.
+void RemoveScratchOfDeadProcesses(const fs::path& tmp) noexcept {
+  try {
+    std::error_code ec;
+    for (fs::directory_iterator it(tmp, ec), end; !ec && it != end; it.increment(ec)) {
+      const fs::path folder = it->path();
+      const std::string name = folder.filename().string();
+      if (!name.starts_with(kScratchPrefix)) continue;
+      const std::string rest = name.substr(kScratchPrefix.size());
+      const std::size_t dash = rest.find('-');
+      if (dash == 0 || dash == std::string::npos || dash > 9 || rest.size() - dash - 1 != 6 ||
+          rest.find_first_not_of("0123456789") != dash) {
+        continue;
+      }
+      const long pid = std::strtol(rest.c_str(), nullptr, 10);
+      struct stat st {};
+      if (pid <= 0 || pid == ::getpid() || ::lstat(folder.c_str(), &st) != 0 || !S_ISDIR(st.st_mode) ||
+          st.st_uid != ::getuid() || ::kill(static_cast<pid_t>(pid), 0) == 0 || errno != ESRCH) {
+        continue;
+      }
+      const int fd = ::open(folder.c_str(), O_RDONLY | O_DIRECTORY | O_NOFOLLOW | O_CLOEXEC);
+      if (fd < 0) continue;
+      if (::flock(fd, LOCK_EX | LOCK_NB) == 0) {
+        std::error_code inner;
+        std::vector<fs::path> files;
+        bool plain = true;
+        for (fs::directory_iterator f(folder, inner), last; !inner && f != last; f.increment(inner)) {
+          plain = plain && !f->is_symlink(inner) && f->is_regular_file(inner);
+          files.push_back(f->path());
+        }
+        if (!inner && plain) {
+          for (const fs::path& f : files) fs::remove(f, inner);
+          fs::remove(folder, inner);  // only when empty
+        }
+      }
+      ::close(fd);
     }
-    const long pid = std::strtol(rest.c_str(), nullptr, 10);
-    struct stat st {};
-    if (pid <= 0 || pid == ::getpid() || ::lstat(e.path().c_str(), &st) != 0 || !S_ISDIR(st.st_mode) ||
-        st.st_uid != ::getuid() || ::kill(static_cast<pid_t>(pid), 0) == 0 || errno != ESRCH) {
-      continue;
-    }
-    std::error_code inner;
-    std::vector<fs::path> files;
-    bool plain = true;
-    for (const fs::directory_entry& f : fs::directory_iterator(e.path(), inner)) {
-      plain = plain && !f.is_symlink(inner) && f.is_regular_file(inner);
-      files.push_back(f.path());
-    }
-    if (inner || !plain) continue;
-    for (const fs::path& f : files) fs::remove(f, inner);
-    fs::remove(e.path(), inner);  // only when empty
+  } catch (const std::exception&) {
+    // a scratch folder left is no reason to fail a drawing
   }
 }
 
-// a fresh private folder under the system temporary folder, removed on destruction (and by
-// the next seatbench that draws, when this process is killed before)
+// a fresh private folder under the system temporary folder, locked (flock) while it lives and
+// removed on destruction (or by the next seatbench that draws, when this process is killed)
 class TempDir {
  public:
   TempDir() {
@@ -77,10 +91,13 @@ class TempDir {
       throw std::runtime_error("cannot create a temporary folder: " + std::string(std::strerror(errno)));
     }
     path_ = pattern;
+    lock_ = ::open(path_.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+    if (lock_ >= 0) ::flock(lock_, LOCK_EX);
   }
   ~TempDir() {
     std::error_code ec;
     fs::remove_all(path_, ec);
+    if (lock_ >= 0) ::close(lock_);
   }
   TempDir(const TempDir&) = delete;
   TempDir& operator=(const TempDir&) = delete;
@@ -88,6 +105,7 @@ class TempDir {
 
  private:
   fs::path path_;
+  int lock_ = -1;
 };
 
 bool WriteText(const fs::path& path, const std::string& text) {

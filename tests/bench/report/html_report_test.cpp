@@ -2,6 +2,8 @@
 // where gnuplot is installed — the embedded figures and their determinism.
 #include "bench/report/html_report.hpp"
 
+#include <fcntl.h>
+#include <sys/file.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -163,12 +165,32 @@ TEST_CASE("drawing removes the scratch folders of seatbench processes that were 
   const fs::path deeper = make(dead + "q1w2e3", true);           // holds a folder: not seatbench's
   const fs::path live = make("seatbench-gnuplot-1-r4t5y6", false);  // pid 1 runs
   const fs::path other = make(dead + "toolong1", false);         // not the pattern seatbench makes
+  // its owner holds the lock (a live process of another pid namespace or host)
+  const fs::path locked = make(dead + "L0cked", false);
+  const int lock = ::open(locked.c_str(), O_RDONLY | O_DIRECTORY);
+  REQUIRE(lock >= 0);
+  REQUIRE(::flock(lock, LOCK_EX) == 0);
+  // a link named like a dead folder, to a folder of the user's: neither is touched
+  const fs::path users = make("users-folder-" + std::to_string(gone), false);
+  const fs::path link = tmp / (dead + "l1nk00");
+  fs::create_directory_symlink(users, link);
+  // a dead folder holding a link to a file outside: kept, and so is the file
+  const fs::path outside = tmp / ("users-file-" + std::to_string(gone));
+  std::ofstream(outside) << "mine\n";
+  const fs::path with_link = make(dead + "w1thLk", false);
+  fs::create_symlink(outside, with_link / "data.dat");
   RunGnuplot(GnuplotCommand(), "", {}, {});
   CHECK_FALSE(fs::exists(stale));
   CHECK(fs::exists(deeper / "kept"));
   CHECK(fs::exists(live / "script.gp"));
   CHECK(fs::exists(other / "script.gp"));
-  for (const fs::path& p : {deeper, live, other}) fs::remove_all(p);
+  CHECK(fs::exists(locked / "script.gp"));
+  CHECK(fs::is_symlink(link));
+  CHECK(fs::exists(users / "script.gp"));
+  CHECK(fs::is_symlink(with_link / "data.dat"));
+  CHECK(fs::exists(outside));
+  ::close(lock);
+  for (const fs::path& p : {deeper, live, other, locked, link, users, with_link, outside}) fs::remove_all(p);
 }
 
 TEST_CASE("a failing gnuplot gives a note, not an error", "[report]") {
