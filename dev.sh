@@ -98,7 +98,8 @@ asan() {
 # sources, as the build compiles them), so each header is parsed once per batch instead of once
 # per source (measured: about a third of the CPU time file by file), and reports what it finds
 # in every project file, headers of every folder included (not in the generated sources).
-# bugprone-suspicious-include is off here only: it flags the batches' own #include of a .cpp.
+# bugprone-suspicious-include is off in this run (the batches' own #include of each .cpp is all it
+# would flag; a project source that includes a .cpp is caught by review and the build's batches).
 tidy() {
   local folders="io|plant|damper|controllers|scenarios|analysis|bench|python|fuzz"
   [ "${SEATBENCH_TIDY_TESTS:-ON}" = OFF ] || folders+="|tests"

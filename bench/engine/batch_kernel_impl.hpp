@@ -1,6 +1,6 @@
 #pragma once
 // The batch kernel for W lanes (batch_kernel.hpp) in GCC/Clang vector extensions, as one class
-// template: batch_kernel_{sse2,avx2,avx512}.cpp each instantiate it with W = kLanes and a Tag
+// template: batch_kernel_{sse2,avx2,avx512}.cpp each instantiate it with W = 4, 8 and kLanes and a Tag
 // of their own (an unnamed-namespace type), so that every function here — compiled for that
 // translation unit's instruction set — has internal linkage and the linker cannot hand one
 // instruction set's copy to another. Compiled with -ffp-contract=off (no fused multiply-add:

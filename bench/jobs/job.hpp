@@ -19,7 +19,8 @@
 
 namespace seatbench::bench {
 
-// options shared by the jobs that run a matrix (run, reproduce)
+// options shared by the jobs that run a matrix (run, reproduce) and the studies and listings that
+// read a configuration (tune, robust, calibrate, list)
 struct JobOptions {
   std::string preset;  // embedded preset name or preset file, applied before params_files
   std::vector<std::string> params_files;  // --params, applied in order

@@ -178,6 +178,16 @@ TEST_CASE("batched runs are bitwise the scalar runs, every law and layer", "[bat
           CHECK(SameBits(value, b.at(name)));
         }
       }
+      // the narrower kernels (4 and 8 lanes: the first 3 and 6 runs) give the same runs
+      if (layer != ActuationLayer::kMr) continue;
+      for (const std::size_t n : {3, 6}) {
+        const std::vector<RunOutput> few = SimulateBatch(std::span(runs).first(n));
+        for (std::size_t i = 0; i < n; ++i) {
+          INFO(c.name << ", " << n << " runs in a batch, " << jobs[i].label);
+          RequireSameSeries(batched[i].series, few[i].series);
+          CHECK(batched[i].rk4_steps == few[i].rk4_steps);
+        }
+      }
     }
     const std::int64_t plant_steps = c.config.spec.sim.ControlSteps() * c.config.spec.sim.SubSteps();
     INFO(c.name << ": most RK4 steps " << most_steps << " for " << plant_steps << " plant steps");
