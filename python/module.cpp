@@ -5,8 +5,8 @@
 // The GIL: every job releases it; a run of a Python law holds it from the start of its loop to
 // the end (PythonLaw::BeginRun), and the law takes it to be made, copied, reset and freed. A
 // batch (runs on one time grid in lockstep, SimulateBatch) with a Python law's run in it holds it
-// for the whole batch, its C++ runs included; runs and batches without one go on on the other
-// threads meanwhile, and runs of Python laws take turns (isolated, isolate=True, each runs in a
+// for the whole batch, so Python laws' runs are batched only with each other (RunBlocks); runs
+// and batches of C++ laws go on on the other threads meanwhile, and runs of Python laws take turns (isolated, isolate=True, each runs in a
 // child process of its own, forked with the GIL held, so they run side by side). Every run has
 // its own instance of the class, so results do not depend on jobs.
 #include <pybind11/numpy.h>

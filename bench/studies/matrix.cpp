@@ -1,6 +1,7 @@
 #include "bench/studies/matrix.hpp"
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cstdint>
 #include <map>
@@ -239,13 +240,15 @@ std::vector<RunRecord> RunBlocks(const Config& config, std::vector<MatrixSpec> b
   // batch::kLanes and no more than spreads them over `jobs` threads; every other run is a
   // batch of one through Simulate
   using Batch = std::vector<std::size_t>;  // its runs; batched when lockstep[its first]
-  // the runs that run in a child process each (RunControl::isolate), never batched
-  std::vector<bool> isolated(records.size(), false);
+  // the runs that run in a child process each (RunControl::isolate), never batched; the runs of
+  // Python laws, batched only with each other: a batch with one holds the GIL throughout, so a
+  // C++ run beside it would wait for every other Python run of the job
+  std::vector<bool> isolated(records.size(), false), python(records.size(), false);
   for (const std::size_t i : to_run) {
-    if (control.isolate == RunControl::Isolate::kNone) break;
     const std::string& origin = controllers::FindController(ParseControllerLabel(records[i].controller).law).origin;
-    isolated[i] = control.isolate == RunControl::Isolate::kAll || origin.starts_with("plugin ") ||
-                  origin.starts_with("python ");
+    python[i] = origin.starts_with("python ");
+    isolated[i] = control.isolate == RunControl::Isolate::kAll ||
+                  (control.isolate == RunControl::Isolate::kOutsideLaws && (origin.starts_with("plugin ") || python[i]));
   }
   std::vector<bool> lockstep(records.size(), false);
   std::size_t lockstep_runs = 0;
@@ -256,15 +259,19 @@ std::vector<RunRecord> RunBlocks(const Config& config, std::vector<MatrixSpec> b
   const std::size_t threads = static_cast<std::size_t>(std::max(jobs, 1));
   const std::size_t lanes = std::clamp<std::size_t>((lockstep_runs + threads - 1) / threads, 1, batch::kLanes);
   std::vector<Batch> batches;
+  // the batch being filled, of C++ laws' runs [0] and of Python laws' runs [1]
+  std::array<std::size_t, 2> open{SIZE_MAX, SIZE_MAX};
   for (const std::size_t i : to_run) {
-    if (lockstep[i] && !batches.empty() && lockstep[batches.back()[0]] && batches.back().size() < lanes) {
-      const std::size_t first = batches.back()[0];
+    std::size_t& filling = open[python[i] ? 1 : 0];
+    if (lockstep[i] && filling != SIZE_MAX && batches[filling].size() < lanes) {
+      const std::size_t first = batches[filling][0];
       if (records[first].scenario == records[i].scenario && slots[first].config == slots[i].config) {
-        batches.back().push_back(i);
+        batches[filling].push_back(i);
         continue;
       }
     }
     batches.push_back({i});
+    filling = lockstep[i] ? batches.size() - 1 : SIZE_MAX;
   }
 
   // a road read from a file (csv) is read before the first run: a broken file is refused

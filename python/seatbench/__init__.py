@@ -28,9 +28,10 @@ parameters as a dict, when the class sets `wants_model = True`). Optional class 
 the force). Each run gets its own instance, so results do not depend on `jobs`.
 
 The GIL: a job releases it. A run of a Python law holds it from the start of its run to the end
-(not step by step); where that run is batched with others (runs on one time grid go in lockstep),
-it is held for the whole batch, the C++ runs of the batch included. Runs and batches without a
-Python law go on on the other threads meanwhile; runs of Python laws take turns.
+(not step by step); where that run is batched (runs on one time grid go in lockstep), it is held
+for the whole batch, which holds Python laws' runs only. Runs and batches of C++ laws go on on the
+other threads meanwhile; runs of Python laws take turns (isolated, in child processes of their
+own, they run side by side).
 """
 import os
 import sys
