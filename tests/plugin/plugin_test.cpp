@@ -203,8 +203,11 @@ constexpr bool kSanitized = false;
 TEST_CASE("a plug-in that crashes under --isolate fails its run, named, and the job goes on, the others bitwise", "[plugin][cli][isolate]") {
   const std::filesystem::path dir = testing::Scratch("plugin_isolate");
   const std::string checks = "--plugin " + TestPlugin("checks");
+  // one thread under AddressSanitizer: clang 14's does not hold its allocator's locks across a
+  // fork, so a child forked while another thread is inside malloc can wait for ever (seen once in
+  // ~20 sanitizer runs of this test; glibc's malloc, in every other build, is fork-safe)
   const std::string job = "run " + checks + " --controllers passive,smc --scenarios hil_sine,paper_road --repetitions 1 "
-                          "--duration 2 --jobs 2 --out ";
+                          "--duration 2 --jobs " + std::string(kSanitized ? "1" : "2") + " --out ";
   REQUIRE(RunCli(job + (dir / "plain").string()).exit_code == 0);
   const auto summary = [&](const std::string& name) {
     return Json::parse(ReadTextFile((dir / name / "summary.json").string()));
