@@ -8,7 +8,6 @@ add_library(seatbench_controllers STATIC
   hybrid_skyhook_groundhook.cpp
   lqr_clipped.cpp
   on_off.cpp
-  param_json.cpp
   plugin.cpp
   registry.cpp
   sh_add.cpp

@@ -32,7 +32,7 @@ class Add final : public CopyableController<Add> {
   // the control model is not used: the law needs only measured signals
   Add(const plant::PlantParams& model, const AddParams& params);
   std::string_view name() const override { return "add"; }
-  Json Params() const override { return WriteParams(params_); }
+  Json Params() const override { return plant::WriteParams(params_); }
 
  private:
   Command DoStep(const Observation& obs) noexcept override;

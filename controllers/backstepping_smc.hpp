@@ -48,7 +48,7 @@ class BacksteppingSmc final : public CopyableController<BacksteppingSmc> {
     params_.Validate();
   }
   std::string_view name() const override { return "backstepping_smc"; }
-  Json Params() const override { return WriteParams(params_); }
+  Json Params() const override { return plant::WriteParams(params_); }
 
  private:
   Command DoStep(const Observation& obs) noexcept override {

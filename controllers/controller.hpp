@@ -8,10 +8,13 @@
 #include <string>
 #include <string_view>
 
-#include "controllers/param_json.hpp"
+#include "plant/param_json.hpp"
 #include "plant/quarter_seat_model.hpp"
 
 namespace seatbench::controllers {
+
+// a law's parameters and its description are JSON, read and written as plant/param_json.hpp does
+using plant::Json;
 
 // what the controller sees at one control sample
 struct Observation {

@@ -36,7 +36,7 @@ double ReadBound(const Json& spec, const char* key, double fallback, const std::
   if (!spec.contains(key)) return fallback;
   const Json& j = spec[key];
   if (!j.is_number() || !std::isfinite(j.get<double>())) {
-    Reject(where, std::string("'") + key + "' must be a finite number, got " + ValueText(j));
+    Reject(where, std::string("'") + key + "' must be a finite number, got " + plant::ValueText(j));
   }
   return j.get<double>();
 }
@@ -45,14 +45,14 @@ double ReadBound(const Json& spec, const char* key, double fallback, const std::
 
 DeclaredParams::DeclaredParams(const Json& declared, const std::string& where) : where_(where) {
   if (declared.is_null()) return;
-  if (!declared.is_object()) Reject(where, "the parameters must be a JSON object, got " + ValueText(declared));
+  if (!declared.is_object()) Reject(where, "the parameters must be a JSON object, got " + plant::ValueText(declared));
   for (const auto& item : declared.items()) {
     const std::string at = where + " parameter '" + item.key() + "'";
     Field f;
     f.name = item.key();
     const Json& spec = item.value();
     if (spec.is_object()) {
-      RejectUnknownKeys(spec, at, {"value", "unit", "doc", "provenance", "min", "max"});
+      plant::RejectUnknownKeys(spec, at, {"value", "unit", "doc", "provenance", "min", "max"});
       if (!spec.contains("value")) Reject(at, "needs a \"value\" (its default)");
       f.value = spec["value"];
       for (const auto& [key, target] : {std::pair{"unit", &f.unit}, std::pair{"doc", &f.doc}}) {
@@ -70,7 +70,7 @@ DeclaredParams::DeclaredParams(const Json& declared, const std::string& where) :
             found = true;
           }
         }
-        if (!found) Reject(at, "provenance must be one of Paper, Derived, Assumed, Calibrated, got " + ValueText(p));
+        if (!found) Reject(at, "provenance must be one of Paper, Derived, Assumed, Calibrated, got " + plant::ValueText(p));
       }
       f.min = ReadBound(spec, "min", f.min, at);
       f.max = ReadBound(spec, "max", f.max, at);
@@ -78,12 +78,12 @@ DeclaredParams::DeclaredParams(const Json& declared, const std::string& where) :
       f.value = spec;
     }
     if (!f.value.is_number() && !f.value.is_boolean() && !f.value.is_string()) {
-      Reject(at, "the default must be a number, true/false or a string, got " + ValueText(f.value));
+      Reject(at, "the default must be a number, true/false or a string, got " + plant::ValueText(f.value));
     }
     if (f.value.is_number()) {
       const double v = f.value.get<double>();
       if (!std::isfinite(v) || v < f.min || v > f.max) {
-        Reject(at, "the default " + ValueText(f.value) + " is outside " + Range(f.min, f.max));
+        Reject(at, "the default " + plant::ValueText(f.value) + " is outside " + Range(f.min, f.max));
       }
       f.value = v;  // every number a double, so that a law reads one type
     }
@@ -99,23 +99,23 @@ const DeclaredParams::Field* DeclaredParams::Find(const std::string& name) const
 }
 
 Json DeclaredParams::Merge(const Json& params, const std::string& path) const {
-  RequireObject(params, path);
+  plant::RequireObject(params, path);
   Json out = Json::object();
   for (const Field& f : fields_) out[f.name] = f.value;
   for (const auto& item : params.items()) {
     const Field* f = Find(item.key());
-    const std::string at = JsonPath(path, item.key());
+    const std::string at = plant::JsonPath(path, item.key());
     if (f == nullptr) {
       std::string known;
       for (const Field& g : fields_) known += (known.empty() ? "" : ", ") + g.name;
-      ThrowAtPath(at, "unknown parameter" + (known.empty() ? std::string(" (the law has none)") : "; known: " + known));
+      plant::ThrowAtPath(at, "unknown parameter" + (known.empty() ? std::string(" (the law has none)") : "; known: " + known));
     }
     const Json& v = item.value();
-    if (!SameType(v, f->value)) ThrowAtPath(at, "expected " + TypeName(f->value) + ", got " + ValueText(v));
+    if (!SameType(v, f->value)) plant::ThrowAtPath(at, "expected " + TypeName(f->value) + ", got " + plant::ValueText(v));
     if (v.is_number()) {
       const double x = v.get<double>();
       if (!std::isfinite(x) || x < f->min || x > f->max) {
-        ThrowAtPath(at, ValueText(v) + " is outside " + Range(f->min, f->max));
+        plant::ThrowAtPath(at, plant::ValueText(v) + " is outside " + Range(f->min, f->max));
       }
       out[f->name] = x;
     } else {
@@ -143,11 +143,11 @@ Json DeclaredParams::Describe(const Json& params, const std::string& path) const
 std::vector<GainBox> DeclaredParams::Gains(const Json& tunable) const {
   std::vector<GainBox> gains;
   if (tunable.is_null()) return gains;
-  if (!tunable.is_array()) Reject(where_, "the tunable gains must be a JSON array, got " + ValueText(tunable));
+  if (!tunable.is_array()) Reject(where_, "the tunable gains must be a JSON array, got " + plant::ValueText(tunable));
   for (const Json& g : tunable) {
-    const std::string at = where_ + " tunable gain " + ValueText(g);
+    const std::string at = where_ + " tunable gain " + plant::ValueText(g);
     if (!g.is_object()) Reject(at, "expected an object {\"key\", \"min\", \"max\", \"scale\"}");
-    RejectUnknownKeys(g, at, {"key", "min", "max", "scale"});
+    plant::RejectUnknownKeys(g, at, {"key", "min", "max", "scale"});
     if (!g.contains("key") || !g["key"].is_string()) Reject(at, "needs a \"key\" naming a parameter");
     const Field* f = Find(g["key"].get<std::string>());
     if (f == nullptr || !f->value.is_number()) Reject(at, "the key must name a numeric parameter");
@@ -157,7 +157,7 @@ std::vector<GainBox> DeclaredParams::Gains(const Json& tunable) const {
       if (s == "log") {
         box.scale = GainScale::kLog;
       } else if (s != "linear") {
-        Reject(at, "scale must be \"linear\" or \"log\", got " + ValueText(s));
+        Reject(at, "scale must be \"linear\" or \"log\", got " + plant::ValueText(s));
       }
     }
     const double v = f->value.get<double>();

@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "controllers/param_json.hpp"
+#include "plant/param_json.hpp"
 #include "controllers/registry.hpp"
 
 namespace seatbench::controllers {

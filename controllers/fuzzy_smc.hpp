@@ -59,7 +59,7 @@ class FuzzySmc final : public CopyableController<FuzzySmc> {
  public:
   FuzzySmc(const plant::PlantParams& model, const FuzzySmcParams& params);
   std::string_view name() const override { return "fuzzy_smc"; }
-  Json Params() const override { return WriteParams(params_); }
+  Json Params() const override { return plant::WriteParams(params_); }
 
  private:
   Command DoStep(const Observation& obs) noexcept override;

@@ -41,7 +41,7 @@ class Groundhook final : public CopyableController<Groundhook> {
   // the control model is not used: the law needs only the measured velocities
   Groundhook(const plant::PlantParams& model, const GroundhookParams& params);
   std::string_view name() const override { return "groundhook"; }
-  Json Params() const override { return WriteParams(params_); }
+  Json Params() const override { return plant::WriteParams(params_); }
 
  private:
   Command DoStep(const Observation& obs) noexcept override;

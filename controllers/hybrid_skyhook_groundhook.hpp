@@ -39,7 +39,7 @@ class HybridSkyhookGroundhook final : public CopyableController<HybridSkyhookGro
   HybridSkyhookGroundhook(const plant::PlantParams& model,
                           const HybridSkyhookGroundhookParams& params);
   std::string_view name() const override { return "hybrid_skyhook_groundhook"; }
-  Json Params() const override { return WriteParams(params_); }
+  Json Params() const override { return plant::WriteParams(params_); }
 
  private:
   Command DoStep(const Observation& obs) noexcept override;

@@ -34,7 +34,7 @@ class LinearDamper final : public CopyableController<LinearDamper> {
     params_.Validate();
   }
   std::string_view name() const override { return "linear_damper"; }
-  Json Params() const override { return WriteParams(params_); }
+  Json Params() const override { return plant::WriteParams(params_); }
 
  private:
   Command DoStep(const Observation& obs) noexcept override {

@@ -74,7 +74,7 @@ class LqrClipped final : public CopyableController<LqrClipped> {
   // designs the gain on the control model (throws std::invalid_argument if the CARE fails)
   LqrClipped(const plant::PlantParams& model, const LqrClippedParams& params);
   std::string_view name() const override { return "lqr_clipped"; }
-  Json Params() const override { return WriteParams(params_); }
+  Json Params() const override { return plant::WriteParams(params_); }
   const Eigen::Matrix<double, 1, 6>& gain() const { return k_; }
 
  private:

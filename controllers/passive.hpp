@@ -28,7 +28,7 @@ class Passive final : public CopyableController<Passive> {
     params_.Validate();
   }
   std::string_view name() const override { return "passive"; }
-  Json Params() const override { return WriteParams(params_); }
+  Json Params() const override { return plant::WriteParams(params_); }
 
  private:
   Command DoStep(const Observation&) noexcept override {

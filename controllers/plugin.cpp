@@ -105,8 +105,8 @@ ControllerEntry PluginEntry(const seatbench_law& law, const std::string& file) {
                              const std::string& path) -> std::unique_ptr<Controller> {
     Json merged = declared->Merge(params, path);
     std::array<char, kErrorSize> error{};
-    void* state = law.create(merged.dump().c_str(), WriteParams(model).dump().c_str(), error.data(), error.size());
-    if (state == nullptr) ThrowAtPath(path, "the plug-in rejected the parameters: " + Message(error, "(no message)"));
+    void* state = law.create(merged.dump().c_str(), plant::WriteParams(model).dump().c_str(), error.data(), error.size());
+    if (state == nullptr) plant::ThrowAtPath(path, "the plug-in rejected the parameters: " + Message(error, "(no message)"));
     return std::make_unique<PluginLaw>(law, state, std::move(merged));
   };
   e.describe = [declared](const Json& params, const std::string& path) { return declared->Describe(params, path); };

@@ -32,9 +32,9 @@ ControllerEntry Law(std::string name, std::string description, std::vector<GainB
   return ControllerEntry{
       std::move(name), std::move(description),
       [](const plant::PlantParams& model, const Json& params, const std::string& path) -> std::unique_ptr<Controller> {
-        return std::make_unique<C>(model, ReadParams<P>(params, path));
+        return std::make_unique<C>(model, plant::ReadParams<P>(params, path));
       },
-      [](const Json& params, const std::string& path) { return WriteParamsWithProvenance(ReadParams<P>(params, path)); },
+      [](const Json& params, const std::string& path) { return plant::WriteParamsWithProvenance(plant::ReadParams<P>(params, path)); },
       std::move(gains), ""};
 }
 

@@ -40,7 +40,7 @@ class ShAdd final : public CopyableController<ShAdd> {
   // the control model is not used: the law needs only measured signals
   ShAdd(const plant::PlantParams& model, const ShAddParams& params);
   std::string_view name() const override { return "sh_add"; }
-  Json Params() const override { return WriteParams(params_); }
+  Json Params() const override { return plant::WriteParams(params_); }
 
  private:
   Command DoStep(const Observation& obs) noexcept override;

@@ -34,7 +34,7 @@ class SkyhookBackstepping final : public CopyableController<SkyhookBackstepping>
     model_.Validate();
   }
   std::string_view name() const override { return "skyhook_backstepping"; }
-  Json Params() const override { return WriteParams(params_); }
+  Json Params() const override { return plant::WriteParams(params_); }
 
  private:
   Command DoStep(const Observation& obs) noexcept override {

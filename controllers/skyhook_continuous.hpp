@@ -34,7 +34,7 @@ class SkyhookContinuous final : public CopyableController<SkyhookContinuous> {
   // the control model is not used: the law needs only the measured velocities
   SkyhookContinuous(const plant::PlantParams& model, const SkyhookContinuousParams& params);
   std::string_view name() const override { return "skyhook_continuous"; }
-  Json Params() const override { return WriteParams(params_); }
+  Json Params() const override { return plant::WriteParams(params_); }
 
  private:
   Command DoStep(const Observation& obs) noexcept override;

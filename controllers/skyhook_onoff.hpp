@@ -31,7 +31,7 @@ class SkyhookOnOff final : public CopyableController<SkyhookOnOff> {
   // the control model is not used: the law needs only the measured velocities
   SkyhookOnOff(const plant::PlantParams& model, const SkyhookOnOffParams& params);
   std::string_view name() const override { return "skyhook_onoff"; }
-  Json Params() const override { return WriteParams(params_); }
+  Json Params() const override { return plant::WriteParams(params_); }
 
  private:
   Command DoStep(const Observation& obs) noexcept override;

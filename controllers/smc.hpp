@@ -45,7 +45,7 @@ class Smc final : public CopyableController<Smc> {
     params_.Validate();
   }
   std::string_view name() const override { return "smc"; }
-  Json Params() const override { return WriteParams(params_); }
+  Json Params() const override { return plant::WriteParams(params_); }
 
  private:
   Command DoStep(const Observation& obs) noexcept override {

@@ -3,6 +3,7 @@ add_library(seatbench_damper STATIC
   inverse_model.cpp
   bingham_damper.cpp
   bouc_wen_damper.cpp
+  registry.cpp
   identification.cpp
   least_squares.cpp
   model_fit.cpp

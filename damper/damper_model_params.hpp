@@ -1,6 +1,6 @@
 #pragma once
 // One of the damper forward models with its parameters: what a plant damper or a synthetic
-// rig runs (the table of models and their JSON blocks: bench/engine/damper_model.hpp).
+// rig runs (the table of models and their JSON blocks: damper/registry.hpp).
 #include <string_view>
 #include <variant>
 

@@ -1,5 +1,5 @@
 #pragma once
-// Every damper model's fit in one form (the damper registry, bench/engine/damper_model.hpp,
+// Every damper model's fit in one form (the damper registry, damper/registry.hpp,
 // holds one per model), and the choice among the fits: pooled goodness of fit over the fitted
 // and the held-out files, ranked by held-out NRMSE when anything is held out, else by AIC on
 // the fitted data, a fit that is no usable damper last.

@@ -1,6 +1,6 @@
-// A damper synth --model-params file, for each forward model (bench/engine/damper_model.hpp).
+// A damper synth --model-params file, for each forward model (damper/registry.hpp).
 #include "bench/engine/config.hpp"
-#include "bench/engine/damper_model.hpp"
+#include "damper/registry.hpp"
 #include "fuzz/fuzz_target.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
@@ -8,7 +8,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const std::string text = seatbench::fuzz::Text(data, size);
   for (const char* model : {"tanh", "bouc_wen", "bingham"}) {
     seatbench::fuzz::AcceptOrReject(
-        [&] { sb::ParseDamperModel(sb::ParseJsonText(text, "fuzz.json"), model, "fuzz.json"); });
+        [&] { seatbench::damper::ParseDamperModel(sb::ParseJsonText(text, "fuzz.json"), model, "fuzz.json"); });
   }
   return 0;
 }

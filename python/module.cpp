@@ -24,7 +24,7 @@
 #include "bench/cli/cli.hpp"
 #include "bench/jobs/matrix_job.hpp"
 #include "bench/results/results_io.hpp"
-#include "bench/engine/damper_model.hpp"
+#include "damper/registry.hpp"
 #include "bench/engine/preset.hpp"
 #include "bench/engine/scenario_catalog.hpp"
 #include "bench/report/headline.hpp"
@@ -36,7 +36,7 @@
 namespace py = pybind11;
 namespace sb = seatbench::bench;
 namespace sc = seatbench::controllers;
-using sc::Json;
+using seatbench::plant::Json;
 
 namespace {
 
@@ -214,11 +214,11 @@ std::string RegisterPythonClass(const py::object& cls, std::optional<std::string
     const py::gil_scoped_acquire gil;
     try {
       py::dict kwargs = FromJson(merged);
-      if (info->wants_model) kwargs["model"] = FromJson(sc::WriteParams(model));
+      if (info->wants_model) kwargs["model"] = FromJson(seatbench::plant::WriteParams(model));
       py::object instance = info->cls.get()(**kwargs);
       return std::make_unique<PythonLaw>(info, std::move(instance), std::move(merged));
     } catch (py::error_already_set& error) {
-      sc::ThrowAtPath(path, "Python exception in " + info->name + "(...):\n" + FormatPythonError(error));
+      seatbench::plant::ThrowAtPath(path, "Python exception in " + info->name + "(...):\n" + FormatPythonError(error));
     }
   };
   e.describe = [info](const Json& params, const std::string& path) { return info->params.Describe(params, path); };
@@ -396,7 +396,7 @@ py::list ControllerList() {
 
 py::list DamperList() {
   py::list out;
-  for (const sb::DamperModelEntry& e : sb::DamperRegistry()) {
+  for (const seatbench::damper::DamperModelEntry& e : seatbench::damper::DamperRegistry()) {
     out.append(py::dict(py::arg("name") = std::string(e.name), py::arg("description") = std::string(e.description)));
   }
   return out;

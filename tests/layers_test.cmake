@@ -11,7 +11,7 @@ endif()
 set(layer_folders io plant damper controllers scenarios analysis
     bench/engine bench/realtime bench/studies bench/results bench/report bench/jobs bench/regression bench/cli)
 set(allowed_io "")
-set(allowed_plant "")
+set(allowed_plant io)
 set(allowed_damper plant io)
 set(allowed_controllers plant damper io)
 set(allowed_scenarios plant damper analysis io)

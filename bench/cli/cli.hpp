@@ -43,6 +43,11 @@ void AddParameterOptions(CLI::App& cmd, std::string& preset, std::vector<std::st
 // it); unlike CLI::Range and CLI::PositiveNumber, it refuses nan
 CLI::Validator NumberIn(double min, double max, bool min_open = false);
 
+// --model: a damper model of the registry (damper/registry.hpp), or also "all" (`with_all`);
+// DamperModelChoices() is "bingham | bouc_wen | tanh" for the help
+CLI::Validator DamperModelValidator(bool with_all);
+std::string DamperModelChoices();
+
 CliCommand AddRunCommand(CLI::App& app);
 CliCommand AddReproduceCommand(CLI::App& app);
 CliCommand AddListCommand(CLI::App& app);

@@ -12,6 +12,7 @@
 #include "bench/engine/parallel.hpp"
 #include "bench/engine/preset.hpp"
 #include "bench/results/results_io.hpp"
+#include "damper/registry.hpp"
 #include "io/format.hpp"
 
 namespace seatbench::bench {
@@ -40,6 +41,26 @@ CLI::Validator NumberIn(double min, double max, bool min_open) {
         return ok ? std::string() : "expected a number in " + text + ", got " + io::Shorten(input);
       },
       "NUMBER in " + range.str());
+}
+
+CLI::Validator DamperModelValidator(bool with_all) {
+  return CLI::Validator(
+      [with_all](std::string& input) {
+        if (with_all && input == "all") return std::string();
+        try {
+          damper::FindDamperModel(input);
+        } catch (const std::invalid_argument& e) {
+          return std::string(e.what()) + (with_all ? ", or all" : "");
+        }
+        return std::string();
+      },
+      "");
+}
+
+std::string DamperModelChoices() {
+  std::string out;
+  for (const damper::DamperModelEntry& e : damper::DamperRegistry()) out += (out.empty() ? "" : " | ") + std::string(e.name);
+  return out;
 }
 
 void AddPresetOption(CLI::App& cmd, std::string& preset) {

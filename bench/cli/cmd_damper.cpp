@@ -63,7 +63,9 @@ CliCommand AddDamperCommand(CLI::App& app) {
       "Synthetic rig data from a forward model (tanh = Table 1, bouc_wen = Spencer 1997, bingham) "
       "as a CSV with time_s, displacement_m, force_n, voltage_v (and exact velocity_m_per_s, "
       "acceleration_m_per_s2 with --with-derivatives).");
-  synth->add_option("--model", c->request.model, "tanh | bouc_wen | bingham")->capture_default_str();
+  synth->add_option("--model", c->request.model, DamperModelChoices())
+      ->check(DamperModelValidator(false))
+      ->capture_default_str();
   synth->add_option("--model-params", c->request.model_params,
                     "JSON object of the model's parameters, or identify's damper.json (a \"damper\" "
                     "section for tanh, a \"plant_damper\" section for the others)")

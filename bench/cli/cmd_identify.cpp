@@ -130,8 +130,9 @@ CliCommand AddIdentifyCommand(CLI::App& app) {
   cmd->add_option("--mode", c->mode, "tanh fit: auto | per_voltage | direct (time-varying voltage)")
       ->capture_default_str();
   cmd->add_option("--model", c->request.model,
-                  "tanh | bouc_wen | bingham | all (fit each, rank by held-out NRMSE, else AIC, and "
+                  DamperModelChoices() + " | all (fit each, rank by held-out NRMSE, else AIC, and "
                   "write damper.json for the best)")
+      ->check(DamperModelValidator(true))
       ->capture_default_str();
   cmd->add_flag("--no-lag", c->no_lag, "fit without the command lag du/dt = -eta (u - phi)");
   cmd->add_option("--negative-command", c->negative,

@@ -28,7 +28,6 @@ add_library(seatbench_bench_engine STATIC
   batch_kernel_sse2.cpp
   build_info.cpp
   config.cpp
-  damper_model.cpp
   isolated_run.cpp
   memory.cpp
   metrics.cpp

@@ -6,7 +6,7 @@
 
 namespace seatbench::bench {
 
-controllers::Json BuildInfo() {
+plant::Json BuildInfo() {
   char host[256] = {};
   if (::gethostname(host, sizeof host - 1) != 0) host[0] = '\0';
   return {{"git_revision", std::string(kGitRevision)},

@@ -1,7 +1,7 @@
 #pragma once
 // Facts about this binary: constants generated at build time (bench/engine/build_info.cmake)
 // and the "build" object every results file carries.
-#include "controllers/param_json.hpp"
+#include "plant/param_json.hpp"
 
 namespace seatbench::bench {
 extern const char* const kGitRevision;
@@ -13,5 +13,5 @@ extern const char* const kBuildType;
 extern const char* const kSourceDir;
 
 // git revision, dirty flag, compiler, build type and host name of this binary
-controllers::Json BuildInfo();
+plant::Json BuildInfo();
 }  // namespace seatbench::bench

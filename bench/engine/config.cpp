@@ -9,15 +9,15 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "bench/engine/damper_model.hpp"
+#include "damper/registry.hpp"
 #include "io/format.hpp"
 #include "io/input_file.hpp"
 #include "controllers/registry.hpp"
 
 namespace seatbench::bench {
 
-using controllers::ReadParams;
-using controllers::WriteParamsWithProvenance;
+using plant::ReadParams;
+using plant::WriteParamsWithProvenance;
 
 std::uint64_t Config::RoadSeed(std::string_view scenario, int rep) const {
   return scenarios::DeriveSeed(seed, scenario, static_cast<std::uint64_t>(rep));
@@ -127,7 +127,7 @@ std::vector<std::string> ParameterPaths(const Json& j) {
   for (const auto& section : j.items()) {
     if (section.key() == "seed" || !section.value().is_object()) continue;
     if (section.key() == "plant_damper") {
-      const auto damper_paths = DamperSectionPaths(section.value(), section.key());
+      const auto damper_paths = damper::DamperSectionPaths(section.value(), section.key());
       paths.insert(paths.end(), damper_paths.begin(), damper_paths.end());
       continue;
     }
@@ -146,9 +146,9 @@ std::vector<std::string> ParameterPaths(const Json& j) {
 }
 
 Config ParseConfig(const Json& j, Config base, const ParamOrigin& origin, const std::string& root) {
-  using controllers::JsonPath;
-  controllers::RequireObject(j, root);
-  controllers::RejectUnknownKeys(
+  using plant::JsonPath;
+  plant::RequireObject(j, root);
+  plant::RejectUnknownKeys(
       j, root,
       {"plant", "end_stops", "reference", "damper", "plant_damper", "actuation", "hil", "simulation",
        "controllers", "tuned", "scenarios", "analysis", "seed"});
@@ -162,7 +162,7 @@ Config ParseConfig(const Json& j, Config base, const ParamOrigin& origin, const 
   if (j.contains("damper")) base.spec.damper = ReadParams(j["damper"], JsonPath(root, "damper"), base.spec.damper);
   if (j.contains("plant_damper")) {
     base.spec.plant_damper =
-        ParseDamperSection(j["plant_damper"], JsonPath(root, "plant_damper"), base.spec.PlantDamper());
+        damper::ParseDamperSection(j["plant_damper"], JsonPath(root, "plant_damper"), base.spec.PlantDamper());
   }
   if (j.contains("actuation")) {
     base.spec.actuation = ReadParams(j["actuation"], JsonPath(root, "actuation"), base.spec.actuation);
@@ -172,7 +172,7 @@ Config ParseConfig(const Json& j, Config base, const ParamOrigin& origin, const 
   if (j.contains("analysis")) base.analysis = ReadAnalysisParams(j["analysis"], JsonPath(root, "analysis"), base.analysis);
   if (j.contains("seed")) {
     if (!j["seed"].is_number_unsigned()) {
-      controllers::ThrowAtPath(JsonPath(root, "seed"), "expected a non-negative integer, got " + controllers::ValueText(j["seed"]));
+      plant::ThrowAtPath(JsonPath(root, "seed"), "expected a non-negative integer, got " + plant::ValueText(j["seed"]));
     }
     base.seed = j["seed"].get<std::uint64_t>();
   }
@@ -181,16 +181,16 @@ Config ParseConfig(const Json& j, Config base, const ParamOrigin& origin, const 
     if (!j.contains(key)) continue;
     const bool tuned = std::string_view(key) == "tuned";
     const Json& c = j[key];
-    controllers::RequireObject(c, JsonPath(root, key));
+    plant::RequireObject(c, JsonPath(root, key));
     for (const auto& item : c.items()) {
       const std::string path = JsonPath(JsonPath(root, key), item.key());
       try {
         controllers::FindController(item.key());
         if (tuned) ParseControllerLabel(item.key() + std::string(kTunedSuffix));
       } catch (const std::invalid_argument& e) {
-        controllers::ThrowAtPath(path, e.what());
+        plant::ThrowAtPath(path, e.what());
       }
-      controllers::RequireObject(item.value(), path);
+      plant::RequireObject(item.value(), path);
       Json own = tuned && base.tuned_params.count(item.key()) ? base.tuned_params[item.key()] : Json::object();
       if (!tuned) own = base.ControllerParams(item.key());
       own.update(item.value());
@@ -203,7 +203,7 @@ Config ParseConfig(const Json& j, Config base, const ParamOrigin& origin, const 
   }
   if (j.contains("scenarios")) {
     const Json& s = j["scenarios"];
-    controllers::RequireObject(s, JsonPath(root, "scenarios"));
+    plant::RequireObject(s, JsonPath(root, "scenarios"));
     for (const auto& item : s.items()) {
       ScenarioDef* def = nullptr;
       for (auto& candidate : base.scenarios) {
@@ -213,10 +213,10 @@ Config ParseConfig(const Json& j, Config base, const ParamOrigin& origin, const 
         try {
           base.Scenario(item.key());
         } catch (const std::invalid_argument& e) {
-          controllers::ThrowAtPath(JsonPath(JsonPath(root, "scenarios"), item.key()), e.what());
+          plant::ThrowAtPath(JsonPath(JsonPath(root, "scenarios"), item.key()), e.what());
         }
       }
-      controllers::RequireObject(item.value(), JsonPath(JsonPath(root, "scenarios"), item.key()));
+      plant::RequireObject(item.value(), JsonPath(JsonPath(root, "scenarios"), item.key()));
       def->params.update(item.value());
       DescribeScenario(*def);  // validates the merged parameters
     }
@@ -224,7 +224,7 @@ Config ParseConfig(const Json& j, Config base, const ParamOrigin& origin, const 
   try {
     base.spec.Validate();
   } catch (const std::invalid_argument& e) {
-    controllers::ThrowAtPath(root, e.what());
+    plant::ThrowAtPath(root, e.what());
   }
   // a tuned gain is the result of a search wherever it is written down: Calibrated
   for (const auto& path : ParameterPaths(j)) {
@@ -309,7 +309,7 @@ Json DescribeConfig(const Config& config, const std::vector<std::string>& contro
   out["reference"] = WriteParamsWithProvenance(config.spec.reference);
   out["damper"] = WriteParamsWithProvenance(config.spec.damper);
   // only when it is not the model damper, so that the records of such jobs stay as they were
-  if (config.spec.plant_damper) out["plant_damper"] = DescribeDamperSection(*config.spec.plant_damper);
+  if (config.spec.plant_damper) out["plant_damper"] = damper::DescribeDamperSection(*config.spec.plant_damper);
   out["actuation"] = WriteParamsWithProvenance(config.spec.actuation);
   out["hil"] = WriteParamsWithProvenance(config.spec.hil);
   out["simulation"] = WriteParamsWithProvenance(config.spec.sim);

@@ -85,31 +85,31 @@ void AnalysisParams::Validate() const {
   }
 }
 
-AnalysisParams ReadAnalysisParams(const controllers::Json& j, const std::string& path,
+AnalysisParams ReadAnalysisParams(const plant::Json& j, const std::string& path,
                                   AnalysisParams defaults) {
-  controllers::RequireObject(j, path);
-  controllers::Json scalars = j;
+  plant::RequireObject(j, path);
+  plant::Json scalars = j;
   if (j.contains("bands_hz")) {
-    const std::string list_path = controllers::JsonPath(path, "bands_hz");
-    const controllers::Json& list = j["bands_hz"];
-    if (!list.is_array()) controllers::ThrowAtPath(list_path, "expected a list of [lo_hz, hi_hz] pairs, got " + controllers::ValueText(list));
+    const std::string list_path = plant::JsonPath(path, "bands_hz");
+    const plant::Json& list = j["bands_hz"];
+    if (!list.is_array()) plant::ThrowAtPath(list_path, "expected a list of [lo_hz, hi_hz] pairs, got " + plant::ValueText(list));
     defaults.bands_hz.clear();
     for (std::size_t i = 0; i < list.size(); ++i) {
-      const controllers::Json& pair = list[i];
+      const plant::Json& pair = list[i];
       const std::string item_path = list_path + "[" + std::to_string(i) + "]";
       if (!pair.is_array() || pair.size() != 2 || !pair[0].is_number() || !pair[1].is_number()) {
-        controllers::ThrowAtPath(item_path, "expected [lo_hz, hi_hz], got " + controllers::ValueText(pair));
+        plant::ThrowAtPath(item_path, "expected [lo_hz, hi_hz], got " + plant::ValueText(pair));
       }
       defaults.bands_hz.push_back({pair[0].get<double>(), pair[1].get<double>()});
     }
     scalars.erase("bands_hz");
   }
-  return controllers::ReadParams(scalars, path, defaults);
+  return plant::ReadParams(scalars, path, defaults);
 }
 
-controllers::Json DescribeAnalysisParams(const AnalysisParams& params) {
-  controllers::Json out = controllers::WriteParamsWithProvenance(params);
-  controllers::Json bands = controllers::Json::array();
+plant::Json DescribeAnalysisParams(const AnalysisParams& params) {
+  plant::Json out = plant::WriteParamsWithProvenance(params);
+  plant::Json bands = plant::Json::array();
   for (const Band& b : params.bands_hz) bands.push_back({b.lo_hz, b.hi_hz});
   out["bands_hz"] = {{"value", bands},
                      {"unit", "Hz"},

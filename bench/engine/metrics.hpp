@@ -10,7 +10,7 @@
 
 #include "analysis/welch_psd.hpp"
 #include "bench/engine/simulation.hpp"
-#include "controllers/param_json.hpp"
+#include "plant/param_json.hpp"
 
 namespace seatbench::bench {
 
@@ -53,11 +53,11 @@ struct AnalysisParams {
 
 // strict reader of the `analysis` section: {"bands_hz": [[lo, hi], ...],
 // "psd_segment_length": 4096, "chattering_cutoff_hz": 50}; errors name the JSON path
-AnalysisParams ReadAnalysisParams(const controllers::Json& j, const std::string& path,
+AnalysisParams ReadAnalysisParams(const plant::Json& j, const std::string& path,
                                   AnalysisParams defaults = {});
 
 // every field with unit and provenance, as the other sections of DescribeConfig
-controllers::Json DescribeAnalysisParams(const AnalysisParams& params);
+plant::Json DescribeAnalysisParams(const AnalysisParams& params);
 
 // "seat_accel_band_4_12hz_rms_m_per_s2"; a fractional edge is written with p: 0p5
 std::string BandRmsKey(const Band& band);

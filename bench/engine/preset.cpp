@@ -14,35 +14,35 @@ plant::Provenance ParseProvenance(const Json& j, const std::string& path) {
                        plant::Provenance::kCalibrated}) {
     if (j.is_string() && j.get<std::string>() == plant::ToString(p)) return p;
   }
-  controllers::ThrowAtPath(path, "expected one of Paper, Derived, Assumed, Calibrated, got " + controllers::ValueText(j));
+  plant::ThrowAtPath(path, "expected one of Paper, Derived, Assumed, Calibrated, got " + plant::ValueText(j));
 }
 
 }  // namespace
 
 Preset ParsePreset(const Json& j, const std::string& source) {
   try {
-    controllers::RequireObject(j, "$");
-    controllers::RejectUnknownKeys(j, "$", {"preset", "doc", "parameters", "provenance", "fit"});
+    plant::RequireObject(j, "$");
+    plant::RejectUnknownKeys(j, "$", {"preset", "doc", "parameters", "provenance", "fit"});
     Preset p;
     for (const char* key : {"preset", "doc"}) {
-      if (!j.contains(key) || !j[key].is_string()) controllers::ThrowAtPath(std::string("$.") + key, "expected a string");
+      if (!j.contains(key) || !j[key].is_string()) plant::ThrowAtPath(std::string("$.") + key, "expected a string");
     }
     p.name = j["preset"].get<std::string>();
     p.doc = j["doc"].get<std::string>();
     if (j.contains("parameters")) p.parameters = j["parameters"];
     ParseConfig(p.parameters);  // validates the parameters now
     const Json labels = j.value("provenance", Json::object());
-    controllers::RequireObject(labels, "$.provenance");
+    plant::RequireObject(labels, "$.provenance");
     for (const auto& item : labels.items()) {
       p.provenance[item.key()] = ParseProvenance(item.value(), "$.provenance." + item.key());
     }
     const auto paths = ParameterPaths(p.parameters);
     for (const auto& path : paths) {
-      if (p.provenance.count(path) == 0) controllers::ThrowAtPath("$.provenance", "no label for " + path);
+      if (p.provenance.count(path) == 0) plant::ThrowAtPath("$.provenance", "no label for " + path);
     }
     for (const auto& [path, label] : p.provenance) {
       if (std::find(paths.begin(), paths.end(), path) == paths.end()) {
-        controllers::ThrowAtPath("$.provenance." + path, "labels a field the parameters do not set");
+        plant::ThrowAtPath("$.provenance." + path, "labels a field the parameters do not set");
       }
     }
     if (j.contains("fit")) p.fit = j["fit"];

@@ -14,7 +14,7 @@ namespace seatbench::bench {
 
 namespace {
 
-using controllers::ReadParams;
+using plant::ReadParams;
 
 // a road profile from a CSV file (scenarios::ReadRoadCsv)
 struct CsvRoadParams {
@@ -70,7 +70,7 @@ scenarios::RoadProfile Csv(const Json& j, const std::string& path, double durati
 
 template <class P>
 Json Describe(const Json& j, const std::string& path) {
-  return controllers::WriteParamsWithProvenance(ReadParams<P>(j, path));
+  return plant::WriteParamsWithProvenance(ReadParams<P>(j, path));
 }
 
 using namespace scenarios;

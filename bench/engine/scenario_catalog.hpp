@@ -7,12 +7,12 @@
 #include <string>
 #include <vector>
 
-#include "controllers/param_json.hpp"
+#include "plant/param_json.hpp"
 #include "scenarios/road.hpp"
 
 namespace seatbench::bench {
 
-using controllers::Json;
+using plant::Json;
 
 struct GeneratorEntry {
   std::string_view name;

@@ -3,7 +3,7 @@
 #include <iostream>
 
 #include "bench/engine/config.hpp"
-#include "bench/engine/damper_model.hpp"
+#include "damper/registry.hpp"
 #include "bench/results/atomic_output.hpp"
 #include "scenarios/rng.hpp"
 
@@ -12,10 +12,10 @@ namespace seatbench::bench {
 int RunDamperSynthJob(const SynthRequest& r) {
   const bool to_file = !r.out.empty() && r.out != "-";
   if (to_file) CheckOutputFile(r.out);
-  // the model's parameters: defaults, or a JSON file (bench/engine/damper_model.hpp)
+  // the model's parameters: defaults, or a JSON file (damper/registry.hpp)
   const damper::DamperModelParams model = r.model_params.empty()
-                                              ? ParseDamperModel(Json::object(), r.model, "defaults")
-                                              : ParseDamperModel(ReadJsonFile(r.model_params), r.model, r.model_params);
+                                              ? damper::ParseDamperModel(Json::object(), r.model, "defaults")
+                                              : damper::ParseDamperModel(ReadJsonFile(r.model_params), r.model, r.model_params);
   scenarios::Rng rng(scenarios::DeriveSeed(r.seed, "damper_synth", 0));
   const damper::RigSeries s =
       damper::SynthesizeRig(model, r.excitation, r.voltage, r.noise, damper::RandomSourceOf(rng));

@@ -5,7 +5,7 @@
 
 namespace seatbench::bench {
 
-controllers::Json LatencyJsonUs(const LatencyStats& s) {
+plant::Json LatencyJsonUs(const LatencyStats& s) {
   return {{"mean_us", s.mean_s * 1e6}, {"p50_us", s.p50_s * 1e6}, {"p99_us", s.p99_s * 1e6},
           {"p999_us", s.p999_s * 1e6}, {"max_us", s.max_s * 1e6}};
 }
@@ -44,7 +44,7 @@ DeadlineStats ComputeDeadlineStats(std::span<const CycleStamps> cycles, std::int
   return st;
 }
 
-controllers::Json DeadlineStats::ToJson() const {
+plant::Json DeadlineStats::ToJson() const {
   // the histogram up to its last non-empty bin
   std::size_t used = histogram.size();
   while (used > 0 && histogram[used - 1] == 0) --used;

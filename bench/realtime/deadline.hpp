@@ -15,7 +15,7 @@
 #include <vector>
 
 #include "bench/engine/simulation.hpp"
-#include "controllers/param_json.hpp"
+#include "plant/param_json.hpp"
 
 namespace seatbench::bench {
 
@@ -28,7 +28,7 @@ struct CycleStamps {
 };
 
 // mean, p50, p99, p99.9 and max in µs ("mean_us", ...)
-controllers::Json LatencyJsonUs(const LatencyStats& s);
+plant::Json LatencyJsonUs(const LatencyStats& s);
 
 struct DeadlineStats {
   double period_s = 0.0;
@@ -42,7 +42,7 @@ struct DeadlineStats {
   // beyond its lower edge (twice the period)
   double histogram_bin_us = 1.0;
   std::vector<std::int64_t> histogram;
-  controllers::Json ToJson() const;
+  plant::Json ToJson() const;
 };
 
 DeadlineStats ComputeDeadlineStats(std::span<const CycleStamps> cycles, std::int64_t period_ns);

@@ -16,7 +16,7 @@ static_assert(kSeriesColumns.size() == link::kRowValues, "a measurement's row is
 // the loop's shared pieces (realtime_parts.hpp)
 using namespace rt_parts;
 
-controllers::Json LinkStats::ToJson() const {
+plant::Json LinkStats::ToJson() const {
   return {{"measurements", measurements},
           {"starved_cycles", starved_cycles},
           {"stale_datagrams", stale_datagrams},

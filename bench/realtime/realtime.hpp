@@ -41,7 +41,7 @@ struct LinkStats {
   std::int64_t rows_filled = 0;      // samples whose row never came: it holds the one before
   std::int64_t commands_missed_by_plant = 0;  // commands the plant did not have in time (it held the last)
   LatencyStats round_trip;                 // command sent → the plant's next measurement read
-  controllers::Json ToJson() const;
+  plant::Json ToJson() const;
 };
 
 struct RealtimeOutput {

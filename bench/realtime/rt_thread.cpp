@@ -19,11 +19,11 @@ std::string ErrorText(int err) { return std::string(std::strerror(err)); }
 
 }  // namespace
 
-controllers::Json RtGrant::ToJson() const {
+plant::Json RtGrant::ToJson() const {
   return {{"memory_locked", memory_locked},
           {"scheduler", scheduler},
           {"priority", priority},
-          {"cpu", cpu < 0 ? controllers::Json(nullptr) : controllers::Json(cpu)},
+          {"cpu", cpu < 0 ? plant::Json(nullptr) : plant::Json(cpu)},
           {"timer_slack_ns", timer_slack_ns},
           {"refusals", refusals}};
 }

@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "controllers/param_json.hpp"
+#include "plant/param_json.hpp"
 
 namespace seatbench::bench {
 
@@ -28,7 +28,7 @@ struct RtGrant {
   // to 50 µs late by default; the loop asks for 1 ns, PR_SET_TIMERSLACK)
   long timer_slack_ns = 0;
   std::vector<std::string> refusals;
-  controllers::Json ToJson() const;
+  plant::Json ToJson() const;
 };
 
 // Takes what `request` asks for the calling thread for as long as it lives, and gives it back

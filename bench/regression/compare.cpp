@@ -16,9 +16,9 @@
 
 namespace seatbench::bench {
 
-using controllers::RejectUnknownKeys;
-using controllers::RequireObject;
-using controllers::ThrowAtPath;
+using plant::RejectUnknownKeys;
+using plant::RequireObject;
+using plant::ThrowAtPath;
 
 bool GlobMatch(const std::string& pattern, const std::string& text) {
   return ::fnmatch(pattern.c_str(), text.c_str(), 0) == 0;
@@ -29,7 +29,7 @@ namespace {
 std::string ReadGlob(const Json& j, const char* key, const std::string& path) {
   if (!j.contains(key)) return "*";
   if (!j[key].is_string() || j[key].get<std::string>().empty()) {
-    ThrowAtPath(path + "." + key, "expected a glob pattern (a non-empty string), got " + controllers::ValueText(j[key]));
+    ThrowAtPath(path + "." + key, "expected a glob pattern (a non-empty string), got " + plant::ValueText(j[key]));
   }
   return j[key].get<std::string>();
 }
@@ -42,7 +42,7 @@ double ReadTolerance(const Json& j, const char* key, const std::string& path, do
   }
   const Json& v = j[key];
   if (!v.is_number() || !std::isfinite(v.get<double>()) || v.get<double>() < 0.0) {
-    ThrowAtPath(path + "." + key, "expected a finite number >= 0, got " + controllers::ValueText(v));
+    ThrowAtPath(path + "." + key, "expected a finite number >= 0, got " + plant::ValueText(v));
   }
   return v.get<double>();
 }
@@ -62,7 +62,7 @@ ToleranceRule ReadRule(const Json& j, const std::string& path, const ToleranceRu
     rule.scenario = ReadGlob(j, "scenario", path);
     rule.layer = ReadGlob(j, "layer", path);
     if (j.contains("ignore")) {
-      if (!j["ignore"].is_boolean()) ThrowAtPath(path + ".ignore", "expected true or false, got " + controllers::ValueText(j["ignore"]));
+      if (!j["ignore"].is_boolean()) ThrowAtPath(path + ".ignore", "expected true or false, got " + plant::ValueText(j["ignore"]));
       rule.ignore = j["ignore"].get<bool>();
     }
     rule.name = path.substr(2);  // "rules[3]"
@@ -70,7 +70,7 @@ ToleranceRule ReadRule(const Json& j, const std::string& path, const ToleranceRu
   rule.rel = ReadTolerance(j, "rel", path, fallback ? fallback->rel : 0.0, fallback == nullptr);
   rule.abs = ReadTolerance(j, "abs", path, fallback ? fallback->abs : 0.0, fallback == nullptr);
   if (j.contains("why")) {
-    if (!j["why"].is_string()) ThrowAtPath(path + ".why", "expected a string, got " + controllers::ValueText(j["why"]));
+    if (!j["why"].is_string()) ThrowAtPath(path + ".why", "expected a string, got " + plant::ValueText(j["why"]));
     rule.why = j["why"].get<std::string>();
   }
   return rule;
@@ -128,7 +128,7 @@ Tolerances ParseTolerances(const Json& j, const std::string& source) {
       } else if (b == "higher") {
         d.better = Better::kHigher;
       } else {
-        ThrowAtPath(path + ".better", "expected \"lower\" or \"higher\", got " + controllers::ValueText(b));
+        ThrowAtPath(path + ".better", "expected \"lower\" or \"higher\", got " + plant::ValueText(b));
       }
       t.directions.push_back(d);
     }

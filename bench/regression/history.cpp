@@ -17,9 +17,9 @@
 namespace seatbench::bench {
 
 namespace fs = std::filesystem;
-using controllers::RejectUnknownKeys;
-using controllers::RequireObject;
-using controllers::ThrowAtPath;
+using plant::RejectUnknownKeys;
+using plant::RequireObject;
+using plant::ThrowAtPath;
 
 bool IsKeyMetric(const std::string& metric) {
   static const std::set<std::string> kKeys{

@@ -11,13 +11,13 @@
 
 #include "bench/engine/build_info.hpp"
 #include "bench/report/gnuplot.hpp"
-#include "controllers/param_json.hpp"
+#include "plant/param_json.hpp"
 #include "io/format.hpp"
 
 namespace seatbench::bench {
 
 namespace dm = damper;
-using controllers::Json;
+using plant::Json;
 
 namespace {
 
@@ -108,9 +108,9 @@ Json ModelFitJson(const dm::ModelFit& f) {
 // model damper (the plant's and the control model's); another model is the plant damper only.
 Json DamperFileJson(const dm::ModelFit& f) {
   if (const auto* tanh = std::get_if<dm::MrDamperParams>(&f.params)) {
-    return {{"damper", controllers::WriteParams(*tanh)}};
+    return {{"damper", plant::WriteParams(*tanh)}};
   }
-  Json params = std::visit([](const auto& p) { return controllers::WriteParams(p); }, f.params);
+  Json params = std::visit([](const auto& p) { return plant::WriteParams(p); }, f.params);
   return {{"plant_damper", {{"model", f.model}, {"params", params}}}};
 }
 
@@ -319,7 +319,7 @@ IdentifyReport RenderIdentify(const IdentifyStudy& s, const IdentifyRequest& r, 
   j["build"] = BuildInfo();
   j["kind"] = "damper_identification";
   j["seed"] = r.seed;
-  j["pso"] = controllers::WriteParams(r.options.pso);
+  j["pso"] = plant::WriteParams(r.options.pso);
   j["levenberg_marquardt"] = r.options.refine_lm ? "Eigen unsupported NonLinearOptimization (lmder)" : "off";
   j["voltage_tolerance_v"] = r.options.voltage_tolerance_v;
   j["negative_command"] = std::string(plant::EnumToString(r.options.negative_command));

@@ -2,7 +2,7 @@
 
 #include <sstream>
 
-#include "bench/engine/damper_model.hpp"
+#include "damper/registry.hpp"
 #include "bench/engine/scenario_catalog.hpp"
 #include "controllers/registry.hpp"
 
@@ -62,7 +62,7 @@ std::string ListText(const std::string& what, const Config& config) {
   if (what == "dampers" || what == "all") {
     out << "damper models (registry; the damper the seat feels is the section \"plant_damper\": "
            "{\"model\": NAME, \"params\": {...}}, by default the model damper \"damper\" (tanh)):\n";
-    for (const auto& e : DamperRegistry()) {
+    for (const auto& e : damper::DamperRegistry()) {
       const bool in_plant = config.spec.plant_damper && damper::ModelName(*config.spec.plant_damper) == e.name;
       out << "  " << e.name << (in_plant ? " (the plant damper)" : "") << " — " << e.description << "\n";
       Json fields = in_plant ? described["plant_damper"] : e.describe(e.parse(Json::object(), "$", {}));

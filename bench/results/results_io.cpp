@@ -18,9 +18,9 @@
 namespace seatbench::bench {
 
 namespace fs = std::filesystem;
-using controllers::RejectUnknownKeys;
-using controllers::RequireObject;
-using controllers::ThrowAtPath;
+using plant::RejectUnknownKeys;
+using plant::RequireObject;
+using plant::ThrowAtPath;
 
 std::string RunKey::Label() const { return RunLabel(scenario, controller, layer, repetition); }
 
@@ -52,13 +52,13 @@ const Json& Required(const Json& j, const std::string& key, const std::string& p
 
 std::string RequiredString(const Json& j, const std::string& key, const std::string& path) {
   const Json& v = Required(j, key, path);
-  if (!v.is_string()) ThrowAtPath(path + "." + key, "expected a string, got " + controllers::ValueText(v));
+  if (!v.is_string()) ThrowAtPath(path + "." + key, "expected a string, got " + plant::ValueText(v));
   return v.get<std::string>();
 }
 
 double RequiredNumber(const Json& j, const std::string& key, const std::string& path) {
   const Json& v = Required(j, key, path);
-  if (!v.is_number()) ThrowAtPath(path + "." + key, "expected a number, got " + controllers::ValueText(v));
+  if (!v.is_number()) ThrowAtPath(path + "." + key, "expected a number, got " + plant::ValueText(v));
   return v.get<double>();
 }
 
@@ -69,7 +69,7 @@ void CheckBuild(const Json& build) {
     RequiredString(build, key, "$.build");
   }
   if (!Required(build, "git_dirty", "$.build").is_boolean()) {
-    ThrowAtPath("$.build.git_dirty", "expected true or false, got " + controllers::ValueText(build["git_dirty"]));
+    ThrowAtPath("$.build.git_dirty", "expected true or false, got " + plant::ValueText(build["git_dirty"]));
   }
 }
 
@@ -77,7 +77,7 @@ void CheckBuild(const Json& build) {
 double NumberOrNull(const Json& j, const std::string& key, const std::string& path) {
   const Json& v = Required(j, key, path);
   if (v.is_null()) return std::numeric_limits<double>::quiet_NaN();
-  if (!v.is_number()) ThrowAtPath(path + "." + key, "expected a number or null, got " + controllers::ValueText(v));
+  if (!v.is_number()) ThrowAtPath(path + "." + key, "expected a number or null, got " + plant::ValueText(v));
   return v.get<double>();
 }
 
@@ -116,7 +116,7 @@ RunTiming ParseTiming(const Json& j, const std::string& path) {
 
 std::vector<std::string> StringList(const Json& j, const std::string& key, const std::string& path) {
   const Json& v = Required(j, key, path);
-  if (!v.is_array()) ThrowAtPath(path + "." + key, "expected an array of run names, got " + controllers::ValueText(v));
+  if (!v.is_array()) ThrowAtPath(path + "." + key, "expected an array of run names, got " + plant::ValueText(v));
   std::vector<std::string> out;
   for (std::size_t i = 0; i < v.size(); ++i) {
     if (!v[i].is_string()) ThrowAtPath(path + "." + key + "[" + std::to_string(i) + "]", "expected a string");
@@ -169,17 +169,17 @@ RunResult ParseRunEntry(const Json& j, const std::string& path) {
   r.key.layer = RequiredString(j, "layer", path);
   const Json& rep = Required(j, "repetition", path);
   if (!rep.is_number_integer() || rep.get<std::int64_t>() < 0) {
-    ThrowAtPath(path + ".repetition", "expected a non-negative integer, got " + controllers::ValueText(rep));
+    ThrowAtPath(path + ".repetition", "expected a non-negative integer, got " + plant::ValueText(rep));
   }
   r.key.repetition = rep.get<int>();
   const Json& seed = Required(j, "seed", path);
   if (!seed.is_number_integer() || (!seed.is_number_unsigned() && seed.get<std::int64_t>() < 0)) {
-    ThrowAtPath(path + ".seed", "expected a non-negative integer, got " + controllers::ValueText(seed));
+    ThrowAtPath(path + ".seed", "expected a non-negative integer, got " + plant::ValueText(seed));
   }
   r.key.seed = seed.get<std::uint64_t>();
   r.status = RequiredString(j, "status", path);
   if (r.status != "ok" && r.status != "diverged") {
-    ThrowAtPath(path + ".status", "expected \"ok\" or \"diverged\", got " + controllers::ValueText(j["status"]));
+    ThrowAtPath(path + ".status", "expected \"ok\" or \"diverged\", got " + plant::ValueText(j["status"]));
   }
   if (j.contains("message")) r.message = RequiredString(j, "message", path);
   if (j.contains("failure")) r.failure = ParseFailure(j["failure"], path + ".failure");
@@ -195,7 +195,7 @@ RunResult ParseRunEntry(const Json& j, const std::string& path) {
     } else if (v.is_number()) {
       r.metrics[item.key()] = v.get<double>();
     } else {
-      ThrowAtPath(path + ".metrics." + item.key(), "expected a number or null, got " + controllers::ValueText(v));
+      ThrowAtPath(path + ".metrics." + item.key(), "expected a number or null, got " + plant::ValueText(v));
     }
   }
   return r;
@@ -273,7 +273,7 @@ ResultsDoc ParseResults(const Json& raw, const std::string& source) {
       RejectUnknownKeys(doc, "$", {"schema_version", "build", "kind", "parameters", "runs", "shard",
                                    "complete", "missing_runs", "failed_runs", "frontiers", "passive_seats", "blocks"});
       const Json& complete = Required(doc, "complete", "$");
-      if (!complete.is_boolean()) ThrowAtPath("$.complete", "expected true or false, got " + controllers::ValueText(complete));
+      if (!complete.is_boolean()) ThrowAtPath("$.complete", "expected true or false, got " + plant::ValueText(complete));
       out.complete = complete.get<bool>();
       if (doc.contains("missing_runs")) out.missing_runs = StringList(doc, "missing_runs", "$");
       if (doc.contains("failed_runs")) StringList(doc, "failed_runs", "$");
@@ -288,7 +288,7 @@ ResultsDoc ParseResults(const Json& raw, const std::string& source) {
       RejectUnknownKeys(doc, "$", {"schema_version", "build", "kind", "parameters", "run"});
       out.runs.push_back(ParseRunEntry(Required(doc, "run", "$"), "$.run"));
     } else {
-      ThrowAtPath("$.kind", "expected \"matrix\" or \"run\", got " + controllers::ValueText(doc["kind"]));
+      ThrowAtPath("$.kind", "expected \"matrix\" or \"run\", got " + plant::ValueText(doc["kind"]));
     }
     out.build = Required(doc, "build", "$");
     CheckBuild(out.build);

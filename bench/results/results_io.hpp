@@ -10,11 +10,11 @@
 
 #include "bench/engine/metrics.hpp"
 #include "bench/engine/run_record.hpp"
-#include "controllers/param_json.hpp"
+#include "plant/param_json.hpp"
 
 namespace seatbench::bench {
 
-using Json = controllers::Json;
+using Json = plant::Json;
 
 // results schema (README "Results schema"); a new key is a minor bump with a migration
 // in bench/results/results_io.cpp, a changed meaning a major bump

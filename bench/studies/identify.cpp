@@ -11,17 +11,17 @@ namespace seatbench::bench {
 
 namespace dm = damper;
 
-std::vector<const DamperModelEntry*> ChosenModels(const std::string& model) {
-  std::vector<const DamperModelEntry*> all;
-  for (const DamperModelEntry& e : DamperRegistry()) all.push_back(&e);
+std::vector<const damper::DamperModelEntry*> ChosenModels(const std::string& model) {
+  std::vector<const damper::DamperModelEntry*> all;
+  for (const damper::DamperModelEntry& e : damper::DamperRegistry()) all.push_back(&e);
   std::sort(all.begin(), all.end(), [](const auto* a, const auto* b) { return a->fit_order < b->fit_order; });
   if (model == "all") return all;
   std::string names;
-  for (const DamperModelEntry* e : all) {
+  for (const damper::DamperModelEntry* e : all) {
     if (e->name == model) return {e};
     names += std::string(e->name) + ", ";
   }
-  throw std::invalid_argument("--model '" + model + "': expected " + names.substr(0, names.size() - 2) + " or all");
+  throw std::invalid_argument("unknown damper model '" + model + "': expected " + names.substr(0, names.size() - 2) + " or all");
 }
 
 std::vector<std::string> HeldRunLines(const dm::RigSeries& s, bool excluded) {
@@ -37,7 +37,7 @@ std::vector<std::string> HeldRunLines(const dm::RigSeries& s, bool excluded) {
 }
 
 IdentifyStudy RunIdentify(const IdentifyRequest& r, const IdentifyLogFn& say, const dm::IdentifyProgressFn& progress) {
-  const std::vector<const DamperModelEntry*> models = ChosenModels(r.model);
+  const std::vector<const damper::DamperModelEntry*> models = ChosenModels(r.model);
   IdentifyStudy out;
   // data
   for (const auto& f : r.data_files) {
@@ -65,7 +65,7 @@ IdentifyStudy RunIdentify(const IdentifyRequest& r, const IdentifyLogFn& say, co
   }
 
   // fits, one after another (each spreads its swarm over options.map)
-  for (const DamperModelEntry* m : models) {
+  for (const damper::DamperModelEntry* m : models) {
     scenarios::Rng rng(scenarios::DeriveSeed(r.seed, "identify", static_cast<std::uint64_t>(m->fit_order)));
     const dm::Uniform01Fn uniform = [&rng] { return rng.Uniform01(); };
     dm::FittedModel fitted = m->fit(out.fitted, r.options, uniform, progress);

@@ -1,6 +1,6 @@
 #pragma once
 // `seatbench identify` computed: rig files read (and a tail held out), every chosen damper
-// model fitted (each registry entry's fit, bench/engine/damper_model.hpp), each fit's force on
+// model fitted (each registry entry's fit, damper/registry.hpp), each fit's force on
 // every file, and the fits ranked (damper/model_selection.hpp). Rendering (identify.json, report.md, the loop figure) is the report's
 // (bench/report/identify_report.hpp); writing the folder is the job's.
 #include <cstdint>
@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "bench/engine/damper_model.hpp"
+#include "damper/registry.hpp"
 #include "damper/model_selection.hpp"
 #include "damper/rig_data.hpp"
 
@@ -27,7 +27,7 @@ struct IdentifyRequest {
 
 // the registry entries `model` names ("all": every one), in their fit order; throws naming the
 // models when it is none of them
-std::vector<const DamperModelEntry*> ChosenModels(const std::string& model);
+std::vector<const damper::DamperModelEntry*> ChosenModels(const std::string& model);
 
 // one file and every fit's force on it
 struct EvaluatedFile {

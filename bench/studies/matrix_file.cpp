@@ -13,10 +13,10 @@ namespace seatbench::bench {
 
 namespace {
 
-using controllers::JsonPath;
-using controllers::RejectUnknownKeys;
-using controllers::RequireObject;
-using controllers::ThrowAtPath;
+using plant::JsonPath;
+using plant::RejectUnknownKeys;
+using plant::RequireObject;
+using plant::ThrowAtPath;
 
 std::string ValueName(const Json& v) {
   if (v.is_string()) return v.get<std::string>();
@@ -33,7 +33,7 @@ std::string OptionalString(const Json& obj, const char* key, const std::string& 
                            std::string fallback) {
   if (!obj.contains(key)) return fallback;
   const Json& v = obj[key];
-  if (!v.is_string()) ThrowAtPath(JsonPath(path, key), "expected a string, got " + controllers::ValueText(v));
+  if (!v.is_string()) ThrowAtPath(JsonPath(path, key), "expected a string, got " + plant::ValueText(v));
   return v.get<std::string>();
 }
 
@@ -45,7 +45,7 @@ std::string BlockName(const Json& block, const std::string& path, std::string fa
   });
   if (name.empty() || name.size() > 80 || !printable) {
     ThrowAtPath(JsonPath(path, "name"), "a block's name is 1 to 80 printable characters (no line breaks or control "
-                                        "characters), got " + controllers::ValueText(block["name"]));
+                                        "characters), got " + plant::ValueText(block["name"]));
   }
   return name;
 }
@@ -55,7 +55,7 @@ std::vector<std::string> StringList(const Json& j, const std::string& path) {
   std::vector<std::string> out;
   for (std::size_t i = 0; i < j.size(); ++i) {
     if (!j[i].is_string()) {
-      ThrowAtPath(path + "[" + std::to_string(i) + "]", "expected a name, got " + controllers::ValueText(j[i]));
+      ThrowAtPath(path + "[" + std::to_string(i) + "]", "expected a name, got " + plant::ValueText(j[i]));
     }
     out.push_back(j[i].get<std::string>());
   }
@@ -64,7 +64,7 @@ std::vector<std::string> StringList(const Json& j, const std::string& path) {
 
 int PositiveInt(const Json& j, const std::string& path) {
   if (!j.is_number_integer() || j.get<long long>() < 1 || j.get<long long>() > 10000) {
-    ThrowAtPath(path, "expected an integer in [1, 10000], got " + controllers::ValueText(j));
+    ThrowAtPath(path, "expected an integer in [1, 10000], got " + plant::ValueText(j));
   }
   return j.get<int>();
 }
@@ -179,7 +179,7 @@ MatrixSpec ParseBlock(const Json& b, const std::string& path, const Config& conf
     if (!f.is_number_integer() || (f.get<long long>() != 0 && (f.get<long long>() < 2 || f.get<long long>() > kMaxFrontierPoints))) {
       ThrowAtPath(JsonPath(path, "frontier"), "expected 0 (no frontier) or an integer in [2, " +
                                                   std::to_string(kMaxFrontierPoints) + "] (passive voltages from 0 to phi_max), got " +
-                                                  controllers::ValueText(f));
+                                                  plant::ValueText(f));
     }
     spec.frontier_points = f.get<int>();
   }
@@ -245,7 +245,7 @@ MatrixDefinition ParseMatrix(const Json& j, const std::string& source, Config& c
     }
     for (const char* key : {"duration_s", "settle_s"}) {
       if (!j.contains(key)) continue;
-      if (!j[key].is_number()) ThrowAtPath(JsonPath("$", key), "expected a number, got " + controllers::ValueText(j[key]));
+      if (!j[key].is_number()) ThrowAtPath(JsonPath("$", key), "expected a number, got " + plant::ValueText(j[key]));
       (std::string(key) == "duration_s" ? config.spec.sim.duration_s : config.spec.sim.settle_s) =
           j[key].get<double>();
     }

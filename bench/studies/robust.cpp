@@ -24,18 +24,18 @@ double Nominal(const Config& config, const std::string& section, const std::stri
                const std::string& path) {
   Json described;
   if (section == "plant") {
-    described = sc::WriteParamsWithProvenance(config.spec.plant);
+    described = plant::WriteParamsWithProvenance(config.spec.plant);
   } else if (section == "damper") {
-    described = sc::WriteParamsWithProvenance(config.spec.damper);
+    described = plant::WriteParamsWithProvenance(config.spec.damper);
   } else {
-    sc::ThrowAtPath(path, "unknown section '" + section + "'; known sections: plant, damper");
+    plant::ThrowAtPath(path, "unknown section '" + section + "'; known sections: plant, damper");
   }
   std::string known;
   for (const auto& item : described.items()) {
     if (item.value()["value"].is_number()) known += (known.empty() ? "" : ", ") + item.key();
   }
   if (!described.contains(key) || !described[key]["value"].is_number()) {
-    sc::ThrowAtPath(path, "unknown numeric parameter '" + key + "'; known: " + known);
+    plant::ThrowAtPath(path, "unknown numeric parameter '" + key + "'; known: " + known);
   }
   return described[key]["value"].get<double>();
 }
@@ -78,30 +78,30 @@ std::vector<ParameterDistribution> ParseDistributions(const Json& j, const std::
                                                       const Config& config) {
   std::vector<ParameterDistribution> list = DefaultDistributions(config);
   try {
-    sc::RequireObject(j, "$");
-    sc::RejectUnknownKeys(j, "$", {"plant", "damper"});
+    plant::RequireObject(j, "$");
+    plant::RejectUnknownKeys(j, "$", {"plant", "damper"});
     for (const auto& section : j.items()) {
       const std::string section_path = "$." + section.key();
-      sc::RequireObject(section.value(), section_path);
+      plant::RequireObject(section.value(), section_path);
       for (const auto& entry : section.value().items()) {
         const std::string path = section_path + "." + entry.key();
         Nominal(config, section.key(), entry.key(), path);
         const Json& e = entry.value();
-        sc::RequireObject(e, path);
-        sc::RejectUnknownKeys(e, path, {"uniform", "relative"});
-        if (e.size() != 1) sc::ThrowAtPath(path, "give exactly one of \"uniform\": [lo, hi] or \"relative\": fraction");
+        plant::RequireObject(e, path);
+        plant::RejectUnknownKeys(e, path, {"uniform", "relative"});
+        if (e.size() != 1) plant::ThrowAtPath(path, "give exactly one of \"uniform\": [lo, hi] or \"relative\": fraction");
         if (e.contains("uniform")) {
           const Json& u = e["uniform"];
           if (!u.is_array() || u.size() != 2 || !u[0].is_number() || !u[1].is_number() ||
               !std::isfinite(u[0].get<double>()) || !std::isfinite(u[1].get<double>()) ||
               u[0].get<double>() > u[1].get<double>()) {
-            sc::ThrowAtPath(path + ".uniform", "expected [lo, hi] with finite lo <= hi, got " + controllers::ValueText(u));
+            plant::ThrowAtPath(path + ".uniform", "expected [lo, hi] with finite lo <= hi, got " + plant::ValueText(u));
           }
           Upsert(list, {section.key(), entry.key(), false, 0.0, u[0].get<double>(), u[1].get<double>()});
         } else {
           const Json& f = e["relative"];
           if (!f.is_number() || !(f.get<double>() >= 0.0 && f.get<double>() < 1.0)) {
-            sc::ThrowAtPath(path + ".relative", "expected a fraction in [0, 1), got " + controllers::ValueText(f));
+            plant::ThrowAtPath(path + ".relative", "expected a fraction in [0, 1), got " + plant::ValueText(f));
           }
           Upsert(list, Relative(config, section.key(), entry.key(), f.get<double>()));
         }

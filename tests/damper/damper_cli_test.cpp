@@ -91,7 +91,7 @@ TEST_CASE("identify --model all ranks the models and writes the best as the plan
 
   const CliResult again = RunWithIdentified(out, dir);
   CHECK(again.exit_code == 2);
-  CHECK_THAT(again.output, Contains("give --model bouc_wen"));
+  CHECK_THAT(again.output, Contains("choose the model 'bouc_wen'"));
 }
 
 TEST_CASE("identify: bad input exits 2 naming the line or the option", "[cli][identify][bad-input]") {

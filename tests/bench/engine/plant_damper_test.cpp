@@ -15,7 +15,7 @@
 
 #include "analysis/statistics.hpp"
 #include "bench/engine/config.hpp"
-#include "bench/engine/damper_model.hpp"
+#include "damper/registry.hpp"
 #include "bench/engine/preset.hpp"
 #include "damper/rig_synth.hpp"
 #include "scenarios/rng.hpp"
@@ -171,17 +171,17 @@ TEST_CASE("the plant damper section: model and parameters, strict, errors name t
 }
 
 TEST_CASE("the damper registry: every model parses its defaults and describes every field", "[plant_damper][registry]") {
-  for (const auto& e : DamperRegistry()) {
+  for (const auto& e : damper::DamperRegistry()) {
     INFO(e.name);
     const damper::DamperModelParams p = e.parse(Json::object(), "$", {});
     CHECK(damper::ModelName(p) == e.name);
-    CHECK(&EntryOf(p) == &e);
+    CHECK(&damper::EntryOf(p) == &e);
     const Json d = e.describe(p);
     CHECK_FALSE(d.empty());
     for (const auto& item : d.items()) CHECK(item.value().contains("provenance"));
     CHECK_THROWS_WITH(e.parse(Json::parse(R"({"bogus": 1})"), "$.x", {}), Contains("$.x.bogus"));
   }
-  CHECK_THROWS_WITH(FindDamperModel("spring"), Contains("bingham, bouc_wen, tanh"));
+  CHECK_THROWS_WITH(damper::FindDamperModel("spring"), Contains("bingham, bouc_wen, tanh"));
 }
 
 // the force at the velocity peak of a 1 Hz sine of peak velocity v (x = 0 there), the plant

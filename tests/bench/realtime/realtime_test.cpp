@@ -44,7 +44,7 @@ class RampLaw final : public controllers::CopyableController<RampLaw> {
   explicit RampLaw(std::vector<std::int64_t> slow_steps = {}, std::int64_t slow_ns = 0)
       : slow_steps_(std::move(slow_steps)), slow_ns_(slow_ns) {}
   std::string_view name() const override { return "ramp"; }
-  controllers::Json Params() const override { return controllers::Json::object(); }
+  plant::Json Params() const override { return plant::Json::object(); }
 
  private:
   controllers::Command DoStep(const controllers::Observation&) noexcept override {
@@ -422,7 +422,7 @@ TEST_CASE("seatbench realtime writes its deadlines and says what is wrong with i
   CHECK_THAT(ok.output, Catch::Contains("realtime: smc on paper_road (mr)") && Catch::Contains("wake-up latency") &&
                             Catch::Contains("deadlines: "));
   std::ifstream in(out + "/realtime.json");
-  const auto doc = controllers::Json::parse(in);
+  const auto doc = plant::Json::parse(in);
   CHECK(doc["realtime"]["deadlines"]["cycles"] == 1200);
   CHECK(doc["realtime"]["plant"] == "in_process");
   CHECK(doc["run"]["metrics"].contains("seat_a_w_m_per_s2"));

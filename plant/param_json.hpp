@@ -8,7 +8,7 @@
 
 #include "plant/parameter.hpp"
 
-namespace seatbench::controllers {
+namespace seatbench::plant {
 
 using Json = nlohmann::json;
 
@@ -134,4 +134,4 @@ Json WriteParamsWithProvenance(Params params) {
   return out;
 }
 
-}  // namespace seatbench::controllers
+}  // namespace seatbench::plant

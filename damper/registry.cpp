@@ -1,56 +1,54 @@
-#include "bench/engine/damper_model.hpp"
+#include "damper/registry.hpp"
 
 #include <array>
 #include <stdexcept>
 
-#include "bench/engine/config.hpp"
+namespace seatbench::damper {
 
-namespace seatbench::bench {
-
-using controllers::Json;
+using plant::Json;
 
 namespace {
 
 template <class P>
-damper::DamperModelParams ParseModel(const Json& j, const std::string& path,
-                                     const damper::DamperModelParams& base) {
+DamperModelParams ParseModel(const Json& j, const std::string& path,
+                                     const DamperModelParams& base) {
   const P* same = std::get_if<P>(&base);
-  return controllers::ReadParams<P>(j, path, same != nullptr ? *same : P{});
+  return plant::ReadParams<P>(j, path, same != nullptr ? *same : P{});
 }
 
 // tanh also reads a parameter file with a "damper" section (identify's damper.json)
-damper::DamperModelParams ParseTanh(const Json& j, const std::string& path,
-                                    const damper::DamperModelParams& base) {
+DamperModelParams ParseTanh(const Json& j, const std::string& path,
+                                    const DamperModelParams& base) {
   if (j.is_object() && j.contains("damper")) {
     // only that section: a plant, seed or simulation here would be dropped without a word
     for (const auto& item : j.items()) {
       if (item.key() == "damper") continue;
-      controllers::ThrowAtPath(controllers::JsonPath(path, item.key()),
-                               "a damper model file holds its \"damper\" section only; give the rest of a parameter "
-                               "file with --params where the command takes one");
+      plant::ThrowAtPath(plant::JsonPath(path, item.key()),
+                               "a damper model file holds its \"damper\" section only; the rest of a "
+                               "parameter file belongs in the command's parameters");
     }
-    return ParseConfig(j, {}, {}, path).spec.damper;
+    return plant::ReadParams<MrDamperParams>(j["damper"], plant::JsonPath(path, "damper"));
   }
-  return ParseModel<damper::MrDamperParams>(j, path, base);
+  return ParseModel<MrDamperParams>(j, path, base);
 }
 
 template <class P>
-Json DescribeModel(const damper::DamperModelParams& params) {
-  return controllers::WriteParamsWithProvenance(std::get<P>(params));
+Json DescribeModel(const DamperModelParams& params) {
+  return plant::WriteParamsWithProvenance(std::get<P>(params));
 }
 
 // alphabetical
 const std::array kDamperRegistry{
     DamperModelEntry{"bingham", "Coulomb plus viscous force, linear in the voltage (Stanway 1987); "
                      "eta_per_s > 0: behind the voltage filter du/dt = -eta (u - phi), u integrated with the plant",
-                     ParseModel<damper::BinghamParams>, DescribeModel<damper::BinghamParams>, damper::FitBinghamModel, 2},
+                     ParseModel<BinghamParams>, DescribeModel<BinghamParams>, FitBinghamModel, 2},
     DamperModelEntry{"bouc_wen",
                      "modified Bouc-Wen with the voltage filter du/dt = -eta (u - phi) (Spencer 1997); "
                      "internal state (z, y, u) integrated with the plant",
-                     ParseModel<damper::BoucWenParams>, DescribeModel<damper::BoucWenParams>, damper::FitBoucWenModel, 1},
+                     ParseModel<BoucWenParams>, DescribeModel<BoucWenParams>, FitBoucWenModel, 1},
     DamperModelEntry{"tanh", "modified hyperbolic tangent, quadratic in the voltage (eq. 7, Table 1); "
                      "eta_per_s > 0: behind the voltage filter du/dt = -eta (u - phi), u integrated with the plant",
-                     ParseTanh, DescribeModel<damper::MrDamperParams>, damper::FitTanhModel, 0},
+                     ParseTanh, DescribeModel<MrDamperParams>, FitTanhModel, 0},
 };
 
 }  // namespace
@@ -71,18 +69,14 @@ const DamperModelEntry& FindDamperModel(std::string_view name) {
                               "'; known models: " + DamperModelNames());
 }
 
-const DamperModelEntry& EntryOf(const damper::DamperModelParams& params) {
-  return FindDamperModel(damper::ModelName(params));
+const DamperModelEntry& EntryOf(const DamperModelParams& params) {
+  return FindDamperModel(ModelName(params));
 }
 
-damper::DamperModelParams ParseDamperModel(const Json& j, std::string_view model,
+DamperModelParams ParseDamperModel(const Json& j, std::string_view model,
                                            const std::string& source) {
   const DamperModelEntry* entry = nullptr;
-  try {
-    entry = &FindDamperModel(model);
-  } catch (const std::invalid_argument& e) {
-    throw std::invalid_argument("--model: " + std::string(e.what()));
-  }
+  entry = &FindDamperModel(model);
   try {
     // identify's damper.json of a plant damper: {"plant_damper": {"model": ..., "params": ...}}
     if (j.is_object() && j.contains("plant_damper") && j["plant_damper"].is_object()) {
@@ -90,7 +84,7 @@ damper::DamperModelParams ParseDamperModel(const Json& j, std::string_view model
       const std::string held = section.value("model", "");
       if (held != entry->name) {
         throw std::invalid_argument("the file holds a '" + held + "' damper, not '" +
-                                    std::string(entry->name) + "' (give --model " + held + ")");
+                                    std::string(entry->name) + "' (choose the model '" + held + "')");
       }
       return ParseDamperSection(section, "$.plant_damper", {});
     }
@@ -100,19 +94,19 @@ damper::DamperModelParams ParseDamperModel(const Json& j, std::string_view model
   }
 }
 
-damper::DamperModelParams ParseDamperSection(const Json& j, const std::string& path,
-                                             const damper::DamperModelParams& base) {
-  using controllers::JsonPath;
-  controllers::RequireObject(j, path);
-  controllers::RejectUnknownKeys(j, path, {"model", "params"});
+DamperModelParams ParseDamperSection(const Json& j, const std::string& path,
+                                             const DamperModelParams& base) {
+  using plant::JsonPath;
+  plant::RequireObject(j, path);
+  plant::RejectUnknownKeys(j, path, {"model", "params"});
   if (!j.contains("model") || !j["model"].is_string()) {
-    controllers::ThrowAtPath(JsonPath(path, "model"), "expected one of " + DamperModelNames());
+    plant::ThrowAtPath(JsonPath(path, "model"), "expected one of " + DamperModelNames());
   }
   const DamperModelEntry* entry = nullptr;
   try {
     entry = &FindDamperModel(j["model"].get<std::string>());
   } catch (const std::invalid_argument& e) {
-    controllers::ThrowAtPath(JsonPath(path, "model"), e.what());
+    plant::ThrowAtPath(JsonPath(path, "model"), e.what());
   }
   return entry->parse(j.value("params", Json::object()), JsonPath(path, "params"), base);
 }
@@ -129,7 +123,7 @@ std::vector<std::string> DamperSectionPaths(const Json& j, const std::string& se
   return paths;
 }
 
-Json DescribeDamperSection(const damper::DamperModelParams& params) {
+Json DescribeDamperSection(const DamperModelParams& params) {
   const DamperModelEntry& entry = EntryOf(params);
   Json out = Json::object();
   out["model"] = {{"value", std::string(entry.name)},
@@ -141,4 +135,4 @@ Json DescribeDamperSection(const damper::DamperModelParams& params) {
   return out;
 }
 
-}  // namespace seatbench::bench
+}  // namespace seatbench::damper

@@ -1,4 +1,4 @@
-#include "controllers/param_json.hpp"
+#include "plant/param_json.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -6,7 +6,7 @@
 
 #include "io/format.hpp"
 
-namespace seatbench::controllers {
+namespace seatbench::plant {
 
 std::string JsonPath(const std::string& parent, std::string_view key) {
   const auto plain = [](char c) {
@@ -99,4 +99,4 @@ void JsonFieldReader::operator()(std::string_view name, std::string& value, cons
 
 void JsonFieldReader::Finish() const { RejectUnknownKeys(object_, path_, known_); }
 
-}  // namespace seatbench::controllers
+}  // namespace seatbench::plant
