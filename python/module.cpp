@@ -304,19 +304,17 @@ sb::Config ApplyOptions(sb::Config config, const JobArgs& a) {
 }
 
 // the configuration and matrix as `seatbench run` builds them from its options
-std::pair<sb::Config, sb::MatrixDefinition> BuildJob(const JobArgs& a) {
-  sb::Config config;
-  sb::MatrixDefinition matrix;
-  if (a.matrix.is_none()) {
-    matrix = sb::DefaultMatrixDefinition(config);
-  } else if (py::isinstance<py::str>(a.matrix)) {
-    matrix = sb::LoadMatrixFile(a.matrix.cast<std::string>(), config);
-  } else {
-    matrix = sb::ParseMatrix(ToJson(a.matrix, "matrix"), "matrix", config);
+sb::PreparedMatrixJob BuildJob(const JobArgs& a) {
+  sb::MatrixSource source;
+  Json matrix;
+  if (py::isinstance<py::str>(a.matrix)) {
+    source.file = a.matrix.cast<std::string>();
+  } else if (!a.matrix.is_none()) {
+    matrix = ToJson(a.matrix, "matrix");
+    source.json = &matrix;
   }
-  config = ApplyOptions(std::move(config), a);
-  sb::SelectRuns(matrix, {a.controllers, a.add_controllers, a.scenarios, a.layers}, a.repetitions);
-  return {std::move(config), std::move(matrix)};
+  return sb::PrepareMatrixJob(source, [&](sb::Config base) { return ApplyOptions(std::move(base), a); },
+                           {a.controllers, a.add_controllers, a.scenarios, a.layers}, a.repetitions);
 }
 
 // the runs, each with its block's name (sb::BlockLabel: the matrix's name, else the index)

@@ -23,14 +23,29 @@ void SelectRuns(MatrixDefinition& m, const MatrixSelection& s, std::optional<int
   AddControllers(m, s.add_controllers);
 }
 
+PreparedMatrixJob PrepareMatrixJob(const MatrixSource& source, const std::function<Config(Config)>& apply,
+                                    const MatrixSelection& selection, std::optional<int> repetitions) {
+  PreparedMatrixJob job;
+  if (source.json != nullptr) {
+    job.matrix = ParseMatrix(*source.json, source.json_source, job.config);
+  } else if (source.file.empty()) {
+    job.matrix = DefaultMatrixDefinition(job.config);
+  } else {
+    job.matrix = LoadMatrixFile(source.file, job.config);
+  }
+  job.config = apply(std::move(job.config));
+  SelectRuns(job.matrix, selection, repetitions);
+  return job;
+}
+
 int RunMatrixJob(MatrixJobRequest r) {
-  Config config;
-  MatrixDefinition matrix =
-      r.matrix_file.empty() ? DefaultMatrixDefinition(config) : LoadMatrixFile(r.matrix_file, config);
   // a resumed job writes where it was interrupted: that folder is the one checked
   if (!r.resume_dir.empty()) r.job.out_dir = r.resume_dir;
-  config = LoadJobConfig(r.job, std::move(config));
-  SelectRuns(matrix, r.selection, r.job.repetitions);
+  PreparedMatrixJob prepared = PrepareMatrixJob(
+      {.file = r.matrix_file}, [&](Config base) { return LoadJobConfig(r.job, std::move(base)); }, r.selection,
+      r.job.repetitions);
+  Config& config = prepared.config;
+  MatrixDefinition& matrix = prepared.matrix;
   if (r.tune_budget > 0) {
     const auto lines = TuneMatrixBlocks(config, matrix, r.tune_budget, r.job.jobs,
                                         [](const std::string& line) { std::cerr << line << "\n"; });

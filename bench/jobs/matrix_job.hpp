@@ -2,6 +2,8 @@
 // The matrix jobs of `seatbench run` and `seatbench reproduce`, whole: the matrix and the
 // selection of its runs, an interrupted job resumed, a shard, the runs, the headline on
 // stdout, the report and the results folder.
+#include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -16,6 +18,23 @@ struct MatrixSelection {
 };
 // applies the selection (and `repetitions`, when given) to `m`; throws naming an unknown name
 void SelectRuns(MatrixDefinition& m, const MatrixSelection& s, std::optional<int> repetitions = {});
+
+// where a matrix job's matrix comes from: the embedded default (neither given), a matrix file,
+// or a matrix given as JSON (`json`; `json_source` names it in errors)
+struct MatrixSource {
+  std::string file;
+  const Json* json = nullptr;
+  std::string json_source = "matrix";
+};
+// a matrix job before its first run, as `seatbench run` and the Python module's run_matrix
+// build it: the matrix of `source` over the embedded defaults, the job's settings applied to the
+// configuration that leaves (`apply`: LoadJobConfig or ApplyJobSettings), then the selection
+struct PreparedMatrixJob {
+  Config config;
+  MatrixDefinition matrix;
+};
+PreparedMatrixJob PrepareMatrixJob(const MatrixSource& source, const std::function<Config(Config)>& apply,
+                                    const MatrixSelection& selection, std::optional<int> repetitions);
 
 struct MatrixJobRequest {
   JobOptions job;
