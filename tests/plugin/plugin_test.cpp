@@ -13,6 +13,7 @@
 #include "controllers/plugin.hpp"
 #include "controllers/registry.hpp"
 #include "tests/bench/cli_runner.hpp"
+#include "tests/sanitizer.hpp"
 
 namespace seatbench::bench {
 namespace {
@@ -187,19 +188,6 @@ TEST_CASE("run, list and tune take --plugin, and bad plug-ins exit 2 naming the 
   std::filesystem::remove_all(dir);
 }
 
-// whether this test binary (and so the seatbench it runs) is built with AddressSanitizer
-#if defined(__SANITIZE_ADDRESS__)
-constexpr bool kSanitized = true;
-#elif defined(__has_feature)
-#if __has_feature(address_sanitizer)
-constexpr bool kSanitized = true;
-#else
-constexpr bool kSanitized = false;
-#endif
-#else
-constexpr bool kSanitized = false;
-#endif
-
 TEST_CASE("a plug-in that crashes under --isolate fails its run, named, and the job goes on, the others bitwise", "[plugin][cli][isolate]") {
   const std::filesystem::path dir = testing::Scratch("plugin_isolate");
   const std::string checks = "--plugin " + TestPlugin("checks");
@@ -207,7 +195,7 @@ TEST_CASE("a plug-in that crashes under --isolate fails its run, named, and the 
   // fork, so a child forked while another thread is inside malloc can wait for ever (seen once in
   // ~20 sanitizer runs of this test; glibc's malloc, in every other build, is fork-safe)
   const std::string job = "run " + checks + " --controllers passive,smc --scenarios hil_sine,paper_road --repetitions 1 "
-                          "--duration 2 --jobs " + std::string(kSanitized ? "1" : "2") + " --out ";
+                          "--duration 2 --jobs " + std::string(testing::kSanitized ? "1" : "2") + " --out ";
   REQUIRE(RunCli(job + (dir / "plain").string()).exit_code == 0);
   const auto summary = [&](const std::string& name) {
     return Json::parse(ReadTextFile((dir / name / "summary.json").string()));
@@ -235,7 +223,7 @@ TEST_CASE("a plug-in that crashes under --isolate fails its run, named, and the 
           CHECK_THAT(message, Contains("crashed: the process of controller 'checked_gain' (--isolate)"));
           // the law's own signal; in the sanitizer build, the sanitizer reports the crash and ends the
           // process its way (abort_on_error: SIGABRT, else an exit status)
-          if (kSanitized) {
+          if (testing::kSanitized) {
             CHECK_THAT(message, Contains("was killed by signal") || Contains("exited with status"));
           } else {
             CHECK_THAT(message, Contains(std::string(fault) == "crash_at_s" ? "signal 11" : "signal 6"));

@@ -21,17 +21,21 @@
 #include "controllers/registry.hpp"
 #include "damper/tanh.hpp"
 #include "tests/bench/engine/soft_seat.hpp"
+#include "tests/sanitizer.hpp"
 
 namespace seatbench::bench {
 namespace {
 
 using controllers::ActuationLayer;
 
-Config SoftSeat() { return bench::SoftSeat(true, 3.0); }
+// each case's record: 3 s, 1.5 s in the sanitizer build (the same steps and code, fewer of them)
+constexpr double kDuration = testing::kSanitized ? 1.5 : 3.0;
+
+Config SoftSeat() { return bench::SoftSeat(true, kDuration); }
 
 Config PaperDamper() {
   Config c;
-  c.spec.sim.duration_s = 3.0;
+  c.spec.sim.duration_s = kDuration;
   return c;
 }
 
@@ -44,7 +48,7 @@ struct Case {
 // the realistic seat: a Bouc–Wen plant damper (its three states in the plant's RK4), end stops
 Config Seat() {
   Config c = ApplyPreset(FindPreset("car_corner_seat"), Config{});
-  c.spec.sim.duration_s = 3.0;
+  c.spec.sim.duration_s = kDuration;
   return c;
 }
 

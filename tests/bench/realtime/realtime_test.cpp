@@ -23,15 +23,8 @@
 #include "bench/realtime/protocol.hpp"
 #include "bench/realtime/realtime.hpp"
 #include "tests/bench/cli_runner.hpp"
+#include "tests/sanitizer.hpp"
 
-// AddressSanitizer intercepts mlockall and makes it succeed without locking anything
-#if defined(__SANITIZE_ADDRESS__)
-#define SEATBENCH_TEST_ASAN 1
-#elif defined(__has_feature)
-#if __has_feature(address_sanitizer)
-#define SEATBENCH_TEST_ASAN 1
-#endif
-#endif
 
 namespace seatbench::bench {
 namespace {
@@ -404,9 +397,8 @@ TEST_CASE("refused real-time privileges are said, once each, and the loop runs a
   REQUIRE(WEXITSTATUS(status) == 0);
   CHECK_THAT(text, Catch::StartsWith("SCHED_OTHER\n"));
   CHECK_THAT(text, Catch::Contains("SCHED_FIFO priority 50 refused") && Catch::Contains("running at normal priority"));
-#ifndef SEATBENCH_TEST_ASAN
-  CHECK_THAT(text, Catch::Contains("memory not locked (mlockall"));
-#endif
+  // AddressSanitizer intercepts mlockall and makes it succeed without locking anything
+  if (!testing::kSanitized) CHECK_THAT(text, Catch::Contains("memory not locked (mlockall"));
   CHECK_THAT(text, Catch::Contains("not pinned to CPU 1023") && Catch::Contains("running on any CPU"));
   CHECK_THROWS_WITH(RealtimeScope({false, 100, -1}), Catch::Contains("--rt-priority 100: SCHED_FIFO priorities are 1 ... 99"));
   CHECK_THROWS_WITH(RealtimeScope({false, 0, -2}), Catch::Contains("--cpu -2"));

@@ -19,6 +19,7 @@
 #include "bench/report/tables.hpp"
 #include "bench/studies/matrix.hpp"
 #include "tests/bench/cli_runner.hpp"
+#include "tests/sanitizer.hpp"
 
 using namespace seatbench::bench;
 using Catch::Matchers::Contains;
@@ -308,17 +309,7 @@ int PdfPages(const std::string& pdf) {
 // the sanitizer build (./dev.sh asan) runs the default matrix 10 times slower: it runs it for
 // 1.5 s there (the same pages, figures and code; fewer PSD points), 5.2 s (one full PSD
 // segment) in the Release suite
-#if defined(__SANITIZE_ADDRESS__)
-constexpr const char* kReportDuration = "1.5";
-#elif defined(__has_feature)
-#if __has_feature(address_sanitizer)
-constexpr const char* kReportDuration = "1.5";
-#else
-constexpr const char* kReportDuration = "5.2";
-#endif
-#else
-constexpr const char* kReportDuration = "5.2";
-#endif
+constexpr const char* kReportDuration = seatbench::testing::kSanitized ? "1.5" : "5.2";
 
 TEST_CASE("the default matrix's report fits: headline first, at most 2 MB, at most 20 printed pages",
           "[report][cli][browser]") {
