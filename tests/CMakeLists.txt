@@ -35,7 +35,15 @@ function(seatbench_test_suite folder)
   target_link_libraries(${target} PRIVATE ${ARG_LIBS} Catch2::Catch2WithMain seatbench_warnings seatbench_cold)
   target_compile_definitions(${target} PRIVATE
     SEATBENCH_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data")
-  catch_discover_tests(${target} TEST_PREFIX "${folder}: " PROPERTIES TIMEOUT 600 ${SEATBENCH_TEST_PROPERTIES})
+  # the sanitizer build registers every test but those tagged [accuracy]: a figure checked
+  # against theory over long records or many fits, arithmetic that the sanitizers run 30-100
+  # times slower and that the Release suite checks; their code runs under the sanitizers in the
+  # shorter tests (docs/regression.md "CI stages")
+  set(spec "")
+  if(SEATBENCH_SANITIZE)
+    set(spec TEST_SPEC "~[.]~[accuracy]")
+  endif()
+  catch_discover_tests(${target} ${spec} TEST_PREFIX "${folder}: " PROPERTIES TIMEOUT 600 ${SEATBENCH_TEST_PROPERTIES})
   # CLI: the suite runs the real binary (tests/bench/cli_runner.hpp)
   if(ARG_CLI)
     add_dependencies(${target} seatbench)

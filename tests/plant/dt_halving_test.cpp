@@ -20,7 +20,7 @@ double SettledRms(const std::vector<double>& x, double dt_ctrl_s, double settle_
   return analysis::ComputeStats(analysis::SettledTail(x, 1.0 / dt_ctrl_s, settle_s)).rms;
 }
 
-TEST_CASE("Halving dt_plant changes every RMS by < 0.1 % (docs/model.md §1)", "[plant][rk4][dt_halving]") {
+TEST_CASE("Halving dt_plant changes every RMS by < 0.1 % (docs/model.md §1)", "[plant][rk4][dt_halving][accuracy]") {
   constexpr double kDuration = 15.0;
   constexpr double kFine = 5e-5;
   constexpr double kCoarse = 1e-4;

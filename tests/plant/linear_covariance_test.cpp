@@ -40,7 +40,7 @@ TEST_CASE("Lyapunov solver: scalar OU road variance", "[plant][covariance]") {
   CHECK(lyapunov::LyapunovResidual(s, p) <= 1e-12);
 }
 
-TEST_CASE("Linear plant RMS matches the Lyapunov covariance", "[plant][covariance]") {
+TEST_CASE("Linear plant RMS matches the Lyapunov covariance", "[plant][covariance][accuracy]") {
   const QuarterSeatModel model(PlantParams{});
   const double c_d = 1000.0;  // linear dashpot in place of the MR damper
   const scenarios::PaperRoadParams road;

@@ -94,7 +94,7 @@ TEST_CASE("the EM class table is docs/model.md §12.3's", "[scenarios][iso7096]"
 }
 
 TEST_CASE("an EM platform input has its class's PSD and band rms and a stationary displacement",
-          "[scenarios][iso7096]") {
+          "[scenarios][iso7096][accuracy]") {
   const EmClass em_class = GENERATE(from_range(AllEmClasses()));
   const Iso7096Params params{em_class, 1.0};
   const EmClassSpec& spec = GetEmClassSpec(em_class);

@@ -163,7 +163,7 @@ TEST_CASE("ISO 8608 class levels are geometric means four apart", "[scenarios][i
   CHECK_THAT(IsoDisplacementPsdM3(IsoClass::kB, 1.0), WithinRel(0.64e-6, 1e-12));
 }
 
-TEST_CASE("ISO PSD level and -2 slope for every class and generator", "[scenarios][iso]") {
+TEST_CASE("ISO PSD level and -2 slope for every class and generator", "[scenarios][iso][accuracy]") {
   const int class_index = GENERATE(range(0, 8));
   const Generator generator = GENERATE(Generator::kFilteredNoise, Generator::kHarmonic);
   IsoRoadParams params;
@@ -245,7 +245,7 @@ TEST_CASE("ISO harmonic grid band edges and widths integrate G_d exactly", "[sce
   CHECK(IsoRoadHarmonicVariance(params) < integral);
 }
 
-TEST_CASE("ISO harmonic profile variance equals the sum of G_d(n_i) dn_i", "[scenarios][iso]") {
+TEST_CASE("ISO harmonic profile variance equals the sum of G_d(n_i) dn_i", "[scenarios][iso][accuracy]") {
   const bool log_spacing = GENERATE(true, false);
   const std::uint64_t seed = GENERATE(1, 2, 3);
   IsoRoadParams params;

@@ -274,7 +274,7 @@ void CheckAgainstClosedForm(int roads) {
   }
 }
 
-TEST_CASE("frontier: a_w and stroke RMS against damping match the Lyapunov covariance", "[frontier][covariance]") {
+TEST_CASE("frontier: a_w and stroke RMS against damping match the Lyapunov covariance", "[frontier][covariance][accuracy]") {
   CheckAgainstClosedForm(6);
 }
 

@@ -40,7 +40,7 @@ std::map<std::string, double> SkyhookGains(double c_sky) {
 }  // namespace
 
 TEST_CASE("frontier gains of continuous skyhook match an independent seat-rig model within 4 points",
-          "[frontier][slow]") {
+          "[frontier][slow][accuracy]") {
   const auto at_1000 = SkyhookGains(1000.0);
   for (const auto& [input, independent] : {std::pair{"em3", 12.3}, std::pair{"em5", 19.5}, std::pair{"em8", 17.1}}) {
     INFO("c_sky 1000 N*s/m, " << input << ": " << at_1000.at(input) << " % against " << independent << " %");
