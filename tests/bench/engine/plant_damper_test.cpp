@@ -108,7 +108,7 @@ TEST_CASE("a Bouc-Wen plant damper in the loop equals the standalone integration
   CHECK(max_err <= 1e-6 * rms);
 }
 
-TEST_CASE("a Bouc-Wen plant damper's run converges in dt_plant (< 0.1 %)", "[plant_damper][bouc_wen][dt_halving]") {
+TEST_CASE("a Bouc-Wen plant damper's run converges in dt_plant (< 0.1 %)", "[plant_damper][bouc_wen][dt_halving][accuracy]") {
   const Config c = SeatPreset();
   const auto controller = GENERATE(as<std::string>{}, "passive", "skyhook_onoff");
   RunSpec spec = c.spec;
