@@ -2,6 +2,7 @@ add_library(seatbench_bench_report STATIC
   gnuplot.cpp
   headline.cpp
   figures.cpp
+  svg.cpp
   html_report.cpp
   identify_report.cpp
   listing.cpp
