@@ -107,8 +107,11 @@ tidy() {
   CXX=clang++-14 configure build-tidy -DCMAKE_BUILD_TYPE=Release -DSEATBENCH_UNITY=ON
   # the source a batch includes that the build writes (build_info), not written by configure
   cmake --build build-tidy --target bench/engine/build_info_generated.cpp >/dev/null
+  # the checkout's path as a regex: its special characters (a '+' or '(' in a folder name) escaped
+  local root
+  root=$(printf '%s' "$PWD" | sed 's/[][\\.^$*+?(){}|]/\\&/g')
   run-clang-tidy-14 -p build-tidy -j"$JOBS" -quiet -checks=-bugprone-suspicious-include \
-    -header-filter="^$PWD/($folders)/" "$@" "^$PWD/(($folders)/|build-tidy/($folders)/.*/Unity/)"
+    -header-filter="^$root/($folders)/" "$@" "^$root/(($folders)/|build-tidy/($folders)/.*/Unity/)"
 }
 
 # each libFuzzer target of build-san for SECONDS over a copy of the checked-in corpora; a crash,

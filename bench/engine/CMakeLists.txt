@@ -55,7 +55,7 @@ foreach(isa sse2 avx2 avx512)
 endforeach()
 add_dependencies(seatbench_bench_engine seatbench_build_info)
 target_link_libraries(seatbench_bench_engine
-  PUBLIC seatbench::controllers seatbench::scenarios seatbench::analysis
+  PUBLIC seatbench::controllers seatbench::scenarios seatbench::analysis seatbench::io
   PRIVATE seatbench_warnings)
 
 if(SEATBENCH_BUILD_BENCHMARKS)
