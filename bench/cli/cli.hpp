@@ -40,7 +40,7 @@ void AddParameterOptions(CLI::App& cmd, std::string& preset, std::vector<std::st
                          const std::string& params_doc);
 
 // the check of a real-valued option: a number in [min, max] (`min_open`: above min, not at
-// it); unlike CLI::Range and CLI::PositiveNumber, it refuses nan
+// it; max = infinity: any finite number); unlike CLI::Range and CLI::PositiveNumber, it refuses nan
 CLI::Validator NumberIn(double min, double max, bool min_open = false);
 
 // --model: a damper model of the registry (damper/registry.hpp), or also "all" (`with_all`);

@@ -31,13 +31,15 @@ CLI::Validator SeedValidator() {
 }
 
 CLI::Validator NumberIn(double min, double max, bool min_open) {
+  // max = infinity: any finite number above min, "(0, inf)"
+  const bool unbounded = std::isinf(max);
   std::ostringstream range;
-  range << (min_open ? "(" : "[") << min << ", " << max << "]";
+  range << (min_open ? "(" : "[") << min << ", " << max << (unbounded ? ")" : "]");
   return CLI::Validator(
-      [min, max, min_open, text = range.str()](std::string& input) {
+      [min, max, min_open, unbounded, text = range.str()](std::string& input) {
         double v = 0.0;
         const bool ok = CLI::detail::lexical_cast(input, v) && !std::isnan(v) && (min_open ? v > min : v >= min) &&
-                        v <= max;
+                        (unbounded ? std::isfinite(v) : v <= max);
         return ok ? std::string() : "expected a number in " + text + ", got " + io::Shorten(input);
       },
       "NUMBER in " + range.str());

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "bench/engine/build_info.hpp"
+#include "bench/engine/config.hpp"
 #include "bench/cli/cli.hpp"
 #include "controllers/plugin.hpp"
 #include "io/format.hpp"
@@ -113,6 +114,9 @@ int Main(int argc, char** argv) {
     for (const auto& c : commands) {
       if (c.app->parsed()) return c.action();
     }
+  } catch (const PresetGivenAsParameters& e) {
+    std::cerr << "error: " << io::Shorten(e.what(), 3000) << " (--preset " << io::Shorten(e.path, 1000) << ")\n";
+    return 2;
   } catch (const std::exception& e) {
     // a message quotes inputs, each shortened where it is quoted; this bounds the whole
     std::cerr << "error: " << io::Shorten(e.what(), 3000) << "\n";

@@ -25,7 +25,7 @@ CliCommand AddRobustCommand(CLI::App& app) {
       ->check(CLI::ExistingFile);
   cmd->add_option("--controllers", s.controllers, "controllers (comma separated; default: all)")->delimiter(',');
   cmd->add_option("--scenario", s.scenario, "the road every sample runs on")->capture_default_str();
-  cmd->add_option("--samples", s.samples, "parameter samples")->capture_default_str();
+  cmd->add_option("--samples", s.samples, "parameter samples")->check(CLI::Range(1, 1'000'000))->capture_default_str();
   return {cmd, [st] { return RunRobustJob(st->study, st->spec, st->distributions_file); }};
 }
 

@@ -291,8 +291,9 @@ Json ReadJsonFile(const std::string& path) { return ParseJsonText(ReadTextFile(p
 Config LoadConfigFile(const std::string& path, Config base) {
   const Json j = ReadJsonFile(path);
   if (j.is_object() && j.contains("preset") && j.contains("parameters")) {
-    throw std::invalid_argument(path + " is a preset file (\"preset\", \"parameters\"), not a parameter file: give it "
-                                "with --preset " + path + " (a preset goes before every --params)");
+    throw PresetGivenAsParameters(path + " is a preset file (\"preset\", \"parameters\"), not a parameter file: give it "
+                                  "as the preset, which is applied before every parameter file",
+                                  path);
   }
   try {
     return ParseConfig(j, std::move(base), {plant::Provenance::kAssumed, "params file " + path});

@@ -7,7 +7,9 @@
 //     "scenarios": { "<name>": {...} }, "analysis": {...}, "seed": 1 }
 #include <cstdint>
 #include <map>
+#include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "bench/engine/metrics.hpp"
@@ -83,6 +85,14 @@ Config ParseConfig(const Json& j, Config base = {},
 // reads and parses a file over `base` (origin: Assumed, "params file <path>"); messages
 // name the file (and the parse position)
 Config LoadConfigFile(const std::string& path, Config base = {});
+
+// what LoadConfigFile throws for a preset file ("preset", "parameters") given as a parameter
+// file: `path` is that file (the command line names its option for presets)
+struct PresetGivenAsParameters : std::invalid_argument {
+  PresetGivenAsParameters(const std::string& message, std::string file)
+      : std::invalid_argument(message), path(std::move(file)) {}
+  std::string path;
+};
 
 // the paths ("plant.m_s_kg") of the fields a parameter JSON sets (sorted)
 std::vector<std::string> ParameterPaths(const Json& j);

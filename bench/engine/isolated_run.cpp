@@ -123,7 +123,7 @@ RunOutput SimulateIsolated(const RunSpec& spec, controllers::Controller& control
     if (::pipe2(fds, O_CLOEXEC) != 0) {
       fork_error = errno;
       controller.AfterForkInParent();
-      throw std::runtime_error(std::string("--isolate: cannot make a pipe for a run (") + std::strerror(fork_error) + ")");
+      throw std::runtime_error(std::string("isolated run: cannot make a pipe for a run (") + std::strerror(fork_error) + ")");
     }
     pid = ::fork();
     fork_error = errno;
@@ -132,7 +132,7 @@ RunOutput SimulateIsolated(const RunSpec& spec, controllers::Controller& control
   if (pid != 0) controller.AfterForkInParent();
   if (pid < 0) {
     ::close(fds[0]);
-    throw std::runtime_error(std::string("--isolate: cannot start a process for a run (") + std::strerror(fork_error) +
+    throw std::runtime_error(std::string("isolated run: cannot start a process for a run (") + std::strerror(fork_error) +
                              ")");
   }
   if (pid == 0) {
@@ -191,7 +191,7 @@ RunOutput SimulateIsolated(const RunSpec& spec, controllers::Controller& control
   crashed.status = RunStatus::kDiverged;
   crashed.failure.time_s = std::nan("");
   crashed.failure.state.fill(std::nan(""));
-  crashed.message = "crashed: the process of controller '" + law + "' (--isolate) " +
+  crashed.message = "crashed: the process of controller '" + law + "' (isolated) " +
                     (WIFSIGNALED(status) ? "was killed by signal " + std::to_string(WTERMSIG(status)) + " (" +
                                                ::strsignal(WTERMSIG(status)) + ")"
                                          : "exited with status " + std::to_string(WEXITSTATUS(status))) +

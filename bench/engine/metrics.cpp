@@ -139,7 +139,7 @@ std::string AnalysisWindowWarning(const SimulationParams& sim, const AnalysisPar
       << segment << " s): the PSD and the band r.m.s. (4-12 Hz) come from one " << window
       << " s segment, df = " << 1.0 / std::max(window, sim.dt_ctrl_s) << " Hz";
   if (window < 1.0) out << "; MTVV (1 s running r.m.s.) is taken over less than its 1 s window";
-  out << ". Give --duration of at least " << sim.settle_s + segment << " s for the full resolution.";
+  out << ". A duration of at least " << sim.settle_s + segment << " s gives the full resolution.";
   return out.str();
 }
 

@@ -133,7 +133,7 @@ RobustResult RunRobust(const Config& config, const RobustSpec& spec_in,
   }
   for (const auto& c : spec.controllers) config.MakeController(c);
   config.Scenario(spec.scenario);
-  if (spec.samples < 1) throw std::invalid_argument("robust: --samples must be >= 1");
+  if (spec.samples < 1) throw std::invalid_argument("robust: at least 1 sample");
 
   RobustResult result;
   result.controllers = spec.controllers;

@@ -87,27 +87,27 @@ void CheckSpec(const Config& config, TuneSpec& spec) {
   if (spec.scenarios.empty()) throw std::invalid_argument("tune: no scenario selected");
   for (const auto& s : spec.scenarios) config.Scenario(s);
   if (spec.budget < 2) {
-    throw std::invalid_argument("tune: --budget must be >= 2 evaluations (a swarm has >= 2 particles), got " +
+    throw std::invalid_argument("tune: the budget must be >= 2 evaluations (a swarm has >= 2 particles), got " +
                                 std::to_string(spec.budget));
   }
-  if (spec.swarm_size < 2) throw std::invalid_argument("tune: --swarm must be >= 2 particles");
-  if (spec.training_seeds < 1) throw std::invalid_argument("tune: --training-seeds must be >= 1");
+  if (spec.swarm_size < 2) throw std::invalid_argument("tune: a swarm has >= 2 particles");
+  if (spec.training_seeds < 1) throw std::invalid_argument("tune: at least 1 training road per scenario");
   if (spec.reference_points == 1 || spec.reference_points < 0 || spec.reference_points > kMaxFrontierPoints) {
     throw std::invalid_argument("tune: " + std::to_string(spec.reference_points) +
                                 " reference voltages; use 0 (no references) or 2 to " + std::to_string(kMaxFrontierPoints));
   }
   if (spec.holdout_seeds < 2) {
-    throw std::invalid_argument("tune: --holdout-seeds must be >= 2 (a confidence interval needs a spread)");
+    throw std::invalid_argument("tune: at least 2 held-out roads per scenario (a confidence interval needs a spread)");
   }
   const TuneObjective& o = spec.objective;
   if (!(o.max_stroke_m > 0.0) || !std::isfinite(o.max_stroke_m)) {
-    throw std::invalid_argument("tune: --max-stroke must be a finite value > 0 m");
+    throw std::invalid_argument("tune: the stroke limit must be a finite value > 0 m");
   }
   if (!(o.max_saturation_ratio > 0.0 && o.max_saturation_ratio <= 1.0)) {
-    throw std::invalid_argument("tune: --max-saturation must be in (0, 1]");
+    throw std::invalid_argument("tune: the saturation limit must be in (0, 1]");
   }
   if (!(o.penalty_weight >= 0.0) || !std::isfinite(o.penalty_weight)) {
-    throw std::invalid_argument("tune: --penalty-weight must be finite and >= 0");
+    throw std::invalid_argument("tune: the penalty weight must be finite and >= 0");
   }
 }
 
@@ -409,7 +409,7 @@ std::vector<std::string> TuneMatrixBlocks(const Config& job, MatrixDefinition& m
                     " s)");
     if (committed_budget > 0 && committed_budget != budget) {
       lines.push_back("warning: block " + name + "'s committed tuned laws had " + std::to_string(committed_budget) +
-                      " evaluations each, these " + std::to_string(budget) + ": give --tune " +
+                      " evaluations each, these " + std::to_string(budget) + ": tune with " +
                       std::to_string(committed_budget) + " to compare on equal terms");
     }
   }

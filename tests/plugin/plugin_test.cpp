@@ -220,7 +220,7 @@ TEST_CASE("a plug-in that crashes under --isolate fails its run, named, and the 
           ++crashed;
           CHECK(run.at("status") == "diverged");
           const std::string message = run.at("message");
-          CHECK_THAT(message, Contains("crashed: the process of controller 'checked_gain' (--isolate)"));
+          CHECK_THAT(message, Contains("crashed: the process of controller 'checked_gain' (isolated)"));
           // the law's own signal; in the sanitizer build, the sanitizer reports the crash and ends the
           // process its way (abort_on_error: SIGABRT, else an exit status)
           if (testing::kSanitized) {

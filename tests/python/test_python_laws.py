@@ -229,7 +229,7 @@ def test_isolate_runs_python_laws_in_child_processes_so_a_crash_fails_only_its_r
     assert {r["scenario"] for r in crashed} == {"hil_sine", "paper_road"}
     for r in crashed:
         assert r["status"] == "diverged"
-        assert r["message"].startswith("crashed: the process of controller 'crashing_law' (--isolate) was killed by "
+        assert r["message"].startswith("crashed: the process of controller 'crashing_law' (isolated) was killed by "
                                        "signal %d" % signal)
     # the Python law that works, isolated, gives the built-in law's metrics bit for bit
     with open(out / "metrics.csv", newline="") as f:
@@ -280,7 +280,7 @@ def test_run_matrix_isolates_python_laws_when_asked(tmp_path):
     assert done.returncode == 0, done.stderr
     rows = {line.split(" ", 1)[0]: line.split(" ", 3)[1:] for line in done.stdout.splitlines()}
     assert rows["aborting_law"][0] == "diverged"
-    assert rows["aborting_law"][2].startswith("crashed: the process of controller 'aborting_law' (--isolate) was "
+    assert rows["aborting_law"][2].startswith("crashed: the process of controller 'aborting_law' (isolated) was "
                                               "killed by signal 6")
     assert rows["py_linear_damper"][0] == "ok" and rows["py_linear_damper"][1] == rows["linear_damper"][1]
     with pytest.raises(ValueError, match="isolate must be"):
