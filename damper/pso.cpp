@@ -12,11 +12,14 @@ void PsoOptions::Validate() const {
   plant::ValidateFields(*this, "pso.");
 }
 
-PsoResult MinimizePso(const std::function<double(const Eigen::VectorXd&)>& objective,
-                      const Eigen::VectorXd& lower, const Eigen::VectorXd& upper,
-                      const PsoOptions& options, const Uniform01Fn& uniform01,
-                      const PsoProgressFn& progress, const std::vector<Eigen::VectorXd>& initial,
-                      const ParallelMapFn& map) {
+namespace {
+
+// the swarm: asynchronous through `objective`, or synchronous through `swarm` when given
+PsoResult Minimize(const std::function<double(const Eigen::VectorXd&)>& objective, const SwarmObjectiveFn& swarm,
+                   const Eigen::VectorXd& lower, const Eigen::VectorXd& upper, const PsoOptions& options,
+                   const Uniform01Fn& uniform01, const PsoProgressFn& progress,
+                   const std::vector<Eigen::VectorXd>& initial) {
+  const bool synchronous = static_cast<bool>(swarm);
   options.Validate();
   const Eigen::Index dims = lower.size();
   if (dims == 0 || upper.size() != dims) {
@@ -36,13 +39,12 @@ PsoResult MinimizePso(const std::function<double(const Eigen::VectorXd&)>& objec
   const Eigen::VectorXd v_max = options.max_velocity_fraction * width;
   const int n = options.swarm_size;
   std::int64_t evaluations = 0;
-  auto value_at = [&](const Eigen::VectorXd& x) {
-    const double value = objective(x);
+  auto finite_or_inf = [](double value) {
     return std::isfinite(value) ? value : std::numeric_limits<double>::infinity();
   };
   auto evaluate = [&](const Eigen::VectorXd& x) {
     ++evaluations;
-    return value_at(x);
+    return finite_or_inf(objective(x));
   };
 
   // initial swarm: given positions first, the rest uniform in the box
@@ -58,16 +60,18 @@ PsoResult MinimizePso(const std::function<double(const Eigen::VectorXd&)>& objec
   }
   std::vector<Eigen::VectorXd> p_best = x;
   std::vector<double> p_value(n);
-  // synchronous mode: the whole swarm at once through the map
-  std::vector<double> batch(map ? static_cast<std::size_t>(n) : 0);
+  // synchronous mode: the whole swarm at once
+  std::vector<double> batch;
   auto evaluate_swarm = [&] {
-    map(batch.size(), [&](std::size_t i) { batch[i] = value_at(x[i]); });
+    batch = swarm(x);
+    if (batch.size() != x.size()) throw std::logic_error("pso: the swarm objective must give one value per position");
+    for (double& value : batch) value = finite_or_inf(value);
     evaluations += n;
   };
-  if (map) evaluate_swarm();
+  if (synchronous) evaluate_swarm();
   int g = 0;
   for (int i = 0; i < n; ++i) {
-    p_value[i] = map ? batch[static_cast<std::size_t>(i)] : evaluate(x[i]);
+    p_value[i] = synchronous ? batch[static_cast<std::size_t>(i)] : evaluate(x[i]);
     if (p_value[i] < p_value[g]) g = i;
   }
   Eigen::VectorXd g_best = p_best[g];
@@ -103,9 +107,9 @@ PsoResult MinimizePso(const std::function<double(const Eigen::VectorXd&)>& objec
         x[i][d] = xd;
         v[i][d] = vd;
       }
-      if (!map) improve(i, evaluate(x[i]));
+      if (!synchronous) improve(i, evaluate(x[i]));
     }
-    if (map) {
+    if (synchronous) {
       evaluate_swarm();
       for (int i = 0; i < n; ++i) improve(i, batch[static_cast<std::size_t>(i)]);
     }
@@ -118,6 +122,32 @@ PsoResult MinimizePso(const std::function<double(const Eigen::VectorXd&)>& objec
     }
   }
   return {g_best, g_value, std::min(it, options.iterations), evaluations};
+}
+
+}  // namespace
+
+PsoResult MinimizePso(const std::function<double(const Eigen::VectorXd&)>& objective,
+                      const Eigen::VectorXd& lower, const Eigen::VectorXd& upper,
+                      const PsoOptions& options, const Uniform01Fn& uniform01,
+                      const PsoProgressFn& progress, const std::vector<Eigen::VectorXd>& initial,
+                      const ParallelMapFn& map) {
+  SwarmObjectiveFn swarm;
+  if (map) {
+    swarm = [&](const std::vector<Eigen::VectorXd>& positions) {
+      std::vector<double> values(positions.size());
+      map(positions.size(), [&](std::size_t i) { values[i] = objective(positions[i]); });
+      return values;
+    };
+  }
+  return Minimize(objective, swarm, lower, upper, options, uniform01, progress, initial);
+}
+
+PsoResult MinimizePsoSwarm(const SwarmObjectiveFn& objective, const Eigen::VectorXd& lower,
+                           const Eigen::VectorXd& upper, const PsoOptions& options,
+                           const Uniform01Fn& uniform01, const PsoProgressFn& progress,
+                           const std::vector<Eigen::VectorXd>& initial) {
+  if (!objective) throw std::invalid_argument("pso: no swarm objective");
+  return Minimize({}, objective, lower, upper, options, uniform01, progress, initial);
 }
 
 }  // namespace seatbench::damper

@@ -31,6 +31,10 @@ using Uniform01Fn = std::function<double()>;
 // are done (bench backs it with ParallelFor; the damper library has no threads of its own)
 using ParallelMapFn = std::function<void(std::size_t n, const std::function<void(std::size_t)>& fn)>;
 
+// the objective of a whole swarm at once: value i is that of position i (a caller that can
+// evaluate positions together, e.g. simulations in one batch)
+using SwarmObjectiveFn = std::function<std::vector<double>(const std::vector<Eigen::VectorXd>& positions)>;
+
 struct PsoOptions {
   int swarm_size = 40;
   int iterations = 300;
@@ -89,5 +93,12 @@ PsoResult MinimizePso(const std::function<double(const Eigen::VectorXd&)>& objec
                       const PsoProgressFn& progress = {},
                       const std::vector<Eigen::VectorXd>& initial = {},
                       const ParallelMapFn& map = {});
+
+// the synchronous swarm with its objective evaluated a swarm at a time: the same search, and
+// the same result, as MinimizePso with a map over the same objective
+PsoResult MinimizePsoSwarm(const SwarmObjectiveFn& objective, const Eigen::VectorXd& lower,
+                           const Eigen::VectorXd& upper, const PsoOptions& options,
+                           const Uniform01Fn& uniform01, const PsoProgressFn& progress = {},
+                           const std::vector<Eigen::VectorXd>& initial = {});
 
 }  // namespace seatbench::damper

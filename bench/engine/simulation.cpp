@@ -233,12 +233,15 @@ bool Batchable(const RunSpec& spec) {
   return false;
 }
 
-bool ShareBatch(const BatchRun& a, const BatchRun& b) {
-  const SimulationParams& x = a.spec->sim;
-  const SimulationParams& y = b.spec->sim;
+bool ShareBatch(const RunSpec& a, const RunSpec& b) {
+  const SimulationParams& x = a.sim;
+  const SimulationParams& y = b.sim;
   return x.dt_plant_s == y.dt_plant_s && x.dt_ctrl_s == y.dt_ctrl_s && x.duration_s == y.duration_s &&
-         a.road->base == b.road->base && a.spec->end_stops.enabled == b.spec->end_stops.enabled &&
-         a.spec->PlantDamper().index() == b.spec->PlantDamper().index();
+         a.end_stops.enabled == b.end_stops.enabled && a.PlantDamper().index() == b.PlantDamper().index();
+}
+
+bool ShareBatch(const BatchRun& a, const BatchRun& b) {
+  return ShareBatch(*a.spec, *b.spec) && a.road->base == b.road->base;
 }
 
 namespace {

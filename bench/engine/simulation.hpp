@@ -231,8 +231,9 @@ struct BatchRun {
 // filter, Bouc–Wen with another n) goes through Simulate.
 bool Batchable(const RunSpec& spec);
 // whether two batchable runs may share a batch: the same time grid (dt_plant, dt_ctrl,
-// duration), base and end stops on or off
+// duration), base and end stops on or off; the specs alone: all of it but the road's base
 bool ShareBatch(const BatchRun& a, const BatchRun& b);
+bool ShareBatch(const RunSpec& a, const RunSpec& b);
 
 // runs batchable runs that share a batch in lockstep, batch::kLanes at a time: the plants in
 // SIMD lanes (bench/engine/batch_kernel.hpp), each law, actuation, reference and log per run

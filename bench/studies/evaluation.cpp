@@ -6,10 +6,10 @@
 
 namespace seatbench::bench {
 
-std::vector<RunRecord> Evaluate(const Config& config, const std::vector<std::string>& controllers,
-                                const EvaluationSet& set, int jobs) {
-  Config seeded = config;
-  seeded.seed = set.seed;
+namespace {
+
+// the set's matrix: its scenarios × repetitions under its layer, no passive reference
+MatrixSpec SetMatrix(const std::vector<std::string>& controllers, const EvaluationSet& set, int jobs) {
   MatrixSpec spec;
   spec.controllers = controllers;
   spec.scenarios = set.scenarios;
@@ -17,7 +17,31 @@ std::vector<RunRecord> Evaluate(const Config& config, const std::vector<std::str
   spec.repetitions = set.repetitions;
   spec.jobs = jobs;
   spec.passive_reference = false;
-  return RunMatrix(seeded, std::move(spec));
+  return spec;
+}
+
+Config Seeded(Config config, const EvaluationSet& set) {
+  config.seed = set.seed;
+  return config;
+}
+
+}  // namespace
+
+std::vector<RunRecord> Evaluate(const Config& config, const std::vector<std::string>& controllers,
+                                const EvaluationSet& set, int jobs) {
+  return RunMatrix(Seeded(config, set), SetMatrix(controllers, set, jobs));
+}
+
+std::vector<std::vector<RunRecord>> EvaluateEach(const std::vector<Config>& configs, const std::string& controller,
+                                                 const EvaluationSet& set, int jobs) {
+  std::vector<Config> seeded;
+  seeded.reserve(configs.size());
+  for (const Config& c : configs) seeded.push_back(Seeded(c, set));
+  std::vector<std::vector<RunRecord>> out(configs.size());
+  for (RunRecord& r : RunVariants(seeded, SetMatrix({controller}, set, jobs))) {
+    out[static_cast<std::size_t>(r.block)].push_back(std::move(r));
+  }
+  return out;
 }
 
 std::vector<std::uint64_t> RoadSeeds(const Config& config, const EvaluationSet& set) {

@@ -26,6 +26,12 @@ struct EvaluationSet {
 std::vector<RunRecord> Evaluate(const Config& config, const std::vector<std::string>& controllers,
                                 const EvaluationSet& set, int jobs = 1);
 
+// Evaluate(configs[i], {controller}, set) for every configuration (a swarm's particles), in one
+// pool of `jobs` threads whose batches take the runs of one road from several configurations
+// (RunVariants): out[i] is configs[i]'s, bitwise as Evaluate gives it, for any `jobs`
+std::vector<std::vector<RunRecord>> EvaluateEach(const std::vector<Config>& configs, const std::string& controller,
+                                                 const EvaluationSet& set, int jobs = 1);
+
 // the seeds of the set's random roads, in run order (deterministic roads have none)
 std::vector<std::uint64_t> RoadSeeds(const Config& config, const EvaluationSet& set);
 

@@ -122,18 +122,22 @@ std::size_t CountRuns(const Config& config, const MatrixSpec& spec) {
   return Count(block_config, Checked(block_config, spec));
 }
 
-std::vector<RunRecord> RunBlocks(const Config& config, std::vector<MatrixSpec> blocks,
-                                 const ProgressFn& progress, const RunControl& control) {
+namespace {
+
+// RunBlocks with each block's configuration given (`configs[i]` block i's); `independent`: the
+// blocks share no run (the same run under another configuration is another run) and may run a
+// scenario under different parameters, and runs of one scenario batch across blocks
+std::vector<RunRecord> RunConfiguredBlocks(const Config& config, std::vector<MatrixSpec> blocks,
+                                           const std::vector<Config>& configs, bool independent,
+                                           const ProgressFn& progress, const RunControl& control) {
   int jobs = 1;
-  // each block's configuration; a scenario runs under one set of parameters in a job
-  std::vector<Config> configs;
-  configs.reserve(blocks.size());
+  // a scenario runs under one set of parameters in a job (independent blocks aside)
   std::map<std::string, std::size_t> scenario_block;
   for (std::size_t bi = 0; bi < blocks.size(); ++bi) {
     MatrixSpec& b = blocks[bi];
-    configs.push_back(BlockConfig(config, b));
-    b = Checked(configs.back(), std::move(b));
+    b = Checked(configs[bi], std::move(b));
     jobs = std::max(jobs, b.jobs);
+    if (independent) continue;
     for (const std::string& s : b.scenarios) {
       const auto [it, fresh] = scenario_block.try_emplace(s, bi);
       const MatrixSpec& other = blocks[it->second];
@@ -209,8 +213,9 @@ std::vector<RunRecord> RunBlocks(const Config& config, std::vector<MatrixSpec> b
           r.group = group_index;
           r.seed = road.seed;
           Slot slot{&road, &spec, &block_config};
-          const auto [it, fresh] = first_slot.try_emplace(RunId{controller_name, scenario_name, layer, rep},
-                                                          records.size());
+          const auto [it, fresh] =
+              independent ? std::pair{first_slot.end(), true}
+                          : first_slot.try_emplace(RunId{controller_name, scenario_name, layer, rep}, records.size());
           if (!fresh) {
             slot.same_as = it->second;
           } else if (const auto k = earlier.find({scenario_name, controller_name, layer, rep, road.seed});
@@ -235,10 +240,17 @@ std::vector<RunRecord> RunBlocks(const Config& config, std::vector<MatrixSpec> b
   auto spec_of = [&](std::size_t i) {
     return RunSpecFor(slots[i].config->spec, records[i].layer, config.seed, slots[i].road->seed);
   };
-  // the runs in batches: consecutive runs of one scenario under one block's parameters that
-  // SimulateBatch takes share a batch (each run's result is the same in any batch), at most
-  // batch::kLanes and no more than spreads them over `jobs` threads; every other run is a
-  // batch of one through Simulate
+  // independent blocks: the runs of a road instance next to each other, block after block, so
+  // that they share batches (a run's slot, and so the records' order, stays)
+  if (independent) {
+    std::stable_sort(to_run.begin(), to_run.end(), [&](std::size_t a, std::size_t b) {
+      return std::pair(records[a].scenario, records[a].repetition) < std::pair(records[b].scenario, records[b].repetition);
+    });
+  }
+  // the runs in batches: consecutive runs of one scenario whose specs may share a batch
+  // (ShareBatch; one block's, or independent blocks') that SimulateBatch takes share one (each
+  // run's result is the same in any batch), at most batch::kLanes and no more than spreads them
+  // over `jobs` threads; every other run is a batch of one through Simulate
   using Batch = std::vector<std::size_t>;  // its runs; batched when lockstep[its first]
   // the runs that run in a child process each (RunControl::isolate), never batched; the runs of
   // Python laws, batched only with each other: a batch with one holds the GIL throughout, so a
@@ -265,7 +277,8 @@ std::vector<RunRecord> RunBlocks(const Config& config, std::vector<MatrixSpec> b
     std::size_t& filling = open[python[i] ? 1 : 0];
     if (lockstep[i] && filling != SIZE_MAX && batches[filling].size() < lanes) {
       const std::size_t first = batches[filling][0];
-      if (records[first].scenario == records[i].scenario && slots[first].config == slots[i].config) {
+      if (records[first].scenario == records[i].scenario &&
+          (slots[first].config == slots[i].config || (independent && ShareBatch(spec_of(first), spec_of(i))))) {
         batches[filling].push_back(i);
         continue;
       }
@@ -288,8 +301,8 @@ std::vector<RunRecord> RunBlocks(const Config& config, std::vector<MatrixSpec> b
     if (control.stop != nullptr && control.stop->load() != 0) {
       for (const std::size_t i : b) records[i].missing = true;
     } else {
-      const Config& run_config = *slots[b[0]].config;
-      const SimulationParams& sim = run_config.spec.sim;
+      // the batch's runs share the time grid (ShareBatch): the roads are made on the first's
+      const SimulationParams& sim = slots[b[0]].config->spec.sim;
       std::vector<RunSpec> specs;
       std::vector<std::unique_ptr<controllers::Controller>> laws;
       std::vector<BatchRun> runs;
@@ -298,7 +311,7 @@ std::vector<RunRecord> RunBlocks(const Config& config, std::vector<MatrixSpec> b
         Road& road = *slots[i].road;
         MakeRoadOnce(road, sim);
         specs.push_back(spec_of(i));
-        laws.push_back(run_config.MakeController(records[i].controller));
+        laws.push_back(slots[i].config->MakeController(records[i].controller));
         // the first repetition may be plotted (CollectRunPlots): it logs every signal, but for
         // a passive setting of a frontier (never plotted), so that memory does not grow with
         // the frontier's size
@@ -327,7 +340,7 @@ std::vector<RunRecord> RunBlocks(const Config& config, std::vector<MatrixSpec> b
           r.missing = true;
           continue;
         }
-        r.Take(out, specs[k], run_config.analysis);
+        r.Take(out, specs[k], slots[b[k]].config->analysis);
         // a batch's runs share its wall time
         r.wall_s = std::chrono::duration<double>(stop - start).count() / static_cast<double>(b.size());
         r.series = std::move(out.series);
@@ -372,6 +385,23 @@ std::vector<RunRecord> RunBlocks(const Config& config, std::vector<MatrixSpec> b
     if (slots[i].same_as == SIZE_MAX) kept_records.push_back(std::move(records[i]));
   }
   return kept_records;
+}
+
+}  // namespace
+
+std::vector<RunRecord> RunBlocks(const Config& config, std::vector<MatrixSpec> blocks, const ProgressFn& progress,
+                                 const RunControl& control) {
+  std::vector<Config> configs;
+  configs.reserve(blocks.size());
+  for (const MatrixSpec& b : blocks) configs.push_back(BlockConfig(config, b));
+  return RunConfiguredBlocks(config, std::move(blocks), configs, false, progress, control);
+}
+
+std::vector<RunRecord> RunVariants(const std::vector<Config>& configs, const MatrixSpec& spec,
+                                   const ProgressFn& progress, const RunControl& control) {
+  if (configs.empty()) return {};
+  return RunConfiguredBlocks(configs.front(), std::vector<MatrixSpec>(configs.size(), spec), configs, true, progress,
+                             control);
 }
 
 std::vector<RunRecord> RunMatrix(const Config& config, MatrixSpec spec, const ProgressFn& progress,

@@ -92,4 +92,13 @@ std::vector<RunRecord> RunMatrix(const Config& config, MatrixSpec spec,
 std::vector<RunRecord> RunBlocks(const Config& config, std::vector<MatrixSpec> blocks,
                                  const ProgressFn& progress = {}, const RunControl& control = {});
 
+// the one matrix `spec` (no block parameters of its own) under each configuration of
+// `configs` (a swarm's particles: the gains of each), as RunMatrix would run it under each, in
+// one pool: no run is shared between configurations, and the runs of one scenario batch across
+// them. Records in configuration order, RunRecord::block the configuration's index; the road of
+// (scenario, repetition) is seeded by the first configuration's seed. Each record equals
+// RunMatrix's under its configuration, bitwise.
+std::vector<RunRecord> RunVariants(const std::vector<Config>& configs, const MatrixSpec& spec,
+                                   const ProgressFn& progress = {}, const RunControl& control = {});
+
 }  // namespace seatbench::bench

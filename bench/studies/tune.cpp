@@ -127,8 +127,8 @@ double Decode(const sc::GainBox& box, double u) {
   return box.scale == sc::GainScale::kLog ? std::exp(u) : u;
 }
 
-// `particle_jobs`: threads for the particles of one swarm iteration (the swarm is updated
-// synchronously for any count, so the result does not depend on it)
+// `particle_jobs`: threads for the particles of one swarm iteration, whose runs share batches
+// (the swarm is updated synchronously, so the result depends on neither)
 TunedController TuneOne(const Config& config, const std::string& name, const TuneSpec& spec,
                         const EvaluationSet& training, const std::vector<RunRecord>& passive, int particle_jobs,
                         const TuneProgressFn& progress) {
@@ -169,16 +169,34 @@ TunedController TuneOne(const Config& config, const std::string& name, const Tun
   options.swarm_size = std::min(spec.swarm_size, spec.budget);
   options.iterations = spec.budget / options.swarm_size - 1;
   scenarios::Rng rng(scenarios::DeriveSeed(spec.seed, "tune_pso_" + name, 0));
-  const damper::PsoResult best = damper::MinimizePso(
-      [&](const Eigen::VectorXd& u) {
-        if (u == start) return t.default_objective;
-        try {
-          return evaluate(decode(u));
-        } catch (const std::invalid_argument&) {
-          // gains the law rejects together (e.g. an off voltage above the on voltage)
-          return std::numeric_limits<double>::infinity();
-        }
-      },
+  // a swarm's particles evaluated together: the runs of one road from every particle in one
+  // batch (EvaluateEach); the default's position keeps its value
+  const auto evaluate_swarm = [&](const std::vector<Eigen::VectorXd>& positions) {
+    std::vector<double> values(positions.size(), std::numeric_limits<double>::infinity());
+    std::vector<Config> configs;
+    std::vector<std::size_t> evaluated;
+    for (std::size_t i = 0; i < positions.size(); ++i) {
+      if (positions[i] == start) {
+        values[i] = t.default_objective;
+        continue;
+      }
+      try {
+        Config c = WithGains(config, name, decode(positions[i]));
+        c.MakeController(name);
+        configs.push_back(std::move(c));
+        evaluated.push_back(i);
+      } catch (const std::invalid_argument&) {
+        // gains the law rejects together (e.g. an off voltage above the on voltage): +inf
+      }
+    }
+    const std::vector<std::vector<RunRecord>> runs = EvaluateEach(configs, name, training, particle_jobs);
+    for (std::size_t k = 0; k < evaluated.size(); ++k) {
+      values[evaluated[k]] = ObjectiveValue(runs[k], spec.objective, passive);
+    }
+    return values;
+  };
+  const damper::PsoResult best = damper::MinimizePsoSwarm(
+      evaluate_swarm,
       lower, upper, options, [&rng] { return rng.Uniform01(); },
       [&](const damper::PsoProgress& p) {
         if (!progress) return;
@@ -188,10 +206,7 @@ TunedController TuneOne(const Config& config, const std::string& name, const Tun
              << " evaluations)";
         progress(line.str());
       },
-      {start},
-      [particle_jobs](std::size_t count, const std::function<void(std::size_t)>& fn) {
-        ParallelFor(count, particle_jobs, fn);
-      });
+      {start});
   t.evaluations = best.evaluations;
   if (best.best_value < t.default_objective) {
     t.tuned_gains = decode(best.best);

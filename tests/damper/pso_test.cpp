@@ -121,6 +121,42 @@ TEST_CASE("PSO reports progress, stops early when stalled, treats NaN as +inf", 
   CHECK(r.best_value < 1e-6);
 }
 
+TEST_CASE("PSO with a swarm objective is the synchronous swarm through a map, bitwise", "[damper][pso]") {
+  const Eigen::VectorXd lower = Eigen::VectorXd::Constant(3, -2.0);
+  const Eigen::VectorXd upper = Eigen::VectorXd::Constant(3, 2.0);
+  PsoOptions o;
+  o.swarm_size = 6;
+  o.iterations = 20;
+  const std::vector<Eigen::VectorXd> initial{Eigen::VectorXd::Constant(3, 0.5)};
+  scenarios::Rng a(5);
+  std::size_t mapped_calls = 0;
+  const PsoResult mapped = MinimizePso(Rosenbrock, lower, upper, o, [&a] { return a.Uniform01(); }, {}, initial,
+                                       [&](std::size_t n, const std::function<void(std::size_t)>& fn) {
+                                         ++mapped_calls;
+                                         for (std::size_t i = n; i-- > 0;) fn(i);  // any order
+                                       });
+  scenarios::Rng b(5);
+  std::size_t swarm_calls = 0;
+  const PsoResult swarm = MinimizePsoSwarm(
+      [&](const std::vector<Eigen::VectorXd>& xs) {
+        ++swarm_calls;
+        std::vector<double> values;
+        for (const auto& x : xs) values.push_back(Rosenbrock(x));
+        return values;
+      },
+      lower, upper, o, [&b] { return b.Uniform01(); }, {}, initial);
+  CHECK(swarm_calls == 21);  // the initial swarm and one per iteration
+  CHECK(mapped_calls == swarm_calls);
+  CHECK(swarm.best == mapped.best);
+  CHECK(swarm.best_value == mapped.best_value);
+  CHECK(swarm.evaluations == 6 * 21);
+  // a swarm objective must give one value per position
+  scenarios::Rng c(5);
+  CHECK_THROWS_WITH(MinimizePsoSwarm([](const std::vector<Eigen::VectorXd>&) { return std::vector<double>{1.0}; },
+                                     lower, upper, o, [&c] { return c.Uniform01(); }),
+                    Contains("one value per position"));
+}
+
 TEST_CASE("PSO rejects unusable bounds and options", "[damper][pso]") {
   scenarios::Rng rng(1);
   const auto u = [&rng] { return rng.Uniform01(); };

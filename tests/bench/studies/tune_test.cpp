@@ -106,6 +106,41 @@ TEST_CASE("tune is deterministic for any --jobs", "[bench][tune]") {
   CHECK(TuneJson(serial, spec).dump() == TuneJson(particles, spec).dump());
 }
 
+TEST_CASE("a swarm's particles evaluated together equal each evaluated alone, bitwise, for any --jobs",
+          "[bench][tune][batch]") {
+  const Config config = ShortConfig(2.0);
+  const EvaluationSet set{{"paper_road", "hil_sine"}, controllers::ActuationLayer::kMr, 2, 11};
+  // three particles' gains (one a step apart from another), and one the law's defaults
+  std::vector<Config> particles;
+  for (const double k : {0.5, 1.0, 1.5}) {
+    Config c = config;
+    Json gains = config.ControllerParams("skyhook_continuous");
+    gains["c_sky_n_s_per_m"] = 1000.0 * k;
+    c.controller_params["skyhook_continuous"] = gains;
+    particles.push_back(std::move(c));
+  }
+  particles.push_back(config);
+  for (const int jobs : {1, 2}) {
+    const auto together = EvaluateEach(particles, "skyhook_continuous", set, jobs);
+    REQUIRE(together.size() == particles.size());
+    for (std::size_t i = 0; i < particles.size(); ++i) {
+      const auto alone = Evaluate(particles[i], {"skyhook_continuous"}, set);
+      REQUIRE(together[i].size() == alone.size());
+      REQUIRE(alone.size() == 3);  // two paper roads, one hil_sine (deterministic: one run)
+      for (std::size_t r = 0; r < alone.size(); ++r) {
+        INFO("jobs " << jobs << ", particle " << i << ", run " << r);
+        CHECK(together[i][r].scenario == alone[r].scenario);
+        CHECK(together[i][r].seed == alone[r].seed);
+        CHECK(together[i][r].block == static_cast<int>(i));
+        CHECK(together[i][r].metrics == alone[r].metrics);
+      }
+    }
+    // the particles' gains reach their runs: different gains, different a_w
+    CHECK(together[0][0].metrics.at("seat_a_w_m_per_s2") != together[2][0].metrics.at("seat_a_w_m_per_s2"));
+  }
+  CHECK(EvaluateEach({}, "smc", set).empty());
+}
+
 TEST_CASE("robust samples lie in their distributions and are seeded", "[bench][robust]") {
   const Config config = ShortConfig(2.0);
   const auto distributions = DefaultDistributions(config);
