@@ -12,6 +12,7 @@ add_library(seatbench_damper STATIC
   rig_data.cpp
   rig_fit.cpp
   rig_synth.cpp
+  points_fit.cpp
   savitzky_golay.cpp)
 add_library(seatbench::damper ALIAS seatbench_damper)
 target_link_libraries(seatbench_damper PUBLIC seatbench::plant seatbench::io PRIVATE seatbench_warnings)

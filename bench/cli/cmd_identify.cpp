@@ -6,6 +6,7 @@
 
 #include "bench/cli/cli.hpp"
 #include "bench/jobs/identify_job.hpp"
+#include "bench/jobs/points_job.hpp"
 
 namespace seatbench::bench {
 
@@ -25,7 +26,35 @@ struct IdentifyCli {
   int jobs = 1;
   std::vector<std::string> bounds;
   bool no_lm = false;
+  PointsRequest points;  // --points
+  std::string underdetermined = "prior";
 };
+
+// --points: the request, its messages naming the options
+int RunPoints(const IdentifyCli& c, const CLI::App& cmd) {
+  if (!c.request.data_files.empty() || !c.request.holdout_files.empty()) {
+    throw std::invalid_argument("--points replaces the rig files: give either rig CSV files or --points FILE");
+  }
+  if (c.request.model == "all") {
+    throw std::invalid_argument("--points fits one model: choose --model " + DamperModelChoices());
+  }
+  PointsRequest r = c.points;
+  r.model = c.request.model;
+  r.seed = c.request.seed;
+  if (!plant::EnumFromString(c.underdetermined, r.options.underdetermined)) {
+    throw std::invalid_argument("--underdetermined '" + c.underdetermined + "': expected one of " +
+                                plant::EnumChoices<dm::UnderdeterminedPolicy>());
+  }
+  if (cmd.get_option("--swarm")->count() > 0) r.options.solver.pso.swarm_size = c.request.options.pso.swarm_size;
+  if (cmd.get_option("--iterations")->count() > 0) r.options.solver.pso.iterations = c.request.options.pso.iterations;
+  r.options.solver.refine_lm = !c.no_lm;
+  try {
+    return RunPointsJob(r, c.jobs, c.out_dir);
+  } catch (const dm::UnderdeterminedFit& e) {
+    throw std::invalid_argument(std::string(e.what()) +
+                                " (--underdetermined prior holds them at the scaled prior instead)");
+  }
+}
 
 // "k_d=0:50000" → bounds["k_d"]
 void ParseBounds(const std::vector<std::string>& specs, dm::IdentifyOptions& o) {
@@ -86,11 +115,22 @@ CliCommand AddIdentifyCommand(CLI::App& app) {
       "Fit MR damper models to rig data by PSO (eq. 26) and Levenberg-Marquardt: the modified tanh "
       "(paper eq. 7, Table 1), Bouc-Wen (Spencer 1997) and Bingham, each with the command lag; "
       "parameters with standard errors, goodness of fit on fitted and held-out data, force loops, "
-      "and damper.json of the best model for `seatbench run --params`. Exit 1 when no fitted model "
+      "and damper.json of the best model for `seatbench run --params`. With --points, one model fitted to "
+      "datasheet points (peak forces of sine tests) instead. Exit 1 when no fitted model "
       "is a physical damper, 2 on unusable input.");
-  cmd->add_option("data", c->request.data_files, "rig CSV files (one test voltage each, or a voltage column)")
-      ->required()
+  cmd->add_option("data", c->request.data_files,
+                  "rig CSV files (one test voltage each, or a voltage column); not with --points")
       ->check(CLI::ExistingFile);
+  cmd->add_option("--points", c->points.file,
+                  "datasheet points instead of rig files: a CSV of sine tests with columns amplitude_m, "
+                  "frequency_hz, command_v or command_a (the unit in the name), peak_force_n and optionally "
+                  "velocity_m_per_s (checked against 2 pi f A); --model is fitted to the peak forces "
+                  "(docs/model.md 3.6)")
+      ->check(CLI::ExistingFile);
+  cmd->add_option("--underdetermined", c->underdetermined,
+                  "--points: prior (hold what the points do not determine at the model's defaults, scaled) "
+                  "or refuse (exit 2 instead)")
+      ->capture_default_str();
   cmd->add_option("--out", c->out_dir, "results folder (replaced atomically)")->capture_default_str();
   cmd->add_option("--holdout", c->request.holdout_files, "rig CSV files used only to check the fit")
       ->check(CLI::ExistingFile);
@@ -158,7 +198,13 @@ CliCommand AddIdentifyCommand(CLI::App& app) {
                   "lambda2, f0; LOWER = UPPER fixes it)");
   cmd->add_option("--phi-max", c->request.options.phi_max_v,
                   "phi_max_v of the fitted damper (V; default: the 99.9th percentile of the command)");
-  return {cmd, [c] { return RunIdentifyJob(Request(*c), c->jobs, c->out_dir); }};
+  return {cmd, [c, cmd] {
+            if (!c->points.file.empty()) return RunPoints(*c, *cmd);
+            if (c->request.data_files.empty()) {
+              throw std::invalid_argument("identify: give rig CSV files or --points FILE (seatbench identify --help)");
+            }
+            return RunIdentifyJob(Request(*c), c->jobs, c->out_dir);
+          }};
 }
 
 }  // namespace seatbench::bench

@@ -4,6 +4,7 @@ add_library(seatbench_bench_report STATIC
   figures.cpp
   html_report.cpp
   identify_report.cpp
+  points_report.cpp
   listing.cpp
   realtime_report.cpp
   run_plot.cpp

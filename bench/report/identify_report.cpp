@@ -104,15 +104,7 @@ Json ModelFitJson(const dm::ModelFit& f) {
   return {{"model", f.model}, {"offset_n", f.offset_n}, {"parameters", params}, {"fit", StatsJson(f.stats)}};
 }
 
-// the registry's JSON of a fitted damper: what `seatbench run --params` reads. tanh is the
-// model damper (the plant's and the control model's); another model is the plant damper only.
-Json DamperFileJson(const dm::ModelFit& f) {
-  if (const auto* tanh = std::get_if<dm::MrDamperParams>(&f.params)) {
-    return {{"damper", plant::WriteParams(*tanh)}};
-  }
-  Json params = std::visit([](const auto& p) { return plant::WriteParams(p); }, f.params);
-  return {{"plant_damper", {{"model", f.model}, {"params", params}}}};
-}
+Json DamperFileJson(const dm::ModelFit& f) { return bench::DamperFileJson(f.params); }
 
 // the relative standard error of a fitted value, or why there is none
 std::string Identifiability(const dm::FittedParam& p) {
@@ -288,6 +280,14 @@ void TanhSections(std::ostringstream& md, const dm::IdentificationResult& r, con
 }
 
 }  // namespace
+
+Json DamperFileJson(const dm::DamperModelParams& params) {
+  if (const auto* tanh = std::get_if<dm::MrDamperParams>(&params)) {
+    return {{"damper", plant::WriteParams(*tanh)}};
+  }
+  Json values = std::visit([](const auto& p) { return plant::WriteParams(p); }, params);
+  return {{"plant_damper", {{"model", std::string(dm::ModelName(params))}, {"params", values}}}};
+}
 
 IdentifyReport RenderIdentify(const IdentifyStudy& s, const IdentifyRequest& r, std::ostream* gnuplot_log) {
   IdentifyReport out;

@@ -15,6 +15,10 @@ struct IdentifyReport {
   std::string markdown;                      // report.md, for the terminal
 };
 
+// the registry's JSON of a fitted damper: what `seatbench run --params` reads. tanh is the
+// model damper (the plant's and the control model's); another model is the plant damper only.
+plant::Json DamperFileJson(const damper::DamperModelParams& params);
+
 // `gnuplot_log`: where a missing loop figure is said (it is left out, not an error)
 IdentifyReport RenderIdentify(const IdentifyStudy& s, const IdentifyRequest& r, std::ostream* gnuplot_log = nullptr);
 

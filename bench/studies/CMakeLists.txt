@@ -4,6 +4,7 @@ add_library(seatbench_bench_studies STATIC
   frontier.cpp
   headline_ranking.cpp
   identify.cpp
+  identify_points.cpp
   matrix.cpp
   matrix_file.cpp
   paper_reference.cpp

@@ -1,0 +1,86 @@
+// seatbench identify --points: the published seat rig's points (examples/damper) fitted into a
+// damper.json that `seatbench run --params` accepts; every bad point file exits 2 naming the
+// row and writes nothing.
+#include <catch2/catch.hpp>
+#include <filesystem>
+#include <string>
+
+#include "tests/bench/cli_runner.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+using Catch::Matchers::Contains;
+using namespace seatbench::testing;  // RunCli, Scratch, WriteFile, ReadFile (cli_runner.hpp)
+
+const std::string kSeatPoints = std::string(SEATBENCH_TEST_DATA_DIR) + "/../../examples/damper/feng2025_seat_points.csv";
+
+// the first line of a file
+std::string Header(const fs::path& path) {
+  const std::string text = ReadFile(path);
+  return text.substr(0, text.find('\n'));
+}
+
+TEST_CASE("identify --points fits the published seat damper and run uses it", "[cli][identify][points]") {
+  const fs::path dir = Scratch("points");
+  const fs::path out = dir / "out";
+  const CliResult id = RunCli("identify --points " + kSeatPoints + " --out " + out.string());
+  INFO(id.output);
+  REQUIRE(id.exit_code == 0);
+  CHECK_THAT(id.output, Contains("Regularised toward the prior") && Contains("f_y(2 A)") &&
+                            Contains("| 1151.91 |") && Contains("command_a"));
+  for (const char* f : {"report.md", "points.json", "points.csv", "damper.json"}) CHECK(fs::exists(out / f));
+  CHECK(Header(out / "points.csv") ==
+        "line,amplitude_m,frequency_hz,peak_velocity_m_per_s,command_a,peak_force_published_n,peak_force_prior_n,"
+        "peak_force_model_n,error_pct");
+  CHECK_THAT(ReadFile(out / "damper.json"), Contains("\"damper\"") && Contains("\"phi_max_v\": 2.0"));
+  const CliResult run = RunCli("run --params " + (out / "damper.json").string() +
+                               " --controllers passive --scenarios hil_sine --duration 1.5 --out " +
+                               (dir / "run").string());
+  INFO(run.output);
+  CHECK(run.exit_code == 0);
+
+  // the same two points refused when the fit must be determined; the CLI names the option
+  const CliResult refused =
+      RunCli("identify --points " + kSeatPoints + " --underdetermined refuse --out " + (dir / "refused").string());
+  CHECK(refused.exit_code == 2);
+  CHECK_THAT(refused.output, Contains("determine 2 of the 7") && Contains("--underdetermined prior"));
+  CHECK_FALSE(fs::exists(dir / "refused"));
+}
+
+TEST_CASE("identify --points: a bad point file exits 2 naming the row and writes nothing",
+          "[cli][identify][points][bad-input]") {
+  const fs::path dir = Scratch("points_bad");
+  const std::string out = (dir / "out").string();
+  const std::string header = "amplitude_m,frequency_hz,command_v,peak_force_n\n";
+  struct Case {
+    const char* name;
+    std::string text;
+    std::string says;
+  };
+  const Case cases[] = {
+      {"missing", "amplitude_m,command_v,peak_force_n\n0.01,0,100\n0.01,1,300\n", "no column 'frequency_hz'"},
+      {"negative", header + "0.01,2,0,100\n-0.01,2,1,300\n", "line 3: column 'amplitude_m'"},
+      {"unit", "amplitude_m,frequency_hz,command,peak_force_n\n0.01,2,0,100\n0.01,2,1,300\n",
+       "line 1: column 'command' does not name its unit"},
+      {"one", header + "0.01,2,0,100\n", "at least 2"},
+      {"text", header + "0.01,2,0,100\n0.01,2,1,lots\n", "line 3: column 'peak_force_n': 'lots' is not a finite number"},
+  };
+  for (const Case& c : cases) {
+    INFO(c.name);
+    const CliResult r = RunCli("identify --points " + WriteFile(dir / (std::string(c.name) + ".csv"), c.text) +
+                               " --out " + out);
+    INFO(r.output);
+    CHECK(r.exit_code == 2);
+    CHECK_THAT(r.output, Contains(c.says));
+    CHECK_FALSE(fs::exists(out));
+  }
+  const CliResult both = RunCli("identify " + kSeatPoints + " --points " + kSeatPoints + " --out " + out);
+  CHECK(both.exit_code == 2);
+  CHECK_THAT(both.output, Contains("--points replaces the rig files"));
+  const CliResult none = RunCli("identify --out " + out);
+  CHECK(none.exit_code == 2);
+  CHECK_THAT(none.output, Contains("give rig CSV files or --points FILE"));
+}
+
+}  // namespace
