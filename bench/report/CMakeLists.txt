@@ -5,6 +5,7 @@ add_library(seatbench_bench_report STATIC
   html_report.cpp
   identify_report.cpp
   points_report.cpp
+  residual_figures.cpp
   listing.cpp
   realtime_report.cpp
   run_plot.cpp

@@ -11,6 +11,7 @@
 
 #include "bench/engine/build_info.hpp"
 #include "bench/report/gnuplot.hpp"
+#include "bench/report/residual_figures.hpp"
 #include "plant/param_json.hpp"
 #include "io/format.hpp"
 
@@ -455,6 +456,9 @@ IdentifyReport RenderIdentify(const IdentifyStudy& s, const IdentifyRequest& r, 
   }
   md << "\nForce loops (measured and every model) in `loops/*.csv`"
      << (figure ? "; `loops.png` shows the first 0.3 s of the last file." : ".") << "\n\n";
+  const ResidualFigures residuals = RenderResidualFigures(s, gnuplot_log);
+  out.files.insert(residuals.files.begin(), residuals.files.end());
+  md << residuals.markdown;
   if (usable) {
     md << "`damper.json` holds the " << chosen.model << " damper: `seatbench run --params damper.json` uses it"
        << (chosen.model == "tanh" ? " in the plant and in the control model.\n"

@@ -1,6 +1,7 @@
 // seatbench identify --points: the published seat rig's points (examples/damper) fitted into a
 // damper.json that `seatbench run --params` accepts; every bad point file exits 2 naming the
-// row and writes nothing.
+// row and writes nothing. And identify's residual figures: their data files and columns, with
+// gnuplot and without.
 #include <catch2/catch.hpp>
 #include <filesystem>
 #include <string>
@@ -81,6 +82,39 @@ TEST_CASE("identify --points: a bad point file exits 2 naming the row and writes
   const CliResult none = RunCli("identify --out " + out);
   CHECK(none.exit_code == 2);
   CHECK_THAT(none.output, Contains("give rig CSV files or --points FILE"));
+}
+
+TEST_CASE("identify writes its residual figures' data, with gnuplot and without", "[cli][identify][residuals]") {
+  const fs::path dir = Scratch("residuals");
+  const std::string file = (dir / "rig.csv").string();
+  const CliResult synth = RunCli(
+      "damper synth --model tanh --excitation random --amplitude 0.005 --band 0.5,10 --duration 2 "
+      "--voltage-random 0,2.5 --step 0.2 --force-noise 0.02 --seed 5 --out " + file);
+  INFO(synth.output);
+  REQUIRE(synth.exit_code == 0);
+  for (const bool gnuplot : {true, false}) {
+    INFO("gnuplot " << gnuplot);
+    const fs::path out = dir / (gnuplot ? "with" : "without");
+    const CliResult id = RunCli("identify " + file + " --holdout-fraction 0.25 --swarm 10 --iterations 10 --out " +
+                                    out.string(),
+                                600, gnuplot ? "" : "SEATBENCH_GNUPLOT=/nonexistent/gnuplot");
+    INFO(id.output);
+    REQUIRE(id.exit_code == 0);
+    CHECK_THAT(ReadFile(out / "report.md"), Contains("## Residuals of tanh"));
+    CHECK(Header(out / "residuals/loops_by_command.csv") ==
+          "level,command_v,velocity_m_per_s,force_measured_n,force_model_n,residual_n");
+    CHECK(Header(out / "residuals/psd.csv") == "frequency_hz,residual_psd_n2_per_hz,measured_psd_n2_per_hz");
+    CHECK(Header(out / "residuals/vs_velocity.csv") == "velocity_m_per_s,samples,residual_mean_n,residual_rms_n");
+    CHECK(Header(out / "residuals/vs_command.csv") == "command_v,samples,residual_mean_n,residual_rms_n");
+    // three command levels, each with samples; a spectrum with rows
+    const std::string loops = ReadFile(out / "residuals/loops_by_command.csv");
+    for (const char* level : {"\n1,", "\n2,", "\n3,"}) CHECK_THAT(loops, Contains(level));
+    CHECK(ReadFile(out / "residuals/psd.csv").size() > 200);
+    if (!gnuplot) {
+      CHECK_FALSE(fs::exists(out / "residuals.png"));
+      CHECK_THAT(id.output, Contains("no residual figure"));
+    }
+  }
 }
 
 }  // namespace
