@@ -190,6 +190,7 @@ struct PointModel {
   std::function<DamperModelParams(const DamperModelParams&, double s, double phi_m)> map;
   std::function<DamperModelParams(const DamperModelParams&, const Factors&, double phi_m)> apply;
   std::function<Factors(const DamperModelParams&, double phi_m)> ends;
+  double phi_max_v = 0.0;  // of the parameters it was made from
 };
 
 PointModel PointModelOf(const DamperModelParams& params) {
@@ -203,7 +204,8 @@ PointModel PointModelOf(const DamperModelParams& params) {
                   [](const DamperModelParams& q, const Factors& f, double phi_m) {
                     return DamperModelParams(M::Apply(std::get<P>(q), f, phi_m));
                   },
-                  [](const DamperModelParams& q, double phi_m) { return M::Ends(std::get<P>(q), phi_m); }};
+                  [](const DamperModelParams& q, double phi_m) { return M::Ends(std::get<P>(q), phi_m); },
+                  p.phi_max_v};
         } else {
           throw std::invalid_argument("the damper model '" + std::string(ModelName(DamperModelParams(p))) +
                                       "' has no fit to peak-force points");
@@ -416,7 +418,8 @@ PointsFit FitPeakForcePoints(const PeakForcePoints& points, const ShapePrior& pr
   out.prior = prior.name;
   double phi_m = 0.0;
   for (const PeakForcePoint& p : points.points) phi_m = std::max(phi_m, p.command);
-  const double phi_ends = phi_m > 0.0 ? phi_m : std::visit([](const auto& p) { return p.phi_max_v; }, prior.params);
+  const double phi_ends = phi_m > 0.0 ? phi_m : model.phi_max_v;
+  out.phi_max_v = phi_ends;
 
   // the prior scaled as a whole: its peak force is linear in s, so s is the least-squares
   // factor of the relative errors, Σ r / Σ r² with r = prior / published

@@ -96,7 +96,8 @@ struct PointsFit {
   std::string model;        // the registry name
   std::string prior;        // the shape prior's name
   double prior_scale = 1.0;  // s
-  DamperModelParams params;  // the fitted damper, phi_max_v = the highest command
+  DamperModelParams params;  // the fitted damper
+  double phi_max_v = 0.0;    // its phi_max_v: the points' highest command (the prior's when that is 0)
   std::vector<FittedParam> free;  // the freed point parameters, value ± standard error
   std::vector<std::string> held;  // the model's point parameters held at the scaled prior
   bool regularised() const { return !held.empty(); }

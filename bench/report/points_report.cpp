@@ -108,7 +108,7 @@ IdentifyReport RenderPointsIdentify(const PointsStudy& s, const PointsRequest& r
      << ", then Levenberg-Marquardt: " << fit.stats.lm_note << ").\n\n"
      << "**Shape prior:** " << fit.prior << ", every force coefficient scaled by s = "
      << io::FormatWith("%.4g", fit.prior_scale) << " and its command axis mapped onto [0, "
-     << io::FormatNumber(std::visit([](const auto& p) { return p.phi_max_v; }, fit.params), 4) << "] " << unit
+     << io::FormatNumber(fit.phi_max_v, 4) << "] " << unit
      << ".\n\n";
   if (fit.regularised()) {
     md << "**Regularised toward the prior** (the points do not determine every point parameter); held at the "
