@@ -17,7 +17,7 @@ int RunPointsJob(const PointsRequest& request, int jobs, const std::string& out_
   const PointsStudy study = RunPointsIdentify(request, map);
   std::cerr << "read " << study.points.source << ": " << study.points.points.size() << " points ("
             << study.points.command_column << ")\n";
-  const IdentifyReport report = RenderPointsIdentify(study, request);
+  const IdentifyReport report = RenderPointsIdentify(study, request, &std::cerr);
   WriteResultsDir(out_dir, report.files);
   std::cout << report.markdown;
   std::cerr << "wrote " << out_dir << "\n";

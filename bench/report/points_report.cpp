@@ -1,9 +1,12 @@
 #include "bench/report/points_report.hpp"
 
 #include <cmath>
+#include <optional>
+#include <ostream>
 #include <sstream>
 
 #include "bench/engine/build_info.hpp"
+#include "bench/report/gnuplot.hpp"
 #include "io/format.hpp"
 #include "plant/param_json.hpp"
 
@@ -34,9 +37,48 @@ std::string PointsTableCsv(const dm::PeakForcePoints& points, const dm::PointsFi
   return out;
 }
 
+std::string PointsCurvesCsv(const PointsStudy& s) {
+  std::string out = s.points.command_column + ",frequency_hz,peak_velocity_m_per_s,peak_force_model_n\n";
+  for (const PeakForceCurve& c : s.curves) {
+    for (std::size_t k = 0; k < c.velocity_m_per_s.size(); ++k) {
+      out += io::FormatNumber(c.command, 9) + "," + io::FormatNumber(c.frequency_hz, 9) + "," +
+             io::FormatNumber(c.velocity_m_per_s[k], 9) + "," + io::FormatNumber(c.force_n[k], 9) + "\n";
+    }
+  }
+  return out;
+}
+
+// peak force against peak velocity: the published points and the model's curve at each command
+std::optional<std::string> PointsFigure(const PointsStudy& s, const std::string& points_csv,
+                                        const std::string& curves_csv, std::ostream* log) {
+  const std::string unit(dm::CommandUnitSymbol(s.points.unit));
+  std::ostringstream gp;
+  gp << FigureStart(FigureFormat::kPng, "points.png", 900, 600) << "set datafile separator ','\n"
+     << "set key top left\nset title " << GnuplotQuote("peak force, published points and the " + s.fit.model + " fit")
+     << "\nset xlabel 'peak velocity (m/s)'\nset ylabel 'peak force (N)'\nset xrange [0:*]\nset yrange [0:*]\nplot ";
+  for (std::size_t i = 0; i < s.curves.size(); ++i) {
+    const PeakForceCurve& c = s.curves[i];
+    const std::string colour = kFigurePalette[i % std::size(kFigurePalette)];
+    const std::string at = io::FormatNumber(c.command, 9);
+    gp << (i == 0 ? "" : ", ") << "'curves.csv' every ::1 using ($1==" << at << "?$3:1/0):4 with lines lw 2 lc rgb '"
+       << colour << "' title " << GnuplotQuote("model, " + io::FormatNumber(c.command, 4) + " " + unit + ", " +
+                                               io::FormatNumber(c.frequency_hz, 4) + " Hz")
+       << ", 'points.csv' every ::1 using ($5==" << at << "?$4:1/0):6 with points pt 7 ps 1.2 lc rgb '" << colour
+       << "' notitle";
+  }
+  gp << ", 1/0 with points pt 7 ps 1.2 lc rgb '" << kFigureReference << "' title 'published'\n";
+  const GnuplotResult g =
+      RunGnuplot(GnuplotCommand(), gp.str(), {{"points.csv", points_csv}, {"curves.csv", curves_csv}}, {"points.png"});
+  if (!g.ok) {
+    if (log != nullptr) *log << "identify: no points figure (" << g.message << ")\n";
+    return std::nullopt;
+  }
+  return g.outputs.at("points.png");
+}
+
 }  // namespace
 
-IdentifyReport RenderPointsIdentify(const PointsStudy& s, const PointsRequest& r) {
+IdentifyReport RenderPointsIdentify(const PointsStudy& s, const PointsRequest& r, std::ostream* gnuplot_log) {
   const dm::PointsFit& fit = s.fit;
   const std::string unit(dm::CommandUnitSymbol(s.points.unit));
   IdentifyReport out;
@@ -93,6 +135,12 @@ IdentifyReport RenderPointsIdentify(const PointsStudy& s, const PointsRequest& r
   j["validation_error"] = fit.validation_error;
   out.files["points.json"] = j.dump(2) + "\n";
   out.files["points.csv"] = PointsTableCsv(s.points, fit);
+  std::optional<std::string> figure;
+  if (!s.curves.empty()) {
+    out.files["points_curves.csv"] = PointsCurvesCsv(s);
+    figure = PointsFigure(s, out.files["points.csv"], out.files["points_curves.csv"], gnuplot_log);
+    if (figure) out.files["points.png"] = *figure;
+  }
   if (s.usable()) out.files["damper.json"] = damper.dump(2) + "\n";
 
   std::ostringstream md;
@@ -136,7 +184,11 @@ IdentifyReport RenderPointsIdentify(const PointsStudy& s, const PointsRequest& r
        << io::FormatWith("%.6g", p.model_peak_force_n) << " | " << io::FormatWith("%+.3f", p.ErrorPct()) << " |\n";
   }
   md << "\nRMS error " << io::FormatFixed(fit.rms_error_pct, 3) << " %, largest "
-     << io::FormatFixed(fit.max_abs_error_pct, 3) << " %; the table is `points.csv`.\n\n";
+     << io::FormatFixed(fit.max_abs_error_pct, 3) << " %; the table is `points.csv`"
+     << (s.curves.empty() ? std::string(".")
+                          : std::string("; the model's peak force against peak velocity at each command is `points_curves.csv`") +
+                                (figure ? ", drawn with the points in `points.png`." : "."))
+     << "\n\n";
   if (s.usable()) {
     md << "`damper.json` holds the " << fit.model << " damper: `seatbench run --params damper.json` uses it"
        << (fit.model == "tanh" ? " in the plant and in the control model.\n"

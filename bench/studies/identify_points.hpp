@@ -4,6 +4,7 @@
 // (bench/report/points_report.hpp), writing the folder the job's.
 #include <cstdint>
 #include <string>
+#include <vector>
 
 #include "damper/points_fit.hpp"
 
@@ -16,9 +17,18 @@ struct PointsRequest {
   damper::PointsFitOptions options;
 };
 
+// the fitted model's peak force against peak velocity at one command of the points (the
+// amplitude swept at the frequency of that command's first point)
+struct PeakForceCurve {
+  double command = 0.0;
+  double frequency_hz = 0.0;
+  std::vector<double> velocity_m_per_s, force_n;
+};
+
 struct PointsStudy {
   damper::PeakForcePoints points;
   damper::PointsFit fit;
+  std::vector<PeakForceCurve> curves;  // one per distinct command, in the points' order
   bool usable() const { return fit.validation_error.empty(); }
 };
 

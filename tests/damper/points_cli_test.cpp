@@ -2,6 +2,7 @@
 // damper.json that `seatbench run --params` accepts; every bad point file exits 2 naming the
 // row and writes nothing. And identify's residual figures: their data files and columns, with
 // gnuplot and without.
+#include <algorithm>
 #include <catch2/catch.hpp>
 #include <filesystem>
 #include <string>
@@ -35,6 +36,17 @@ TEST_CASE("identify --points fits the published seat damper and run uses it", "[
         "line,amplitude_m,frequency_hz,peak_velocity_m_per_s,command_a,peak_force_published_n,peak_force_prior_n,"
         "peak_force_model_n,error_pct");
   CHECK_THAT(ReadFile(out / "damper.json"), Contains("\"damper\"") && Contains("\"phi_max_v\": 2.0"));
+  // the model's curve at each command: 16 velocities at 0 A and at 2 A
+  CHECK(Header(out / "points_curves.csv") == "command_a,frequency_hz,peak_velocity_m_per_s,peak_force_model_n");
+  const std::string curves = ReadFile(out / "points_curves.csv");
+  CHECK(std::count(curves.begin(), curves.end(), '\n') == 1 + 2 * 16);
+  // without gnuplot the same folder but the figure
+  const CliResult plain = RunCli("identify --points " + kSeatPoints + " --out " + (dir / "plain").string(), 600,
+                                 "SEATBENCH_GNUPLOT=/nonexistent/gnuplot");
+  CHECK(plain.exit_code == 0);
+  CHECK_THAT(plain.output, Contains("no points figure"));
+  CHECK(fs::exists(dir / "plain" / "points_curves.csv"));
+  CHECK_FALSE(fs::exists(dir / "plain" / "points.png"));
   const CliResult run = RunCli("run --params " + (out / "damper.json").string() +
                                " --controllers passive --scenarios hil_sine --duration 1.5 --out " +
                                (dir / "run").string());
