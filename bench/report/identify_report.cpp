@@ -105,7 +105,7 @@ Json ModelFitJson(const dm::ModelFit& f) {
   return {{"model", f.model}, {"offset_n", f.offset_n}, {"parameters", params}, {"fit", StatsJson(f.stats)}};
 }
 
-Json DamperFileJson(const dm::ModelFit& f) { return bench::DamperFileJson(f.params); }
+Json DamperFileJson(const dm::ModelFit& f) { return bench::DamperFileJson(f.params, f.model); }
 
 // the relative standard error of a fitted value, or why there is none
 std::string Identifiability(const dm::FittedParam& p) {
@@ -282,12 +282,12 @@ void TanhSections(std::ostringstream& md, const dm::IdentificationResult& r, con
 
 }  // namespace
 
-Json DamperFileJson(const dm::DamperModelParams& params) {
+Json DamperFileJson(const dm::DamperModelParams& params, std::string_view model) {
   if (const auto* tanh = std::get_if<dm::MrDamperParams>(&params)) {
     return {{"damper", plant::WriteParams(*tanh)}};
   }
   Json values = std::visit([](const auto& p) { return plant::WriteParams(p); }, params);
-  return {{"plant_damper", {{"model", std::string(dm::ModelName(params))}, {"params", values}}}};
+  return {{"plant_damper", {{"model", std::string(model)}, {"params", values}}}};
 }
 
 IdentifyReport RenderIdentify(const IdentifyStudy& s, const IdentifyRequest& r, std::ostream* gnuplot_log) {

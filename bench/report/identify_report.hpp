@@ -16,8 +16,9 @@ struct IdentifyReport {
 };
 
 // the registry's JSON of a fitted damper: what `seatbench run --params` reads. tanh is the
-// model damper (the plant's and the control model's); another model is the plant damper only.
-plant::Json DamperFileJson(const damper::DamperModelParams& params);
+// model damper (the plant's and the control model's); another model is the plant damper only,
+// under its registry name `model`.
+plant::Json DamperFileJson(const damper::DamperModelParams& params, std::string_view model);
 
 // `gnuplot_log`: where a missing loop figure is said (it is left out, not an error)
 IdentifyReport RenderIdentify(const IdentifyStudy& s, const IdentifyRequest& r, std::ostream* gnuplot_log = nullptr);

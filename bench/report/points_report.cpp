@@ -82,7 +82,7 @@ IdentifyReport RenderPointsIdentify(const PointsStudy& s, const PointsRequest& r
   const dm::PointsFit& fit = s.fit;
   const std::string unit(dm::CommandUnitSymbol(s.points.unit));
   IdentifyReport out;
-  const Json damper = DamperFileJson(fit.params);
+  const Json damper = DamperFileJson(fit.params, fit.model);
 
   Json j;
   j["schema_version"] = {{"major", 1}, {"minor", 0}};
