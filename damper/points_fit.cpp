@@ -146,10 +146,13 @@ struct LinearPoints {
 // Bingham: f_c + c_0 ẋ
 struct BinghamPoints : LinearPoints<BinghamParams, &BinghamParams::fc0_n, &BinghamParams::fc1_n_per_v,
                                     &BinghamParams::c00_n_s_per_m, &BinghamParams::c01_n_s_per_m_v> {
-  static ModelLayout Layout() { return {"f_c", "c_0", "N", "N*s/m", false, false, "f0 (scaled), eta_per_s"}; }
+  static ModelLayout Layout() {
+    return {"f_c", "c_0", "N", "N*s/m", false, false, "eta_per_s; f0 = 0 (peak forces carry no offset)"};
+  }
   static Params Map(Params p, double s, double phi_m) {
     const double r = phi_m > 0.0 ? p.phi_max_v / phi_m : 1.0;
-    for (double* c : {&p.fc0_n, &p.c00_n_s_per_m, &p.f0_n}) *c *= s;
+    for (double* c : {&p.fc0_n, &p.c00_n_s_per_m}) *c *= s;
+    p.f0_n = 0.0;  // an offset is the rig's, not the plant damper's (as identify writes it)
     for (double* c : {&p.fc1_n_per_v, &p.c01_n_s_per_m_v}) *c *= s * r;
     if (phi_m > 0.0) p.phi_max_v = phi_m;
     return p;
@@ -161,12 +164,13 @@ struct BoucWenPoints : LinearPoints<BoucWenParams, &BoucWenParams::alpha_a_n_per
                                     &BoucWenParams::c0a_n_s_per_m, &BoucWenParams::c0b_n_s_per_m_v> {
   static ModelLayout Layout() {
     return {"alpha", "c0", "N/m", "N*s/m", false, false,
-            "c1, k0, k1 (scaled by s), x0, gamma, beta, A, n, eta_per_s"};
+            "c1, k0, k1 (scaled by s), gamma, beta, A, n, eta_per_s; x0 = 0 (peak forces carry no offset)"};
   }
   static Params Map(Params p, double s, double phi_m) {
     const double r = phi_m > 0.0 ? p.phi_max_v / phi_m : 1.0;
     for (double* c : {&p.c0a_n_s_per_m, &p.k0_n_per_m, &p.c1a_n_s_per_m, &p.k1_n_per_m, &p.alpha_a_n_per_m}) *c *= s;
     for (double* c : {&p.c0b_n_s_per_m_v, &p.c1b_n_s_per_m_v, &p.alpha_b_n_per_m_v}) *c *= s * r;
+    p.x0_m = 0.0;  // its force offset -k1 x0 is the rig's, not the plant damper's (as identify writes it)
     if (phi_m > 0.0) p.phi_max_v = phi_m;
     return p;
   }

@@ -17,6 +17,9 @@
 // λ2 needs three velocities at one command. Every parameter the points do not determine is
 // held at the scaled prior: the fit is then regularised toward the prior and says so, or it is
 // refused when the options ask for a determined fit.
+// The peak force is blind to a constant offset: the fitted Bingham damper gets f0 = 0 and the
+// Bouc–Wen one x0 = 0, as identify writes them; tanh keeps its f0 (balanced by the static
+// deflection unless include_offset_force, docs/model.md §1).
 #include <cstddef>
 #include <optional>
 #include <stdexcept>
