@@ -11,6 +11,7 @@
 
 #include "bench/engine/build_info.hpp"
 #include "bench/report/gnuplot.hpp"
+#include "bench/report/residual_figures.hpp"
 #include "plant/param_json.hpp"
 #include "io/format.hpp"
 
@@ -104,15 +105,7 @@ Json ModelFitJson(const dm::ModelFit& f) {
   return {{"model", f.model}, {"offset_n", f.offset_n}, {"parameters", params}, {"fit", StatsJson(f.stats)}};
 }
 
-// the registry's JSON of a fitted damper: what `seatbench run --params` reads. tanh is the
-// model damper (the plant's and the control model's); another model is the plant damper only.
-Json DamperFileJson(const dm::ModelFit& f) {
-  if (const auto* tanh = std::get_if<dm::MrDamperParams>(&f.params)) {
-    return {{"damper", plant::WriteParams(*tanh)}};
-  }
-  Json params = std::visit([](const auto& p) { return plant::WriteParams(p); }, f.params);
-  return {{"plant_damper", {{"model", f.model}, {"params", params}}}};
-}
+Json DamperFileJson(const dm::ModelFit& f) { return bench::DamperFileJson(f.params, f.model); }
 
 // the relative standard error of a fitted value, or why there is none
 std::string Identifiability(const dm::FittedParam& p) {
@@ -289,6 +282,14 @@ void TanhSections(std::ostringstream& md, const dm::IdentificationResult& r, con
 
 }  // namespace
 
+Json DamperFileJson(const dm::DamperModelParams& params, std::string_view model) {
+  if (const auto* tanh = std::get_if<dm::MrDamperParams>(&params)) {
+    return {{"damper", plant::WriteParams(*tanh)}};
+  }
+  Json values = std::visit([](const auto& p) { return plant::WriteParams(p); }, params);
+  return {{"plant_damper", {{"model", std::string(model)}, {"params", values}}}};
+}
+
 IdentifyReport RenderIdentify(const IdentifyStudy& s, const IdentifyRequest& r, std::ostream* gnuplot_log) {
   IdentifyReport out;
   const bool by_held_out = s.by_held_out();
@@ -455,6 +456,9 @@ IdentifyReport RenderIdentify(const IdentifyStudy& s, const IdentifyRequest& r, 
   }
   md << "\nForce loops (measured and every model) in `loops/*.csv`"
      << (figure ? "; `loops.png` shows the first 0.3 s of the last file." : ".") << "\n\n";
+  const ResidualFigures residuals = RenderResidualFigures(s, gnuplot_log);
+  out.files.insert(residuals.files.begin(), residuals.files.end());
+  md << residuals.markdown;
   if (usable) {
     md << "`damper.json` holds the " << chosen.model << " damper: `seatbench run --params damper.json` uses it"
        << (chosen.model == "tanh" ? " in the plant and in the control model.\n"
