@@ -38,6 +38,15 @@ int RunPoints(const IdentifyCli& c, const CLI::App& cmd) {
   if (c.request.model == "all") {
     throw std::invalid_argument("--points fits one model: choose --model " + DamperModelChoices());
   }
+  // the options of rig time series mean nothing to peak-force points: refused, not ignored
+  for (const char* name : {"--holdout-fraction", "--time-col", "--disp-col", "--force-col", "--voltage-col", "--vel-col",
+                           "--acc-col", "--voltage", "--time-unit", "--disp-unit", "--force-unit", "--exclude-clipped",
+                           "--skip-bad-rows", "--sg-window", "--sg-order", "--voltage-tol", "--mode", "--no-lag",
+                           "--negative-command", "--bouc-wen-iterations"}) {
+    if (cmd.get_option(name)->count() > 0) {
+      throw std::invalid_argument(std::string(name) + " reads rig time series; --points fits peak forces without it");
+    }
+  }
   PointsRequest r = c.points;
   r.model = c.request.model;
   r.seed = c.request.seed;

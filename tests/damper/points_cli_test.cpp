@@ -91,6 +91,10 @@ TEST_CASE("identify --points: a bad point file exits 2 naming the row and writes
   const CliResult both = RunCli("identify " + kSeatPoints + " --points " + kSeatPoints + " --out " + out);
   CHECK(both.exit_code == 2);
   CHECK_THAT(both.output, Contains("--points replaces the rig files"));
+  const CliResult rig_option = RunCli("identify --points " + kSeatPoints + " --holdout-fraction 0.3 --out " + out);
+  CHECK(rig_option.exit_code == 2);
+  CHECK_THAT(rig_option.output, Contains("--holdout-fraction reads rig time series"));
+  CHECK_FALSE(fs::exists(out));
   const CliResult none = RunCli("identify --out " + out);
   CHECK(none.exit_code == 2);
   CHECK_THAT(none.output, Contains("give rig CSV files or --points FILE"));
