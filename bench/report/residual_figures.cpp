@@ -142,8 +142,13 @@ ResidualFigures RenderResidualFigures(const IdentifyStudy& s, std::ostream* gnup
     if (x.command > low + tol && x.command < high - tol) between.push_back(x.command);
   }
   const double mid = between.size() >= kMinBinSamples ? analysis::Quantile(between, 0.5) : 0.5 * (low + high);
+  // a level with fewer than kMinBinSamples samples near it (the middle of an on/off test) says
+  // nothing: its plot says "no data" instead
   std::vector<double> levels;
   for (const double level : {low, mid, high}) {
+    const auto near = std::count_if(samples.begin(), samples.end(),
+                                    [&](const ResidualSample& x) { return std::abs(x.command - level) <= tol; });
+    if (static_cast<std::size_t>(near) < kMinBinSamples) continue;
     if (levels.empty() || level - levels.back() > tol) levels.push_back(level);
   }
   std::string loops = "level,command_v,velocity_m_per_s,force_measured_n,force_model_n,residual_n\n";
