@@ -23,9 +23,19 @@ class MrTanhDamper {
   // mass matrix); accel_sign is sgn(ẍ) ∈ {−1, 0, 1}
   double ForceWithoutInertia(const TanhCoefficients& c, double x_m, double xd_m_per_s,
                              double accel_sign) const noexcept {
-    const double offset = p_.include_offset_force ? p_.f0_n : 0.0;
-    return offset + c.k_d_n_per_m * x_m + c.c_po_n_s_per_m * xd_m_per_s +
-           c.f_y_n * Tanh((xd_m_per_s + p_.lambda1_m_per_s * accel_sign) * c.lambda2_s_per_m);
+    return ForceWithTanh(c, x_m, xd_m_per_s, Tanh(TanhArgument(c, xd_m_per_s, accel_sign)));
+  }
+
+  // ForceWithoutInertia and its slope in ẋ, c_po + f_y λ2 (1 − tanh²), from one tanh (the slope in
+  // x is k_d): what an implicit integrator's Newton iteration needs
+  struct ForceAndRateSlope {
+    double force_n;
+    double rate_slope_n_s_per_m;
+  };
+  ForceAndRateSlope ForceWithRateSlope(const TanhCoefficients& c, double x_m, double xd_m_per_s,
+                                       double accel_sign) const noexcept {
+    const double t = Tanh(TanhArgument(c, xd_m_per_s, accel_sign));
+    return {ForceWithTanh(c, x_m, xd_m_per_s, t), c.c_po_n_s_per_m + c.f_y_n * c.lambda2_s_per_m * (1.0 - t * t)};
   }
 
   // the whole eq. 7 force at voltage φ for stroke x, ẋ, ẍ
@@ -46,6 +56,15 @@ class MrTanhDamper {
   static double Sign(double v) noexcept { return v > 0.0 ? 1.0 : (v < 0.0 ? -1.0 : 0.0); }
 
  private:
+  // eq. 7's tanh argument (ẋ + λ1 sgn ẍ) λ2, and the force without inertia given its tanh
+  double TanhArgument(const TanhCoefficients& c, double xd_m_per_s, double accel_sign) const noexcept {
+    return (xd_m_per_s + p_.lambda1_m_per_s * accel_sign) * c.lambda2_s_per_m;
+  }
+  double ForceWithTanh(const TanhCoefficients& c, double x_m, double xd_m_per_s, double tanh) const noexcept {
+    const double offset = p_.include_offset_force ? p_.f0_n : 0.0;
+    return offset + c.k_d_n_per_m * x_m + c.c_po_n_s_per_m * xd_m_per_s + c.f_y_n * tanh;
+  }
+
   MrDamperParams p_;
 };
 

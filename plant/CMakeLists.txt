@@ -3,6 +3,7 @@ add_library(seatbench_plant STATIC
   plant_params.cpp
   quarter_seat_model.cpp
   reference_model.cpp
+  exponential_step.cpp
   half_vehicle.cpp)
 add_library(seatbench::plant ALIAS seatbench_plant)
 target_link_libraries(seatbench_plant PUBLIC Eigen3::Eigen seatbench_root PRIVATE seatbench_warnings)

@@ -59,21 +59,39 @@ struct EndStopParams {
   void Validate() const;
 };
 
+// a force on the stroke and its slopes in the stroke x and its rate ẋ
+struct StrokeForceSlope {
+  double f_n = 0.0;
+  double df_dx_n_per_m = 0.0;
+  double df_dxd_n_s_per_m = 0.0;
+};
+
 // δ = |x| − x_free: how far the stroke is into a stop (≤ 0: free)
 inline double EndStopPenetration(const EndStopParams& p, double stroke_m) noexcept {
   return (stroke_m < 0.0 ? -stroke_m : stroke_m) - p.free_stroke_m;
 }
 
 // the bump-stop force resisting the stroke (same sign convention as F_d: it acts as −F_es
-// on the seat and +F_es on the body); 0 in the free stroke
-inline double EndStopForce(const EndStopParams& p, double stroke_m, double stroke_rate_m_per_s) noexcept {
+// on the seat and +F_es on the body), 0 in the free stroke, with its slopes in the stroke and its
+// rate (the exponential integrator's Newton iteration)
+inline StrokeForceSlope EndStopForceWithSlope(const EndStopParams& p, double stroke_m,
+                                               double stroke_rate_m_per_s) noexcept {
   const double delta = EndStopPenetration(p, stroke_m);
-  if (delta <= 0.0) return 0.0;
+  if (delta <= 0.0) return {0.0, 0.0, 0.0};
   const double sign = stroke_m < 0.0 ? -1.0 : 1.0;
-  const double ramp = delta < p.damping_ramp_m ? delta / p.damping_ramp_m : 1.0;
+  const bool ramping = delta < p.damping_ramp_m;
+  const double ramp = ramping ? delta / p.damping_ramp_m : 1.0;
   const double push = p.k_n_per_m * delta + p.k3_n_per_m3 * delta * delta * delta +
                       p.c_n_s_per_m * ramp * sign * stroke_rate_m_per_s;
-  return push > 0.0 ? sign * push : 0.0;
+  if (!(push > 0.0)) return {0.0, 0.0, 0.0};
+  // F = sign·push with δ' = sign·x': ∂F/∂x = ∂push/∂δ, ∂F/∂ẋ = c·ramp
+  const double dramp = ramping ? 1.0 / p.damping_ramp_m : 0.0;
+  const double dpush = p.k_n_per_m + 3.0 * p.k3_n_per_m3 * delta * delta + p.c_n_s_per_m * dramp * sign * stroke_rate_m_per_s;
+  return {sign * push, dpush, p.c_n_s_per_m * ramp};
+}
+
+inline double EndStopForce(const EndStopParams& p, double stroke_m, double stroke_rate_m_per_s) noexcept {
+  return EndStopForceWithSlope(p, stroke_m, stroke_rate_m_per_s).f_n;
 }
 
 // the largest stiffness slope the stops reach at `penetration_m` (for the RK4 step check)

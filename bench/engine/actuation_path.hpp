@@ -73,6 +73,29 @@ class DirectPath {
     }
   }
 
+  // the held actuation's force on the stroke with the end stops, and its slopes (the exponential
+  // integrator; a plant damper without state that gives ForceWithSlope)
+  plant::StrokeForceSlope StrokeForceWithSlope(const plant::EndStopParams& stops, double x_m,
+                                               double xd_m_per_s) const noexcept
+    requires requires(const PlantDamper& d) { d.ForceWithSlope(0.0, 0.0); }
+  {
+    plant::StrokeForceSlope f;
+    if (act_.drives_damper) {
+      f = damper_.ForceWithSlope(x_m, xd_m_per_s);
+    } else {
+      f.f_n = actuator_.StrokeForces(act_, {}, x_m, xd_m_per_s, 0.0).stroke_force_n;
+    }
+    if (stops.enabled) {
+      const plant::StrokeForceSlope e = plant::EndStopForceWithSlope(stops, x_m, xd_m_per_s);
+      f.f_n += e.f_n;
+      f.df_dx_n_per_m += e.df_dx_n_per_m;
+      f.df_dxd_n_s_per_m += e.df_dxd_n_s_per_m;
+    }
+    return f;
+  }
+  // the fluid inertia the held actuation puts on the stroke
+  double HeldInertiaKg() const noexcept { return act_.drives_damper ? damper_.InertiaKg() : 0.0; }
+
   int Subdivisions(const X& x, double dt) const noexcept {
     if constexpr (kExtra == 0) {
       return 1;

@@ -224,6 +224,51 @@ void BM_PlantRk4Step(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations());
 }
 
+// the bare loop of a 50 s paper-road run: the plant's 500 000 RK4 steps at dt_plant, one after
+// another, with the tanh damper's force at every stage at a held voltage (a new one per control
+// period, as a law's command would be: a fixed sequence over [0, φ_max]), and the reference's
+// exact step; no law, no inverse model, no logging. What a run costs against the plant alone.
+void BM_BareRk4Loop(benchmark::State& state) {
+  const bench::Config& config = DefaultConfig();
+  const bench::SimulationParams& sim = config.spec.sim;
+  const scenarios::RoadProfile road = PaperRoad(50.0);
+  const plant::QuarterSeatModel model(config.spec.plant);
+  const plant::ReferenceModel reference(config.spec.plant, config.spec.reference);
+  const plant::ReferenceStepper reference_step(reference, sim.dt_plant_s);
+  const damper::MrTanhDamper damper(config.spec.damper);
+  const double dt = sim.dt_plant_s;
+  const int sub = sim.SubSteps();
+  const std::int64_t periods = std::llround(50.0 / sim.dt_ctrl_s);
+  for (auto _ : state) {
+    plant::State z = plant::State::Zero();
+    plant::State zr = plant::State::Zero();
+    double xdd = 0.0;
+    for (std::int64_t k = 0; k < periods; ++k) {
+      const double phi = damper.phi_max_v() * static_cast<double>(k % 11) / 10.0;
+      const damper::TanhCoefficients c = damper.At(phi);
+      const plant::QuarterSeatModel::MassInverse m_inv = model.InverseMass(c.m_f_kg);
+      const double sign = damper::MrTanhDamper::Sign(xdd);
+      const double c_sh = reference.SkyhookCoefficient(zr);
+      const std::size_t i0 = static_cast<std::size_t>(k) * static_cast<std::size_t>(sub);
+      for (int j = 0; j < sub; ++j) {
+        const double za = road.z0_m[i0 + j];
+        const double zb = road.z0_m[i0 + j + 1];
+        z = plant::Rk4Step<6>(z, dt, [&](const plant::State& s, double tau) {
+          plant::AppliedForces f;
+          f.stroke_force_n = damper.ForceWithoutInertia(c, plant::Stroke(s), plant::StrokeRate(s), sign);
+          f.stroke_inertia_kg = c.m_f_kg;
+          return model.Derivative(s, za + (zb - za) * (tau / dt), f, m_inv);
+        });
+        zr = reference_step.Step(zr, za, zb, c_sh);
+      }
+      xdd = z[plant::kVs] - z[plant::kVv];
+    }
+    benchmark::DoNotOptimize(z);
+    benchmark::DoNotOptimize(zr);
+  }
+  state.SetItemsProcessed(state.iterations() * periods * sub);
+}
+
 // one reference step: the exact step the simulation takes (exact = true) or one RK4 step
 void BM_ReferenceStep(benchmark::State& state, bool exact) {
   const bench::Config& config = DefaultConfig();
@@ -318,6 +363,15 @@ void BM_PaperRoadRun(benchmark::State& state, const std::string& name) {
   TimeRuns(state, DefaultConfig().spec, name);
 }
 
+// the same run under each plant integrator (simulation.integrator; exponential at its default
+// exponential_step_s unless `step_s` > 0)
+void BM_IntegratorRun(benchmark::State& state, bench::Integrator integrator, double step_s, const std::string& name) {
+  bench::RunSpec spec = DefaultConfig().spec;
+  spec.sim.integrator = integrator;
+  if (step_s > 0.0) spec.sim.exponential_step_s = step_s;
+  TimeRuns(state, spec, name);
+}
+
 // the same run with a chosen plant damper (the model damper stays Table 1's tanh): tanh =
 // today's run; bouc_wen (Spencer 1997's prototype set, the stiffer state) and the seat preset's
 // Bouc–Wen, whose internal states ride in the plant's RK4; tanh_eta190 and bingham_eta190: with
@@ -354,6 +408,7 @@ void RegisterAll() {
   benchmark::RegisterBenchmark("damper/inverse_paper_quadratic", BM_DamperInverse,
                                damper::InverseKind::kPaperQuadratic);
   benchmark::RegisterBenchmark("plant/rk4_step", BM_PlantRk4Step);
+  benchmark::RegisterBenchmark("plant/bare_rk4_loop_paper_road_50s", BM_BareRk4Loop)->Unit(benchmark::kMillisecond)->UseRealTime();
   benchmark::RegisterBenchmark("plant/reference_step_exact", BM_ReferenceStep, true);
   benchmark::RegisterBenchmark("plant/reference_step_rk4", BM_ReferenceStep, false);
   benchmark::RegisterBenchmark("analysis/welch_psd_50k", BM_WelchPsd)->Unit(benchmark::kMicrosecond);
@@ -363,6 +418,20 @@ void RegisterAll() {
     benchmark::RegisterBenchmark(("run_paper_road_50s_mr/" + name).c_str(), BM_PaperRoadRun, name)
         ->Unit(benchmark::kMillisecond)
         ->UseRealTime();
+  }
+  // a lone run under each integrator, against plant/bare_rk4_loop_paper_road_50s (issue 37)
+  for (const char* name : {"backstepping_smc", "passive"}) {
+    benchmark::RegisterBenchmark((std::string("run_paper_road_50s_mr_integrator/rk4/") + name).c_str(), BM_IntegratorRun,
+                                 bench::Integrator::kRk4, 0.0, name)
+        ->Unit(benchmark::kMillisecond)
+        ->UseRealTime();
+    for (const auto& [label, step] : {std::pair{"", 0.0}, std::pair{"_2e-4", 2e-4}}) {
+      benchmark::RegisterBenchmark(
+          (std::string("run_paper_road_50s_mr_integrator/exponential") + label + "/" + name).c_str(), BM_IntegratorRun,
+          bench::Integrator::kExponential, step, name)
+          ->Unit(benchmark::kMillisecond)
+          ->UseRealTime();
+    }
   }
   // every signal logged (--save-series, a plotted run) and the signals the metrics read; the
   // paper's plant and the realistic seat's

@@ -9,6 +9,7 @@
 #include "damper/bingham_damper.hpp"
 #include "damper/bouc_wen_damper.hpp"
 #include "damper/mr_tanh_damper.hpp"
+#include "plant/exponential_step.hpp"
 
 namespace seatbench::bench {
 
@@ -28,6 +29,11 @@ class TanhPlantDamper {
   template <class X>
   double Force(const X&, double x_m, double xd_m_per_s) const noexcept {
     return damper_.ForceWithoutInertia(coeffs_, x_m, xd_m_per_s, accel_sign_);
+  }
+  // Force and its slopes in x and ẋ (the exponential integrator)
+  plant::StrokeForceSlope ForceWithSlope(double x_m, double xd_m_per_s) const noexcept {
+    const auto f = damper_.ForceWithRateSlope(coeffs_, x_m, xd_m_per_s, accel_sign_);
+    return {f.force_n, coeffs_.k_d_n_per_m, f.rate_slope_n_s_per_m};
   }
   // the force without inertia at field state u (sgn ẍ of the hold)
   double ForceAt(double u_v, double x_m, double xd_m_per_s) const noexcept {

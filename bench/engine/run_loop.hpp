@@ -5,9 +5,11 @@
 // (actuation_path.hpp), the decision of a sample, the held command, and the checks and the
 // output every run makes. Internal to the engine and the real-time loop; its users call
 // Simulate.
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <memory>
 #include <sstream>
 #include <stdexcept>
 #include <type_traits>
@@ -16,6 +18,7 @@
 #include "bench/engine/actuation_path.hpp"
 #include "bench/engine/simulation.hpp"
 #include "damper/mr_tanh_damper.hpp"
+#include "plant/exponential_step.hpp"
 #include "plant/reference_model.hpp"
 #include "plant/rk4.hpp"
 
@@ -112,10 +115,25 @@ class CommandHold {
 // control instant (observation, law, actuation, log), the plant and the reference over the
 // period (Integrate() here, one plant step after another; or SimulateBatch's kernel for
 // several runs at once, on their states), then EndPeriod()
+// the exponential integrator's steps of a run (Integrator::kExponential): the plant's, and the
+// reference's exact step over the same step for each skyhook coefficient eq. 9 switches between
+struct ExponentialSteps {
+  ExponentialSteps(const plant::QuarterSeatModel& model, const plant::ReferenceModel& ref, double dt_s, int intervals)
+      : plant(model.A(), model.B().col(0), model.B().col(1), dt_s, intervals),
+        reference{plant::LinearInputStep(ref.A(0.0), ref.RoadInput(), dt_s, intervals),
+                  plant::LinearInputStep(ref.A(ref.params().c_sky_n_s_per_m), ref.RoadInput(), dt_s, intervals)} {}
+  plant::ExponentialStep plant;
+  std::array<plant::LinearInputStep, 2> reference;  // c_sh = 0, c_sky
+};
+
 template <class Path>
 class RunLoop {
  public:
   using X = typename Path::X;
+  // whether the path gives what the exponential integrator needs (the direct path with a
+  // stateless tanh plant damper)
+  static constexpr bool kTakesExponential =
+      requires(const Path& p) { p.StrokeForceWithSlope(plant::EndStopParams{}, 0.0, 0.0); };
 
   // `controller` may be null for a loop whose decisions come from elsewhere (Apply only)
   RunLoop(const RunSpec& spec, controllers::Controller* controller, const scenarios::RoadProfile& road,
@@ -145,6 +163,11 @@ class RunLoop {
     x_[plant::kZs] = sim_.initial_seat_disp_m;
     x_[plant::kVs] = sim_.initial_seat_vel_m_per_s;
     path_.Initialize(x_);
+    if (sim_.integrator == Integrator::kExponential) {
+      // RunSpec::Validate refuses the paths it does not take
+      if (!kTakesExponential) throw std::logic_error("simulation.integrator = exponential on a path it does not take");
+      exponential_ = std::make_unique<ExponentialSteps>(model_, reference_, dt_, sim_.ExponentialIntervals());
+    }
     obs_.dt_s = sim_.dt_ctrl_s;
     loop_start_ = Clock::now();
   }
@@ -263,28 +286,61 @@ class RunLoop {
 
   // one control period of plant steps with the actuation held
   void Integrate() {
+    if constexpr (kTakesExponential) {
+      if (exponential_) return IntegrateExponential();
+    }
     const double* z0 = RoadAtPeriod();
     for (int j = 0; j < sub_; ++j) {
-      const double za = z0[j];
-      const double zb = z0[j + 1];
-      const double t_step = j * dt_;
-      // a stiff damper state may split the step into equal parts
-      const int parts = path_.Subdivisions(x_, dt_);
-      CountRk4Steps(parts);
-      const double h = dt_ / parts;
-      X x_next = x_;
-      for (int r = 0; r < parts; ++r) {
-        const double t_part = r * h;
-        x_next = plant::Rk4Step<6 + Path::kExtra>(x_next, h, [&](const X& st, double tau) {
-          return path_.Derivative(model_, st, za + (zb - za) * ((t_part + tau) / dt_), t_step + t_part + tau);
-        });
-      }
-      const State zr_next = reference_step_.Step(zr_, za, zb, obs_.c_sh_n_s_per_m);
+      const X x_next = Rk4PlantStep(x_, j);
+      const State zr_next = reference_step_.Step(zr_, z0[j], z0[j + 1], obs_.c_sh_n_s_per_m);
       // e1 by the trapezoidal rule at the plant step
       e1_ += 0.5 * dt_ * ((x_[plant::kZs] - zr_[plant::kZs]) + (x_next[plant::kZs] - zr_next[plant::kZs]));
       x_ = x_next;
       zr_ = zr_next;
     }
+  }
+
+  // the plant's RK4 step from x over the period's plant step j (counted)
+  X Rk4PlantStep(const X& x, int j) noexcept {
+    const double* z0 = RoadAtPeriod();
+    const double za = z0[j];
+    const double zb = z0[j + 1];
+    const double t_step = j * dt_;
+    // a stiff damper state may split the step into equal parts
+    const int parts = path_.Subdivisions(x, dt_);
+    CountRk4Steps(parts);
+    const double h = dt_ / parts;
+    X x_next = x;
+    for (int r = 0; r < parts; ++r) {
+      const double t_part = r * h;
+      x_next = plant::Rk4Step<6 + Path::kExtra>(x_next, h, [&](const X& st, double tau) {
+        return path_.Derivative(model_, st, za + (zb - za) * ((t_part + tau) / dt_), t_step + t_part + tau);
+      });
+    }
+    return x_next;
+  }
+
+  // one control period of exponential steps (plant/exponential_step.hpp) with the actuation held,
+  // the reference's exact step over each, e1 by the trapezoidal rule at the step
+  void IntegrateExponential() noexcept
+    requires kTakesExponential
+  {
+    const double* u = RoadAtPeriod();
+    const plant::ExponentialStep& step = exponential_->plant;
+    const plant::LinearInputStep& reference = exponential_->reference[obs_.c_sh_n_s_per_m == 0.0 ? 0 : 1];
+    const int m = step.intervals();
+    const double h = m * dt_;
+    const double m_f = path_.HeldInertiaKg();
+    const auto force = [&](double x, double xd) { return path_.StrokeForceWithSlope(spec_.end_stops, x, xd); };
+    double load = step.Load(x_, u[0], m_f, force(plant::Stroke(x_), plant::StrokeRate(x_)));
+    for (int j = 0; j < sub_; j += m) {
+      const State x_next = step.Step(x_, u + j, m_f, force, load);
+      const State zr_next = reference.Apply(zr_, u + j);
+      e1_ += 0.5 * h * ((x_[plant::kZs] - zr_[plant::kZs]) + (x_next[plant::kZs] - zr_next[plant::kZs]));
+      x_ = x_next;
+      zr_ = zr_next;
+    }
+    CountRk4Steps(sub_ / m);
   }
 
   // after the period: the derivatives the next sample observes, and the divergence check
@@ -320,6 +376,7 @@ class RunLoop {
   plant::QuarterSeatModel model_;
   plant::ReferenceModel reference_;
   plant::ReferenceStepper reference_step_;
+  std::unique_ptr<ExponentialSteps> exponential_;  // null: RK4
   bool on_road_;
   bool full_;
   const std::atomic<int>* stop_;

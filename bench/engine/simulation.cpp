@@ -54,6 +54,14 @@ void SimulationParams::Validate() const {
         << dt_ctrl_s;
     throw std::invalid_argument(out.str());
   }
+  // the step's middle is a grid sample (ExponentialStep's collocation point)
+  if (integrator == Integrator::kExponential &&
+      !(IsWholeMultiple(exponential_step_s, 2.0 * dt_plant_s) && IsWholeMultiple(dt_ctrl_s, exponential_step_s))) {
+    std::ostringstream out;
+    out << "simulation.exponential_step_s = " << exponential_step_s << " must be an even multiple of dt_plant_s = "
+        << dt_plant_s << " and divide dt_ctrl_s = " << dt_ctrl_s << " (simulation.integrator = exponential)";
+    throw std::invalid_argument(out.str());
+  }
   if (settle_s >= duration_s) {
     std::ostringstream out;
     out << "simulation.settle_s = " << settle_s << " must be below duration_s = " << duration_s;
@@ -65,6 +73,10 @@ std::int64_t SimulationParams::ControlSteps() const { return WholeMultiple(durat
 
 int SimulationParams::SubSteps() const {
   return static_cast<int>(WholeMultiple(dt_ctrl_s, dt_plant_s));
+}
+
+int SimulationParams::ExponentialIntervals() const {
+  return static_cast<int>(WholeMultiple(exponential_step_s, dt_plant_s));
 }
 
 double StiffestStableStep(const plant::PlantParams& plant, const damper::MrDamperParams& damper,
@@ -136,6 +148,28 @@ void RunSpec::Validate() const {
     out << "actuation.delay_s = " << actuation.delay_s << " s must be a whole number of control periods (simulation.dt_ctrl_s = "
         << sim.dt_ctrl_s << " s)";
     throw std::invalid_argument(out.str());
+  }
+  if (sim.integrator == Integrator::kExponential) {
+    // the exponential step needs the stroke force's slope and no state beside the plant's
+    const char* refused = nullptr;
+    const damper::DamperModelParams pd = PlantDamper();
+    if (actuation.layer == controllers::ActuationLayer::kHil) {
+      refused = "actuation.layer = hil (the emulated bench's cylinder and its damper's lag)";
+    } else if (actuation.layer == controllers::ActuationLayer::kIdealSemiactive) {
+      // a force linear over a step misses each jump by O(step): first order where it jumps
+      refused = "actuation.layer = ideal_semiactive (its force jumps to 0 whenever F*x_dot < 0)";
+    } else if (!std::holds_alternative<damper::MrDamperParams>(pd)) {
+      refused = pd.index() == 1 ? "a bouc_wen plant damper (its internal state)" : "a bingham plant damper (its force jumps at zero stroke rate)";
+    } else if (std::get<damper::MrDamperParams>(pd).eta_per_s > 0.0) {
+      refused = "a plant damper with a command filter (eta_per_s > 0: its state)";
+    }
+    if (refused != nullptr) {
+      throw std::invalid_argument(std::string("simulation.integrator = exponential does not take ") + refused +
+                                  "; use simulation.integrator = rk4");
+    }
+    // the exponential step is exact in the linear plant and implicit in the stroke force: no
+    // RK4 stability limit applies
+    return;
   }
   const double limit = StiffestStableStep(plant, PlantDamper(), end_stops);
   // keep a margin: the pre-yield slope is a linearisation
@@ -226,6 +260,8 @@ RunOutput Simulate(const RunSpec& spec, controllers::Controller& controller,
 
 bool Batchable(const RunSpec& spec) {
   if (spec.actuation.layer == controllers::ActuationLayer::kHil) return false;
+  // the kernel is RK4's
+  if (spec.sim.integrator != Integrator::kRk4) return false;
   const damper::DamperModelParams plant_damper = spec.PlantDamper();
   if (const auto* tanh = std::get_if<damper::MrDamperParams>(&plant_damper)) return tanh->eta_per_s <= 0.0;
   // the kernel's |z|^(n-1) is |z|: n = 2 (another n takes std::pow)

@@ -22,6 +22,14 @@
 
 namespace seatbench::bench {
 
+// how the plant advances between its base input's grid samples (docs/model.md §1, "Integrators"):
+//   kRk4         classical RK4 at dt_plant_s (the default, the baseline's);
+//   kExponential the linear plant's exact step over exponential_step_s with the stroke force
+//                implicit (plant/exponential_step.hpp); the layers ideal_active and mr with a tanh
+//                plant damper without command filter only (RunSpec::Validate refuses the rest: hil,
+//                ideal_semiactive, Bouc–Wen, Bingham, a command filter), never batched
+enum class Integrator { kRk4, kExponential };
+
 struct SimulationParams {
   double dt_plant_s = 1e-4;
   double dt_ctrl_s = 1e-3;
@@ -33,12 +41,14 @@ struct SimulationParams {
   double initial_seat_vel_m_per_s = 0.0;
   // a run whose state leaves [-bound, bound] (or turns non-finite) stops as diverged
   double divergence_bound_si = 1e3;
+  Integrator integrator = Integrator::kRk4;
+  double exponential_step_s = 1e-3;
 
   template <class V>
   void VisitFields(V& v) {
     constexpr auto P = plant::Provenance::kPaper;
     constexpr auto A = plant::Provenance::kAssumed;
-    v("dt_plant_s", dt_plant_s, plant::FieldMeta{.unit = "s", .provenance = A, .min = 0.0, .max = 1e-2, .min_open = true, .doc = "RK4 step of plant and reference"});
+    v("dt_plant_s", dt_plant_s, plant::FieldMeta{.unit = "s", .provenance = A, .min = 0.0, .max = 1e-2, .min_open = true, .doc = "RK4 step of plant and reference, and the grid the base input is sampled on"});
     v("dt_ctrl_s", dt_ctrl_s, plant::FieldMeta{.unit = "s", .provenance = A, .min = 0.0, .max = 1.0, .min_open = true, .doc = "controller period (zero-order hold)"});
     v("duration_s", duration_s, plant::FieldMeta{.unit = "s", .provenance = P, .min = 0.0, .max = 3600.0, .min_open = true, .doc = "simulated time"});
     v("settle_s", settle_s, plant::FieldMeta{.unit = "s", .provenance = A, .min = 0.0, .max = plant::kInf, .doc = "metrics use t >= settle_s"});
@@ -54,13 +64,43 @@ struct SimulationParams {
                        .min_open = true,
                        .max_open = true,
                        .doc = "a run stops as diverged when a state (m, m/s) exceeds it in magnitude"});
+    v("integrator", integrator,
+      plant::FieldMeta{.unit = "",
+                       .provenance = A,
+                       .min = -plant::kInf,
+                       .max = plant::kInf,
+                       .doc = "plant integrator: rk4 (RK4 at dt_plant_s) or exponential (the linear plant's exact step "
+                              "over exponential_step_s, the damper force implicit; tanh plant damper without command "
+                              "filter, layers ideal_active and mr; not batched)"});
+    v("exponential_step_s", exponential_step_s,
+      plant::FieldMeta{.unit = "s",
+                       .provenance = A,
+                       .min = 0.0,
+                       .max = 1e-2,
+                       .min_open = true,
+                       .doc = "step of the exponential integrator: an even multiple of dt_plant_s that divides "
+                              "dt_ctrl_s (rk4 ignores it)"});
   }
   // ranges, plus dt_ctrl a whole multiple of dt_plant and settle_s < duration_s
   void Validate() const;
   // controller samples per run and plant steps per controller sample
   std::int64_t ControlSteps() const;
   int SubSteps() const;
+  // grid intervals of dt_plant_s per exponential step
+  int ExponentialIntervals() const;
 };
+
+}  // namespace seatbench::bench
+
+namespace seatbench::plant {
+template <>
+struct EnumNames<bench::Integrator> {
+  static constexpr std::pair<bench::Integrator, std::string_view> kTable[] = {
+      {bench::Integrator::kRk4, "rk4"}, {bench::Integrator::kExponential, "exponential"}};
+};
+}  // namespace seatbench::plant
+
+namespace seatbench::bench {
 
 // everything a run needs besides the controller and the road
 struct RunSpec {
@@ -201,7 +241,7 @@ struct RunOutput {
   std::int64_t inverse_calls = 0;
   std::int64_t inverse_fallbacks = 0;
   bool stopped = false;  // the stop flag ended the run early (its results are incomplete)
-  std::int64_t rk4_steps = 0;  // RK4 steps of the plant (a step split into parts counts each)
+  std::int64_t rk4_steps = 0;  // RK4 steps of the plant (a step split into parts counts each; exponential steps)
 };
 
 // a controller's step failed (Controller::failure()): the law, the time and its message

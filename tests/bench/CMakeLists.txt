@@ -15,7 +15,7 @@ endfunction()
 
 seatbench_test_suite(bench/engine CLI
   SOURCES engine/batch_test.cpp engine/config_test.cpp engine/end_stop_run_test.cpp
-          engine/loop_delay_test.cpp engine/metrics_test.cpp engine/plant_damper_test.cpp engine/preset_test.cpp
+          engine/exponential_integrator_test.cpp engine/loop_delay_test.cpp engine/metrics_test.cpp engine/plant_damper_test.cpp engine/preset_test.cpp
           engine/scenario_catalog_test.cpp
   LIBS seatbench::bench_engine)
 seatbench_test_suite(bench/report CLI
