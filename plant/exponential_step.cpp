@@ -47,7 +47,9 @@ LinearInputStep::LinearInputStep(const Eigen::Matrix<double, 6, 6>& a, const Vec
 
 ExponentialStep::ExponentialStep(const Eigen::Matrix<double, 6, 6>& a, const Vector6& b, const Vector6& r, double dt_s,
                                  int intervals)
-    : whole_(a, r, dt_s, intervals), half_(a, r, dt_s, std::max(1, intervals / 2)) {
+    : whole_(a, r, dt_s, intervals),
+      half_(a, r, dt_s, std::max(1, intervals / 2)),
+      check_(a, r, dt_s, std::max(1, (intervals + 2) / 4)) {
   if (intervals % 2 != 0) throw std::invalid_argument("ExponentialStep: needs an even number of grid intervals");
   // G(s) = c0 + c1 s + c2 s² with s = τ/H: the responses to b s², 2 b s and b at τ = H/2 and H from
   // exp of [[A, b, 0, 0], [0, 0, 1/H, 0], [0, 0, 0, 2/H], [0, 0, 0, 0]] (the input is the last
@@ -69,6 +71,10 @@ ExponentialStep::ExponentialStep(const Eigen::Matrix<double, 6, 6>& a, const Vec
   };
   basis(0.5 * h, mid_);
   basis(h, end_);
+  const double t = dt_s * check_.intervals();
+  basis(t, check_basis_);
+  const double c = t / h;
+  check_lagrange_ = {(2.0 * c - 1.0) * (c - 1.0), 4.0 * c * (1.0 - c), c * (2.0 * c - 1.0)};
   a_x_ = (a.row(kVs) - a.row(kVv)).transpose();
   beta_ = b[kVs] - b[kVv];
   delta_ = r[kVs] - r[kVv];

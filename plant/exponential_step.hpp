@@ -65,9 +65,13 @@ class ExponentialStep {
   }
 
   // one step from z over the base input samples u[0 … m] with G0 = `load` (G at z); on return
-  // `load` is G1, the load at the returned state. force(x, ẋ) gives StrokeForceSlope.
+  // `load` is G1, the load at the returned state, and `misfit` how far (N) the quadratic is from
+  // the load at a third point, the grid sample nearest a quarter of the step: large where G turns
+  // faster than a quadratic follows (the tanh's swing through a stroke-rate reversal, over a few
+  // tenths of a millisecond). force(x, ẋ) gives StrokeForceSlope.
   template <class Force>
-  Vector6 Step(const Vector6& z, const double* u, double m_f_kg, Force&& force, double& load) const noexcept {
+  Vector6 Step(const Vector6& z, const double* u, double m_f_kg, Force&& force, double& load,
+               double& misfit) const noexcept {
     const int m = whole_.intervals();
     // the states without Gm and G1 (the road and G0's part), and their parts per newton of each
     const Vector6 mid_free = half_.Apply(z, u) + mid_[0] * load;
@@ -108,6 +112,9 @@ class ExponentialStep {
         }
       }
     }
+    const Vector6 check = check_.Apply(z, u) + check_basis_[0] * load + check_basis_[1] * g[0] + check_basis_[2] * g[1];
+    const double quadratic = check_lagrange_[0] * load + check_lagrange_[1] * g[0] + check_lagrange_[2] * g[1];
+    misfit = std::abs(Load(check, u[check_.intervals()], m_f_kg, force(check[0] - check[2], check[1] - check[3])) - quadratic);
     load = g[1];
     return end_free + end_[1] * g[0] + end_[2] * g[1];
   }
@@ -145,9 +152,10 @@ class ExponentialStep {
     }
   }
 
-  LinearInputStep whole_, half_;
-  // the states at the middle and the end per newton of G0, Gm, G1
-  std::array<Vector6, 3> mid_, end_;
+  LinearInputStep whole_, half_, check_;
+  // the states at the middle, the end and the check point per newton of G0, Gm, G1
+  std::array<Vector6, 3> mid_, end_, check_basis_;
+  std::array<double, 3> check_lagrange_;  // the quadratic's weights of G0, Gm, G1 at the check point
   Vector6 a_x_;  // ẍ = a_xᵀ Z + β G + δ u
   double beta_, delta_;
 };

@@ -321,7 +321,13 @@ class RunLoop {
   }
 
   // one control period of exponential steps (plant/exponential_step.hpp) with the actuation held,
-  // the reference's exact step over each, e1 by the trapezoidal rule at the step
+  // the reference's exact step over each, e1 by the trapezoidal rule at the step; a step whose
+  // stroke load the quadratic misses by more than kMisfitN at its check point is taken as RK4
+  // steps at dt_plant (counted as such; an exponential step counts one). 0.03 N: on chirp, bump and
+  // the HIL sine (every law, mr, 20 s) the stroke r.m.s. and a_w then stay within 0.011 % of RK4 at
+  // dt_plant/4 (fuzzy_smc on chirp: 0.49 % without the check, 0.17 % at 0.1 N); the check costs a
+  // 50 s paper-road backstepping_smc run 34.8 → 39.7 ms of CPU (docs/performance.md)
+  static constexpr double kMisfitN = 0.03;
   void IntegrateExponential() noexcept
     requires kTakesExponential
   {
@@ -334,13 +340,21 @@ class RunLoop {
     const auto force = [&](double x, double xd) { return path_.StrokeForceWithSlope(spec_.end_stops, x, xd); };
     double load = step.Load(x_, u[0], m_f, force(plant::Stroke(x_), plant::StrokeRate(x_)));
     for (int j = 0; j < sub_; j += m) {
-      const State x_next = step.Step(x_, u + j, m_f, force, load);
+      double misfit = 0.0;
+      State x_next = step.Step(x_, u + j, m_f, force, load, misfit);
+      // where G turns faster than the quadratic follows, the step is RK4's at dt_plant instead
+      if (misfit > kMisfitN) {
+        x_next = x_;
+        for (int k = 0; k < m; ++k) x_next = Rk4PlantStep(x_next, j + k);
+        load = step.Load(x_next, u[j + m], m_f, force(plant::Stroke(x_next), plant::StrokeRate(x_next)));
+      } else {
+        CountRk4Steps(1);
+      }
       const State zr_next = reference.Apply(zr_, u + j);
       e1_ += 0.5 * h * ((x_[plant::kZs] - zr_[plant::kZs]) + (x_next[plant::kZs] - zr_next[plant::kZs]));
       x_ = x_next;
       zr_ = zr_next;
     }
-    CountRk4Steps(sub_ / m);
   }
 
   // after the period: the derivatives the next sample observes, and the divergence check

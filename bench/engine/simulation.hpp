@@ -267,8 +267,8 @@ struct BatchRun {
 
 // whether SimulateBatch takes the run: the direct path (ideal_active, ideal_semiactive, mr)
 // with a stateless tanh plant damper (the model damper, or a tanh plant damper without command
-// filter) or a Bouc–Wen plant damper with n = 2. Every other run (hil, Bingham, a tanh command
-// filter, Bouc–Wen with another n) goes through Simulate.
+// filter) or a Bouc–Wen plant damper with n = 2, under RK4. Every other run (hil, Bingham, a tanh
+// command filter, Bouc–Wen with another n, simulation.integrator = exponential) goes through Simulate.
 bool Batchable(const RunSpec& spec);
 // whether two batchable runs may share a batch: the same time grid (dt_plant, dt_ctrl,
 // duration), base and end stops on or off

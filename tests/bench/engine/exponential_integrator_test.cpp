@@ -98,8 +98,10 @@ void Print(const std::string& scenario, ActuationLayer layer, const std::string&
               c.exponential.a_w_pct, c.rk4.stroke_rms_pct, c.rk4.a_w_pct);
 }
 
-// mr: a voltage law (on/off between 0 V and φ_max), a continuous tracking law and a switching
-// one. ideal_active: the continuous tracking law (voltage laws drive the damper on every layer).
+// mr: a voltage law (on/off between 0 V and φ_max), a continuous tracking law, two switching ones
+// and the acceleration-driven damper (whose runs swing the tanh through stroke-rate reversals
+// fastest: the step's check point sends those steps to RK4). ideal_active: the continuous tracking
+// law (voltage laws drive the damper on every layer).
 TEST_CASE("exponential integrator: stroke rms and a_w within 0.1 % of RK4 at dt/4 on every scenario and layer",
           "[integrator][exponential]") {
   const Config config = IntegratorConfig();
@@ -108,7 +110,8 @@ TEST_CASE("exponential integrator: stroke rms and a_w within 0.1 % of RK4 at dt/
     const char* law;
   };
   const IntegratorCase c = GENERATE(IntegratorCase{ActuationLayer::kMr, "skyhook_onoff"}, IntegratorCase{ActuationLayer::kMr, "skyhook_backstepping"},
-                          IntegratorCase{ActuationLayer::kMr, "backstepping_smc"},
+                          IntegratorCase{ActuationLayer::kMr, "backstepping_smc"}, IntegratorCase{ActuationLayer::kMr, "fuzzy_smc"},
+                          IntegratorCase{ActuationLayer::kMr, "add"},
                           IntegratorCase{ActuationLayer::kIdealActive, "skyhook_backstepping"});
   for (const ScenarioDef& def : BuiltinScenarios()) {
     const Comparison r = Compare(config, def.name, c.layer, c.law);
@@ -198,7 +201,9 @@ TEST_CASE("exponential step: exact for a linear plant with a constant stroke for
   z << 0.01, -0.1, 0.005, 0.2, 0.001, -0.3;
   const auto force = [](double, double) { return plant::StrokeForceSlope{150.0, 0.0, 0.0}; };
   double load = step.Load(z, u[0], 0.0, force(0.0, 0.0));
-  const plant::State exact = step.Step(z, u, 0.0, force, load);
+  double misfit = -1.0;
+  const plant::State exact = step.Step(z, u, 0.0, force, load, misfit);
+  CHECK(misfit < 1e-9);
   plant::State rk4 = z;
   constexpr int kParts = 100;
   for (int j = 0; j < 10; ++j) {
