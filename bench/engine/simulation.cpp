@@ -458,8 +458,8 @@ std::vector<RunOutput> SimulateBatch(std::span<const BatchRun> runs, std::string
   for (const BatchRun& r : runs) {
     if (!Batchable(*r.spec)) {
       throw std::invalid_argument(
-          "SimulateBatch: a run on the hil layer or with a command filter, Bingham or a Bouc-Wen n != 2 plant damper "
-          "(Simulate runs it)");
+          "SimulateBatch: a run on the hil layer, under simulation.integrator = exponential, or with a command filter, "
+          "Bingham or a Bouc-Wen n != 2 plant damper (Simulate runs it)");
     }
     if (!ShareBatch(runs[0], r)) {
       throw std::invalid_argument("SimulateBatch: runs of one batch need the same time grid, base, end stops and plant damper model");
