@@ -12,6 +12,7 @@ void BoucWenParams::Validate() const {
 BoucWenDamper::BoucWenDamper(const BoucWenParams& params) : p_(params) {
   p_.Validate();
   z_sat_ = std::pow(p_.a / std::max(p_.gamma_per_m2 + p_.beta_per_m2, 1e-300), 1.0 / p_.n);
+  eta_down_ = p_.eta_discharge_per_s > 0.0 ? p_.eta_discharge_per_s : p_.eta_per_s;
 }
 
 }  // namespace seatbench::damper

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <functional>
+#include <map>
 #include <limits>
 #include <numbers>
 #include <stdexcept>
@@ -47,11 +48,13 @@ void BoucWenForces(const BoucWenParams& p, const RigSamples& s, const std::vecto
                    double* out) {
   const BoucWenDamper damper(p);
   BoucWenDamper::State state = BoucWenDamper::State::Zero();
+  double w = 0.0;  // the second pole's output (the command without it)
   std::size_t series = 0;
   for (std::size_t i = 0; i < s.size(); ++i) {
     const double h = s.track.step_s[i];
     if (h == 0.0) {
       state = damper.RestState(s.x[i], s.track.phi[i]);
+      w = s.track.phi[i];
       while (series + 1 < s.starts.size() && s.starts[series + 1] <= i) ++series;
       if (s.starts[series] == i && series < y0_minus_x0.size()) state[1] += y0_minus_x0[series];
     } else {
@@ -65,13 +68,15 @@ void BoucWenForces(const BoucWenParams& p, const RigSamples& s, const std::vecto
       const double want = std::ceil(h * damper.FastestRate(state, a.x, a.xd) / kSubstepRate);
       const int parts = want > 1.0 ? static_cast<int>(std::min(want, static_cast<double>(kMaxSubsteps))) : 1;
       const double sub = h / parts;
+      const double w0 = w;
       for (int k = 0; k < parts; ++k) {
         const double t0 = k * sub;
         state = plant::Rk4Step<3>(state, sub, [&](const BoucWenDamper::State& q, double tau) {
           const auto [x, xd] = QuinticHermite(a, b, h, t0 + tau);
-          return damper.Derivative(q, x, xd, phi);
+          return damper.Derivative(q, x, xd, damper.CommandStage(w0, phi, t0 + tau));
         });
       }
+      w = damper.CommandStage(w0, phi, h);
     }
     out[i] = damper.Force(state, s.x[i], s.xd[i]);
   }
@@ -153,7 +158,7 @@ FitScale FitScaleOf(const std::vector<const RigSeries*>& data, const IdentifyOpt
 // PSO → LM → covariance over the specs; the outcome's values, standard errors and bounds in
 // physical units
 ModelFit FitModel(std::string model, const std::vector<ParamSpec>& specs, std::size_t offset_index,
-                  const RigSamples& samples, const ForcesFn& forces, const Eigen::VectorXd& initial,
+                  const RigSamples& samples, const ForcesFn& forces, const std::vector<Eigen::VectorXd>& initial,
                   const IdentifyOptions& options, const Uniform01Fn& uniform01,
                   const IdentifyProgressFn& progress, std::vector<double>& values,
                   int fit_model_iterations = 0) {
@@ -169,7 +174,7 @@ ModelFit FitModel(std::string model, const std::vector<ParamSpec>& specs, std::s
   lsq.pso = options.pso;
   if (fit_model_iterations > 0) lsq.pso.iterations = fit_model_iterations;  // 0: the options'
   lsq.refine_lm = options.refine_lm;
-  lsq.initial = {initial};
+  lsq.initial = initial;
   const PsoProgressFn pso_progress =
       progress ? PsoProgressFn([&](const PsoProgress& p) { progress(model, p); }) : PsoProgressFn();
   const FitOutcome out = FitLeastSquares(problem, lower, upper, lsq, uniform01, options.map, pso_progress);
@@ -196,7 +201,21 @@ void Validated(ModelFit& fit) {
   }
 }
 
-BoucWenParams BoucWenOf(const std::vector<double>& v, double phi_max) {
+// θ's layout: the 12 classic parameters, then the variant's (n, eta_discharge, eta2, in that
+// order when present), then each series' y(0) − x(0)
+struct BoucWenLayout {
+  explicit BoucWenLayout(const BoucWenVariant& v) {
+    std::size_t next = 12;
+    if (v.free_n) n = next++;
+    if (v.directional) eta_down = next++;
+    if (v.second_pole) eta2 = next++;
+    size = next;
+  }
+  static constexpr std::size_t kNone = static_cast<std::size_t>(-1);
+  std::size_t n = kNone, eta_down = kNone, eta2 = kNone, size = 12;
+};
+
+BoucWenParams BoucWenOf(const std::vector<double>& v, double phi_max, const BoucWenLayout& at) {
   BoucWenParams p;
   p.c0a_n_s_per_m = v[0];
   p.c0b_n_s_per_m_v = v[1];
@@ -210,8 +229,10 @@ BoucWenParams BoucWenOf(const std::vector<double>& v, double phi_max) {
   p.gamma_per_m2 = v[9];
   p.beta_per_m2 = v[10];
   p.a = kHysteresisA;
-  p.n = kHysteresisN;
+  p.n = at.n != BoucWenLayout::kNone ? v[at.n] : kHysteresisN;
   p.eta_per_s = v[11];
+  p.eta_discharge_per_s = at.eta_down != BoucWenLayout::kNone ? v[at.eta_down] : 0.0;
+  p.eta2_per_s = at.eta2 != BoucWenLayout::kNone ? v[at.eta2] : 0.0;
   p.phi_max_v = phi_max;
   return p;
 }
@@ -230,15 +251,21 @@ BinghamParams BinghamOf(const std::vector<double>& v, double phi_max) {
 
 }  // namespace
 
+std::string VariantName(const BoucWenVariant& v) {
+  return std::string("bouc_wen") + (v.free_n ? "_n" : "") + (v.directional ? "_dir" : "") +
+         (v.second_pole ? "_lag2" : "");
+}
+
 ModelFit FitBoucWen(const std::vector<RigSeries>& data, const IdentifyOptions& options,
-                    const Uniform01Fn& uniform01, const IdentifyProgressFn& progress) {
+                    const Uniform01Fn& uniform01, const IdentifyProgressFn& progress,
+                    const BoucWenVariant& variant) {
   options.Validate();
   const auto all = SeriesPointers(data);
   const double phi_max = ResolvePhiMax(data, options);
   const FitScale s = FitScaleOf(all, options, phi_max);
   const double c = s.f_span / s.v_max;  // a damping that makes the whole force
   const double k = s.f_span / s.x_span;  // a stiffness that makes the whole force
-  const std::vector<ParamSpec> specs{
+  std::vector<ParamSpec> specs{
       {"c0a", "N*s/m", true, {0.01 * c, 10.0 * c}},
       {"c0b", "N*s/(m*V)", false, {0.0, 10.0 * c / phi_max}},
       {"k0", "N/m", true, {1e-4 * k, 3.0 * k}},
@@ -253,10 +280,22 @@ ModelFit FitBoucWen(const std::vector<RigSeries>& data, const IdentifyOptions& o
       {"eta", "1/s", true, {s.eta_lo, s.eta_hi}}};
   // Spencer's values, clamped into the box, seed one particle
   const BoucWenParams spencer;
-  const std::vector<double> start{spencer.c0a_n_s_per_m, spencer.c0b_n_s_per_m_v, spencer.k0_n_per_m,
-                                  spencer.c1a_n_s_per_m, spencer.c1b_n_s_per_m_v, spencer.k1_n_per_m,
-                                  s.f_mean,              spencer.alpha_a_n_per_m, spencer.alpha_b_n_per_m_v,
-                                  spencer.gamma_per_m2,  spencer.beta_per_m2,     spencer.eta_per_s};
+  std::vector<double> start{spencer.c0a_n_s_per_m, spencer.c0b_n_s_per_m_v, spencer.k0_n_per_m,
+                            spencer.c1a_n_s_per_m, spencer.c1b_n_s_per_m_v, spencer.k1_n_per_m,
+                            s.f_mean,              spencer.alpha_a_n_per_m, spencer.alpha_b_n_per_m_v,
+                            spencer.gamma_per_m2,  spencer.beta_per_m2,     spencer.eta_per_s};
+  // the variant's parameters, each starting where it changes nothing: n = 2, the falling rate
+  // at the rising one, the second pole near the highest rate (w ≈ φ)
+  const BoucWenLayout layout(variant);
+  if (variant.free_n) specs.push_back({"n", "", false, {1.0, 4.0}}), start.push_back(kHysteresisN);
+  if (variant.directional) {
+    specs.push_back({"eta_discharge", "1/s", true, {s.eta_lo, s.eta_hi}});
+    start.push_back(spencer.eta_per_s);
+  }
+  if (variant.second_pole) {
+    specs.push_back({"eta2", "1/s", true, {s.eta_lo, s.eta_hi}});
+    start.push_back(0.5 * s.eta_hi);
+  }
   Eigen::VectorXd initial(static_cast<Eigen::Index>(specs.size()));
   for (std::size_t i = 0; i < specs.size(); ++i) {
     initial[static_cast<Eigen::Index>(i)] = specs[i].log ? std::log(start[i]) : start[i];
@@ -269,17 +308,54 @@ ModelFit FitBoucWen(const std::vector<RigSeries>& data, const IdentifyOptions& o
   }
   Eigen::VectorXd start_point = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(all_specs.size()));
   start_point.head(initial.size()) = initial;
+  std::vector<Eigen::VectorXd> starts{start_point};
+  // a variant's swarm also starts from the classic fit (given, else fitted here; the added
+  // parameters where they change nothing), so it fits at least as well as the model it extends
+  std::map<std::string, double, std::less<>> from = options.start;
+  if (from.empty() && (variant.free_n || variant.directional || variant.second_pole)) {
+    for (const FittedParam& p : FitBoucWen(data, options, uniform01, progress, {}).table) from[p.name] = p.value;
+  }
+  if (!from.empty()) {
+    if (variant.directional && !from.contains("eta_discharge") && from.contains("eta")) {
+      from["eta_discharge"] = from.at("eta");
+    }
+    Eigen::VectorXd warm = start_point;
+    for (std::size_t i = 0; i < all_specs.size(); ++i) {
+      const auto it = from.find(all_specs[i].name);
+      if (it == from.end() || (all_specs[i].log && !(it->second > 0.0))) continue;
+      warm[static_cast<Eigen::Index>(i)] = all_specs[i].log ? std::log(it->second) : it->second;
+    }
+    starts.push_back(warm);
+    // a second pole: also with the one pole split in two of the same total delay,
+    // 1/η + 1/η2 = 1/η_classic with η2 = 3η (a pole near the highest rate changes nothing,
+    // but leaves the least squares no slope toward a slower one)
+    if (variant.second_pole && from.contains("eta") && from.at("eta") > 0.0) {
+      const double eta = from.at("eta");
+      warm[11] = std::log(std::clamp(4.0 / 3.0 * eta, s.eta_lo, s.eta_hi));
+      warm[static_cast<Eigen::Index>(layout.eta2)] = std::log(std::clamp(4.0 * eta, s.eta_lo, s.eta_hi));
+      if (variant.directional) warm[static_cast<Eigen::Index>(layout.eta_down)] = warm[11];
+      starts.push_back(warm);
+    }
+  }
   const RigSamples samples(all, phi_max, options.negative_command);
   std::vector<double> values;
   ModelFit fit = FitModel(
-      "bouc_wen", all_specs, 6, samples,
-      [phi_max, n = specs.size()](const std::vector<double>& v, const RigSamples& r, double* out) {
-        BoucWenForces(BoucWenOf(v, phi_max), r, std::vector<double>(v.begin() + static_cast<std::ptrdiff_t>(n), v.end()), out);
+      VariantName(variant), all_specs, 6, samples,
+      [phi_max, layout](const std::vector<double>& v, const RigSamples& r, double* out) {
+        BoucWenForces(BoucWenOf(v, phi_max, layout), r,
+                      std::vector<double>(v.begin() + static_cast<std::ptrdiff_t>(layout.size), v.end()), out);
       },
-      start_point, options, uniform01, progress, values, options.bouc_wen_iterations);
-  fit.params = BoucWenOf(values, phi_max);
+      starts, options, uniform01, progress, values, options.bouc_wen_iterations);
+  // two poles in series without a direction commute: eta names the slower one
+  if (variant.second_pole && !variant.directional && values[layout.eta2] < values[11]) {
+    std::swap(values[layout.eta2], values[11]);
+    std::swap(fit.table[layout.eta2].value, fit.table[11].value);
+    std::swap(fit.table[layout.eta2].std_error, fit.table[11].std_error);
+    std::swap(fit.table[layout.eta2].on_bound, fit.table[11].on_bound);
+  }
+  fit.params = BoucWenOf(values, phi_max, layout);
   fit.table.push_back({"A", "", kHysteresisA, 0.0, {kHysteresisA, kHysteresisA}, false, true});
-  fit.table.push_back({"n", "", kHysteresisN, 0.0, {kHysteresisN, kHysteresisN}, false, true});
+  if (!variant.free_n) fit.table.push_back({"n", "", kHysteresisN, 0.0, {kHysteresisN, kHysteresisN}, false, true});
   Validated(fit);
   return fit;
 }
@@ -306,7 +382,7 @@ ModelFit FitBingham(const std::vector<RigSeries>& data, const IdentifyOptions& o
       [phi_max](const std::vector<double>& v, const RigSamples& r, double* out) {
         BinghamForces(BinghamOf(v, phi_max), r, out);
       },
-      initial, options, uniform01, progress, values);
+      {initial}, options, uniform01, progress, values);
   fit.params = BinghamOf(values, phi_max);
   Validated(fit);
   return fit;

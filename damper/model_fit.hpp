@@ -5,7 +5,7 @@
 // rank them.
 //
 // bouc_wen: θ = (ln c0a, c0b, ln k0, ln c1a, c1b, k1, f0, ln αa, αb, ln γ, ln β, ln η) with
-//   A = 301 and n = 2 fixed (A, α, γ and β are redundant up to a scale of z: fixing A removes
+//   A = 301 and n = 2 fixed (the variants free n and add command-path rates, BoucWenVariant) (A, α, γ and β are redundant up to a scale of z: fixing A removes
 //   that direction) and the preload written as a force offset f0 = −k1·x0. Voltage slopes ≥ 0
 //   keep α, c0, c1 positive over every voltage. The internal state (z, y, u) is integrated by
 //   RK4 between samples (stroke from the quintic through x, ẋ, ẍ of both samples, command
@@ -45,8 +45,20 @@ struct ModelFit {
   std::string validation_error;  // why params are not a usable damper; empty when they are
 };
 
+// what a Bouc–Wen fit frees beyond the classic one: n in [1, 4]; the field's falling rate
+// η− (eta_discharge) beside its rising rate η; a second command pole η2. Each added
+// parameter is appended to θ, bounded like η where it is a rate.
+struct BoucWenVariant {
+  bool free_n = false;
+  bool directional = false;
+  bool second_pole = false;
+};
+// "bouc_wen", "bouc_wen_n", "bouc_wen_n_dir", "bouc_wen_n_lag2", "bouc_wen_n_dir_lag2"
+std::string VariantName(const BoucWenVariant& v);
+
 ModelFit FitBoucWen(const std::vector<RigSeries>& data, const IdentifyOptions& options,
-                    const Uniform01Fn& uniform01, const IdentifyProgressFn& progress = {});
+                    const Uniform01Fn& uniform01, const IdentifyProgressFn& progress = {},
+                    const BoucWenVariant& variant = {});
 ModelFit FitBingham(const std::vector<RigSeries>& data, const IdentifyOptions& options,
                     const Uniform01Fn& uniform01, const IdentifyProgressFn& progress = {});
 // the tanh identification in the same form (the table lists the Table 1 coefficients)

@@ -25,6 +25,11 @@ FittedModel FitTanhModel(const std::vector<RigSeries>& data, const IdentifyOptio
                          const Uniform01Fn& uniform01, const IdentifyProgressFn& progress);
 FittedModel FitBoucWenModel(const std::vector<RigSeries>& data, const IdentifyOptions& options,
                             const Uniform01Fn& uniform01, const IdentifyProgressFn& progress);
+template <BoucWenVariant V>
+FittedModel FitBoucWenVariantModel(const std::vector<RigSeries>& data, const IdentifyOptions& options,
+                                   const Uniform01Fn& uniform01, const IdentifyProgressFn& progress) {
+  return {FitBoucWen(data, options, uniform01, progress, V), std::nullopt};
+}
 FittedModel FitBinghamModel(const std::vector<RigSeries>& data, const IdentifyOptions& options,
                             const Uniform01Fn& uniform01, const IdentifyProgressFn& progress);
 

@@ -1,5 +1,6 @@
 #include "damper/registry.hpp"
 
+#include <algorithm>
 #include <array>
 #include <stdexcept>
 
@@ -37,18 +38,33 @@ Json DescribeModel(const DamperModelParams& params) {
   return plant::WriteParamsWithProvenance(std::get<P>(params));
 }
 
+const std::array kTanhFits{DamperFitEntry{"tanh", "eq. 7 in Table 1's form, with eta", FitTanhModel, "", 0}};
+const std::array kBinghamFits{DamperFitEntry{"bingham", "Coulomb plus viscous, linear in u, with eta", FitBinghamModel, "", 2}};
+// each variant frees what the one before held (n), then adds one command-path feature
+const std::array kBoucWenFits{
+    DamperFitEntry{"bouc_wen", "A = 301 and n = 2 fixed, one filter rate eta", FitBoucWenModel, "", 1},
+    DamperFitEntry{"bouc_wen_n", "bouc_wen with n free in [1, 4]", FitBoucWenVariantModel<BoucWenVariant{.free_n = true}>, "bouc_wen", 3},
+    DamperFitEntry{"bouc_wen_n_dir", "bouc_wen_n with the field falling at its own rate eta_discharge",
+                   FitBoucWenVariantModel<BoucWenVariant{.free_n = true, .directional = true}>, "bouc_wen", 4},
+    DamperFitEntry{"bouc_wen_n_lag2", "bouc_wen_n with a second command pole eta2 (driver and coil)",
+                   FitBoucWenVariantModel<BoucWenVariant{.free_n = true, .second_pole = true}>, "bouc_wen", 5},
+    DamperFitEntry{"bouc_wen_n_dir_lag2", "bouc_wen_n with both: eta_discharge and eta2",
+                   FitBoucWenVariantModel<BoucWenVariant{.free_n = true, .directional = true, .second_pole = true}>, "bouc_wen", 6},
+};
+
 // alphabetical
 const std::array kDamperRegistry{
     DamperModelEntry{"bingham", "Coulomb plus viscous force, linear in the voltage (Stanway 1987); "
                      "eta_per_s > 0: behind the voltage filter du/dt = -eta (u - phi), u integrated with the plant",
-                     ParseModel<BinghamParams>, DescribeModel<BinghamParams>, FitBinghamModel, 2},
+                     ParseModel<BinghamParams>, DescribeModel<BinghamParams>, kBinghamFits},
     DamperModelEntry{"bouc_wen",
-                     "modified Bouc-Wen with the voltage filter du/dt = -eta (u - phi) (Spencer 1997); "
-                     "internal state (z, y, u) integrated with the plant",
-                     ParseModel<BoucWenParams>, DescribeModel<BoucWenParams>, FitBoucWenModel, 1},
+                     "modified Bouc-Wen with the voltage filter du/dt = -eta (u - w) (Spencer 1997), w the command "
+                     "or a second pole dw/dt = -eta2 (w - phi), eta_discharge while the field falls; "
+                     "internal state (z, y, u[, w]) integrated with the plant",
+                     ParseModel<BoucWenParams>, DescribeModel<BoucWenParams>, kBoucWenFits},
     DamperModelEntry{"tanh", "modified hyperbolic tangent, quadratic in the voltage (eq. 7, Table 1); "
                      "eta_per_s > 0: behind the voltage filter du/dt = -eta (u - phi), u integrated with the plant",
-                     ParseTanh, DescribeModel<MrDamperParams>, FitTanhModel, 0},
+                     ParseTanh, DescribeModel<MrDamperParams>, kTanhFits},
 };
 
 }  // namespace
@@ -67,6 +83,28 @@ const DamperModelEntry& FindDamperModel(std::string_view name) {
   }
   throw std::invalid_argument("unknown damper model '" + std::string(name) +
                               "'; known models: " + DamperModelNames());
+}
+
+std::vector<const DamperFitEntry*> DamperFits() {
+  std::vector<const DamperFitEntry*> all;
+  for (const auto& e : kDamperRegistry) {
+    for (const DamperFitEntry& f : e.fits) all.push_back(&f);
+  }
+  std::sort(all.begin(), all.end(), [](const auto* a, const auto* b) { return a->fit_order < b->fit_order; });
+  return all;
+}
+
+std::string DamperFitNames() {
+  std::string out;
+  for (const DamperFitEntry* f : DamperFits()) out += (out.empty() ? "" : ", ") + std::string(f->name);
+  return out;
+}
+
+const DamperFitEntry& FindDamperFit(std::string_view name) {
+  for (const DamperFitEntry* f : DamperFits()) {
+    if (f->name == name) return *f;
+  }
+  throw std::invalid_argument("unknown damper fit '" + std::string(name) + "'; known fits: " + DamperFitNames());
 }
 
 const DamperModelEntry& EntryOf(const DamperModelParams& params) {

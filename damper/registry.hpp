@@ -7,12 +7,27 @@
 #include <span>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "damper/damper_model_params.hpp"
 #include "damper/model_selection.hpp"
 #include "plant/param_json.hpp"
 
 namespace seatbench::damper {
+
+// one fit `seatbench identify` runs: a model's own (named as the model) or a richer variant
+// of it, whose damper is that model's with more of its parameters free
+struct DamperFitEntry {
+  std::string_view name;         // "bouc_wen", "bouc_wen_n", ...
+  std::string_view description;  // what it frees
+  FitFn fit;
+  // the fit whose result seeds this one's swarm (IdentifyOptions::start; "" none): it comes
+  // earlier in fit order
+  std::string_view extends;
+  // the order `--model all` fits in and the index of its random stream,
+  // DeriveSeed(seed, "identify", fit_order)
+  int fit_order;
+};
 
 struct DamperModelEntry {
   std::string_view name;
@@ -23,10 +38,8 @@ struct DamperModelEntry {
                                      const DamperModelParams& base);
   // every parameter with value, unit, range, provenance and doc
   plant::Json (*describe)(const DamperModelParams& params);
-  // its fit to rig data (`seatbench identify`), and the fit's place: the order `--model all`
-  // fits in and the index of its random stream, DeriveSeed(seed, "identify", fit_order)
-  FitFn fit;
-  int fit_order;
+  // its fits to rig data (`seatbench identify`): its own first, then its variants
+  std::span<const DamperFitEntry> fits;
 };
 
 // alphabetical
@@ -37,6 +50,15 @@ std::string DamperModelNames();
 
 // throws std::invalid_argument listing the known names when `name` is not registered
 const DamperModelEntry& FindDamperModel(std::string_view name);
+
+// every model's fits, in fit order
+std::vector<const DamperFitEntry*> DamperFits();
+
+// "tanh, bouc_wen, ..." in fit order
+std::string DamperFitNames();
+
+// throws std::invalid_argument listing the known fits when `name` is none
+const DamperFitEntry& FindDamperFit(std::string_view name);
 
 // the registry row of a parameter set's model
 const DamperModelEntry& EntryOf(const DamperModelParams& params);

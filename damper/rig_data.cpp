@@ -390,6 +390,29 @@ std::pair<RigSeries, RigSeries> SplitTail(const RigSeries& series, double fracti
   return parts;
 }
 
+BlockSplit SplitBlock(const RigSeries& series, int b, int blocks) {
+  if (!(blocks >= 2 && b >= 0 && b < blocks)) {
+    throw std::invalid_argument("block " + std::to_string(b) + " of " + std::to_string(blocks) +
+                                ": expected at least 2 blocks and a block among them");
+  }
+  BlockSplit parts;
+  const std::string name = "block " + std::to_string(b + 1) + "/" + std::to_string(blocks) + ")";
+  parts.before.source = series.source + " (before " + name;
+  parts.block.source = series.source + " (" + name;
+  parts.after.source = series.source + " (after " + name;
+  parts.before.report = parts.block.report = parts.after.report = series.report;
+  if (series.size() == 0) return parts;
+  const double t0 = series.t_s.front(), span = series.t_s.back() - t0;
+  const double lo = t0 + span * b / blocks, hi = t0 + span * (b + 1) / blocks;
+  for (std::size_t i = 0; i < series.size(); ++i) {
+    const double t = series.t_s[i];
+    // the last block keeps the last sample
+    const bool in = t >= lo && (t < hi || b + 1 == blocks);
+    (in ? parts.block : t < lo ? parts.before : parts.after).Append(series, i);
+  }
+  return parts;
+}
+
 std::string RigCsvText(const RigSeries& s, bool with_derivatives) {
   std::string out = "time_s,displacement_m,force_n,voltage_v";
   if (with_derivatives) out += std::string(",") + kDefaultVelocityColumn + "," + kDefaultAccelerationColumn;

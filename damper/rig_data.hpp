@@ -185,6 +185,14 @@ inline constexpr double kRobustCommandFraction = 0.999;
 // hold-out (fraction in [0, 1))
 std::pair<RigSeries, RigSeries> SplitTail(const RigSeries& series, double fraction);
 
+// block b of `blocks` equal time spans of a series (a blocked k-fold: neighbouring samples are
+// not independent, so a fold holds out a contiguous stretch), and the samples before and
+// after it (0 ≤ b < blocks, blocks ≥ 2)
+struct BlockSplit {
+  RigSeries before, block, after;
+};
+BlockSplit SplitBlock(const RigSeries& series, int b, int blocks);
+
 // CSV text of rig samples in the reader's default columns (with velocity and acceleration
 // columns when with_derivatives); reading it back gives the same values
 std::string RigCsvText(const RigSeries& series, bool with_derivatives);

@@ -80,6 +80,9 @@ struct IdentifyOptions {
   ParamBounds eta_bounds{1.0, 0.0};  // 1/s; upper 0: π × the sample rate
   NegativeCommand negative_command = NegativeCommand::kClamp;
   ParallelMapFn map;  // evaluates PSO swarms and Jacobian columns (results do not depend on it)
+  // one more particle at these values by parameter name (a fit this one extends: a Bouc–Wen
+  // variant starts from the classic fit); names the model does not have are ignored
+  std::map<std::string, double, std::less<>> start;
   void Validate() const;
 };
 

@@ -47,6 +47,8 @@ CLI::Validator NumberIn(double min, double max, bool min_open = false);
 // DamperModelChoices() is "bingham | bouc_wen | tanh" for the help
 CLI::Validator DamperModelValidator(bool with_all);
 std::string DamperModelChoices();
+// the fits identify runs, in fit order: "tanh | bouc_wen | bingham | bouc_wen_n | ..."
+std::string DamperFitChoices();
 
 CliCommand AddRunCommand(CLI::App& app);
 CliCommand AddReproduceCommand(CLI::App& app);

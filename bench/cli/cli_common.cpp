@@ -48,7 +48,12 @@ CLI::Validator DamperModelValidator(bool with_all) {
       [with_all](std::string& input) {
         if (with_all && input == "all") return std::string();
         try {
-          damper::FindDamperModel(input);
+          // identify (with_all) takes every fit, a model's own or a variant
+          if (with_all) {
+            damper::FindDamperFit(input);
+          } else {
+            damper::FindDamperModel(input);
+          }
         } catch (const std::invalid_argument& e) {
           return std::string(e.what()) + (with_all ? ", or all" : "");
         }
@@ -60,6 +65,12 @@ CLI::Validator DamperModelValidator(bool with_all) {
 std::string DamperModelChoices() {
   std::string out;
   for (const damper::DamperModelEntry& e : damper::DamperRegistry()) out += (out.empty() ? "" : " | ") + std::string(e.name);
+  return out;
+}
+
+std::string DamperFitChoices() {
+  std::string out;
+  for (const damper::DamperFitEntry* f : damper::DamperFits()) out += (out.empty() ? "" : " | ") + std::string(f->name);
   return out;
 }
 

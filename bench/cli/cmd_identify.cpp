@@ -92,12 +92,21 @@ CliCommand AddIdentifyCommand(CLI::App& app) {
       ->required()
       ->check(CLI::ExistingFile);
   cmd->add_option("--out", c->out_dir, "results folder (replaced atomically)")->capture_default_str();
-  cmd->add_option("--holdout", c->request.holdout_files, "rig CSV files used only to check the fit")
-      ->check(CLI::ExistingFile);
+  auto* holdout_file = cmd->add_option("--holdout-file,--holdout", c->request.holdout_files,
+                                       "rig CSV files used only to check the fit (--holdout: the same)")
+                           ->check(CLI::ExistingFile);
+  auto* kfold = cmd->add_option("--kfold", c->request.kfold,
+                                "blocked K-fold: cut each data file into K contiguous time blocks, refit every "
+                                "model without each block and rank by the pooled NRMSE on the blocks (K+1 fits "
+                                "per model)")
+                    ->check(CLI::Range(2, 50));
   cmd->add_option("--holdout-fraction", c->request.holdout_fraction,
-                  "hold out the last fraction of each data file (by time)")
+                  "hold out the last fraction of each data file (by time); only without --holdout-file and --kfold")
       ->check(NumberIn(0.0, 0.9))
+      ->excludes(holdout_file)
+      ->excludes(kfold)
       ->capture_default_str();
+  kfold->excludes(holdout_file);
   cmd->add_option("--time-col", c->request.csv.time_col, "time column")->capture_default_str();
   cmd->add_option("--disp-col", c->request.csv.disp_col, "displacement (stroke) column")->capture_default_str();
   cmd->add_option("--force-col", c->request.csv.force_col, "force column")->capture_default_str();
@@ -130,8 +139,8 @@ CliCommand AddIdentifyCommand(CLI::App& app) {
   cmd->add_option("--mode", c->mode, "tanh fit: auto | per_voltage | direct (time-varying voltage)")
       ->capture_default_str();
   cmd->add_option("--model", c->request.model,
-                  DamperModelChoices() + " | all (fit each, rank by held-out NRMSE, else AIC, and "
-                  "write damper.json for the best)")
+                  DamperFitChoices() + " | all (fit each, rank by held-out NRMSE, else AIC, and "
+                  "write damper.json for the best; bouc_wen_* are Bouc-Wen dampers with more parameters free)")
       ->check(DamperModelValidator(true))
       ->capture_default_str();
   cmd->add_flag("--no-lag", c->no_lag, "fit without the command lag du/dt = -eta (u - phi)");

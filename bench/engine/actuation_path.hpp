@@ -222,7 +222,7 @@ decltype(auto) WithPath(const RunSpec& spec, const controllers::Actuator& actuat
           return f(path);
         };
         if constexpr (std::is_same_v<P, damper::BoucWenParams>) {
-          return run(BoucWenPlantDamper(params));
+          return params.eta2_per_s > 0.0 ? run(BoucWenPlantDamperT<true>(params)) : run(BoucWenPlantDamper(params));
         } else {
           using D = std::conditional_t<std::is_same_v<P, damper::BinghamParams>, BinghamPlantDamper, TanhPlantDamper>;
           return params.eta_per_s > 0.0 ? run(LaggedPlantDamper<D>(params)) : run(D(params));

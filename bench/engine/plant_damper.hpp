@@ -14,7 +14,7 @@ namespace seatbench::bench {
 
 // the plant damper on the direct path at the held voltage: tanh (eq. 7, fluid inertia in the
 // mass matrix) and Bingham without state, or behind their command filter (LaggedPlantDamper);
-// Bouc–Wen with its state (z, y, u) in x[6..8]. Hold takes the state x at the control sample.
+// Bouc–Wen with its state (z, y, u) in x[6..8] (and w in x[9] behind a second pole). Hold takes the state x at the control sample.
 class TanhPlantDamper {
  public:
   static constexpr int kStates = 0;
@@ -97,30 +97,44 @@ class LaggedPlantDamper {
   double phi_v_ = 0.0;
 };
 
-class BoucWenPlantDamper {
+// kSecondPole: the command reaches the filter through ẇ = −η2 (w − φ), w in x[9]
+template <bool kSecondPole>
+class BoucWenPlantDamperT {
  public:
-  static constexpr int kStates = 3;
-  using S = damper::BoucWenDamper::State;
-  explicit BoucWenPlantDamper(const damper::BoucWenParams& p) : damper_(p) {}
+  static constexpr int kStates = kSecondPole ? 4 : 3;
+  using S = Eigen::Matrix<double, kStates, 1>;
+  explicit BoucWenPlantDamperT(const damper::BoucWenParams& p) : damper_(p) {}
   template <class X>
   void Hold(const X&, double phi_v, double) noexcept { phi_v_ = phi_v; }
   double InertiaKg() const noexcept { return 0.0; }
   template <class X>
   double Force(const X& x, double x_m, double xd_m_per_s) const noexcept {
-    return damper_.Force(x.template tail<3>(), x_m, xd_m_per_s);
+    return damper_.Force(x.template segment<3>(6), x_m, xd_m_per_s);
   }
-  // the filter follows the held command voltage
+  // the filter follows the held command voltage (through the second pole's output)
   template <class X>
   S StateDerivative(const X& x, double x_m, double xd_m_per_s) const noexcept {
-    return damper_.Derivative(x.template tail<3>(), x_m, xd_m_per_s, phi_v_);
+    if constexpr (kSecondPole) {
+      S d;
+      d.template head<3>() = damper_.Derivative(x.template segment<3>(6), x_m, xd_m_per_s, x[9]);
+      d[3] = -damper_.params().eta2_per_s * (x[9] - phi_v_);
+      return d;
+    } else {
+      return damper_.Derivative(x.template tail<3>(), x_m, xd_m_per_s, phi_v_);
+    }
   }
   // at rest, the filter at 0 V
-  S RestState(double x_m) const noexcept { return damper_.RestState(x_m, 0.0); }
+  S RestState(double x_m) const noexcept {
+    S s = S::Zero();
+    s.template head<3>() = damper_.RestState(x_m, 0.0);
+    return s;
+  }
   // parts of a plant step dt that keep h·λ ≤ 1 for the state's fastest rate λ (RK4 is stable
-  // to h·λ ≈ 2.79 on the real axis: the margin covers the rate growing within the step)
+  // to h·λ ≈ 2.79 on the real axis: the margin covers the rate growing within the step);
+  // FastestRate bounds it for any n ≥ 1 and both filter stages
   template <class X>
   int Subdivisions(const X& x, double x_m, double xd_m_per_s, double dt) const noexcept {
-    const double parts = std::ceil(dt * damper_.FastestRate(x.template tail<3>(), x_m, xd_m_per_s));
+    const double parts = std::ceil(dt * damper_.FastestRate(x.template segment<3>(6), x_m, xd_m_per_s));
     return parts > 1.0 ? static_cast<int>(std::min(parts, 1e4)) : 1;
   }
   // what the hold holds (SimulateBatch's lanes)
@@ -131,5 +145,6 @@ class BoucWenPlantDamper {
   damper::BoucWenDamper damper_;
   double phi_v_ = 0.0;
 };
+using BoucWenPlantDamper = BoucWenPlantDamperT<false>;
 
 }  // namespace seatbench::bench

@@ -228,8 +228,11 @@ bool Batchable(const RunSpec& spec) {
   if (spec.actuation.layer == controllers::ActuationLayer::kHil) return false;
   const damper::DamperModelParams plant_damper = spec.PlantDamper();
   if (const auto* tanh = std::get_if<damper::MrDamperParams>(&plant_damper)) return tanh->eta_per_s <= 0.0;
-  // the kernel's |z|^(n-1) is |z|: n = 2 (another n takes std::pow)
-  if (const auto* bw = std::get_if<damper::BoucWenParams>(&plant_damper)) return bw->n == 2.0;
+  // the kernel's |z|^(n-1) is |z|: n = 2 (another n takes std::pow), one filter rate, one pole
+  if (const auto* bw = std::get_if<damper::BoucWenParams>(&plant_damper)) {
+    return bw->n == 2.0 && bw->eta2_per_s == 0.0 &&
+           (bw->eta_discharge_per_s == 0.0 || bw->eta_discharge_per_s == bw->eta_per_s);
+  }
   return false;
 }
 

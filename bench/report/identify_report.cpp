@@ -325,6 +325,14 @@ IdentifyReport RenderIdentify(const IdentifyStudy& s, const IdentifyRequest& r, 
   j["negative_command"] = std::string(plant::EnumToString(r.options.negative_command));
   j["lag"] = r.options.lag;
   j["holdout_fraction"] = r.holdout_fraction;
+  j["holdout"] = {{"scheme", std::string(SchemeName(s.scheme))}, {"text", SchemeText(r)}, {"kfold", r.kfold}};
+  Json folds_json = Json::array();
+  for (const auto& fold : s.folds) {
+    Json per = Json::object();
+    for (std::size_t m = 0; m < s.fits.size(); ++m) per[s.fits[m].model] = fold.quality[m].nrmse;
+    folds_json.push_back({{"block", fold.source}, {"nrmse", per}});
+  }
+  j["holdout"]["folds"] = folds_json;
   Json inputs_json = Json::array();
   for (const EvaluatedFile& e : s.evaluated) {
     Json in = ImportJson(*e.series);
@@ -413,8 +421,9 @@ IdentifyReport RenderIdentify(const IdentifyStudy& s, const IdentifyRequest& r, 
   }
   InputsTable(md, s.evaluated);
   md << "## Models, best first (by " << (by_held_out ? "held-out NRMSE" : "AIC on the fitted data") << ")\n\n"
-     << "| model | free parameters | NRMSE fitted | NRMSE held out | AIC | on a bound | usable damper |\n"
-        "|---|---|---|---|---|---|---|\n";
+     << "Held out: " << SchemeText(r) << ".\n\n"
+     << "| model | free parameters | NRMSE fitted | NRMSE held out | AIC | on a bound | usable damper | fit s |\n"
+        "|---|---|---|---|---|---|---|---|\n";
   for (const auto& rk : s.ranking) {
     const dm::ModelFit& f = s.fits[rk.model];
     std::string bound;
@@ -423,7 +432,8 @@ IdentifyReport RenderIdentify(const IdentifyStudy& s, const IdentifyRequest& r, 
        << io::FormatWith("%.4f", rk.fitted_nrmse) << " | "
        << (by_held_out ? io::FormatWith("%.4f", rk.held_out_nrmse) : "-") << " | " << io::FormatWith("%.6g", rk.aic)
        << " | " << (bound.empty() ? "-" : bound) << " | "
-       << (f.validation_error.empty() ? "yes" : "no: " + f.validation_error) << " |\n";
+       << (f.validation_error.empty() ? "yes" : "no: " + f.validation_error) << " | "
+       << io::FormatWith("%.1f", s.fit_seconds[rk.model]) << " |\n";
   }
   md << "\nNRMSE = RMSE / std(measured force); AIC = n ln(SSE/n) + 2k.\n\n";
   for (const auto& f : s.fits) {

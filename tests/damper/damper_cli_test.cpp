@@ -82,7 +82,7 @@ TEST_CASE("identify --model all ranks the models and writes the best as the plan
                               out.string());
   INFO(id.output);
   REQUIRE(id.exit_code == 0);
-  CHECK_THAT(id.output, Contains("Models, best first (by held-out NRMSE)") && Contains("| **bouc_wen** |") &&
+  CHECK_THAT(id.output, Contains("Models, best first (by held-out NRMSE)") && Contains("| **bouc_wen") &&
                             Contains("## bingham") && Contains("## tanh"));
   const std::string damper = Slurp(out / "damper.json");
   CHECK_THAT(damper, Contains("\"plant_damper\"") && Contains("\"bouc_wen\"") && Contains("eta_per_s"));

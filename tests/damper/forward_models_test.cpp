@@ -1,6 +1,8 @@
 // The forward damper models (modified tanh, Bouc–Wen, Bingham): finite, dissipative over a
 // sine cycle, more dissipative with voltage, force range at a state.
 #include <catch2/catch.hpp>
+
+#include "plant/rk4.hpp"
 #include <cmath>
 #include <numbers>
 
@@ -130,6 +132,75 @@ TEST_CASE("Bouc-Wen: the hysteresis variable stays bounded and RK4 has converged
   CHECK(max_diff < 1e-6 * max_force);
   // the voltage filter settles at the command
   CHECK_THAT(s[2], WithinAbs(2.0, 1e-12));
+}
+
+TEST_CASE("Bouc-Wen with n != 2: the plant's substep rule (h * FastestRate <= 1) matches a 100x finer RK4",
+          "[damper][forward_models][bouc_wen]") {
+  const double n = GENERATE(1.0, 1.5, 3.0, 4.0);
+  BoucWenParams p;
+  p.n = n;
+  // the hysteresis loop keeps its size: (A/(γ+β))^(1/n) as at n = 2
+  p.gamma_per_m2 = p.beta_per_m2 = 0.5 * p.a * std::pow(std::sqrt(p.a / 7.26e6), -n);
+  BoucWenParams fine_p = p;
+  fine_p.max_substep_s = 1e-6;
+  const BoucWenDamper model(p), fine_model(fine_p);
+  const double omega = 2 * std::numbers::pi * 4.0, amp = 0.02, dt = 1e-3;
+  BoucWenDamper::State s = model.RestState(0.0, 2.0), s_fine = fine_model.RestState(0.0, 2.0);
+  double max_diff = 0.0, max_force = 0.0;
+  int most_parts = 1;
+  for (int k = 0; k < 500; ++k) {
+    const double t = k * dt;
+    auto kin = [&](double tau) {
+      return std::pair{amp * std::sin(omega * (t + tau)), amp * omega * std::cos(omega * (t + tau))};
+    };
+    const auto [x0, xd0] = kin(0.0);
+    const int parts = std::max(1, static_cast<int>(std::ceil(dt * model.FastestRate(s, x0, xd0))));
+    most_parts = std::max(most_parts, parts);
+    const double h = dt / parts;
+    for (int i = 0; i < parts; ++i) {
+      s = plant::Rk4Step<3>(s, h, [&](const BoucWenDamper::State& q, double tau) {
+        const auto [x, xd] = kin(i * h + tau);
+        return model.Derivative(q, x, xd, 2.0);
+      });
+    }
+    s_fine = fine_model.Step(s_fine, dt, 2.0, kin);
+    const auto [x, xd] = kin(dt);
+    const double f = model.Force(s, x, xd);
+    max_force = std::max(max_force, std::abs(f));
+    max_diff = std::max(max_diff, std::abs(f - fine_model.Force(s_fine, x, xd)));
+  }
+  INFO("n = " << n << ": up to " << most_parts << " parts per 1 ms, max diff " << max_diff << " N of " << max_force);
+  CHECK(most_parts > 1);  // the rule splits
+  CHECK(max_diff < 1e-3 * max_force);
+}
+
+TEST_CASE("Bouc-Wen command path: a second pole and a falling rate of its own", "[damper][forward_models][bouc_wen]") {
+  // ẇ = −η2 (w − φ), u̇ = −η (u − w): from rest at 0 V, a step to 2 V gives the two-pole
+  // response u = φ (1 − (η2 e^(−η t) − η e^(−η2 t)) / (η2 − η))
+  BoucWenParams p;
+  p.eta_per_s = 100.0;
+  p.eta2_per_s = 300.0;
+  p.max_substep_s = 1e-5;
+  const BoucWenDamper two(p);
+  const auto still = [](double) { return std::pair{0.0, 0.0}; };
+  BoucWenDamper::State s = two.RestState(0.0, 0.0);
+  double w = 0.0;
+  const double t = 0.01;
+  for (int k = 0; k < 10; ++k) s = two.Step(s, t / 10, 2.0, w, still);
+  const double exact = 2.0 * (1.0 - (300.0 * std::exp(-100.0 * t) - 100.0 * std::exp(-300.0 * t)) / 200.0);
+  CHECK_THAT(s[2], WithinRel(exact, 1e-6));
+  CHECK_THAT(w, WithinRel(2.0 * (1.0 - std::exp(-300.0 * t)), 1e-12));
+  // the field falls at eta_discharge_per_s and rises at eta_per_s
+  p.eta2_per_s = 0.0;
+  p.eta_discharge_per_s = 25.0;
+  const BoucWenDamper dir(p);
+  BoucWenDamper::State up = dir.RestState(0.0, 0.0), down = dir.RestState(0.0, 2.0);
+  for (int k = 0; k < 10; ++k) {
+    up = dir.Step(up, t / 10, 2.0, still);
+    down = dir.Step(down, t / 10, 0.0, still);
+  }
+  CHECK_THAT(up[2], WithinRel(2.0 * (1.0 - std::exp(-100.0 * t)), 1e-6));
+  CHECK_THAT(down[2], WithinRel(2.0 * std::exp(-25.0 * t), 1e-6));
 }
 
 TEST_CASE("model parameters are validated naming the field", "[damper][forward_models]") {
