@@ -408,6 +408,7 @@ BlockSplit SplitBlock(const RigSeries& series, int b, int blocks) {
     const double t = series.t_s[i];
     // the last block keeps the last sample
     const bool in = t >= lo && (t < hi || b + 1 == blocks);
+    if (in && parts.block.size() == 0) parts.first = i;
     (in ? parts.block : t < lo ? parts.before : parts.after).Append(series, i);
   }
   return parts;

@@ -190,6 +190,7 @@ std::pair<RigSeries, RigSeries> SplitTail(const RigSeries& series, double fracti
 // after it (0 ≤ b < blocks, blocks ≥ 2)
 struct BlockSplit {
   RigSeries before, block, after;
+  std::size_t first = 0;  // the block's first sample in the series
 };
 BlockSplit SplitBlock(const RigSeries& series, int b, int blocks);
 

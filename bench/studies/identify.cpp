@@ -110,6 +110,7 @@ IdentifyStudy RunIdentify(const IdentifyRequest& r, const IdentifyLogFn& say, co
   std::vector<std::vector<dm::RigSeries>> fold_fitted;  // per fold: what it fits
   std::vector<dm::RigSeries> blocks;                     // every fold's held-out blocks
   std::vector<std::size_t> block_fold;                   // the fold of each
+  std::vector<std::pair<const dm::RigSeries*, std::size_t>> block_at;  // its file and first sample
   if (out.scheme == HoldoutScheme::kKFold) {
     for (int b = 0; b < r.kfold; ++b) {
       fold_fitted.emplace_back();
@@ -120,6 +121,7 @@ IdentifyStudy RunIdentify(const IdentifyRequest& r, const IdentifyLogFn& say, co
         }
         if (split.block.size() == 0) continue;
         out.folds.push_back({split.block.source, {}});
+        block_at.emplace_back(&s, split.first);
         blocks.push_back(std::move(split.block));
         block_fold.push_back(static_cast<std::size_t>(b));
       }
@@ -150,9 +152,16 @@ IdentifyStudy RunIdentify(const IdentifyRequest& r, const IdentifyLogFn& say, co
       const dm::Uniform01Fn uniform = [&rng] { return rng.Uniform01(); };
       const dm::ModelFit fold = m->fit(fold_fitted[b], options_for(*m, 1 + b), uniform, progress).fit;
       mine[1 + b] = values_of(fold);
+      // a block is scored on the fold's prediction over its whole file (the model's state at
+      // the block's start comes from the stroke and command before it, not from rest: a
+      // restart's transient would add to every block what a tail pays once)
       for (std::size_t k = 0; k < blocks.size(); ++k) {
         if (block_fold[k] != b) continue;
-        out.folds[k].quality.push_back(dm::CompareForces(blocks[k].force_n, dm::PredictForce(fold, blocks[k])));
+        const auto [file, first] = block_at[k];
+        const std::vector<double> f = dm::PredictForce(fold, *file);
+        const auto from = f.begin() + static_cast<std::ptrdiff_t>(first);
+        out.folds[k].quality.push_back(
+            dm::CompareForces(blocks[k].force_n, std::vector<double>(from, from + static_cast<std::ptrdiff_t>(blocks[k].size()))));
       }
     }
     scenarios::Rng rng(scenarios::DeriveSeed(r.seed, "identify", stream));

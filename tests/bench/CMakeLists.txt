@@ -25,7 +25,7 @@ seatbench_test_suite(bench/studies CLI
   SOURCES studies/calibration_test.cpp studies/frontier_covariance_test.cpp studies/frontier_test.cpp
           studies/frontier_rig_test.cpp studies/passive_seat_test.cpp
           studies/hil_test.cpp studies/matrix_file_test.cpp
-          studies/matrix_test.cpp studies/tune_test.cpp
+          studies/identify_test.cpp studies/matrix_test.cpp studies/tune_test.cpp
   LIBS seatbench::bench_report)  # tune_test checks the tune tables too
 seatbench_test_suite(bench/results CLI
   SOURCES results/tidy_csv_test.cpp
