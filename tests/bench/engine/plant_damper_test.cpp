@@ -78,7 +78,16 @@ TEST_CASE("a Bouc-Wen plant damper in the loop equals the standalone integration
           "[plant_damper][bouc_wen]") {
   const Config c = SeatPreset();
   const auto controller = GENERATE(as<std::string>{}, "passive", "skyhook_onoff");
+  // the preset's damper, and with n = 1.5, a falling rate of its own and a second pole (a
+  // fourth state in the loop)
+  const bool richer = GENERATE(false, true);
   RunSpec spec = c.spec;
+  if (richer) {
+    auto& bw = std::get<damper::BoucWenParams>(*spec.plant_damper);
+    bw.n = 1.5;
+    bw.eta_discharge_per_s = 60.0;
+    bw.eta2_per_s = 300.0;
+  }
   spec.sim.duration_s = 4.0;
   spec.sim.dt_plant_s = 2e-5;
   const auto road = MakeRoad(c.Scenario("hil_sine"), spec.sim.duration_s, spec.sim.dt_plant_s, 1);
@@ -89,6 +98,7 @@ TEST_CASE("a Bouc-Wen plant damper in the loop equals the standalone integration
   // replay the recorded stroke (x, ẋ, ẍ at the samples) and held voltage through Step
   const damper::BoucWenDamper bw(std::get<damper::BoucWenParams>(*spec.plant_damper));
   damper::BoucWenDamper::State st = bw.RestState(s.stroke_m[0], 0.0);
+  double w = 0.0;  // the second pole's output
   const double h = spec.sim.dt_ctrl_s;
   double max_err = 0.0, sum2 = 0.0;
   for (std::size_t k = 0; k + 1 < s.size(); ++k) {
@@ -100,10 +110,11 @@ TEST_CASE("a Bouc-Wen plant damper in the loop equals the standalone integration
                                      s.seat_accel_m_per_s2[k] - s.body_accel_m_per_s2[k]};
     const damper::StrokeKinematics b{s.stroke_m[k + 1], s.stroke_vel_m_per_s[k + 1],
                                      s.seat_accel_m_per_s2[k + 1] - s.body_accel_m_per_s2[k + 1]};
-    st = bw.Step(st, h, phi, [&](double tau) { return damper::QuinticHermite(a, b, h, tau); });
+    st = bw.Step(st, h, phi, w, [&](double tau) { return damper::QuinticHermite(a, b, h, tau); });
   }
   const double rms = std::sqrt(sum2 / static_cast<double>(s.size() - 1));
-  INFO("max |F_loop - F_standalone| = " << max_err << " N, force RMS " << rms << " N");
+  INFO((richer ? "richer" : "preset") << " damper: max |F_loop - F_standalone| = " << max_err << " N, force RMS "
+                                      << rms << " N");
   REQUIRE(rms > 10.0);  // the damper works
   CHECK(max_err <= 1e-6 * rms);
 }
