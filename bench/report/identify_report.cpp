@@ -111,7 +111,8 @@ Json DamperFileJson(const dm::ModelFit& f) {
     return {{"damper", plant::WriteParams(*tanh)}};
   }
   Json params = std::visit([](const auto& p) { return plant::WriteParams(p); }, f.params);
-  return {{"plant_damper", {{"model", f.model}, {"params", params}}}};
+  // the registry's model (a variant's fit, bouc_wen_n, is a bouc_wen damper)
+  return {{"plant_damper", {{"model", std::string(damper::ModelName(f.params))}, {"params", params}}}};
 }
 
 // the relative standard error of a fitted value, or why there is none
@@ -466,7 +467,8 @@ IdentifyReport RenderIdentify(const IdentifyStudy& s, const IdentifyRequest& r, 
   md << "\nForce loops (measured and every model) in `loops/*.csv`"
      << (figure ? "; `loops.png` shows the first 0.3 s of the last file." : ".") << "\n\n";
   if (usable) {
-    md << "`damper.json` holds the " << chosen.model << " damper: `seatbench run --params damper.json` uses it"
+    md << "`damper.json` holds the " << chosen.model << " fit's " << damper::ModelName(chosen.params)
+       << " damper: `seatbench run --params damper.json` uses it"
        << (chosen.model == "tanh" ? " in the plant and in the control model.\n"
                                   : " in the plant (the control model keeps its own tanh damper).\n");
   } else {

@@ -289,16 +289,26 @@ TEST_CASE("identify on real rig data: the lag matters and Bouc-Wen predicts held
   IdentifyOptions o;
   o.map = TwoThreads;
   std::map<std::string, double> nrmse;
+  IdentifyOptions from_classic = o;
   for (const std::string_view model : {"tanh", "bouc_wen", "bingham"}) {
-    nrmse[std::string(model)] =
-        CompareForces(held_out.force_n, PredictForce(FitOne(model, {fitted}, o, 1), held_out)).nrmse;
+    const ModelFit f = FitOne(model, {fitted}, o, 1);
+    nrmse[std::string(model)] = CompareForces(held_out.force_n, PredictForce(f, held_out)).nrmse;
+    if (model == "bouc_wen") {
+      for (const FittedParam& p : f.table) from_classic.start[p.name] = p.value;
+    }
   }
+  // the field rising and falling at rates of their own, from the classic fit (as --model all)
+  scenarios::Rng rng(2);
+  const ModelFit dir = FitBoucWen({fitted}, from_classic, [&rng] { return rng.Uniform01(); }, {},
+                                  {.free_n = true, .directional = true});
+  const double dir_nrmse = CompareForces(held_out.force_n, PredictForce(dir, held_out)).nrmse;
   IdentifyOptions no_lag = o;
   no_lag.lag = false;
   const double tanh_no_lag =
       CompareForces(held_out.force_n, PredictForce(FitOne("tanh", {fitted}, no_lag, 1), held_out)).nrmse;
   INFO("held-out NRMSE: tanh " << nrmse["tanh"] << " (no lag " << tanh_no_lag << "), bouc_wen "
-                               << nrmse["bouc_wen"] << ", bingham " << nrmse["bingham"]);
+                               << nrmse["bouc_wen"] << ", bouc_wen_n_dir " << dir_nrmse << ", bingham "
+                               << nrmse["bingham"]);
   // the damper lags its command (time constant ~8 ms): without the lag the tanh model
   // misses a third of what it explains with it (measured 0.315 against 0.200)
   CHECK(nrmse["tanh"] < 0.75 * tanh_no_lag);
@@ -309,6 +319,10 @@ TEST_CASE("identify on real rig data: the lag matters and Bouc-Wen predicts held
   // test of the series; this excerpt measures 0.164: a fit worse than the independent one
   // fails
   CHECK(nrmse["bouc_wen"] < 0.18);
+  // the field rising and falling at rates of its own (bouc_wen_n_dir) buys most of the rest:
+  // measured 0.150 here (classic 0.173 with this stream) and by identify --model all
+  CHECK(dir_nrmse < nrmse["bouc_wen"]);
+  CHECK(dir_nrmse < 0.16);
 }
 
 }  // namespace
