@@ -105,7 +105,7 @@ Json ModelFitJson(const dm::ModelFit& f) {
   return {{"model", f.model}, {"offset_n", f.offset_n}, {"parameters", params}, {"fit", StatsJson(f.stats)}};
 }
 
-Json DamperFileJson(const dm::ModelFit& f) { return bench::DamperFileJson(f.params, f.model); }
+Json DamperFileJson(const dm::ModelFit& f) { return bench::DamperFileJson(f.params); }
 
 // the relative standard error of a fitted value, or why there is none
 std::string Identifiability(const dm::FittedParam& p) {
@@ -282,12 +282,13 @@ void TanhSections(std::ostringstream& md, const dm::IdentificationResult& r, con
 
 }  // namespace
 
-Json DamperFileJson(const dm::DamperModelParams& params, std::string_view model) {
+Json DamperFileJson(const dm::DamperModelParams& params) {
   if (const auto* tanh = std::get_if<dm::MrDamperParams>(&params)) {
     return {{"damper", plant::WriteParams(*tanh)}};
   }
   Json values = std::visit([](const auto& p) { return plant::WriteParams(p); }, params);
-  return {{"plant_damper", {{"model", std::string(model)}, {"params", values}}}};
+  // the registry's model (a variant's fit, bouc_wen_n, is a bouc_wen damper)
+  return {{"plant_damper", {{"model", std::string(dm::ModelName(params))}, {"params", values}}}};
 }
 
 IdentifyReport RenderIdentify(const IdentifyStudy& s, const IdentifyRequest& r, std::ostream* gnuplot_log) {
@@ -326,6 +327,14 @@ IdentifyReport RenderIdentify(const IdentifyStudy& s, const IdentifyRequest& r, 
   j["negative_command"] = std::string(plant::EnumToString(r.options.negative_command));
   j["lag"] = r.options.lag;
   j["holdout_fraction"] = r.holdout_fraction;
+  j["holdout"] = {{"scheme", std::string(SchemeName(s.scheme))}, {"text", SchemeText(r)}, {"kfold", r.kfold}};
+  Json folds_json = Json::array();
+  for (const auto& fold : s.folds) {
+    Json per = Json::object();
+    for (std::size_t m = 0; m < s.fits.size(); ++m) per[s.fits[m].model] = fold.quality[m].nrmse;
+    folds_json.push_back({{"block", fold.source}, {"nrmse", per}});
+  }
+  j["holdout"]["folds"] = folds_json;
   Json inputs_json = Json::array();
   for (const EvaluatedFile& e : s.evaluated) {
     Json in = ImportJson(*e.series);
@@ -414,8 +423,9 @@ IdentifyReport RenderIdentify(const IdentifyStudy& s, const IdentifyRequest& r, 
   }
   InputsTable(md, s.evaluated);
   md << "## Models, best first (by " << (by_held_out ? "held-out NRMSE" : "AIC on the fitted data") << ")\n\n"
-     << "| model | free parameters | NRMSE fitted | NRMSE held out | AIC | on a bound | usable damper |\n"
-        "|---|---|---|---|---|---|---|\n";
+     << "Held out: " << SchemeText(r) << ".\n\n"
+     << "| model | free parameters | NRMSE fitted | NRMSE held out | AIC | on a bound | usable damper | fit s |\n"
+        "|---|---|---|---|---|---|---|---|\n";
   for (const auto& rk : s.ranking) {
     const dm::ModelFit& f = s.fits[rk.model];
     std::string bound;
@@ -424,7 +434,8 @@ IdentifyReport RenderIdentify(const IdentifyStudy& s, const IdentifyRequest& r, 
        << io::FormatWith("%.4f", rk.fitted_nrmse) << " | "
        << (by_held_out ? io::FormatWith("%.4f", rk.held_out_nrmse) : "-") << " | " << io::FormatWith("%.6g", rk.aic)
        << " | " << (bound.empty() ? "-" : bound) << " | "
-       << (f.validation_error.empty() ? "yes" : "no: " + f.validation_error) << " |\n";
+       << (f.validation_error.empty() ? "yes" : "no: " + f.validation_error) << " | "
+       << io::FormatWith("%.1f", s.fit_seconds[rk.model]) << " |\n";
   }
   md << "\nNRMSE = RMSE / std(measured force); AIC = n ln(SSE/n) + 2k.\n\n";
   for (const auto& f : s.fits) {
@@ -460,7 +471,8 @@ IdentifyReport RenderIdentify(const IdentifyStudy& s, const IdentifyRequest& r, 
   out.files.insert(residuals.files.begin(), residuals.files.end());
   md << residuals.markdown;
   if (usable) {
-    md << "`damper.json` holds the " << chosen.model << " damper: `seatbench run --params damper.json` uses it"
+    md << "`damper.json` holds the " << chosen.model << " fit's " << damper::ModelName(chosen.params)
+       << " damper: `seatbench run --params damper.json` uses it"
        << (chosen.model == "tanh" ? " in the plant and in the control model.\n"
                                   : " in the plant (the control model keeps its own tanh damper).\n");
   } else {
