@@ -96,7 +96,7 @@ CurveError CompareCurve(const IdentificationResult& r, std::size_t curve) {
 }
 
 TEST_CASE("identify recovers the Table 1 curves of k_d, c_po, f_y and lambda2 within 3 %",
-          "[damper][identify]") {
+          "[damper][identify][accuracy]") {
   const IdentificationResult& r = Table1Fit();
   REQUIRE(r.mode == IdentifyMode::kPerVoltage);
   REQUIRE(r.voltages.size() == 6);
@@ -122,7 +122,7 @@ TEST_CASE("identify recovers the Table 1 curves of k_d, c_po, f_y and lambda2 wi
 }
 
 TEST_CASE("identify: m_f and lambda1 are weakly identifiable from 1 % noise data, and say so",
-          "[damper][identify]") {
+          "[damper][identify][accuracy]") {
   const IdentificationResult& r = Table1Fit();
   // the inertia force m_f·ẍ is ~1 % of the damper force here: its curve's own standard error
   // exceeds the 3 % target, so 3 % recovery cannot be asserted; the deviation stays within
@@ -142,7 +142,7 @@ TEST_CASE("identify: m_f and lambda1 are weakly identifiable from 1 % noise data
 }
 
 TEST_CASE("identify: the fitted Table 1 model predicts the force at untested voltages",
-          "[damper][identify]") {
+          "[damper][identify][accuracy]") {
   // the honest end-to-end check, m_f included: noise-free force of the fitted model vs the
   // true model on a fresh stroke at voltages between the tested ones. A 3 % parameter
   // tolerance gives at most a 3 % force error, hence the bound.
@@ -162,7 +162,7 @@ TEST_CASE("identify: the fitted Table 1 model predicts the force at untested vol
   }
 }
 
-TEST_CASE("identify: a single-frequency sine cannot separate k_d from m_f", "[damper][identify]") {
+TEST_CASE("identify: a single-frequency sine cannot separate k_d from m_f", "[damper][identify][accuracy]") {
   // ẍ = −ω² x exactly: k_d x + m_f ẍ = (k_d − m_f ω²) x, one direction in θ is free
   const RigSeries s = RigTest(MrDamperParams{}, 1.0, 7, ExcitationKind::kSine);
   const IdentificationResult r = Run({s}, TestOptions(), 2);
@@ -203,7 +203,7 @@ TEST_CASE("identify is deterministic for a seed, and fixed parameters stay fixed
 }
 
 TEST_CASE("identify with a time-varying voltage fits the Table 1 curves directly",
-          "[damper][identify]") {
+          "[damper][identify][accuracy]") {
   scenarios::Rng rng(scenarios::DeriveSeed(3, "identification_test_direct", 0));
   SynthExcitation e;
   e.kind = ExcitationKind::kRandom;
@@ -238,7 +238,7 @@ TEST_CASE("identify with a time-varying voltage fits the Table 1 curves directly
   }
 }
 
-TEST_CASE("identify: the tanh model approximates a Bouc-Wen damper", "[damper][identify]") {
+TEST_CASE("identify: the tanh model approximates a Bouc-Wen damper", "[damper][identify][accuracy]") {
   // Spencer's Bouc–Wen damper has a pre-yield hysteresis loop (the evolutionary variable z)
   // and a low-velocity roll-off (c1) that the tanh family lacks; the λ1·sgn(ẍ) term is the
   // tanh's only hysteresis. Bound: NRMSE < 0.10 (R² > 0.99) at every voltage — the structural

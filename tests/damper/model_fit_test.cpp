@@ -96,7 +96,7 @@ std::vector<std::pair<std::string_view, double>> ClassicParams(const BoucWenPara
 }
 
 TEST_CASE("identify recovers a Bouc-Wen damper with command lag within 5 % on every identified parameter",
-          "[damper][identify][bouc_wen]") {
+          "[damper][identify][bouc_wen][accuracy]") {
   const BoucWenParams truth = LaggedBoucWen();
   const RigSeries s = LaggedRig(truth, 3.0, 7);
   const ModelFit f = FitOne("bouc_wen", {s}, Options(20, 40), 11);
@@ -109,7 +109,7 @@ TEST_CASE("identify recovers a Bouc-Wen damper with command lag within 5 % on ev
 
 TEST_CASE("identify recovers each Bouc-Wen variant's added parameters within 5 %, and it beats the classic "
           "fit on held-out data",
-          "[damper][identify][bouc_wen][variant]") {
+          "[damper][identify][bouc_wen][variant][accuracy]") {
   BoucWenParams truth = LaggedBoucWen();
   BoucWenVariant variant;
   std::vector<std::pair<std::string_view, double>> added;
@@ -156,7 +156,7 @@ TEST_CASE("identify recovers each Bouc-Wen variant's added parameters within 5 %
 }
 
 TEST_CASE("identify --model all: the model that made the data ranks first on held-out data",
-          "[damper][identify][ranking]") {
+          "[damper][identify][ranking][accuracy]") {
   MrDamperParams tanh;
   tanh.eta_per_s = 80.0;
   BinghamParams bingham;
@@ -180,7 +180,7 @@ TEST_CASE("identify --model all: the model that made the data ranks first on hel
 }
 
 TEST_CASE("identify: the tanh curves are physical over the whole voltage range, not only at nodes",
-          "[damper][identify][physical]") {
+          "[damper][identify][physical][accuracy]") {
   // the fluid inertia is zero and the noise large: an unconstrained quadratic of m_f dips
   // below zero somewhere; the Bernstein bounds keep it >= 0 everywhere
   MrDamperParams truth;
@@ -280,7 +280,7 @@ void TwoThreads(std::size_t n, const std::function<void(std::size_t)>& fn) {
 }
 
 TEST_CASE("identify on real rig data: the lag matters and Bouc-Wen predicts held-out force best",
-          "[damper][identify][real]") {
+          "[damper][identify][real][accuracy]") {
   // 5 s of Dyke's NEES white-noise test of a prototype MR damper, every third sample
   // (tests/data/rig/README.md); the last 30 % is held out
   RigCsvOptions csv;

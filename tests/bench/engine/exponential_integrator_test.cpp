@@ -103,7 +103,7 @@ void Print(const std::string& scenario, ActuationLayer layer, const std::string&
 // fastest: the step's check point sends those steps to RK4). ideal_active: the continuous tracking
 // law (voltage laws drive the damper on every layer).
 TEST_CASE("exponential integrator: stroke rms and a_w within 0.1 % of RK4 at dt/4 on every scenario and layer",
-          "[integrator][exponential]") {
+          "[integrator][exponential][accuracy]") {
   const Config config = IntegratorConfig();
   struct IntegratorCase {
     ActuationLayer layer;
@@ -126,7 +126,7 @@ TEST_CASE("exponential integrator: stroke rms and a_w within 0.1 % of RK4 at dt/
 // end stops: the soft seat (tests/bench/engine/soft_seat.hpp) with a 10 mm free stroke, which the
 // HIL sine and the EM platforms drive into its stops
 TEST_CASE("exponential integrator: with end stops, within 0.1 % of RK4 at dt/4 on every scenario",
-          "[integrator][exponential][end_stop]") {
+          "[integrator][exponential][end_stop][accuracy]") {
   Config config = bench::SoftSeat(true, kDurationS);
   config.spec.sim.settle_s = kSettleS;
   const std::string law = GENERATE(as<std::string>{}, "skyhook_onoff", "backstepping_smc");
@@ -149,7 +149,7 @@ TEST_CASE("exponential integrator: with end stops, within 0.1 % of RK4 at dt/4 o
 // at dt_plant misses docs/model.md §1's 0.1 % there as much as the exponential step does (em1: 0.11 and
 // 0.18 %, bump: 0.23 and 0.59 %). The exponential integrator is held to RK4's own difference.
 TEST_CASE("exponential integrator: backstepping_smc on ideal_active within 0.1 % of RK4 at dt/4 or as close as RK4 at dt",
-          "[integrator][exponential]") {
+          "[integrator][exponential][accuracy]") {
   const Config config = IntegratorConfig();
   for (const ScenarioDef& def : BuiltinScenarios()) {
     const Comparison r = Compare(config, def.name, ActuationLayer::kIdealActive, "backstepping_smc");
