@@ -109,7 +109,7 @@ tidy() {
   cmake --build build-tidy --target bench/engine/build_info_generated.cpp >/dev/null
   # the checkout's path as a regex: its special characters (a '+' or '(' in a folder name) escaped
   local root
-  root=$(printf '%s' "$PWD" | sed 's/[][\\.^$*+?(){}|]/\\&/g')
+  root=$(pwd -P | sed 's/[][\\.^$*+?(){}|]/\\&/g')
   run-clang-tidy-14 -p build-tidy -j"$JOBS" -quiet -checks=-bugprone-suspicious-include \
     -header-filter="^$root/($folders)/" "$@" "^$root/(($folders)/|build-tidy/($folders)/.*/Unity/)"
 }

@@ -309,6 +309,7 @@ sb::PreparedMatrixJob BuildJob(const JobArgs& a) {
   Json matrix;
   if (py::isinstance<py::str>(a.matrix)) {
     source.file = a.matrix.cast<std::string>();
+    if (source.file.empty()) throw py::value_error("matrix: an empty path; give a matrix file, a dict, or None (the default matrix)");
   } else if (!a.matrix.is_none()) {
     matrix = ToJson(a.matrix, "matrix");
     source.json = &matrix;

@@ -400,6 +400,16 @@ std::vector<RunRecord> RunBlocks(const Config& config, std::vector<MatrixSpec> b
 std::vector<RunRecord> RunVariants(const std::vector<Config>& configs, const MatrixSpec& spec,
                                    const ProgressFn& progress, const RunControl& control) {
   if (configs.empty()) return {};
+  // one road per (scenario, repetition) serves every configuration: they must agree on what makes it
+  if (spec.HasOwnParameters()) throw std::invalid_argument("RunVariants: the matrix sets parameters of its own");
+  for (const Config& c : configs) {
+    const SimulationParams& a = c.spec.sim;
+    const SimulationParams& b = configs.front().spec.sim;
+    if (c.seed != configs.front().seed || a.duration_s != b.duration_s || a.dt_plant_s != b.dt_plant_s ||
+        a.dt_ctrl_s != b.dt_ctrl_s) {
+      throw std::invalid_argument("RunVariants: the configurations differ in their seed or time grid");
+    }
+  }
   return RunConfiguredBlocks(configs.front(), std::vector<MatrixSpec>(configs.size(), spec), configs, true, progress,
                              control);
 }

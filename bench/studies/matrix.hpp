@@ -95,8 +95,9 @@ std::vector<RunRecord> RunBlocks(const Config& config, std::vector<MatrixSpec> b
 // the one matrix `spec` (no block parameters of its own) under each configuration of
 // `configs` (a swarm's particles: the gains of each), as RunMatrix would run it under each, in
 // one pool: no run is shared between configurations, and the runs of one scenario batch across
-// them. Records in configuration order, RunRecord::block the configuration's index; the road of
-// (scenario, repetition) is seeded by the first configuration's seed. Each record equals
+// them. Records in configuration order, RunRecord::block the configuration's index. The
+// configurations share one road per (scenario, repetition): they must have the same seed and time
+// grid, and `spec` no parameters of its own (else std::invalid_argument). Each record equals
 // RunMatrix's under its configuration, bitwise.
 std::vector<RunRecord> RunVariants(const std::vector<Config>& configs, const MatrixSpec& spec,
                                    const ProgressFn& progress = {}, const RunControl& control = {});

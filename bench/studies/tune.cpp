@@ -191,7 +191,11 @@ TunedController TuneOne(const Config& config, const std::string& name, const Tun
     }
     const std::vector<std::vector<RunRecord>> runs = EvaluateEach(configs, name, training, particle_jobs);
     for (std::size_t k = 0; k < evaluated.size(); ++k) {
-      values[evaluated[k]] = ObjectiveValue(runs[k], spec.objective, passive);
+      try {
+        values[evaluated[k]] = ObjectiveValue(runs[k], spec.objective, passive);
+      } catch (const std::invalid_argument&) {
+        // runs the objective cannot score (e.g. no passive reference on their road): +inf
+      }
     }
     return values;
   };

@@ -161,6 +161,40 @@ TEST_CASE("exponential integrator: backstepping_smc on ideal_active within 0.1 %
   }
 }
 
+// the loop under the exponential integrator on short records (the one test of it the sanitizer
+// suite runs, the [accuracy] tests aside): the soft seat in its end stops and the paper's seat,
+// a voltage law and the acceleration-driven damper on mr (whose stroke-rate reversals send steps
+// to RK4), a tracking law on ideal_active; each run ends ok, takes fewer plant steps than RK4 and
+// agrees with it to within 1 %
+TEST_CASE("exponential integrator: short runs through the loop, end stops and RK4 fallback included",
+          "[integrator][exponential]") {
+  struct ShortCase {
+    bool soft_seat;
+    const char* scenario;
+    ActuationLayer layer;
+    const char* law;
+  };
+  const ShortCase c = GENERATE(ShortCase{true, "em3", ActuationLayer::kMr, "skyhook_onoff"},
+                               ShortCase{true, "hil_sine", ActuationLayer::kMr, "add"},
+                               ShortCase{false, "paper_road", ActuationLayer::kMr, "add"},
+                               ShortCase{false, "bump", ActuationLayer::kIdealActive, "skyhook_backstepping"});
+  Config config = c.soft_seat ? bench::SoftSeat(true, 1.5) : IntegratorConfig();
+  config.spec.sim.duration_s = 1.5;
+  config.spec.sim.settle_s = 0.5;
+  const ScenarioRun run = MakeScenarioRun(config, c.scenario, c.layer);
+  auto controller = config.MakeController(c.law);
+  RunSpec exponential = run.spec;
+  exponential.sim.integrator = Integrator::kExponential;
+  const RunOutput out = Simulate(exponential, *controller, run.road, SeriesLog::kMetrics);
+  const RunOutput rk4 = Simulate(run.spec, *controller, run.road, SeriesLog::kMetrics);
+  INFO(c.scenario << " " << plant::EnumToString(c.layer) << " " << c.law);
+  REQUIRE(out.status == RunStatus::kOk);
+  CHECK(out.rk4_steps < rk4.rk4_steps);
+  const Compared d = Against(out, rk4, run, config);
+  CHECK(d.stroke_rms_pct < 1.0);
+  CHECK(d.a_w_pct < 1.0);
+}
+
 TEST_CASE("exponential integrator: the runs it does not take are refused naming simulation.integrator",
           "[integrator][exponential]") {
   Config config = IntegratorConfig();
