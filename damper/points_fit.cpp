@@ -496,8 +496,8 @@ PointsFit FitPeakForcePoints(const PeakForcePoints& points, const ShapePrior& pr
     if (three && free.size() < points.points.size()) {
       free.push_back({"lambda2", "s/m", {kSteepness}, {0.02, 50.0}});
     } else {
-      out.held.push_back("lambda2 (the prior's curve)");
-      why.push_back("lambda2: three peak velocities at one command");
+      out.held.emplace_back("lambda2 (the prior's curve)");
+      why.emplace_back("lambda2: three peak velocities at one command");
     }
   }
   if (free.size() > points.points.size()) {

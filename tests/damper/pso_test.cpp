@@ -1,6 +1,7 @@
 // Particle swarm optimisation: known optima of test functions, bounds, determinism.
 #include "damper/pso.hpp"
 
+#include <algorithm>
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <cstdint>
@@ -140,8 +141,8 @@ TEST_CASE("PSO with a swarm objective is the synchronous swarm through a map, bi
   const PsoResult swarm = MinimizePsoSwarm(
       [&](const std::vector<Eigen::VectorXd>& xs) {
         ++swarm_calls;
-        std::vector<double> values;
-        for (const auto& x : xs) values.push_back(Rosenbrock(x));
+        std::vector<double> values(xs.size());
+        std::transform(xs.begin(), xs.end(), values.begin(), Rosenbrock);
         return values;
       },
       lower, upper, o, [&b] { return b.Uniform01(); }, {}, initial);
@@ -149,7 +150,7 @@ TEST_CASE("PSO with a swarm objective is the synchronous swarm through a map, bi
   CHECK(mapped_calls == swarm_calls);
   CHECK(swarm.best == mapped.best);
   CHECK(swarm.best_value == mapped.best_value);
-  CHECK(swarm.evaluations == 6 * 21);
+  CHECK(swarm.evaluations == std::int64_t{6} * 21);
   // a swarm objective must give one value per position
   scenarios::Rng c(5);
   CHECK_THROWS_WITH(MinimizePsoSwarm([](const std::vector<Eigen::VectorXd>&) { return std::vector<double>{1.0}; },

@@ -42,7 +42,7 @@ std::string SyntheticFile(const std::filesystem::path& dir, double& sigma) {
   double sum2 = 0.0;
   for (const double f : clean.force_n) sum2 += f * f;
   sigma = 0.02 * std::sqrt(sum2 / static_cast<double>(clean.size()));
-  const std::string path = (dir / "bingham.csv").string();
+  std::string path = (dir / "bingham.csv").string();
   std::ofstream(path) << damper::RigCsvText(s, true);
   return path;
 }
