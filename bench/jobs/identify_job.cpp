@@ -23,11 +23,14 @@ int RunIdentifyJob(IdentifyRequest request, int jobs, const std::string& out_dir
                  p.iteration, p.iterations, p.best_value);
   };
   const IdentifyStudy study = RunIdentify(request, [](const std::string& line) { std::cerr << line << "\n"; }, progress);
-  const IdentifyReport report = RenderIdentify(study, request, &std::cerr);
+  return FinishIdentifyJob(RenderIdentify(study, request, &std::cerr), study.usable(), out_dir);
+}
+
+int FinishIdentifyJob(const IdentifyReport& report, bool usable, const std::string& out_dir) {
   WriteResultsDir(out_dir, report.files);
   std::cout << report.markdown;
   std::cerr << "wrote " << out_dir << "\n";
-  return study.usable() ? 0 : 1;
+  return usable ? 0 : 1;
 }
 
 }  // namespace seatbench::bench

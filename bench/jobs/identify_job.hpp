@@ -11,4 +11,9 @@ namespace seatbench::bench {
 // fitted model is a usable damper; throws std::invalid_argument on unusable input
 int RunIdentifyJob(IdentifyRequest request, int jobs, const std::string& out_dir);
 
+struct IdentifyReport;
+// the end of an identify job (rig series or datasheet points): the report's files written to
+// `out_dir` in one step, report.md on stdout; returns 0, or 1 when the fit is not `usable`
+int FinishIdentifyJob(const IdentifyReport& report, bool usable, const std::string& out_dir);
+
 }  // namespace seatbench::bench

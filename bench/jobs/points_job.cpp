@@ -3,6 +3,7 @@
 #include <iostream>
 
 #include "bench/engine/parallel.hpp"
+#include "bench/jobs/identify_job.hpp"
 #include "bench/report/points_report.hpp"
 #include "bench/results/atomic_output.hpp"
 
@@ -17,11 +18,7 @@ int RunPointsJob(const PointsRequest& request, int jobs, const std::string& out_
   const PointsStudy study = RunPointsIdentify(request, map);
   std::cerr << "read " << study.points.source << ": " << study.points.points.size() << " points ("
             << study.points.command_column << ")\n";
-  const IdentifyReport report = RenderPointsIdentify(study, request, &std::cerr);
-  WriteResultsDir(out_dir, report.files);
-  std::cout << report.markdown;
-  std::cerr << "wrote " << out_dir << "\n";
-  return study.usable() ? 0 : 1;
+  return FinishIdentifyJob(RenderPointsIdentify(study, request, &std::cerr), study.usable(), out_dir);
 }
 
 }  // namespace seatbench::bench
